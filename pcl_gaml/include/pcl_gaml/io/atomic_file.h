@@ -1,0 +1,23 @@
+#pragma once
+/// \file atomic_file.h
+/// Atomic writes: write to a temporary file beside the target, then rename, so that an
+/// interrupted run never leaves a half-written model, checkpoint or dataset file.
+#include <functional>
+#include <string>
+
+namespace pcl_gaml::io {
+
+/// Calls `write(tmp_path)`, which must create tmp_path, then renames it onto `path`.
+/// Creates missing parent directories. On any exception the temporary is removed and
+/// the exception propagates; `path` is then untouched.
+///
+///   writeAtomically("model.gaml", [&](const std::string& tmp) { save(tmp); });
+void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write);
+
+/// Writes `content` to `path` atomically (text or binary bytes).
+void writeFileAtomically(const std::string& path, const std::string& content);
+
+/// Reads a whole file; throws IoError naming the path when it is missing or unreadable.
+std::string readFile(const std::string& path);
+
+}  // namespace pcl_gaml::io

@@ -1,0 +1,121 @@
+#include "cli.h"
+
+#include <iostream>
+#include <sstream>
+
+namespace gaml_cli {
+
+Args::Args(std::string command, std::string summary)
+    : command_(std::move(command)), summary_(std::move(summary)) {}
+
+Args& Args::option(const std::string& name, const std::string& default_value, const std::string& help) {
+  order_.push_back(name);
+  specs_[name] = {default_value, help, false, false};
+  return *this;
+}
+Args& Args::required(const std::string& name, const std::string& help) {
+  order_.push_back(name);
+  specs_[name] = {"", help, false, true};
+  return *this;
+}
+Args& Args::flag(const std::string& name, const std::string& help) {
+  order_.push_back(name);
+  specs_[name] = {"", help, true, false};
+  return *this;
+}
+
+const Args::Spec& Args::spec(const std::string& name) const {
+  auto it = specs_.find(name);
+  if (it == specs_.end()) throw std::logic_error("gaml " + command_ + ": undeclared option --" + name);
+  return it->second;
+}
+
+bool Args::parse(const std::vector<std::string>& argv) {
+  for (size_t i = 0; i < argv.size(); ++i) {
+    std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::cout << help();
+      return false;
+    }
+    if (a.rfind("--", 0) != 0) throw UsageError("gaml " + command_ + ": unexpected argument '" + a + "'");
+    a = a.substr(2);
+    std::string value;
+    bool has_value = false;
+    if (auto eq = a.find('='); eq != std::string::npos) {
+      value = a.substr(eq + 1);
+      a = a.substr(0, eq);
+      has_value = true;
+    }
+    auto it = specs_.find(a);
+    if (it == specs_.end()) throw UsageError("gaml " + command_ + ": unknown option --" + a + " (see --help)");
+    if (it->second.is_flag) {
+      if (has_value) throw UsageError("gaml " + command_ + ": --" + a + " takes no value");
+      values_[a] = "1";
+      continue;
+    }
+    if (!has_value) {
+      if (i + 1 >= argv.size()) throw UsageError("gaml " + command_ + ": --" + a + " needs a value");
+      value = argv[++i];
+    }
+    values_[a] = value;
+  }
+  for (const auto& [name, s] : specs_)
+    if (s.is_required && !values_.count(name))
+      throw UsageError("gaml " + command_ + ": --" + name + " is required (see --help)");
+  return true;
+}
+
+std::string Args::str(const std::string& name) const {
+  const Spec& s = spec(name);
+  auto it = values_.find(name);
+  return it != values_.end() ? it->second : s.default_value;
+}
+int Args::integer(const std::string& name) const {
+  const std::string v = str(name);
+  try {
+    size_t used = 0;
+    const int x = std::stoi(v, &used);
+    if (used == v.size()) return x;
+  } catch (const std::exception&) {
+  }
+  throw UsageError("gaml " + command_ + ": --" + name + " expects an integer, got '" + v + "'");
+}
+double Args::real(const std::string& name) const {
+  const std::string v = str(name);
+  try {
+    size_t used = 0;
+    const double x = std::stod(v, &used);
+    if (used == v.size()) return x;
+  } catch (const std::exception&) {
+  }
+  throw UsageError("gaml " + command_ + ": --" + name + " expects a number, got '" + v + "'");
+}
+bool Args::on(const std::string& name) const {
+  spec(name);
+  return values_.count(name) > 0;
+}
+std::vector<std::string> Args::list(const std::string& name) const {
+  std::vector<std::string> out;
+  std::stringstream ss(str(name));
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::string Args::help() const {
+  std::ostringstream os;
+  os << "usage: gaml " << command_ << " [options]\n\n" << summary_ << "\n\noptions:\n";
+  for (const auto& name : order_) {
+    const Spec& s = specs_.at(name);
+    std::string left = "  --" + name + (s.is_flag ? "" : " VALUE");
+    os << left << std::string(left.size() < 30 ? 30 - left.size() : 1, ' ') << s.help;
+    if (s.is_required) os << " (required)";
+    else if (!s.is_flag && !s.default_value.empty()) os << " [" << s.default_value << "]";
+    os << "\n";
+  }
+  os << "  --help                      this text\n";
+  return os.str();
+}
+
+}  // namespace gaml_cli

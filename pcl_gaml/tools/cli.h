@@ -1,0 +1,67 @@
+#pragma once
+/// \file cli.h
+/// The small argument parser and command table behind the `gaml` tool.
+///
+/// Exit codes, the same for every subcommand:
+///   0  success
+///   1  bad input or a runtime failure (message on stderr names the file and field)
+///   2  usage error (unknown flag, missing value)
+///   3  the object was not found (estimate on a single frame)
+#include <functional>
+#include <stdexcept>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace gaml_cli {
+
+constexpr int kExitOk = 0;
+constexpr int kExitError = 1;
+constexpr int kExitUsage = 2;
+constexpr int kExitNotFound = 3;
+
+/// Thrown for usage errors; main() turns it into exit code 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Declarative flags: declare, then parse(), then read. `--name value` and `--name=value`.
+class Args {
+ public:
+  Args(std::string command, std::string summary);
+  Args& option(const std::string& name, const std::string& default_value, const std::string& help);
+  Args& required(const std::string& name, const std::string& help);
+  Args& flag(const std::string& name, const std::string& help);
+  /// Returns false when --help was given (help already printed).
+  bool parse(const std::vector<std::string>& argv);
+
+  std::string str(const std::string& name) const;
+  int integer(const std::string& name) const;
+  double real(const std::string& name) const;
+  bool on(const std::string& name) const;
+  /// Comma-separated list; empty when the value is empty.
+  std::vector<std::string> list(const std::string& name) const;
+  std::string help() const;
+
+ private:
+  struct Spec {
+    std::string default_value, help;
+    bool is_flag = false, is_required = false;
+  };
+  std::string command_, summary_;
+  std::vector<std::string> order_;
+  std::map<std::string, Spec> specs_;
+  std::map<std::string, std::string> values_;
+  const Spec& spec(const std::string& name) const;
+};
+
+struct Command {
+  std::string name;
+  std::string summary;
+  std::function<int(const std::vector<std::string>&)> run;
+};
+
+/// Every subcommand, in the order `gaml --help` lists them.
+const std::vector<Command>& commands();
+
+}  // namespace gaml_cli

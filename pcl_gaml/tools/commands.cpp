@@ -1,0 +1,14 @@
+#include "cli.h"
+#include "commands.h"
+
+namespace gaml_cli {
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> table = {
+      {"keypoints", "compute the 9 canonical keypoints of meshes (BOP models folder or PLY files)", runKeypoints},
+      {"version", "print the version and the libraries it was built with", runVersion},
+  };
+  return table;
+}
+
+}  // namespace gaml_cli

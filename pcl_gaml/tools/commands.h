@@ -1,0 +1,9 @@
+#pragma once
+// One function per subcommand; each lives in its own cmd_<name>.cpp.
+#include <string>
+#include <vector>
+
+namespace gaml_cli {
+int runVersion(const std::vector<std::string>& args);
+int runKeypoints(const std::vector<std::string>& args);
+}  // namespace gaml_cli
