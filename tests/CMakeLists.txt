@@ -1,1 +1,10 @@
-# filled in by its module
+include(GoogleTest)
+# One folder of suites per module; each folder's CMakeLists calls gaml_add_test().
+foreach(module core io eval filters registration synth learn pipeline)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/downstream/CMakeLists.txt)
+  add_subdirectory(downstream)
+endif()

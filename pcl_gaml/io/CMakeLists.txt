@@ -1,0 +1,5 @@
+# pcl_gaml_io: PLY, images, BOP and Linemod_preprocessed datasets, atomic writes.
+gaml_add_library(pcl_gaml_io
+  SOURCES src/atomic_file.cpp
+  PUBLIC pcl_gaml_core
+  PRIVATE opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json yaml-cpp)
