@@ -1,3 +1,7 @@
-# Google Benchmark binaries, one per module: bench_<module>. Run them by hand; they are
-# not tests (speed is never asserted in a test).
-file(GLOB GAML_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+# Google Benchmark binaries, one folder per module (bench_<module>). Run them by hand or
+# through `gaml bench`; speed is never asserted in a test.
+foreach(module core io eval filters registration synth learn pipeline)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
