@@ -1,0 +1,144 @@
+#include "pcl_gaml/filters/rgbd_to_cloud.h"
+
+#include <cmath>
+#include <limits>
+
+#include <pcl/features/integral_image_normal.h>
+
+#include "pcl_gaml/error.h"
+
+namespace pcl_gaml::filters {
+
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+using NormalEstimator = pcl::IntegralImageNormalEstimation<SeedPoint, pcl::Normal>;
+
+NormalEstimator::NormalEstimationMethod toPcl(RgbdToCloud::NormalMethod m) {
+  switch (m) {
+    case RgbdToCloud::NormalMethod::kCovarianceMatrix:
+      return NormalEstimator::COVARIANCE_MATRIX;
+    case RgbdToCloud::NormalMethod::kAverageDepthChange:
+      return NormalEstimator::AVERAGE_DEPTH_CHANGE;
+    case RgbdToCloud::NormalMethod::kAverage3DGradient:
+      break;
+  }
+  return NormalEstimator::AVERAGE_3D_GRADIENT;
+}
+
+void setInvalid(SeedPoint& p) {
+  p.x = p.y = p.z = kNaN;
+  p.normal_x = p.normal_y = p.normal_z = kNaN;
+  p.curvature = kNaN;
+}
+
+}  // namespace
+
+int countFinitePoints(const SeedCloud& cloud) {
+  int n = 0;
+  for (const auto& p : cloud.points) n += pcl::isFinite(p);
+  return n;
+}
+
+void RgbdToCloud::compute(SeedCloud& out) const {
+  if (frame_ == nullptr) throw InvalidInput("RgbdToCloud: setInputFrame() was not called");
+  frame_->validate();
+  const std::string where = frame_->source.empty() ? std::string("frame") : frame_->source;
+  if (!mask_.empty()) {
+    if (mask_.type() != CV_8UC1)
+      throw InvalidInput(where + ": field 'mask': must be CV_8UC1");
+    if (mask_.cols != frame_->depth.cols || mask_.rows != frame_->depth.rows)
+      throw InvalidInput(where + ": field 'mask': is " + std::to_string(mask_.cols) + "x" +
+                         std::to_string(mask_.rows) + ", frame is " +
+                         std::to_string(frame_->depth.cols) + "x" +
+                         std::to_string(frame_->depth.rows));
+  }
+  if (!(config_.min_depth < config_.max_depth))
+    throw InvalidInput(where + ": field 'depth range': min_depth must be < max_depth");
+  backProject(out);
+  estimateNormals(out);
+}
+
+void RgbdToCloud::backProject(SeedCloud& out) const {
+  const cv::Mat& depth = frame_->depth;
+  const cv::Mat& rgb = frame_->rgb;
+  const CameraIntrinsics& cam = frame_->camera;
+  const float fx_inv = static_cast<float>(1.0 / cam.fx());
+  const float fy_inv = static_cast<float>(1.0 / cam.fy());
+  const float cx = static_cast<float>(cam.cx());
+  const float cy = static_cast<float>(cam.cy());
+
+  out.resize(static_cast<std::size_t>(depth.cols) * depth.rows);
+  out.width = static_cast<std::uint32_t>(depth.cols);
+  out.height = static_cast<std::uint32_t>(depth.rows);
+  out.is_dense = false;
+  out.sensor_origin_.setZero();
+  out.sensor_orientation_.setIdentity();
+
+  for (int v = 0; v < depth.rows; ++v) {
+    const float* d_row = depth.ptr<float>(v);
+    const cv::Vec3b* c_row = rgb.ptr<cv::Vec3b>(v);
+    const std::uint8_t* m_row = mask_.empty() ? nullptr : mask_.ptr<std::uint8_t>(v);
+    for (int u = 0; u < depth.cols; ++u) {
+      SeedPoint& p = out[pixelToIndex(u, v, depth.cols)];
+      // rgb is BGR in OpenCV order; PCL's b/g/r fields take it as is.
+      p.b = c_row[u][0];
+      p.g = c_row[u][1];
+      p.r = c_row[u][2];
+      p.a = 255;
+      const float z = d_row[u];
+      const bool keep = z > 0.f && z >= config_.min_depth && z <= config_.max_depth &&
+                        (m_row == nullptr || m_row[u] != 0);
+      if (!keep) {
+        setInvalid(p);
+        continue;
+      }
+      p.x = (static_cast<float>(u) - cx) * z * fx_inv;
+      p.y = (static_cast<float>(v) - cy) * z * fy_inv;
+      p.z = z;
+    }
+  }
+}
+
+void RgbdToCloud::estimateNormals(SeedCloud& cloud) const {
+  pcl::PointCloud<pcl::Normal> normals;
+  if (cloud.width >= 2 && cloud.height >= 2) {
+    NormalEstimator ne;
+    ne.setNormalEstimationMethod(toPcl(config_.normal_method));
+    ne.setNormalSmoothingSize(config_.normal_smoothing_size);
+    ne.setMaxDepthChangeFactor(config_.max_depth_change_factor);
+    ne.setDepthDependentSmoothing(config_.depth_dependent_smoothing);
+    ne.setBorderPolicy(NormalEstimator::BORDER_POLICY_MIRROR);
+    ne.setViewPoint(0.f, 0.f, 0.f);
+    // Non-owning pointer: the estimator only reads the cloud during compute(), so a copy
+    // of a 640x480 cloud per frame would be wasted.
+    ne.setInputCloud(SeedCloud::ConstPtr(&cloud, [](const SeedCloud*) {}));
+    ne.compute(normals);
+  }
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    SeedPoint& p = cloud[i];
+    if (!pcl::isFinite(p)) continue;
+    const Eigen::Vector3f pos = p.getVector3fMap();
+    Eigen::Vector3f n = Eigen::Vector3f::Constant(kNaN);
+    float curvature = kNaN;
+    if (i < normals.size() && std::isfinite(normals[i].normal_x)) {
+      n = normals[i].getNormalVector3fMap();
+      curvature = normals[i].curvature;
+    }
+    if (!n.allFinite() || n.squaredNorm() < 1e-12f) {
+      if (!config_.fill_missing_normals) {
+        p.normal_x = p.normal_y = p.normal_z = p.curvature = kNaN;
+        continue;
+      }
+      n = -pos;  // viewing direction; the point is valid so z > 0
+      curvature = kNaN;
+    }
+    n.normalize();
+    if (n.dot(pos) > 0.f) n = -n;  // face the camera at the origin
+    p.getNormalVector3fMap() = n;
+    p.curvature = curvature;
+  }
+}
+
+}  // namespace pcl_gaml::filters

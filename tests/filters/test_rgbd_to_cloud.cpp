@@ -1,0 +1,152 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/filters/rgbd_to_cloud.h"
+#include "synthetic_frames.h"
+
+using namespace pcl_gaml;
+using namespace pcl_gaml::filters;
+
+namespace {
+
+SeedCloud convert(const RgbdFrame& frame, const RgbdToCloud::Config& config = {},
+                  const cv::Mat& mask = cv::Mat()) {
+  RgbdToCloud to_cloud(config);
+  to_cloud.setInputFrame(frame);
+  to_cloud.setMask(mask);
+  SeedCloud cloud;
+  to_cloud.compute(cloud);
+  return cloud;
+}
+
+}  // namespace
+
+TEST(RgbdToCloud, PlaneXyzIsExactBackProjection) {
+  const auto cam = CameraIntrinsics::mcmsDefault();
+  const SeedCloud cloud = convert(test::planeFrame(cam, 0.8f));
+  ASSERT_EQ(cloud.width, 240u);
+  ASSERT_EQ(cloud.height, 240u);
+  EXPECT_FALSE(cloud.is_dense);
+  for (int v = 0; v < cam.height; v += 7)
+    for (int u = 0; u < cam.width; u += 5) {
+      const auto& p = cloud[pixelToIndex(u, v, cam.width)];
+      const Eigen::Vector3d expected = cam.backproject(u, v, 0.8);
+      EXPECT_NEAR(p.x, expected.x(), 1e-6);
+      EXPECT_NEAR(p.y, expected.y(), 1e-6);
+      EXPECT_FLOAT_EQ(p.z, 0.8f);
+      // BGR image (10, 20, 30) -> b = 10, g = 20, r = 30.
+      EXPECT_EQ(p.b, 10);
+      EXPECT_EQ(p.g, 20);
+      EXPECT_EQ(p.r, 30);
+    }
+}
+
+TEST(RgbdToCloud, PlaneNormalsFaceTheCameraEverywhere) {
+  for (const auto& cam : {CameraIntrinsics::mcmsDefault(), CameraIntrinsics::linemod()}) {
+    const SeedCloud cloud = convert(test::planeFrame(cam, 0.8f));
+    double worst = 0.0;
+    for (const auto& p : cloud.points)
+      worst = std::max(worst, test::angleDeg(p.getNormalVector3fMap().cast<double>(), {0, 0, -1}));
+    EXPECT_LT(worst, 1.0) << cam.width << "x" << cam.height;
+  }
+}
+
+namespace {
+
+/// Worst angle (deg) between estimated and true radial normals on a rendered sphere, over
+/// points where the surface faces the camera within 60 deg (near the silhouette the
+/// smoothing window straddles the depth edge).
+double sphereNormalError(RgbdToCloud::NormalMethod method, int* checked) {
+  const auto cam = CameraIntrinsics::mcmsDefault();
+  const Eigen::Vector3d centre(0.02, -0.01, 0.6);
+  const double radius = 0.1;
+  RgbdToCloud::Config config;
+  config.normal_method = method;
+  const SeedCloud cloud = convert(test::sphereFrame(cam, centre, radius), config);
+  double worst = 0.0;
+  *checked = 0;
+  for (const auto& p : cloud.points) {
+    if (!pcl::isFinite(p)) continue;
+    const Eigen::Vector3d pos = p.getVector3fMap().cast<double>();
+    EXPECT_NEAR((pos - centre).norm(), radius, 1e-4);
+    const Eigen::Vector3d radial = (pos - centre).normalized();
+    if (radial.dot(-pos.normalized()) < 0.5) continue;
+    worst = std::max(worst, test::angleDeg(p.getNormalVector3fMap().cast<double>(), radial));
+    ++*checked;
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST(RgbdToCloud, SphereNormalsAreRadialAwayFromTheSilhouette) {
+  for (auto method : {RgbdToCloud::NormalMethod::kAverage3DGradient,
+                      RgbdToCloud::NormalMethod::kCovarianceMatrix}) {
+    int checked = 0;
+    EXPECT_LT(sphereNormalError(method, &checked), 3.0) << static_cast<int>(method);
+    EXPECT_GT(checked, 5000);
+  }
+}
+
+TEST(RgbdToCloud, ZeroDepthMaskAndRangeGiveNaNPoints) {
+  const auto cam = CameraIntrinsics::mcmsDefault();
+  RgbdFrame frame = test::planeFrame(cam, 0.8f);
+  frame.depth.at<float>(10, 20) = 0.f;          // no depth
+  frame.depth.at<float>(100, 100) = 2.5f;        // beyond max depth
+  cv::Mat mask(cam.height, cam.width, CV_8UC1, cv::Scalar(255));
+  mask.at<std::uint8_t>(50, 60) = 0;             // masked out
+  RgbdToCloud::Config config;
+  config.max_depth = 2.0f;
+  const SeedCloud cloud = convert(frame, config, mask);
+  for (const auto& [v, u] : {std::pair{10, 20}, std::pair{100, 100}, std::pair{50, 60}}) {
+    const auto& p = cloud[pixelToIndex(u, v, cam.width)];
+    EXPECT_TRUE(std::isnan(p.x) && std::isnan(p.y) && std::isnan(p.z)) << u << "," << v;
+    EXPECT_TRUE(std::isnan(p.normal_x)) << u << "," << v;
+  }
+  EXPECT_EQ(countFinitePoints(cloud), cam.width * cam.height - 3);
+  // Every finite point has a finite unit normal facing the camera.
+  for (const auto& p : cloud.points) {
+    if (!pcl::isFinite(p)) continue;
+    const Eigen::Vector3f n = p.getNormalVector3fMap();
+    ASSERT_TRUE(n.allFinite());
+    EXPECT_NEAR(n.norm(), 1.0f, 1e-5f);
+    EXPECT_LE(n.dot(p.getVector3fMap()), 0.f);
+  }
+}
+
+TEST(RgbdToCloud, InvalidInputsThrow) {
+  const auto cam = CameraIntrinsics::mcmsDefault();
+  RgbdToCloud to_cloud;
+  SeedCloud cloud;
+  EXPECT_THROW(to_cloud.compute(cloud), InvalidInput);  // no frame
+
+  RgbdFrame bad = test::planeFrame(cam, 0.8f);
+  bad.depth.at<float>(3, 3) = std::nanf("");
+  to_cloud.setInputFrame(bad);
+  EXPECT_THROW(to_cloud.compute(cloud), InvalidInput);
+
+  const RgbdFrame good = test::planeFrame(cam, 0.8f);
+  to_cloud.setInputFrame(good);
+  to_cloud.setMask(cv::Mat(10, 10, CV_8UC1, cv::Scalar(1)));
+  try {
+    to_cloud.compute(cloud);
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("mask"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("plane"), std::string::npos) << e.what();
+  }
+  to_cloud.setMask(cv::Mat());
+  to_cloud.setDepthRange(1.0f, 0.5f);
+  EXPECT_THROW(to_cloud.compute(cloud), InvalidInput);
+}
+
+TEST(RgbdToCloud, PixelIndexRoundTrip) {
+  const int width = 640;
+  for (const auto& [u, v] : {std::pair{0, 0}, std::pair{639, 0}, std::pair{5, 479}}) {
+    const int idx = pixelToIndex(u, v, width);
+    EXPECT_EQ(idx, v * width + u);
+    EXPECT_EQ(indexToPixel(idx, width), cv::Point(u, v));
+  }
+}
