@@ -1,0 +1,104 @@
+#include "pcl_gaml/registration/gaussian_mean_shift.h"
+
+#include <cmath>
+#include <string>
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "pcl_gaml/error.h"
+
+namespace pcl_gaml {
+namespace registration {
+namespace {
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr toCloud(const std::vector<Eigen::Vector3f>& pts) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->resize(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) (*cloud)[i].getVector3fMap() = pts[i];
+  return cloud;
+}
+
+pcl::PointXYZ toPoint(const Eigen::Vector3f& p) { return {p.x(), p.y(), p.z()}; }
+
+}  // namespace
+
+void GaussianMeanShift::setConfig(const MeanShiftConfig& config) {
+  if (!(config.bandwidth > 0.0) || !std::isfinite(config.bandwidth))
+    throw InvalidInput("MeanShiftConfig: field 'bandwidth': must be > 0, got " +
+                       std::to_string(config.bandwidth));
+  if (!(config.support_radius >= 1.0))
+    throw InvalidInput("MeanShiftConfig: field 'support_radius': must be >= 1 bandwidth");
+  config_ = config;
+}
+
+MeanShiftResult GaussianMeanShift::compute() const {
+  if (votes_.empty()) throw InvalidInput("GaussianMeanShift: field 'votes': empty input");
+  for (std::size_t i = 0; i < votes_.size(); ++i)
+    if (!votes_[i].allFinite())
+      throw InvalidInput("GaussianMeanShift: field 'votes': vote " + std::to_string(i) +
+                         " is NaN or infinite");
+
+  const double bw = config_.bandwidth;
+  const double radius = config_.support_radius * bw;
+  const double inv_two_sigma2 = 1.0 / (2.0 * bw * bw);
+  const double step_tol2 = std::pow(bw * config_.tolerance, 2);
+
+  pcl::KdTreeFLANN<pcl::PointXYZ> votes_tree;
+  votes_tree.setInputCloud(toCloud(votes_));
+
+  std::vector<Eigen::Vector3f> shifted = votes_;
+  std::vector<char> converged(votes_.size(), 0);
+  pcl::Indices nbrs;
+  std::vector<float> d2;
+  for (std::size_t i = 0; i < shifted.size(); ++i) {
+    Eigen::Vector3d x = shifted[i].cast<double>();
+    for (int it = 0; it < config_.max_iterations; ++it) {
+      if (votes_tree.radiusSearch(toPoint(x.cast<float>()), radius, nbrs, d2) == 0) break;
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      double wsum = 0.0;
+      for (std::size_t j = 0; j < nbrs.size(); ++j) {
+        const double w = std::exp(-d2[j] * inv_two_sigma2);
+        sum += w * votes_[nbrs[j]].cast<double>();
+        wsum += w;
+      }
+      const Eigen::Vector3d next = sum / wsum;
+      const double step2 = (next - x).squaredNorm();
+      x = next;
+      if (step2 < step_tol2) {
+        converged[i] = 1;
+        break;
+      }
+    }
+    shifted[i] = x.cast<float>();
+  }
+
+  // Candidates for the mode: converged votes only (all of them if none converged).
+  std::vector<Eigen::Vector3f> candidates;
+  for (std::size_t i = 0; i < shifted.size(); ++i)
+    if (converged[i]) candidates.push_back(shifted[i]);
+  MeanShiftResult result;
+  result.converged = static_cast<int>(candidates.size());
+  if (candidates.empty()) candidates = shifted;
+
+  pcl::KdTreeFLANN<pcl::PointXYZ> modes_tree;
+  modes_tree.setInputCloud(toCloud(candidates));
+  int best = 0, best_count = -1;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const int count = modes_tree.radiusSearch(toPoint(candidates[i]), bw, nbrs, d2);
+    if (count > best_count) best = static_cast<int>(i), best_count = count;
+  }
+  result.mode = candidates[best];
+
+  const int n = votes_tree.radiusSearch(toPoint(result.mode), bw, nbrs, d2);
+  result.inliers.assign(nbrs.begin(), nbrs.begin() + n);
+  double sq = 0.0;
+  for (int j = 0; j < n; ++j) sq += d2[j];
+  result.spread = n > 0 ? std::sqrt(sq / n) : 0.0;
+  result.inlier_fraction = static_cast<double>(n) / static_cast<double>(votes_.size());
+  return result;
+}
+
+}  // namespace registration
+}  // namespace pcl_gaml

@@ -1,0 +1,8 @@
+gaml_add_test(test_registration
+  SOURCES
+    test_weighted_rigid_fit.cpp
+    test_mean_shift.cpp
+    test_keypoint_pose_estimator.cpp
+    test_outliers.cpp
+    test_ceres_refinement.cpp
+  LIBS pcl_gaml_registration pcl_features)
