@@ -45,24 +45,43 @@ MeanShiftResult GaussianMeanShift::compute() const {
   const double inv_two_sigma2 = 1.0 / (2.0 * bw * bw);
   const double step_tol2 = std::pow(bw * config_.tolerance, 2);
 
-  pcl::KdTreeFLANN<pcl::PointXYZ> votes_tree;
+  // Unsorted results: the kernel sum does not need them ordered, and sorting dominated.
+  pcl::KdTreeFLANN<pcl::PointXYZ> votes_tree(false);
   votes_tree.setInputCloud(toCloud(votes_));
 
+  // Neighbours are fetched within support + margin and reused until the vote has moved
+  // more than the margin, so the truncated kernel stays exact while most iterations (tiny
+  // steps near a mode) skip the kd-tree query.
+  const double margin = 0.25 * bw;
+  const double query_radius = radius + margin;
+  const double radius2 = radius * radius;
   std::vector<Eigen::Vector3f> shifted = votes_;
   std::vector<char> converged(votes_.size(), 0);
   pcl::Indices nbrs;
   std::vector<float> d2;
+  long iterations = 0;
   for (std::size_t i = 0; i < shifted.size(); ++i) {
     Eigen::Vector3d x = shifted[i].cast<double>();
-    for (int it = 0; it < config_.max_iterations; ++it) {
-      if (votes_tree.radiusSearch(toPoint(x.cast<float>()), radius, nbrs, d2) == 0) break;
+    Eigen::Vector3d queried_at = x;
+    int found = votes_tree.radiusSearch(toPoint(x.cast<float>()), query_radius, nbrs, d2);
+    for (int it = 0; it < config_.max_iterations && found > 0; ++it) {
+      ++iterations;
+      if ((x - queried_at).norm() > margin) {
+        queried_at = x;
+        found = votes_tree.radiusSearch(toPoint(x.cast<float>()), query_radius, nbrs, d2);
+        if (found == 0) break;
+      }
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
       double wsum = 0.0;
-      for (std::size_t j = 0; j < nbrs.size(); ++j) {
-        const double w = std::exp(-d2[j] * inv_two_sigma2);
-        sum += w * votes_[nbrs[j]].cast<double>();
+      for (int j = 0; j < found; ++j) {
+        const Eigen::Vector3d v = votes_[nbrs[j]].cast<double>();
+        const double dist2 = (v - x).squaredNorm();
+        if (dist2 > radius2) continue;
+        const double w = std::exp(-dist2 * inv_two_sigma2);
+        sum += w * v;
         wsum += w;
       }
+      if (!(wsum > 0.0)) break;
       const Eigen::Vector3d next = sum / wsum;
       const double step2 = (next - x).squaredNorm();
       x = next;
@@ -80,9 +99,10 @@ MeanShiftResult GaussianMeanShift::compute() const {
     if (converged[i]) candidates.push_back(shifted[i]);
   MeanShiftResult result;
   result.converged = static_cast<int>(candidates.size());
+  result.iterations = iterations;
   if (candidates.empty()) candidates = shifted;
 
-  pcl::KdTreeFLANN<pcl::PointXYZ> modes_tree;
+  pcl::KdTreeFLANN<pcl::PointXYZ> modes_tree(false);
   modes_tree.setInputCloud(toCloud(candidates));
   int best = 0, best_count = -1;
   for (std::size_t i = 0; i < candidates.size(); ++i) {

@@ -33,6 +33,8 @@ struct MeanShiftResult {
   double spread = 0.0;
   /// How many shifted votes converged before max_iterations.
   int converged = 0;
+  /// Shift iterations summed over all votes (a cost diagnostic).
+  long iterations = 0;
 };
 
 /// Every vote is shifted to the Gaussian-weighted mean of its neighbours (kd-tree radius

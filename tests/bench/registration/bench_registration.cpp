@@ -1,0 +1,99 @@
+// Pose stage timings (ms). FFB6D's pose stage (MeanShift + SVD) takes 18 ms on a GPU.
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "pcl_gaml/registration/ceres_pose_refinement.h"
+#include "pcl_gaml/registration/keypoint_pose_estimator.h"
+#include "pcl_gaml/registration/keypoint_vote_clustering.h"
+#include "pcl_gaml/registration/weighted_rigid_fit.h"
+#include "synthetic_votes.h"
+
+using namespace pcl_gaml;
+using namespace pcl_gaml::registration;
+
+namespace {
+
+struct Scenario {
+  test::SyntheticObject obj;
+  Pose truth;
+  KeypointVotes votes;
+};
+
+Scenario makeScenario(int n_votes, double outliers) {
+  std::mt19937 rng(42);
+  Scenario s{test::makeObject(rng, 3000), test::randomPose(rng), {}};
+  s.votes = test::makeVotes(s.obj, s.truth, n_votes, 0.002, outliers, rng);
+  return s;
+}
+
+// Baseline: mean of each keypoint's votes + weighted SVD (no clustering, no refinement).
+void BM_MeanVotesPlusSvd(benchmark::State& state) {
+  const Scenario s = makeScenario(200, 0.0);
+  for (auto _ : state) {
+    std::vector<Eigen::Vector3d> canonical, voted;
+    for (int k = 0; k < kNumKeypoints; ++k) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (int i = 0; i < s.votes.size(); ++i) mean += s.votes.vote(i, k).cast<double>();
+      voted.push_back(mean / s.votes.size());
+      canonical.push_back(s.obj.keypoints[k].cast<double>());
+    }
+    benchmark::DoNotOptimize(fitWeightedRigid(canonical, voted, std::vector<double>(9, 1.0)));
+  }
+}
+BENCHMARK(BM_MeanVotesPlusSvd)->Unit(benchmark::kMillisecond);
+
+// MeanShift over 9 keypoints x N votes, centre filter on.
+void BM_VoteClustering(benchmark::State& state) {
+  const Scenario s = makeScenario(static_cast<int>(state.range(0)), 0.3);
+  KeypointVoteClustering c;
+  c.setDiameter(s.obj.diameter);
+  c.setVotes(s.votes);
+  for (auto _ : state) benchmark::DoNotOptimize(c.compute());
+}
+BENCHMARK(BM_VoteClustering)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+// Full stage: voting + SVD (+ Ceres keypoint refinement when range(1) == 1).
+void BM_VotingSvdCeres(benchmark::State& state) {
+  const Scenario s = makeScenario(static_cast<int>(state.range(0)), 0.3);
+  KeypointPoseEstimator est;
+  KeypointPoseEstimatorConfig cfg;
+  cfg.refine = state.range(1) == 1;
+  est.setConfig(cfg);
+  est.setCanonicalKeypoints(s.obj.keypoints);
+  est.setDiameter(s.obj.diameter);
+  est.setVotes(s.votes);
+  for (auto _ : state) benchmark::DoNotOptimize(est.estimate());
+}
+BENCHMARK(BM_VotingSvdCeres)->Args({200, 0})->Args({200, 1})->Unit(benchmark::kMillisecond);
+
+// Dense refinement: 500 model points against 2000 noisy scene points, 5 deg / 1 cm start.
+void BM_DenseRefinement(benchmark::State& state) {
+  std::mt19937 rng(43);
+  const auto obj = test::makeObject(rng, 2500);
+  const Pose truth = test::randomPose(rng);
+  std::normal_distribution<double> g(0.0, 0.002);
+  CeresPoseRefinement::Cloud::Ptr scene(new CeresPoseRefinement::Cloud);
+  for (int i = 500; i < 2500; ++i) {
+    const Eigen::Vector3d x = truth * obj.points[i].cast<double>() +
+                              Eigen::Vector3d(g(rng), g(rng), g(rng));
+    scene->push_back(pcl::PointXYZ(x.x(), x.y(), x.z()));
+  }
+  const Pose start = test::perturb(truth, 5.0 * M_PI / 180.0, 0.01, rng);
+  CeresPoseRefinement refine;
+  PoseRefinementConfig cfg;
+  cfg.relative_max_correspondence_distance = 0.3;
+  refine.setConfig(cfg);
+  refine.setDiameter(obj.diameter);
+  refine.setModelPoints({obj.points.begin(), obj.points.begin() + 500});
+  refine.setScene(scene);
+  double add = 0.0;
+  for (auto _ : state) add = test::add(obj.points, refine.refine(start).pose, truth);
+  state.counters["ADD_mm"] = add * 1e3;
+  state.counters["ADD_start_mm"] = test::add(obj.points, start, truth) * 1e3;
+}
+BENCHMARK(BM_DenseRefinement)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
