@@ -1,0 +1,67 @@
+#pragma once
+/// \file scene.h
+/// MCMS-style scene presets:
+///  - toy: one object, random orientation, on a procedural background image;
+///  - pbr: the object resting on the floor of a textured room with four distractors, random
+///    lighting, camera orbiting over a range of distances and elevations; the object is
+///    neither occluded nor truncated (checked on the rendered masks, else resampled);
+///  - occlusion: as pbr, plus one floating occluder between camera and object, placed by
+///    bisection so that visib_fract lies in [0.80, 0.95] (checked on the final masks).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pcl_gaml/pose.h"
+#include "pcl_gaml/rgbd_frame.h"
+#include "pcl_gaml/synth/categories.h"
+#include "pcl_gaml/synth/depth_noise.h"
+
+namespace pcl_gaml::synth {
+
+enum class Preset { Toy, Pbr, Occlusion };
+/// "toy" / "pbr" / "occlusion"; throws InvalidInput otherwise.
+Preset parsePreset(const std::string& name);
+std::string presetName(Preset preset);
+
+struct SceneConfig {
+  Preset preset = Preset::Pbr;
+  CameraIntrinsics camera = CameraIntrinsics::mcmsDefault();
+  DepthNoiseConfig noise;
+  int distractors = 4;          ///< pbr/occlusion: objects besides the queried one
+  float min_distance = 1.5f;    ///< camera distance range, in object diameters
+  float max_distance = 2.8f;
+  float min_elevation_deg = 15.f;
+  float max_elevation_deg = 70.f;
+  float min_visib = 0.80f;      ///< occlusion preset's visib_fract range
+  float max_visib = 0.95f;
+  int max_attempts = 60;        ///< resampling budget before the scene is simplified
+};
+
+/// One rendered image of the queried object.
+struct SynthView {
+  RgbdFrame frame;
+  Pose object_to_camera;
+  cv::Mat visible_mask;  ///< CV_8UC1 255 where the object is visible
+  cv::Mat full_mask;     ///< CV_8UC1 255 where it projects when rendered alone
+  int visible_pixels = 0;
+  int full_pixels = 0;
+  double visib_fract = 0.0;
+};
+
+class SceneGenerator {
+ public:
+  explicit SceneGenerator(SceneConfig config = {}) : config_(std::move(config)) {}
+  const SceneConfig& config() const { return config_; }
+
+  /// Renders one view of `query`; distractors (pbr, occlusion) are drawn from
+  /// `distractors` at their own size and get no ground truth. Deterministic in `seed`. Throws NotFound when no valid view
+  /// was found within the attempt budget (e.g. a camera too small for the object).
+  ///   SynthView view = SceneGenerator({Preset::Toy}).render(mug, {}, 17);
+  SynthView render(const SynthObject& query, const std::vector<TexturedMesh::ConstPtr>& distractors,
+                   std::uint64_t seed) const;
+
+ private:
+  SceneConfig config_;
+};
+
+}  // namespace pcl_gaml::synth

@@ -1,0 +1,156 @@
+#include "pcl_gaml/synth/scene.h"
+
+#include <cmath>
+
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/synth/contact_sheet.h"
+#include "pcl_gaml/synth/renderer.h"
+#include "scene_parts.h"
+
+namespace pcl_gaml::synth {
+namespace {
+
+struct Placed {
+  TexturedMesh::ConstPtr mesh;
+  Pose world;  ///< object to world
+  float radius = 0.f;
+};
+
+bool touchesBorder(const cv::Mat& mask) {
+  const int w = mask.cols - 1, h = mask.rows - 1;
+  return cv::countNonZero(mask.row(0)) || cv::countNonZero(mask.row(h)) || cv::countNonZero(mask.col(0)) ||
+         cv::countNonZero(mask.col(w));
+}
+
+/// Resting on the floor (z = 0) at (x, y) with a random yaw.
+Placed onFloor(const SynthObject* obj, const TexturedMesh::ConstPtr& mesh, Rng& rng, double x, double y) {
+  Placed p;
+  p.mesh = obj ? obj->render_mesh : mesh;
+  const Eigen::AlignedBox3f box = p.mesh->mesh.boundingBox();
+  p.world.R = Eigen::AngleAxisd(rng.uniform(0.0, 6.2832), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  p.world.t = Eigen::Vector3d(x, y, -box.min().z());
+  p.radius = 0.5f * box.sizes().head<2>().norm();
+  return p;
+}
+
+std::vector<RenderItem> toCamera(const std::vector<Placed>& placed, const Pose& cam_from_world) {
+  std::vector<RenderItem> items;
+  for (const auto& p : placed) items.push_back({p.mesh, cam_from_world * p.world});
+  return items;
+}
+
+}  // namespace
+
+Preset parsePreset(const std::string& name) {
+  if (name == "toy") return Preset::Toy;
+  if (name == "pbr") return Preset::Pbr;
+  if (name == "occlusion") return Preset::Occlusion;
+  throw InvalidInput("synth: unknown preset '" + name + "' (expected toy, pbr or occlusion)");
+}
+
+std::string presetName(Preset preset) {
+  return preset == Preset::Toy ? "toy" : preset == Preset::Pbr ? "pbr" : "occlusion";
+}
+
+SynthView SceneGenerator::render(const SynthObject& query, const std::vector<TexturedMesh::ConstPtr>& distractors,
+                                 std::uint64_t seed) const {
+  const CameraIntrinsics& cam = config_.camera;
+  if (!cam.valid() || !query.render_mesh) throw InvalidInput("SceneGenerator: invalid camera or object");
+  Rng rng(seed);
+  Renderer renderer(cam);
+  const double qd = query.model.diameter;
+  const bool room = config_.preset != Preset::Toy;
+  std::vector<Placed> scene;  // room slabs first, then the query, then distractors
+  if (room) {
+    const float half = 2.2f, h = 1.6f;
+    scene.push_back({detail::makeSlab({2 * half, 2 * half, 0.02f}, detail::randomSurface(rng)), Pose(Eigen::Matrix3d::Identity(), {0, 0, -0.01})});
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(k * M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      scene.push_back({detail::makeSlab({0.02f, 2 * half, h}, detail::randomSurface(rng)), Pose(R, R * Eigen::Vector3d(half, 0, 0.5 * h))});
+    }
+  } else {
+    renderer.setBackground(detail::makeBackground(rng, cam.width, cam.height));
+  }
+  const size_t qi = scene.size();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (int attempt = 0; attempt < config_.max_attempts; ++attempt) {
+    scene.resize(qi);
+    Pose cam_from_world;
+    if (!room) {
+      scene.push_back({query.render_mesh, Pose(detail::randomRotation(rng), Eigen::Vector3d::Zero())});
+      const double d = qd * rng.uniform(config_.min_distance, config_.max_distance);
+      cam_from_world = Pose(Eigen::Matrix3d::Identity(), {rng.uniform(-0.08, 0.08) * d, rng.uniform(-0.08, 0.08) * d, d});
+    } else {
+      scene.push_back(onFloor(&query, nullptr, rng, 0.0, 0.0));
+      centre = scene[qi].world * query.model.bbox.center().cast<double>();
+      // Fewer distractors as attempts fail, so crowded layouts cannot exhaust the budget.
+      const int wanted = distractors.empty() ? 0 : std::max(0, config_.distractors - attempt / 12);
+      for (int k = 0, tries = 0; k < wanted && tries < 40; ++tries) {
+        const auto& mesh = distractors[rng.integer(0, static_cast<int>(distractors.size()) - 1)];
+        const double a = rng.uniform(0.0, 6.2832), r = rng.uniform(0.55, 1.6) * (qd + 0.3);
+        Placed p = onFloor(nullptr, mesh, rng, r * std::cos(a), r * std::sin(a));
+        bool free = true;
+        for (size_t j = qi; j < scene.size() && free; ++j)
+          free = (p.world.t - scene[j].world.t).head<2>().norm() > p.radius + scene[j].radius + 0.02;
+        if (free) { scene.push_back(p); ++k; }
+      }
+      const double el = rng.uniform(config_.min_elevation_deg, config_.max_elevation_deg) * M_PI / 180.0;
+      const double az = rng.uniform(0.0, 2 * M_PI), d = std::max(0.25, qd * rng.uniform(config_.min_distance, config_.max_distance));
+      const Eigen::Vector3d target = centre + 0.08 * qd * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+      cam_from_world = lookAt(centre + d * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)), target);
+    }
+    const Pose query_pose = cam_from_world * scene[qi].world;
+    const RenderOutput alone = renderer.render({{query.render_mesh, query_pose}}, false);
+    const cv::Mat full = alone.mask(0);
+    const int full_px = cv::countNonZero(full);
+    if (full_px < 50 || touchesBorder(full)) continue;
+    std::vector<RenderItem> items = toCamera(scene, cam_from_world);
+    if (config_.preset == Preset::Occlusion) {
+      // Bisection on the occluder's sideways offset: visibility grows as it moves aside.
+      const auto& mesh = distractors.empty() ? query.render_mesh : distractors[rng.integer(0, static_cast<int>(distractors.size()) - 1)];
+      const double od = mesh->mesh.boundingBox().sizes().norm();
+      const double cam_dist = query_pose.t.norm(), gap = 0.5 * (qd + od) + 0.01;
+      if (cam_dist - gap < 0.5 * od + 0.05) continue;
+      const Eigen::Vector3d c_cam = query_pose * query.model.bbox.center().cast<double>();
+      const Eigen::Vector3d along = c_cam * (1.0 - gap / c_cam.norm());
+      const double phi = rng.uniform(0.0, 2 * M_PI);
+      const Eigen::Vector3d side = Eigen::Vector3d(std::cos(phi), std::sin(phi), 0.0).cross(c_cam.normalized()).normalized();
+      const Eigen::Matrix3d R = detail::randomRotation(rng);
+      double lo = 0.0, hi = 0.6 * (qd + od), visib = -1.0;
+      const double target_visib = 0.5 * (config_.min_visib + config_.max_visib);
+      RenderItem occ{mesh, Pose(R, along)};
+      for (int it = 0; it < 14; ++it) {
+        const double s = 0.5 * (lo + hi);
+        occ.pose.t = along + s * side;
+        const RenderOutput pair = renderer.render({{query.render_mesh, query_pose}, occ}, false);
+        visib = static_cast<double>(cv::countNonZero(pair.mask(0))) / full_px;
+        if (visib >= config_.min_visib + 0.01 && visib <= config_.max_visib - 0.01) break;
+        (visib < target_visib ? lo : hi) = s;
+      }
+      items.push_back(occ);
+    }
+    renderer.setLight(detail::randomLight(rng, cam_from_world.R));
+    RenderOutput out = renderer.render(items, true);
+    const cv::Mat visible = out.mask(static_cast<int>(qi));
+    const int vis_px = cv::countNonZero(visible);
+    const double visib = static_cast<double>(vis_px) / full_px;
+    if (config_.preset == Preset::Pbr && vis_px != full_px) continue;
+    if (config_.preset == Preset::Occlusion && (visib < config_.min_visib || visib > config_.max_visib)) continue;
+    SynthView view;
+    view.object_to_camera = query_pose;
+    view.visible_mask = visible;
+    view.full_mask = full;
+    view.visible_pixels = vis_px;
+    view.full_pixels = full_px;
+    view.visib_fract = visib;
+    view.frame.rgb = out.rgb;
+    view.frame.depth = out.depth;
+    view.frame.camera = cam;
+    applyDepthNoise(view.frame.depth, config_.noise, rng);
+    return view;
+  }
+  throw NotFound("SceneGenerator: no valid " + presetName(config_.preset) + " view of '" + query.model.name +
+                 "' in " + std::to_string(config_.max_attempts) + " attempts");
+}
+
+}  // namespace pcl_gaml::synth
