@@ -35,13 +35,18 @@ void setInvalid(SeedPoint& p) {
 
 }  // namespace
 
+struct RgbdToCloud::NormalCache {
+  NormalEstimator estimator;
+  pcl::PointCloud<pcl::Normal> normals;
+};
+
 int countFinitePoints(const SeedCloud& cloud) {
   int n = 0;
   for (const auto& p : cloud.points) n += pcl::isFinite(p);
   return n;
 }
 
-void RgbdToCloud::compute(SeedCloud& out) const {
+void RgbdToCloud::compute(SeedCloud& out) {
   if (frame_ == nullptr) throw InvalidInput("RgbdToCloud: setInputFrame() was not called");
   frame_->validate();
   const std::string where = frame_->source.empty() ? std::string("frame") : frame_->source;
@@ -101,10 +106,12 @@ void RgbdToCloud::backProject(SeedCloud& out) const {
   }
 }
 
-void RgbdToCloud::estimateNormals(SeedCloud& cloud) const {
-  pcl::PointCloud<pcl::Normal> normals;
+void RgbdToCloud::estimateNormals(SeedCloud& cloud) {
+  if (!cache_) cache_ = std::make_shared<NormalCache>();
+  pcl::PointCloud<pcl::Normal>& normals = cache_->normals;
+  normals.clear();
   if (cloud.width >= 2 && cloud.height >= 2) {
-    NormalEstimator ne;
+    NormalEstimator& ne = cache_->estimator;
     ne.setNormalEstimationMethod(toPcl(config_.normal_method));
     ne.setNormalSmoothingSize(config_.normal_smoothing_size);
     ne.setMaxDepthChangeFactor(config_.max_depth_change_factor);

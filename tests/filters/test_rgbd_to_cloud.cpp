@@ -150,3 +150,42 @@ TEST(RgbdToCloud, PixelIndexRoundTrip) {
     EXPECT_EQ(indexToPixel(idx, width), cv::Point(u, v));
   }
 }
+
+TEST(RgbdToCloud, MissingNormalsAreFilledOnlyWhenAsked) {
+  const auto cam = CameraIntrinsics::mcmsDefault();
+  const RgbdFrame frame = test::sphereFrame(cam, {0.0, 0.0, 0.6}, 0.1);
+  RgbdToCloud::Config config;
+  config.fill_missing_normals = false;
+  const SeedCloud raw = convert(frame, config);
+  const SeedCloud filled = convert(frame);
+  int missing = 0;
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    if (!pcl::isFinite(raw[i])) continue;
+    ASSERT_TRUE(filled[i].getNormalVector3fMap().allFinite());
+    if (std::isnan(raw[i].normal_x)) {
+      ++missing;
+      // The fill is the viewing direction -p / |p|.
+      const Eigen::Vector3d view = -raw[i].getVector3fMap().cast<double>().normalized();
+      EXPECT_LT(test::angleDeg(filled[i].getNormalVector3fMap().cast<double>(), view), 1e-3);
+    }
+  }
+  // PCL gives no normal at the rim, where the window crosses the depth edge.
+  EXPECT_GT(missing, 0);
+}
+
+TEST(RgbdToCloud, ReusedConverterFollowsTheNewFrame) {
+  const auto cam = CameraIntrinsics::mcmsDefault();
+  const RgbdFrame sphere = test::sphereFrame(cam, {0.0, 0.0, 0.6}, 0.1);
+  const RgbdFrame plane = test::planeFrame(cam, 0.5f);
+  RgbdToCloud to_cloud;
+  SeedCloud cloud;
+  to_cloud.setInputFrame(sphere);
+  to_cloud.compute(cloud);
+  to_cloud.setInputFrame(plane);
+  to_cloud.compute(cloud);
+  EXPECT_EQ(countFinitePoints(cloud), cam.width * cam.height);
+  for (const auto& p : cloud.points) {
+    ASSERT_FLOAT_EQ(p.z, 0.5f);
+    ASSERT_LT(test::angleDeg(p.getNormalVector3fMap().cast<double>(), {0, 0, -1}), 1.0);
+  }
+}
