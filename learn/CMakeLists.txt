@@ -1,1 +1,9 @@
-# filled in by its module
+# pcl_gaml_learn: the learned stages on LibTorch. Torch is a PRIVATE dependency: no public
+# header includes it, so users of the library compile without its (slow) headers.
+gaml_add_library(pcl_gaml_learn
+  SOURCES src/networks.cpp src/seed_tensors.cpp src/model.cpp src/trainer.cpp
+          src/container.cpp src/config_json.cpp src/embedding.cpp
+  PUBLIC pcl_gaml_core
+  PRIVATE pcl_gaml_io ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+# LibTorch's headers trip -Wpedantic/-Wextra; they are system headers for us.
+target_include_directories(pcl_gaml_learn SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -1,0 +1,69 @@
+#pragma once
+/// \file model.h
+/// The learned GAML model: backbone + CNP encoder + segmentation and keypoint decoders.
+/// LibTorch stays inside learn/src; this header is torch-free.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pcl_gaml/learn/config.h"
+#include "pcl_gaml/learn/types.h"
+
+namespace pcl_gaml::learn {
+
+struct PredictOptions {
+  /// Seeds whose object probability exceeds this are object points.
+  float object_threshold = 0.5f;
+  /// At most this many object points go to the keypoint decoder (random, seeded).
+  int max_object_points = 400;
+  unsigned seed = 0;
+};
+
+/// Inference API. Typical use:
+///
+///   GamlModel model = GamlModel::load("share/models/gaml.model");
+///   ObjectEmbedding obj = model.encode(context_frames, object.keypoints);
+///   Prediction p = model.predict(target_seeds, obj);
+class GamlModel {
+ public:
+  /// A freshly initialised model (weights from `seed`).
+  explicit GamlModel(const ModelConfig& config, unsigned seed = 0);
+  ~GamlModel();
+  GamlModel(GamlModel&&) noexcept;
+  GamlModel& operator=(GamlModel&&) noexcept;
+
+  /// Reads a model file; throws FormatError on a wrong magic, version, checksum, config or
+  /// tensor shape, naming the file.
+  static GamlModel load(const std::string& path);
+  /// Writes atomically: magic, format version, config JSON, weights, CRC-32.
+  void save(const std::string& path) const;
+
+  const ModelConfig& config() const;
+  /// A hash of config and weights; embeddings remember it so a mismatch is refused.
+  std::string modelId() const;
+
+  /// Per-seed features (N x feature_dim) from the backbone.
+  FeatureMatrix features(const SeedInput& frame) const;
+  /// CNP encoding of the context: max over every context point of h(x ⊕ offset_u ⊕ seg).
+  /// Needs at least one frame with at least one object seed.
+  ObjectEmbedding encode(const std::vector<LabeledFrame>& context, const Keypoints& keypoints) const;
+  /// Segments the target seeds and predicts the offsets of the object points.
+  Prediction predict(const SeedInput& target, const ObjectEmbedding& object,
+                     const PredictOptions& options = {}) const;
+
+  /// Changes k of the keypoint graph without touching weights (for the k ablation).
+  void setGraphNeighbours(int k);
+  /// Threads used by LibTorch in this process.
+  static void setThreads(int threads);
+
+  /// For MetaTrainer (learn/trainer.h): the torch internals.
+  struct Impl;
+  Impl& impl() { return *impl_; }
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  explicit GamlModel(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pcl_gaml::learn

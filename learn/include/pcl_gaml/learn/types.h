@@ -1,0 +1,69 @@
+#pragma once
+/// \file types.h
+/// Plain (torch-free) data exchanged with the learned stages.
+#include <Eigen/Core>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "pcl_gaml/object_model.h"
+
+namespace pcl_gaml::learn {
+
+/// Row-major float matrix: one row per seed point.
+using FeatureMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using IndexMatrix = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// What the backbone sees of one frame: N seed points with their pixels and neighbourhoods.
+/// Built from an organized cloud by SeedInputBuilder (learn/seed_input.h).
+struct SeedInput {
+  FeatureMatrix xyz;      ///< N x 3, camera frame, metres
+  FeatureMatrix normals;  ///< N x 3, unit, facing the camera
+  FeatureMatrix rgb;      ///< N x 3, in [0, 1], R G B order
+  IndexMatrix pixels;     ///< N x 2, (u, v) in `image`
+  IndexMatrix neighbours; ///< N x K indices into the N seeds, nearest first (itself included)
+  cv::Mat image;          ///< CV_8UC3 BGR, the frame the pixels refer to
+  /// N x D precomputed features, used instead of the learned backbone by a
+  /// non-learned backbone (e.g. FPFH + colour); empty otherwise.
+  FeatureMatrix precomputed;
+
+  int size() const { return static_cast<int>(xyz.rows()); }
+};
+
+/// Training labels of one frame's seeds (see filters/seed_labeler.h for their meaning).
+struct SeedTargets {
+  std::vector<uint8_t> is_object;  ///< N, 1 on the object
+  FeatureMatrix offsets;           ///< N x 27: keypoint_u - p for u = 0..8 (x,y,z), 0 off-object
+};
+
+/// One annotated frame: backbone input plus labels.
+struct LabeledFrame {
+  SeedInput input;
+  SeedTargets targets;
+};
+
+/// A registered object: the CNP latents of its context and its canonical keypoints.
+/// Computed once per object by GamlModel::encode and reusable across frames and runs.
+struct ObjectEmbedding {
+  FeatureMatrix z_kp;     ///< 9 x latent_dim, one latent per keypoint
+  Eigen::VectorXf z_seg;  ///< latent_dim, for segmentation
+  Keypoints keypoints{};  ///< object coordinates, metres
+  double diameter = 0.0;  ///< metres (0 when unknown)
+  int object_id = 0;
+  std::string model_id;   ///< identity of the model that made it (refuses a mismatch)
+
+  /// Writes atomically; see load() for the checks on reading.
+  void save(const std::string& path) const;
+  /// Throws FormatError on a bad magic, version, size or checksum.
+  static ObjectEmbedding load(const std::string& path);
+};
+
+/// Output of the meta-learner on one target frame.
+struct Prediction {
+  std::vector<float> object_probability;  ///< N, per seed
+  std::vector<int> object_indices;        ///< seeds passed to the keypoint decoder
+  FeatureMatrix offsets;                  ///< object_indices.size() x 27 (keypoint - point)
+};
+
+}  // namespace pcl_gaml::learn

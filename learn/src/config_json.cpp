@@ -1,0 +1,95 @@
+#include <nlohmann/json.hpp>
+
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/learn/config.h"
+
+namespace pcl_gaml::learn {
+
+using nlohmann::json;
+
+namespace {
+const char* name(KeypointDecoderType t) { return t == KeypointDecoderType::kMlp ? "mlp" : "gnn"; }
+const char* name(BackboneType t) { return t == BackboneType::kLearned ? "learned" : "precomputed"; }
+
+// Reads j[key] into out when present; a wrong type names the field.
+template <typename T>
+void read(const json& j, const std::string& section, const std::string& key, T& out, const std::string& source) {
+  if (!j.contains(key)) return;
+  try {
+    out = j.at(key).get<T>();
+  } catch (const json::exception& e) {
+    throw FormatError(source, section + "." + key, e.what());
+  }
+}
+}  // namespace
+
+std::string toJson(const ModelConfig& c) {
+  json j;
+  j["name"] = c.name;
+  j["backbone"] = {{"type", name(c.backbone.type)},
+                   {"feature_dim", c.backbone.feature_dim},
+                   {"image_channels", c.backbone.image_channels},
+                   {"point_channels", c.backbone.point_channels},
+                   {"point_neighbours", c.backbone.point_neighbours},
+                   {"precomputed_dim", c.backbone.precomputed_dim}};
+  j["meta"] = {{"latent_dim", c.meta.latent_dim},
+               {"encoder_layers", c.meta.encoder_layers},
+               {"segmentation_layers", c.meta.segmentation_layers},
+               {"local_layers", c.meta.local_layers},
+               {"global_layers", c.meta.global_layers},
+               {"decoder", name(c.meta.decoder)},
+               {"graph_neighbours", c.meta.graph_neighbours},
+               {"geometry_scale", c.meta.geometry_scale}};
+  j["loss"] = {{"segmentation_weight", c.loss.segmentation_weight},
+               {"offset_weight", c.loss.offset_weight},
+               {"focal_gamma", c.loss.focal_gamma},
+               {"keypoint_weights", c.loss.keypoint_weights},
+               {"max_object_points", c.loss.max_object_points}};
+  return j.dump(2);
+}
+
+ModelConfig modelConfigFromJson(const std::string& text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    throw FormatError(source, "config", std::string("malformed JSON: ") + e.what());
+  }
+  ModelConfig c;
+  read(j, "", "name", c.name, source);
+  const json b = j.value("backbone", json::object());
+  std::string type = name(c.backbone.type);
+  read(b, "backbone", "type", type, source);
+  if (type == "learned") c.backbone.type = BackboneType::kLearned;
+  else if (type == "precomputed") c.backbone.type = BackboneType::kPrecomputed;
+  else throw FormatError(source, "backbone.type", "expected learned or precomputed, got '" + type + "'");
+  read(b, "backbone", "feature_dim", c.backbone.feature_dim, source);
+  read(b, "backbone", "image_channels", c.backbone.image_channels, source);
+  read(b, "backbone", "point_channels", c.backbone.point_channels, source);
+  read(b, "backbone", "point_neighbours", c.backbone.point_neighbours, source);
+  read(b, "backbone", "precomputed_dim", c.backbone.precomputed_dim, source);
+
+  const json m = j.value("meta", json::object());
+  read(m, "meta", "latent_dim", c.meta.latent_dim, source);
+  read(m, "meta", "encoder_layers", c.meta.encoder_layers, source);
+  read(m, "meta", "segmentation_layers", c.meta.segmentation_layers, source);
+  read(m, "meta", "local_layers", c.meta.local_layers, source);
+  read(m, "meta", "global_layers", c.meta.global_layers, source);
+  std::string decoder = name(c.meta.decoder);
+  read(m, "meta", "decoder", decoder, source);
+  if (decoder == "mlp") c.meta.decoder = KeypointDecoderType::kMlp;
+  else if (decoder == "gnn") c.meta.decoder = KeypointDecoderType::kGnn;
+  else throw FormatError(source, "meta.decoder", "expected mlp or gnn, got '" + decoder + "'");
+  read(m, "meta", "graph_neighbours", c.meta.graph_neighbours, source);
+  read(m, "meta", "geometry_scale", c.meta.geometry_scale, source);
+
+  const json l = j.value("loss", json::object());
+  read(l, "loss", "segmentation_weight", c.loss.segmentation_weight, source);
+  read(l, "loss", "offset_weight", c.loss.offset_weight, source);
+  read(l, "loss", "focal_gamma", c.loss.focal_gamma, source);
+  read(l, "loss", "keypoint_weights", c.loss.keypoint_weights, source);
+  read(l, "loss", "max_object_points", c.loss.max_object_points, source);
+  return c;
+}
+
+}  // namespace pcl_gaml::learn

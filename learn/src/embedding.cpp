@@ -1,0 +1,57 @@
+#include <nlohmann/json.hpp>
+
+#include "container.h"
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/learn/types.h"
+
+namespace pcl_gaml::learn {
+
+using nlohmann::json;
+
+void ObjectEmbedding::save(const std::string& path) const {
+  json j;
+  j["object_id"] = object_id;
+  j["diameter"] = diameter;
+  j["model_id"] = model_id;
+  j["latent_dim"] = z_seg.size();
+  j["z_kp"] = std::vector<float>(z_kp.data(), z_kp.data() + z_kp.size());
+  j["z_seg"] = std::vector<float>(z_seg.data(), z_seg.data() + z_seg.size());
+  std::vector<float> kp;
+  for (const auto& k : keypoints) kp.insert(kp.end(), {k.x(), k.y(), k.z()});
+  j["keypoints_m"] = kp;
+  detail::writeContainer(path, detail::FileKind::kEmbedding, {j.dump(), ""});
+}
+
+ObjectEmbedding ObjectEmbedding::load(const std::string& path) {
+  const detail::Container c = detail::readContainer(path, detail::FileKind::kEmbedding);
+  ObjectEmbedding e;
+  std::string field = "json";
+  try {
+    const json j = json::parse(c.json);
+    field = "object_id";
+    e.object_id = j.at(field).get<int>();
+    field = "diameter";
+    e.diameter = j.at(field).get<double>();
+    field = "model_id";
+    e.model_id = j.at(field).get<std::string>();
+    field = "latent_dim";
+    const int L = j.at(field).get<int>();
+    field = "z_kp";
+    const auto z_kp = j.at(field).get<std::vector<float>>();
+    if (L <= 0 || z_kp.size() != static_cast<size_t>(9 * L)) throw FormatError(path, field, "expected 9 x latent_dim numbers");
+    e.z_kp = Eigen::Map<const FeatureMatrix>(z_kp.data(), 9, L);
+    field = "z_seg";
+    const auto z_seg = j.at(field).get<std::vector<float>>();
+    if (z_seg.size() != static_cast<size_t>(L)) throw FormatError(path, field, "expected latent_dim numbers");
+    e.z_seg = Eigen::Map<const Eigen::VectorXf>(z_seg.data(), L);
+    field = "keypoints_m";
+    const auto kp = j.at(field).get<std::vector<float>>();
+    if (kp.size() != 27) throw FormatError(path, field, "expected 27 numbers");
+    for (int u = 0; u < 9; ++u) e.keypoints[u] = {kp[3 * u], kp[3 * u + 1], kp[3 * u + 2]};
+  } catch (const json::exception& ex) {
+    throw FormatError(path, field, ex.what());
+  }
+  return e;
+}
+
+}  // namespace pcl_gaml::learn

@@ -1,0 +1,176 @@
+#include <algorithm>
+#include <random>
+#include <sstream>
+
+#include "container.h"
+#include "model_impl.h"
+#include "pcl_gaml/error.h"
+
+namespace pcl_gaml::learn {
+
+torch::Tensor toTensor(const FeatureMatrix& m) {
+  return torch::from_blob(const_cast<float*>(m.data()), {m.rows(), m.cols()}, torch::kFloat32).clone();
+}
+FeatureMatrix toMatrix(const torch::Tensor& t) {
+  const torch::Tensor c = t.detach().to(torch::kCPU).to(torch::kFloat32).contiguous().reshape({t.size(0), -1});
+  FeatureMatrix m(c.size(0), c.size(1));
+  std::copy(c.data_ptr<float>(), c.data_ptr<float>() + c.numel(), m.data());
+  return m;
+}
+
+GamlModel::Impl::Impl(const ModelConfig& c, unsigned seed) : config(c) {
+  torch::manual_seed(seed);
+  root = std::make_shared<torch::nn::Module>("GamlModel");
+  backbone = root->register_module("backbone", detail::BackboneNet(c.backbone));
+  meta = root->register_module("meta", detail::MetaNet(c.meta, c.backbone.feature_dim));
+}
+
+torch::Tensor GamlModel::Impl::features(const std::vector<const SeedInput*>& frames) {
+  return backbone->forward(detail::toTensors(frames, config.backbone.point_neighbours, config.meta.geometry_scale));
+}
+
+torch::Tensor GamlModel::Impl::encodeContext(const std::vector<LabeledFrame>& context) {
+  if (context.empty()) throw InvalidInput("encode: no context view");
+  std::vector<const SeedInput*> inputs;
+  std::vector<torch::Tensor> offsets, seg;
+  int object_points = 0;
+  for (size_t i = 0; i < context.size(); ++i) {
+    const LabeledFrame& f = context[i];
+    const auto n = f.input.size();
+    if (f.targets.offsets.rows() != n || f.targets.offsets.cols() != 27 || static_cast<int>(f.targets.is_object.size()) != n)
+      throw InvalidInput("encode: context view " + std::to_string(i) + ": labels must be N x 27 offsets and N flags");
+    inputs.push_back(&f.input);
+    offsets.push_back(toTensor(f.targets.offsets).reshape({n, 9, 3}) * config.meta.geometry_scale);
+    std::vector<float> s(f.targets.is_object.begin(), f.targets.is_object.end());
+    object_points += static_cast<int>(std::count(f.targets.is_object.begin(), f.targets.is_object.end(), 1));
+    seg.push_back(torch::tensor(s));
+  }
+  if (object_points == 0) throw InvalidInput("encode: no context view has a seed on the object");
+  return meta->encode(features(inputs), torch::cat(offsets, 0), torch::cat(seg, 0));
+}
+
+torch::Tensor GamlModel::Impl::keypointTensor(const Keypoints& kp) const {
+  torch::Tensor t = torch::empty({9, 3});
+  for (int u = 0; u < 9; ++u)
+    for (int c = 0; c < 3; ++c) t[u][c] = kp[u][c] * config.meta.geometry_scale;
+  return t;
+}
+
+std::string GamlModel::Impl::weights() const {
+  torch::serialize::OutputArchive archive;
+  root->save(archive);
+  std::ostringstream out;
+  archive.save_to(out);
+  return out.str();
+}
+
+void GamlModel::Impl::loadWeights(const std::string& blob, const std::string& path) {
+  // Module::load replaces each tensor by the stored one whatever its shape, so the shapes
+  // the config implies are recorded first and compared after.
+  std::vector<std::pair<std::string, std::vector<int64_t>>> expected;
+  for (const auto& p : root->named_parameters(true)) expected.emplace_back(p.key(), p.value().sizes().vec());
+  try {
+    torch::serialize::InputArchive archive;
+    std::istringstream in(blob);
+    archive.load_from(in);
+    root->load(archive);
+  } catch (const c10::Error& e) {
+    const std::string msg = e.what_without_backtrace();
+    throw FormatError(path, "weights", "do not match the model's config: " + msg.substr(0, 300));
+  }
+  const auto loaded = root->named_parameters(true);
+  for (const auto& [name, sizes] : expected) {
+    const torch::Tensor* t = loaded.find(name);
+    if (t == nullptr || t->sizes().vec() != sizes)
+      throw FormatError(path, "weights", "tensor '" + name + "' does not have the shape the model's config implies");
+  }
+  model_id.clear();
+}
+
+GamlModel::GamlModel(const ModelConfig& config, unsigned seed) : impl_(std::make_unique<Impl>(config, seed)) {}
+GamlModel::GamlModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+GamlModel::~GamlModel() = default;
+GamlModel::GamlModel(GamlModel&&) noexcept = default;
+GamlModel& GamlModel::operator=(GamlModel&&) noexcept = default;
+
+GamlModel GamlModel::load(const std::string& path) {
+  const detail::Container c = detail::readContainer(path, detail::FileKind::kModel);
+  auto impl = std::make_unique<Impl>(modelConfigFromJson(c.json, path), 0);
+  impl->loadWeights(c.blob, path);
+  return GamlModel(std::move(impl));
+}
+
+void GamlModel::save(const std::string& path) const {
+  detail::writeContainer(path, detail::FileKind::kModel, {toJson(impl_->config), impl_->weights()});
+}
+
+const ModelConfig& GamlModel::config() const { return impl_->config; }
+
+std::string GamlModel::modelId() const {
+  // Weights only: k of the graph is an inference setting and does not change the encoder.
+  if (impl_->model_id.empty()) {
+    const std::string w = impl_->weights();
+    char hex[9];
+    std::snprintf(hex, sizeof(hex), "%08x", detail::crc32(w.data(), w.size()));
+    impl_->model_id = hex;
+  }
+  return impl_->model_id;
+}
+
+FeatureMatrix GamlModel::features(const SeedInput& frame) const {
+  torch::NoGradGuard no_grad;
+  return toMatrix(impl_->features({&frame}));
+}
+
+ObjectEmbedding GamlModel::encode(const std::vector<LabeledFrame>& context, const Keypoints& keypoints) const {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor z_kp = impl_->encodeContext(context);
+  ObjectEmbedding e;
+  e.z_kp = toMatrix(z_kp);
+  e.z_seg = e.z_kp.colwise().maxCoeff().transpose();
+  e.keypoints = keypoints;
+  e.model_id = modelId();
+  return e;
+}
+
+Prediction GamlModel::predict(const SeedInput& target, const ObjectEmbedding& object, const PredictOptions& options) const {
+  if (object.model_id != modelId())
+    throw InvalidInput("predict: the object embedding was made by model " + object.model_id + ", this is model " +
+                       modelId() + "; register the object again with this model");
+  const int L = impl_->config.meta.latent_dim;
+  if (object.z_kp.rows() != 9 || object.z_kp.cols() != L || object.z_seg.size() != L)
+    throw InvalidInput("predict: embedding latents have the wrong size for this model");
+  torch::NoGradGuard no_grad;
+  const torch::Tensor x = impl_->features({&target});
+  const torch::Tensor z_kp = toTensor(object.z_kp);
+  const torch::Tensor z_seg = std::get<0>(z_kp.max(0));
+  const torch::Tensor prob = torch::softmax(impl_->meta->segment(x, z_seg), 1).select(1, 1).contiguous();
+
+  Prediction p;
+  p.object_probability.assign(prob.data_ptr<float>(), prob.data_ptr<float>() + prob.numel());
+  for (int i = 0; i < static_cast<int>(p.object_probability.size()); ++i)
+    if (p.object_probability[i] > options.object_threshold) p.object_indices.push_back(i);
+  if (static_cast<int>(p.object_indices.size()) > options.max_object_points) {
+    std::mt19937 rng(options.seed);
+    std::shuffle(p.object_indices.begin(), p.object_indices.end(), rng);
+    p.object_indices.resize(options.max_object_points);
+    std::sort(p.object_indices.begin(), p.object_indices.end());
+  }
+  if (p.object_indices.empty()) return p;
+  const torch::Tensor index = torch::tensor(std::vector<int64_t>(p.object_indices.begin(), p.object_indices.end()));
+  const torch::Tensor offsets = impl_->meta->decode(x.index_select(0, index), z_kp, impl_->keypointTensor(object.keypoints));
+  p.offsets = toMatrix(offsets.reshape({offsets.size(0), 27}) / impl_->config.meta.geometry_scale);
+  return p;
+}
+
+void GamlModel::setGraphNeighbours(int k) {
+  if (k < 0 || k > 8) throw InvalidInput("graph neighbours must be in [0, 8], got " + std::to_string(k));
+  impl_->config.meta.graph_neighbours = k;
+  impl_->meta->config.graph_neighbours = k;
+}
+
+void GamlModel::setThreads(int threads) {
+  if (threads > 0) torch::set_num_threads(threads);
+}
+
+}  // namespace pcl_gaml::learn

@@ -1,0 +1,142 @@
+#include "networks.h"
+
+#include "pcl_gaml/error.h"
+
+namespace pcl_gaml::learn::detail {
+
+namespace F = torch::nn::functional;
+
+torch::nn::Sequential makeMlp(int in, const std::vector<int>& widths, bool relu_last) {
+  torch::nn::Sequential seq;
+  for (size_t i = 0; i < widths.size(); ++i) {
+    seq->push_back(torch::nn::Linear(in, widths[i]));
+    if (i + 1 < widths.size() || relu_last) seq->push_back(torch::nn::ReLU());
+    in = widths[i];
+  }
+  return seq;
+}
+
+namespace {
+// An empty Sequential refuses forward(); an MLP with no further layers is the identity.
+torch::Tensor forwardOrIdentity(torch::nn::Sequential& seq, const torch::Tensor& x) {
+  return seq->size() == 0 ? x : seq->forward(x);
+}
+std::vector<int> tail(const std::vector<int>& v) { return {v.begin() + 1, v.end()}; }
+std::vector<int> plus(std::vector<int> v, int last) {
+  v.push_back(last);
+  return v;
+}
+torch::nn::Linear linear(int in, int out, bool bias = true) {
+  return torch::nn::Linear(torch::nn::LinearOptions(in, out).bias(bias));
+}
+// rows of `t` (P x C) at `index` (P x K) -> P x K x C
+torch::Tensor gather(const torch::Tensor& t, const torch::Tensor& index) {
+  return t.index_select(0, index.reshape(-1)).reshape({index.size(0), index.size(1), t.size(1)});
+}
+}  // namespace
+
+BackboneNetImpl::BackboneNetImpl(const BackboneConfig& cfg) : config(cfg) {
+  const int d = cfg.feature_dim;
+  if (cfg.type == BackboneType::kPrecomputed) {
+    projection = register_module("projection", linear(cfg.precomputed_dim, d));
+    return;
+  }
+  if (cfg.image_channels.empty() || cfg.point_channels.size() != 2)
+    throw InvalidInput("backbone config: needs >= 1 image channel and exactly 2 point channels");
+  image_net = torch::nn::Sequential();
+  int in = 3;
+  for (int c : cfg.image_channels) {
+    image_net->push_back(torch::nn::Conv2d(torch::nn::Conv2dOptions(in, c, 3).stride(2).padding(1)));
+    image_net->push_back(torch::nn::ReLU());
+    in = c;
+  }
+  register_module("image_net", image_net);
+  const int c1 = cfg.point_channels[0], c2 = cfg.point_channels[1];
+  edge1_point = register_module("edge1_point", linear(6, c1));
+  edge1_rel = register_module("edge1_rel", linear(3, c1, false));
+  post1 = register_module("post1", makeMlp(c1, {c1}, true));
+  edge2_point = register_module("edge2_point", linear(c1, c2));
+  edge2_rel = register_module("edge2_rel", linear(3, c2, false));
+  post2 = register_module("post2", makeMlp(c2, {c2}, true));
+  fusion = register_module("fusion", makeMlp(in + c2, {d, d}, true));
+}
+
+torch::Tensor BackboneNetImpl::forward(const SeedTensors& s) {
+  if (config.type == BackboneType::kPrecomputed) return torch::relu(projection(s.precomputed));
+  std::vector<torch::Tensor> appearance;
+  for (size_t f = 0; f < s.images.size(); ++f) {
+    const torch::Tensor map = image_net->forward(s.images[f]);
+    const auto opts = F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kBorder).align_corners(false);
+    // 1 x C x 1 x N -> N x C
+    appearance.push_back(F::grid_sample(map, s.grids[f], opts).squeeze(0).squeeze(1).transpose(0, 1));
+  }
+  const torch::Tensor rel = gather(s.xyz, s.neighbours) - s.xyz.unsqueeze(1);
+  const torch::Tensor attributes = torch::cat({s.normals, s.rgb}, 1);
+  torch::Tensor f1 = torch::relu(gather(edge1_point(attributes), s.neighbours) + edge1_rel(rel));
+  f1 = post1->forward(std::get<0>(f1.max(1)));
+  torch::Tensor f2 = torch::relu(gather(edge2_point(f1), s.neighbours) + edge2_rel(rel));
+  f2 = post2->forward(std::get<0>(f2.max(1)));
+  return fusion->forward(torch::cat({torch::cat(appearance, 0), f2}, 1));
+}
+
+MetaNetImpl::MetaNetImpl(const MetaLearnerConfig& cfg, int d) : config(cfg) {
+  if (cfg.encoder_layers.empty() || cfg.encoder_layers.back() != cfg.latent_dim)
+    throw InvalidInput("meta-learner config: the last encoder layer must equal latent_dim");
+  if (cfg.segmentation_layers.empty() || cfg.local_layers.empty())
+    throw InvalidInput("meta-learner config: segmentation and local layers must not be empty");
+  const int L = cfg.latent_dim;
+  enc_x = register_module("enc_x", linear(d, cfg.encoder_layers[0]));
+  enc_label = register_module("enc_label", linear(4, cfg.encoder_layers[0], false));
+  enc_rest = register_module("enc_rest", makeMlp(cfg.encoder_layers[0], tail(cfg.encoder_layers), true));
+  seg_x = register_module("seg_x", linear(d, cfg.segmentation_layers[0]));
+  seg_z = register_module("seg_z", linear(L, cfg.segmentation_layers[0], false));
+  seg_rest = register_module("seg_rest",
+                             makeMlp(cfg.segmentation_layers[0], plus(tail(cfg.segmentation_layers), 2), false));
+  const int l0 = cfg.local_layers[0];
+  dec_x = register_module("dec_x", linear(d, l0));
+  dec_z = register_module("dec_z", linear(L, l0, false));
+  if (cfg.decoder == KeypointDecoderType::kMlp) {
+    dec_rest = register_module("dec_rest", makeMlp(l0, plus(tail(cfg.local_layers), 3), false));
+  } else {
+    dec_edge = register_module("dec_edge", linear(3, l0, false));
+    dec_rest = register_module("dec_rest", makeMlp(l0, tail(cfg.local_layers), true));
+    dec_global = register_module("dec_global", makeMlp(cfg.local_layers.back(), plus(cfg.global_layers, 3), false));
+  }
+}
+
+torch::Tensor MetaNetImpl::encode(const torch::Tensor& x, const torch::Tensor& offsets, const torch::Tensor& seg) {
+  const int64_t P = x.size(0);
+  // First layer split: W [x ⊕ o_u ⊕ s] = W_x x + W_l [o_u ⊕ s], so the 128-d feature is
+  // multiplied once per point, not once per point and keypoint.
+  const torch::Tensor labels = torch::cat({offsets, seg.reshape({P, 1, 1}).expand({P, 9, 1})}, 2);
+  torch::Tensor r = torch::relu(enc_x(x).unsqueeze(1) + enc_label(labels));
+  r = forwardOrIdentity(enc_rest, r);
+  return std::get<0>(r.max(0));
+}
+
+torch::Tensor MetaNetImpl::segment(const torch::Tensor& x, const torch::Tensor& z_seg) {
+  return seg_rest->forward(torch::relu(seg_x(x) + seg_z(z_seg).unsqueeze(0)));
+}
+
+torch::Tensor MetaNetImpl::graph(const torch::Tensor& keypoints) const {
+  const int k = std::clamp(config.graph_neighbours, 0, 8);
+  const torch::Tensor dist = torch::cdist(keypoints, keypoints);
+  // Self first: subtract a margin on the diagonal so that coincident keypoints keep self.
+  const torch::Tensor biased = dist - torch::eye(9, dist.options()) * 1e3;
+  return std::get<1>(biased.sort(1)).narrow(1, 0, k + 1);
+}
+
+torch::Tensor MetaNetImpl::decode(const torch::Tensor& x, const torch::Tensor& z_kp, const torch::Tensor& keypoints) {
+  const torch::Tensor hx = dec_x(x);  // M x l0
+  if (config.decoder == KeypointDecoderType::kMlp)
+    return dec_rest->forward(torch::relu(hx.unsqueeze(1) + dec_z(z_kp).unsqueeze(0)));
+  const torch::Tensor g = graph(keypoints);                   // 9 x E
+  const torch::Tensor zv = dec_z(z_kp).index_select(0, g.reshape(-1)).reshape({9, g.size(1), -1});
+  const torch::Tensor pv = keypoints.index_select(0, g.reshape(-1)).reshape({9, g.size(1), 3});
+  const torch::Tensor edge = zv + dec_edge(pv - keypoints.unsqueeze(1));  // 9 x E x l0
+  torch::Tensor h = torch::relu(hx.reshape({hx.size(0), 1, 1, hx.size(1)}) + edge.unsqueeze(0));
+  h = std::get<0>(forwardOrIdentity(dec_rest, h).max(2));  // M x 9 x l_last
+  return dec_global->forward(h);
+}
+
+}  // namespace pcl_gaml::learn::detail

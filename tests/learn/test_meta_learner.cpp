@@ -1,0 +1,125 @@
+// CNP encoder, aggregation and decoders through the public, torch-free API.
+#include <gtest/gtest.h>
+
+#include <numeric>
+
+#include "synthetic_frames.h"
+
+using namespace gaml_test;
+
+namespace {
+
+// Reorders the seeds of a frame (and remaps its neighbour indices) by `perm`.
+LabeledFrame permuted(const LabeledFrame& f, const std::vector<int>& perm) {
+  LabeledFrame g = f;
+  std::vector<int> inverse(perm.size());
+  for (size_t i = 0; i < perm.size(); ++i) inverse[perm[i]] = static_cast<int>(i);
+  for (size_t i = 0; i < perm.size(); ++i) {
+    const int s = perm[i];
+    g.input.xyz.row(i) = f.input.xyz.row(s);
+    g.input.normals.row(i) = f.input.normals.row(s);
+    g.input.rgb.row(i) = f.input.rgb.row(s);
+    g.input.pixels.row(i) = f.input.pixels.row(s);
+    for (int k = 0; k < f.input.neighbours.cols(); ++k) g.input.neighbours(i, k) = inverse[f.input.neighbours(s, k)];
+    g.targets.is_object[i] = f.targets.is_object[s];
+    g.targets.offsets.row(i) = f.targets.offsets.row(s);
+  }
+  return g;
+}
+
+}  // namespace
+
+TEST(MetaLearner, EmbeddingShapesAndSegLatentIsMaxOverKeypoints) {
+  GamlModel model(smallConfig(), 1);
+  const ObjectTask task = makeTask(0, 1, 3, 0);
+  const ObjectEmbedding e = model.encode(task.context, task.keypoints);
+  ASSERT_EQ(e.z_kp.rows(), 9);
+  ASSERT_EQ(e.z_kp.cols(), 32);
+  ASSERT_EQ(e.z_seg.size(), 32);
+  for (int c = 0; c < 32; ++c) EXPECT_FLOAT_EQ(e.z_seg[c], e.z_kp.col(c).maxCoeff());
+  // After ReLU and max aggregation every latent is >= 0, and they are not all equal.
+  EXPECT_GE(e.z_kp.minCoeff(), 0.f);
+  EXPECT_GT((e.z_kp.row(0) - e.z_kp.row(3)).norm(), 0.f);
+}
+
+TEST(MetaLearner, AggregationIsPermutationInvariant) {
+  GamlModel model(smallConfig(), 2);
+  const ObjectTask task = makeTask(1, 2, 3, 0);
+  const ObjectEmbedding base = model.encode(task.context, task.keypoints);
+
+  std::vector<LabeledFrame> views = {task.context[2], task.context[0], task.context[1]};
+  EXPECT_TRUE(model.encode(views, task.keypoints).z_kp.isApprox(base.z_kp, 1e-6f));
+
+  std::vector<int> perm(task.context[0].input.size());
+  std::iota(perm.begin(), perm.end(), 0);
+  std::reverse(perm.begin(), perm.end());
+  std::swap(perm[3], perm[40]);
+  std::vector<LabeledFrame> shuffled = task.context;
+  shuffled[0] = permuted(task.context[0], perm);
+  EXPECT_TRUE(model.encode(shuffled, task.keypoints).z_kp.isApprox(base.z_kp, 1e-5f));
+
+  // ...while changing the context does change it.
+  std::vector<LabeledFrame> fewer = {task.context[0]};
+  EXPECT_FALSE(model.encode(fewer, task.keypoints).z_kp.isApprox(base.z_kp, 1e-3f));
+}
+
+TEST(MetaLearner, PredictGivesProbabilitiesAndOffsetsForObjectPoints) {
+  GamlModel model(smallConfig(), 3);
+  const ObjectTask task = makeTask(2, 3, 2, 1);
+  const ObjectEmbedding e = model.encode(task.context, task.keypoints);
+  PredictOptions opt;
+  opt.object_threshold = 0.f;  // untrained: take every seed
+  opt.max_object_points = 50;
+  const Prediction p = model.predict(task.targets[0].input, e, opt);
+  ASSERT_EQ(static_cast<int>(p.object_probability.size()), task.targets[0].input.size());
+  for (float v : p.object_probability) ASSERT_TRUE(v >= 0.f && v <= 1.f);
+  ASSERT_EQ(p.object_indices.size(), 50u);
+  EXPECT_TRUE(std::is_sorted(p.object_indices.begin(), p.object_indices.end()));
+  EXPECT_EQ(p.offsets.rows(), 50);
+  EXPECT_EQ(p.offsets.cols(), 27);
+}
+
+TEST(MetaLearner, GnnSelfEdgeOnlyDiffersFromFullGraph) {
+  GamlModel model(smallConfig(KeypointDecoderType::kGnn), 4);
+  const ObjectTask task = makeTask(3, 4, 2, 1);
+  const ObjectEmbedding e = model.encode(task.context, task.keypoints);
+  PredictOptions opt;
+  opt.object_threshold = 0.f;
+  const Prediction full = model.predict(task.targets[0].input, e, opt);
+  model.setGraphNeighbours(0);
+  const Prediction self_only = model.predict(task.targets[0].input, e, opt);
+  model.setGraphNeighbours(8);
+  const Prediction again = model.predict(task.targets[0].input, e, opt);
+  ASSERT_EQ(full.offsets.rows(), self_only.offsets.rows());
+  EXPECT_GT((full.offsets - self_only.offsets).cwiseAbs().maxCoeff(), 1e-4f);
+  EXPECT_TRUE(full.offsets.isApprox(again.offsets, 1e-6f));
+  EXPECT_THROW(model.setGraphNeighbours(9), pcl_gaml::InvalidInput);
+}
+
+TEST(MetaLearner, MlpAndGnnDecodersBothWork) {
+  for (auto type : {KeypointDecoderType::kMlp, KeypointDecoderType::kGnn}) {
+    GamlModel model(smallConfig(type), 5);
+    const ObjectTask task = makeTask(4, 5, 2, 1);
+    PredictOptions opt;
+    opt.object_threshold = 0.f;
+    const Prediction p = model.predict(task.targets[0].input, model.encode(task.context, task.keypoints), opt);
+    EXPECT_TRUE(p.offsets.allFinite());
+    EXPECT_GT(p.offsets.rows(), 0);
+  }
+}
+
+TEST(MetaLearner, BadInputIsRejected) {
+  GamlModel model(smallConfig(), 6);
+  ObjectTask task = makeTask(0, 6, 1, 0);
+  EXPECT_THROW(model.encode({}, task.keypoints), pcl_gaml::InvalidInput);
+  std::vector<LabeledFrame> background = task.context;
+  std::fill(background[0].targets.is_object.begin(), background[0].targets.is_object.end(), 0);
+  EXPECT_THROW(model.encode(background, task.keypoints), pcl_gaml::InvalidInput);
+  std::vector<LabeledFrame> nan = task.context;
+  nan[0].input.xyz(0, 0) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(model.encode(nan, task.keypoints), pcl_gaml::InvalidInput);
+  // An embedding from another model is refused.
+  GamlModel other(smallConfig(), 7);
+  const ObjectEmbedding e = other.encode(task.context, task.keypoints);
+  EXPECT_THROW(model.predict(task.context[0].input, e), pcl_gaml::InvalidInput);
+}

@@ -1,0 +1,113 @@
+// Model and embedding files: round trips, and corrupt or mismatched files refused.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "../../learn/src/container.h"  // test-only: to forge a file with a mismatched config
+#include "synthetic_frames.h"
+
+using namespace gaml_test;
+namespace fs = std::filesystem;
+
+namespace {
+std::string tempPath(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("gaml_modelfile_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+std::string readBytes(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+void writeBytes(const std::string& p, const std::string& b) { std::ofstream(p, std::ios::binary) << b; }
+
+template <typename F>
+std::string messageOf(F&& f) {
+  try {
+    f();
+  } catch (const pcl_gaml::FormatError& e) {
+    return e.what();
+  }
+  return "no FormatError";
+}
+}  // namespace
+
+TEST(ModelFile, SaveLoadGivesIdenticalOutputs) {
+  GamlModel model(smallConfig(), 31);
+  const ObjectTask task = makeTask(1, 31, 2, 1);
+  const std::string path = tempPath("m.model");
+  model.save(path);
+  GamlModel loaded = GamlModel::load(path);
+  EXPECT_EQ(loaded.modelId(), model.modelId());
+  EXPECT_EQ(pcl_gaml::learn::toJson(loaded.config()), pcl_gaml::learn::toJson(model.config()));
+  const ObjectEmbedding a = model.encode(task.context, task.keypoints);
+  const ObjectEmbedding b = loaded.encode(task.context, task.keypoints);
+  EXPECT_EQ(a.z_kp, b.z_kp);
+  PredictOptions opt;
+  opt.object_threshold = 0.f;
+  const Prediction pa = model.predict(task.targets[0].input, a, opt);
+  const Prediction pb = loaded.predict(task.targets[0].input, b, opt);
+  EXPECT_EQ(pa.object_probability, pb.object_probability);
+  EXPECT_EQ(pa.offsets, pb.offsets);
+}
+
+TEST(ModelFile, EmbeddingRoundTrips) {
+  GamlModel model(smallConfig(), 32);
+  const ObjectTask task = makeTask(2, 32, 2, 0);
+  ObjectEmbedding e = model.encode(task.context, task.keypoints);
+  e.object_id = 7;
+  e.diameter = 0.123;
+  const std::string path = tempPath("obj.emb");
+  e.save(path);
+  const ObjectEmbedding r = ObjectEmbedding::load(path);
+  EXPECT_EQ(r.z_kp, e.z_kp);
+  EXPECT_EQ(r.z_seg, e.z_seg);
+  EXPECT_EQ(r.object_id, 7);
+  EXPECT_DOUBLE_EQ(r.diameter, 0.123);
+  EXPECT_EQ(r.model_id, model.modelId());
+  for (int u = 0; u < 9; ++u) EXPECT_EQ(r.keypoints[u], e.keypoints[u]);
+  // An embedding is not a model, and vice versa.
+  EXPECT_NE(messageOf([&] { GamlModel::load(path); }).find("kind"), std::string::npos);
+}
+
+TEST(ModelFile, CorruptFilesAreRejectedWithTheFieldNamed) {
+  GamlModel model(smallConfig(), 33);
+  const std::string path = tempPath("c.model");
+  model.save(path);
+  const std::string good = readBytes(path);
+
+  std::string flipped = good;
+  flipped[good.size() / 2] ^= 0x40;
+  writeBytes(path, flipped);
+  EXPECT_NE(messageOf([&] { GamlModel::load(path); }).find("crc32"), std::string::npos);
+
+  writeBytes(path, good.substr(0, good.size() - 100));
+  EXPECT_NE(messageOf([&] { GamlModel::load(path); }).find("truncated"), std::string::npos);
+
+  std::string version = good;
+  version[8] = 9;
+  writeBytes(path, version);
+  EXPECT_NE(messageOf([&] { GamlModel::load(path); }).find("version"), std::string::npos);
+
+  writeBytes(path, "not a model at all");
+  EXPECT_NE(messageOf([&] { GamlModel::load(path); }).find("magic"), std::string::npos);
+
+  EXPECT_THROW(GamlModel::load(tempPath("missing.model")), pcl_gaml::IoError);
+}
+
+TEST(ModelFile, WeightsThatDoNotMatchTheConfigAreRejected) {
+  GamlModel model(smallConfig(), 34);
+  const std::string path = tempPath("shape.model");
+  model.save(path);
+  auto c = pcl_gaml::learn::detail::readContainer(path, pcl_gaml::learn::detail::FileKind::kModel);
+  ModelConfig wider = smallConfig();
+  wider.backbone.feature_dim = 48;  // every layer after the backbone changes shape
+  c.json = pcl_gaml::learn::toJson(wider);
+  pcl_gaml::learn::detail::writeContainer(path, pcl_gaml::learn::detail::FileKind::kModel, c);
+  const std::string msg = messageOf([&] { GamlModel::load(path); });
+  EXPECT_NE(msg.find("weights"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+}
