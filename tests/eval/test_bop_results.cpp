@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <unistd.h>
 #include <random>
 
 #include "pcl_gaml/error.h"
@@ -56,7 +57,9 @@ TEST(BopResults, FileRoundTrip) {
     r.time = i % 2 ? -1.0 : 0.0123 * i;
     results.push_back(r);
   }
-  const auto path = (std::filesystem::temp_directory_path() / "gaml_test_bop" / "res.csv").string();
+  const auto path = (std::filesystem::temp_directory_path() /
+                     ("gaml_test_bop_" + std::to_string(::getpid())) / "res.csv")
+                        .string();
   writeBopResults(path, results);
   const auto back = readBopResults(path);
   ASSERT_EQ(back.size(), results.size());

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <unistd.h>
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/eval/summary.h"
@@ -80,7 +81,8 @@ TEST(ResultSummary, MarkdownAndCsvCarryTheNumbers) {
   EXPECT_NE(csv.find("object,obj_1,3,2,33.33,66.67,33.33,58.33,62.67\n"), std::string::npos)
       << csv;
 
-  const auto dir = std::filesystem::temp_directory_path() / "gaml_test_summary";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("gaml_test_summary_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   s.writeCsv((dir / "summary.csv").string());
   s.writeMarkdown((dir / "summary.md").string());
