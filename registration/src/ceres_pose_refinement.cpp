@@ -108,6 +108,7 @@ StageSummary CeresPoseRefinement::refineKeypoints(double* q, double* t) const {
   if (problem.NumResidualBlocks() == 0) return stage;
   const ceres::Solver::Summary summary = solve(problem, config_.max_solver_iterations);
   stage.ran = true;
+  stage.rounds = 1;
   stage.iterations = static_cast<int>(summary.iterations.size());
   stage.initial_cost = summary.initial_cost;
   stage.final_cost = summary.final_cost;
@@ -150,6 +151,7 @@ StageSummary CeresPoseRefinement::refineDense(double* q, double* t) const {
     if (outer == 0) stage.initial_cost = summary.initial_cost;
     stage.final_cost = summary.final_cost;
     stage.iterations += static_cast<int>(summary.iterations.size());
+    ++stage.rounds;
     const Pose after = toPose(q, t);
     if (Pose::rotationError(before, after) < config_.dense_convergence &&
         Pose::translationError(before, after) < config_.dense_convergence) {

@@ -1,6 +1,8 @@
 #include "pcl_gaml/registration/gaussian_mean_shift.h"
 
+#include <array>
 #include <cmath>
+#include <set>
 #include <string>
 
 #include <pcl/kdtree/kdtree_flann.h>
@@ -104,8 +106,16 @@ MeanShiftResult GaussianMeanShift::compute() const {
 
   pcl::KdTreeFLANN<pcl::PointXYZ> modes_tree(false);
   modes_tree.setInputCloud(toCloud(candidates));
+  // Converged votes of one mode pile up within ~tolerance of each other; counting the
+  // neighbours of one representative per (bandwidth x 1e-2) cell, not of each of them,
+  // saves most kd-tree queries while changing the count by boundary votes at most.
+  const double cell = 1e-2 * bw;
+  std::set<std::array<long, 3>> seen_cells;
   int best = 0, best_count = -1;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Eigen::Vector3d c = candidates[i].cast<double>() / cell;
+    const std::array<long, 3> key = {std::lround(c.x()), std::lround(c.y()), std::lround(c.z())};
+    if (!seen_cells.insert(key).second) continue;
     const int count = modes_tree.radiusSearch(toPoint(candidates[i]), bw, nbrs, d2);
     if (count > best_count) best = static_cast<int>(i), best_count = count;
   }

@@ -3,6 +3,8 @@
 
 #include <random>
 
+#include <pcl/features/normal_3d.h>
+
 #include "pcl_gaml/registration/ceres_pose_refinement.h"
 #include "pcl_gaml/registration/keypoint_pose_estimator.h"
 #include "pcl_gaml/registration/keypoint_vote_clustering.h"
@@ -68,6 +70,7 @@ void BM_VotingSvdCeres(benchmark::State& state) {
 BENCHMARK(BM_VotingSvdCeres)->Args({200, 0})->Args({200, 1})->Unit(benchmark::kMillisecond);
 
 // Dense refinement: 500 model points against 2000 noisy scene points, 5 deg / 1 cm start.
+// range(0): max correspondence rounds; range(1): 1 = point-to-plane (PCL normals, k = 20).
 void BM_DenseRefinement(benchmark::State& state) {
   std::mt19937 rng(43);
   const auto obj = test::makeObject(rng, 2500);
@@ -79,20 +82,29 @@ void BM_DenseRefinement(benchmark::State& state) {
                               Eigen::Vector3d(g(rng), g(rng), g(rng));
     scene->push_back(pcl::PointXYZ(x.x(), x.y(), x.z()));
   }
+  CeresPoseRefinement::Normals::Ptr normals(new CeresPoseRefinement::Normals);
+  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+  ne.setInputCloud(scene);
+  ne.setKSearch(20);
+  ne.compute(*normals);
   const Pose start = test::perturb(truth, 5.0 * M_PI / 180.0, 0.01, rng);
   CeresPoseRefinement refine;
   PoseRefinementConfig cfg;
   cfg.relative_max_correspondence_distance = 0.3;
+  cfg.dense_outer_iterations = static_cast<int>(state.range(0));
+  if (state.range(1) == 1) cfg.dense_residual = DenseResidual::PointToPlane;
   refine.setConfig(cfg);
   refine.setDiameter(obj.diameter);
   refine.setModelPoints({obj.points.begin(), obj.points.begin() + 500});
-  refine.setScene(scene);
-  double add = 0.0;
-  for (auto _ : state) add = test::add(obj.points, refine.refine(start).pose, truth);
-  state.counters["ADD_mm"] = add * 1e3;
+  refine.setScene(scene, normals);
+  RefinementResult r;
+  for (auto _ : state) r = refine.refine(start);
+  state.counters["ADD_mm"] = test::add(obj.points, r.pose, truth) * 1e3;
+  state.counters["rounds"] = r.dense.rounds;
+  state.counters["converged"] = r.dense.converged;
   state.counters["ADD_start_mm"] = test::add(obj.points, start, truth) * 1e3;
 }
-BENCHMARK(BM_DenseRefinement)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DenseRefinement)->Args({10, 0})->Args({30, 0})->Args({10, 1})->Args({30, 1})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

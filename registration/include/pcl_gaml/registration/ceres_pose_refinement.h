@@ -27,13 +27,15 @@ struct PoseRefinementConfig {
   int max_solver_iterations = 50;
   /// Dense stage runs when true and both model points and a scene are set.
   bool dense = true;
-  /// Correspondence re-computations (each followed by one solve).
-  int dense_outer_iterations = 10;
+  /// Max correspondence re-computations (each followed by one solve). Point-to-point
+  /// ICP converges linearly: from 5 deg / 1 cm it needed ~29 rounds (bench_registration).
+  int dense_outer_iterations = 30;
   /// Model points whose nearest scene point is farther than this x diameter are ignored.
   double relative_max_correspondence_distance = 0.1;
   /// Dense robust loss scale x diameter (2% ~ 2-4 mm: depth noise of a Kinect-class sensor).
   double relative_dense_loss_scale = 0.02;
-  /// PointToPlane needs scene normals (setScene); it slides along flat faces faster.
+  /// PointToPlane needs scene normals (setScene). On noisy (2 mm) curved scenes with
+  /// PCA normals it drifted tangentially in bench_registration, hence not the default.
   DenseResidual dense_residual = DenseResidual::PointToPoint;
   /// Scene points within this x diameter of the posed model count as inliers.
   double relative_inlier_distance = 0.03;
@@ -47,6 +49,7 @@ struct PoseRefinementConfig {
 struct StageSummary {
   bool ran = false;
   int iterations = 0;        ///< Ceres iterations summed over the stage's solves
+  int rounds = 0;            ///< solves run (dense: correspondence re-computations)
   double initial_cost = 0.0; ///< Ceres cost at the stage's first evaluation
   double final_cost = 0.0;   ///< Ceres cost after the stage's last solve
   bool converged = false;    ///< Ceres (keypoints) / outer loop (dense) converged
