@@ -5,4 +5,5 @@ gaml_add_test(test_registration
     test_keypoint_pose_estimator.cpp
     test_outliers.cpp
     test_ceres_refinement.cpp
+    test_estimator_dense.cpp
   LIBS pcl_gaml_registration pcl_features)

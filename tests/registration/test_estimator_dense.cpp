@@ -1,0 +1,58 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "pcl_gaml/registration/keypoint_pose_estimator.h"
+#include "synthetic_votes.h"
+
+using namespace pcl_gaml;
+using namespace pcl_gaml::registration;
+
+namespace {
+
+CeresPoseRefinement::Cloud::Ptr sceneOf(const std::vector<Eigen::Vector3f>& pts, const Pose& pose) {
+  CeresPoseRefinement::Cloud::Ptr cloud(new CeresPoseRefinement::Cloud);
+  for (const auto& p : pts) {
+    const Eigen::Vector3f x = (pose * p.cast<double>()).cast<float>();
+    cloud->push_back(pcl::PointXYZ(x.x(), x.y(), x.z()));
+  }
+  return cloud;
+}
+
+}  // namespace
+
+// Confidence = mean keypoint support x dense inlier ratio: a scene that matches the voted
+// pose keeps it high, a segment that does not (here: the scene is displaced by a
+// diameter) drives it down while the keypoint answer is unchanged.
+TEST(KeypointPoseEstimatorDense, ConfidenceCombinesSupportAndSceneAgreement) {
+  std::mt19937 rng(15);
+  const auto obj = test::makeObject(rng, 2500);
+  const Pose truth = test::randomPose(rng);
+  const std::vector<Eigen::Vector3f> model(obj.points.begin(), obj.points.begin() + 500);
+  const std::vector<Eigen::Vector3f> rest(obj.points.begin() + 500, obj.points.end());
+
+  KeypointPoseEstimator est;
+  est.setCanonicalKeypoints(obj.keypoints);
+  est.setDiameter(obj.diameter);
+  est.setVotes(test::makeVotes(obj, truth, 200, 0.002, 0.2, rng));
+  est.setModelPoints(model);
+
+  est.setScene(sceneOf(rest, truth));
+  const KeypointPoseResult good = est.estimate();
+  ASSERT_TRUE(good.found) << good.reason;
+  EXPECT_TRUE(good.refinement.dense.ran);
+  EXPECT_GT(good.refinement.dense_inlier_ratio, 0.95);
+  double mean_support = 0.0;
+  for (const auto& k : good.clustering.keypoints) mean_support += k.support / kNumKeypoints;
+  EXPECT_NEAR(good.confidence, mean_support * good.refinement.dense_inlier_ratio, 1e-12);
+  EXPECT_LT(test::add(obj.points, good.pose, truth), 0.01 * obj.diameter);
+
+  const Pose displaced(truth.R, truth.t + Eigen::Vector3d(obj.diameter, 0, 0));
+  est.setScene(sceneOf(rest, displaced));
+  const KeypointPoseResult bad = est.estimate();
+  ASSERT_TRUE(bad.found);
+  EXPECT_LT(bad.refinement.dense_inlier_ratio, 0.2);
+  EXPECT_LT(bad.confidence, 0.25 * good.confidence);
+  // Correspondences beyond 0.1 d are ignored, so the far scene cannot drag the pose.
+  EXPECT_LT(Pose::translationError(bad.pose, truth), 0.01 * obj.diameter);
+}
