@@ -1,5 +1,5 @@
-add_executable(gaml main.cpp cli.cpp commands.cpp cmd_version.cpp cmd_keypoints.cpp)
-target_link_libraries(gaml PRIVATE pcl_gaml_core pcl_gaml_io)
+add_executable(gaml main.cpp cli.cpp commands.cpp cmd_version.cpp cmd_keypoints.cpp cmd_synth.cpp)
+target_link_libraries(gaml PRIVATE pcl_gaml_core pcl_gaml_io pcl_gaml_synth)
 target_compile_options(gaml PRIVATE ${GAML_WARNINGS})
 target_compile_definitions(gaml PRIVATE GAML_VERSION="${PROJECT_VERSION}")
 install(TARGETS gaml EXPORT pcl_gamlTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,4 +6,5 @@
 namespace gaml_cli {
 int runVersion(const std::vector<std::string>& args);
 int runKeypoints(const std::vector<std::string>& args);
+int runSynth(const std::vector<std::string>& args);
 }  // namespace gaml_cli

@@ -1,0 +1,58 @@
+#pragma once
+/// \file dataset_generator.h
+/// Writes an MCMS-style BOP dataset: one scene per object (scene_id = obj_id), the object
+/// being that scene's only ground-truth entry. Distractors and occluders are anonymous
+/// procedural meshes with no model and no scene_gt entry (so imagesOf(obj) only returns the
+/// object's own, controlled views, and segmentation treats distractors as background).
+/// Every scene is deterministic in (seed, scene_id): results do not depend on the thread
+/// count, and a re-run skips scenes that are already complete (resumable).
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "pcl_gaml/synth/scene.h"
+
+namespace pcl_gaml::synth {
+
+struct DatasetConfig {
+  std::string out;                      ///< dataset root
+  SceneConfig scene;                    ///< preset, camera, depth noise
+  std::vector<std::string> categories;  ///< procedural category names
+  std::string mesh_dir;                 ///< optional folder of user meshes (one more category)
+  float mesh_scale = 1.f;               ///< user mesh unit to metres (0.001 for mm)
+  int objects_per_category = 30;
+  int images_per_object = 50;
+  std::string split = "train";          ///< BOP split folder; also part of the object seeds
+  std::uint64_t seed = 0;
+  int threads = 0;                      ///< 0 = all cores
+};
+
+struct DatasetReport {
+  int objects = 0;
+  int scenes_written = 0;
+  int scenes_skipped = 0;  ///< already complete from an earlier run
+  int images = 0;          ///< images written by this run
+};
+
+class DatasetGenerator {
+ public:
+  /// Called after every finished scene with (done, total); may be called from any worker.
+  using Progress = std::function<void(int done, int total)>;
+
+  explicit DatasetGenerator(DatasetConfig config) : config_(std::move(config)) {}
+  void setProgressCallback(Progress progress) { progress_ = std::move(progress); }
+
+  /// The dataset's objects (ids 1..N, categories in the configured order, then user meshes).
+  /// The split takes part in the seeds, so train and test objects differ.
+  std::vector<SynthObject> buildObjects() const;
+  /// Writes models, models_info.json, categories.json and every missing scene.
+  /// Throws InvalidInput on a bad configuration, IoError when writing fails.
+  DatasetReport run();
+
+ private:
+  DatasetConfig config_;
+  Progress progress_;
+};
+
+}  // namespace pcl_gaml::synth

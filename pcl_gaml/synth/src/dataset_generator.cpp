@@ -1,0 +1,137 @@
+#include "pcl_gaml/synth/dataset_generator.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/io/bop.h"
+#include "pcl_gaml/synth/user_meshes.h"
+
+namespace pcl_gaml::synth {
+namespace {
+
+/// Runs job(i) for i in [0, n) on `threads` workers; rethrows the first failure.
+void parallelFor(int n, int threads, const std::function<void(int)>& job) {
+  std::atomic<int> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto worker = [&] {
+    for (int i = next++; i < n; i = next++) {
+      try {
+        job(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = n;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+int threadCount(int requested) {
+  if (requested > 0) return requested;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+}  // namespace
+
+std::vector<SynthObject> DatasetGenerator::buildObjects() const {
+  const DatasetConfig& c = config_;
+  if (c.objects_per_category < 1 || c.images_per_object < 1)
+    throw InvalidInput("synth: --objects-per-category and --images-per-object must be >= 1");
+  if (c.categories.empty() && c.mesh_dir.empty()) throw InvalidInput("synth: no categories and no mesh folder");
+  struct Job {
+    std::string category;
+    int index, obj_id;
+  };
+  std::vector<Job> jobs;
+  for (const auto& cat : c.categories) {
+    if (!isProceduralCategory(cat)) throw InvalidInput("synth: unknown category '" + cat + "'");
+    for (int k = 0; k < c.objects_per_category; ++k) jobs.push_back({cat, k, static_cast<int>(jobs.size()) + 1});
+  }
+  std::vector<SynthObject> objects(jobs.size());
+  parallelFor(static_cast<int>(jobs.size()), threadCount(c.threads), [&](int i) {
+    const Job& j = jobs[i];
+    const std::uint64_t s = hashSeed({c.seed, hashString(j.category), static_cast<std::uint64_t>(j.index), hashString(c.split)});
+    objects[i] = generateObject(j.category, s, j.obj_id);
+  });
+  if (!c.mesh_dir.empty()) {
+    auto user = loadUserCategory(c.mesh_dir, c.mesh_scale, static_cast<int>(objects.size()) + 1, c.seed);
+    objects.insert(objects.end(), user.begin(), user.end());
+  }
+  return objects;
+}
+
+DatasetReport DatasetGenerator::run() {
+  const DatasetConfig& c = config_;
+  if (c.out.empty()) throw InvalidInput("synth: no output folder given");
+  const std::vector<SynthObject> objects = buildObjects();
+  const io::BopWriter writer(c.out);
+  std::vector<ObjectModel> models;
+  std::map<int, std::string> categories;
+  for (const auto& o : objects) {
+    models.push_back(o.model);
+    categories[o.model.id] = o.model.category;
+  }
+  const int threads = threadCount(c.threads);
+  parallelFor(static_cast<int>(models.size()), threads, [&](int i) { writer.writeModel(models[i]); });
+  writer.writeModelsInfo(models);
+  writer.writeCategories(categories);
+
+  DatasetReport report;
+  report.objects = static_cast<int>(objects.size());
+  std::mutex report_mutex;
+  int done = 0;
+  const SceneGenerator generator(c.scene);
+  const std::uint64_t preset_key = hashString(presetName(c.scene.preset));
+  const auto& all = proceduralCategories();
+  parallelFor(report.objects, threads, [&](int i) {
+    const SynthObject& obj = objects[i];
+    const int scene_id = obj.model.id;
+    bool skipped = writer.sceneComplete(c.split, scene_id);
+    if (!skipped) {
+      std::vector<TexturedMesh::ConstPtr> distractors;
+      if (c.scene.preset != Preset::Toy) {
+        Rng rng(hashSeed({c.seed, preset_key, static_cast<std::uint64_t>(scene_id), 0xD15u}));
+        for (int k = 0; k < std::max(1, c.scene.distractors); ++k)
+          distractors.push_back(std::make_shared<TexturedMesh>(
+              generateMesh(all[rng.integer(0, static_cast<int>(all.size()) - 1)].name, rng.next())));
+      }
+      std::vector<io::BopImageRecord> records;
+      for (int im = 0; im < c.images_per_object; ++im) {
+        const std::uint64_t s = hashSeed({c.seed, preset_key, static_cast<std::uint64_t>(scene_id), static_cast<std::uint64_t>(im)});
+        SynthView view = generator.render(obj, distractors, s);
+        io::BopImageRecord rec;
+        rec.im_id = im;
+        rec.frame = std::move(view.frame);
+        rec.frame.source = c.split + "/" + std::to_string(scene_id) + "/" + std::to_string(im);
+        io::GtInstance gt;
+        gt.obj_id = obj.model.id;
+        gt.gt_index = 0;
+        gt.object_to_camera = view.object_to_camera;
+        gt.visible_fraction = view.visib_fract;
+        rec.gt.push_back(gt);
+        rec.visible_masks.push_back(view.visible_mask);
+        rec.full_masks.push_back(view.full_mask);
+        records.push_back(std::move(rec));
+      }
+      writer.writeScene(c.split, scene_id, records);
+    }
+    std::lock_guard<std::mutex> lock(report_mutex);
+    (skipped ? report.scenes_skipped : report.scenes_written)++;
+    if (!skipped) report.images += c.images_per_object;
+    ++done;
+    if (progress_) progress_(done, report.objects);
+  });
+  return report;
+}
+
+}  // namespace pcl_gaml::synth

@@ -1,0 +1,124 @@
+// gaml synth: generate an MCMS-style synthetic BOP dataset, or a contact sheet of it.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+
+#include "cli.h"
+#include "commands.h"
+#include "pcl_gaml/io/image.h"
+#include "pcl_gaml/synth/contact_sheet.h"
+#include "pcl_gaml/synth/dataset_generator.h"
+
+namespace gaml_cli {
+namespace {
+
+using namespace pcl_gaml::synth;
+
+/// Expands the "train" / "novel" / "all" keywords of --categories.
+std::vector<std::string> resolveCategories(const std::vector<std::string>& given, const std::string& preset) {
+  std::vector<std::string> out;
+  for (const auto& c : given) {
+    std::vector<std::string> add = {c};
+    if (c == "train" || c == "novel") add = categorySplit(preset, c == "novel");
+    if (c == "all") {
+      add.clear();
+      for (const auto& info : proceduralCategories()) add.push_back(info.name);
+    }
+    for (const auto& a : add) {
+      if (!isProceduralCategory(a)) throw UsageError("gaml synth: --categories: unknown category '" + a + "'");
+      if (std::find(out.begin(), out.end(), a) == out.end()) out.push_back(a);
+    }
+  }
+  return out;
+}
+
+/// A progress bar with ETA on a terminal, one plain line per 10% otherwise.
+class ProgressPrinter {
+ public:
+  ProgressPrinter() : tty_(isatty(fileno(stderr)) != 0), start_(std::chrono::steady_clock::now()) {}
+  void operator()(int done, int total) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double eta = done > 0 ? elapsed * (total - done) / done : 0.0;
+    if (tty_) {
+      const int width = 30, filled = total > 0 ? width * done / total : width;
+      std::fprintf(stderr, "\r[%s%s] %d/%d scenes  %.0fs elapsed  ETA %.0fs ", std::string(filled, '#').c_str(),
+                   std::string(width - filled, '.').c_str(), done, total, elapsed, eta);
+      if (done == total) std::fprintf(stderr, "\n");
+    } else if (done == total || done * 10 / total != (done - 1) * 10 / total) {
+      std::fprintf(stderr, "synth: %d/%d scenes, %.0fs elapsed, ETA %.0fs\n", done, total, elapsed, eta);
+    }
+  }
+
+ private:
+  bool tty_;
+  std::chrono::steady_clock::time_point start_;
+  std::mutex mutex_;
+};
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+int runSynth(const std::vector<std::string>& argv) {
+  Args args("synth",
+            "Generate an MCMS-style synthetic BOP dataset: one scene per object, procedural categories\n"
+            "(or your own meshes), rendered on the CPU. Re-running skips complete scenes.");
+  args.option("preset", "pbr", "toy | pbr | occlusion")
+      .option("categories", "train", "comma list of categories; keywords: train, novel (the preset's paper split), all")
+      .option("objects-per-category", "30", "objects generated per category")
+      .option("images-per-object", "50", "images per object (= per scene)")
+      .option("split", "train", "BOP split folder (train | test); test objects differ from train objects")
+      .option("seed", "0", "dataset seed; same seed -> identical files")
+      .option("threads", "0", "worker threads (0 = all cores)")
+      .option("mesh-dir", "", "folder of .ply/.obj/.stl meshes added as one more category")
+      .option("mesh-unit", "m", "unit of the --mesh-dir meshes: m | mm")
+      .flag("no-noise", "disable the depth sensor noise")
+      .flag("preview", "also write a contact sheet (one image per category) to OUT/preview.png; "
+                       "with an --out ending in .png write only that sheet")
+      .required("out", "output dataset folder (or .png file with --preview)");
+  if (!args.parse(argv)) return kExitOk;
+  DatasetConfig config;
+  config.out = args.str("out");
+  config.scene.preset = parsePreset(args.str("preset"));
+  config.scene.noise.enabled = !args.on("no-noise");
+  config.categories = resolveCategories(args.list("categories"), args.str("preset"));
+  config.objects_per_category = args.integer("objects-per-category");
+  config.images_per_object = args.integer("images-per-object");
+  config.split = args.str("split");
+  config.seed = static_cast<std::uint64_t>(args.integer("seed"));
+  config.threads = args.integer("threads");
+  config.mesh_dir = args.str("mesh-dir");
+  const std::string unit = args.str("mesh-unit");
+  if (unit != "m" && unit != "mm") throw UsageError("gaml synth: --mesh-unit must be m or mm, got '" + unit + "'");
+  config.mesh_scale = unit == "mm" ? 0.001f : 1.f;
+  if (config.objects_per_category < 1 || config.images_per_object < 1)
+    throw UsageError("gaml synth: --objects-per-category and --images-per-object must be >= 1");
+
+  const bool sheet_only = args.on("preview") && endsWith(config.out, ".png");
+  if (!sheet_only) {
+    DatasetGenerator generator(config);
+    ProgressPrinter progress;
+    generator.setProgressCallback([&](int done, int total) { progress(done, total); });
+    const DatasetReport r = generator.run();
+    std::cout << "synth: " << r.objects << " objects, " << r.scenes_written << " scenes written ("
+              << r.images << " images), " << r.scenes_skipped << " already complete -> " << config.out << "\n";
+  }
+  if (args.on("preview")) {
+    DatasetConfig one = config;
+    one.objects_per_category = 1;
+    const std::vector<SynthObject> objects = DatasetGenerator(one).buildObjects();
+    const std::string path = sheet_only ? config.out : config.out + "/preview.png";
+    pcl_gaml::io::writeImage(path, renderContactSheet(objects, 160, 7));
+    std::cout << "synth: contact sheet of " << objects.size() << " categories -> " << path << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace gaml_cli
