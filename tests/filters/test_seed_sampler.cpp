@@ -6,6 +6,7 @@
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/filters/seed_sampler.h"
+#include "pcl_gaml/keypoints.h"
 #include "synthetic_frames.h"
 
 using namespace pcl_gaml;
@@ -84,6 +85,24 @@ TEST(SeedSampler, FarthestPointCoversBetterThanRandom) {
   ASSERT_EQ(fps.size(), 64u);
   EXPECT_EQ(std::set<pcl::index_t>(fps.begin(), fps.end()).size(), 64u);
   EXPECT_LT(coverageRadius(*cloud, fps), 0.8 * coverageRadius(*cloud, rnd));
+}
+
+TEST(SeedSampler, FarthestPointMatchesTheCoreImplementation) {
+  const auto cloud = sphereCloud();
+  std::vector<Eigen::Vector3f> points;
+  pcl::Indices finite;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < cloud->size(); ++i) {
+    if (!pcl::isFinite((*cloud)[i])) continue;
+    finite.push_back(static_cast<pcl::index_t>(i));
+    points.push_back((*cloud)[i].getVector3fMap());
+    centroid += points.back().cast<double>();
+  }
+  centroid /= static_cast<double>(points.size());
+  const auto expected = farthestPointSampling(points, 200, centroid.cast<float>());
+  const auto fps = sample(cloud, 200, SeedSampler::Method::kFarthestPoint, 0);
+  ASSERT_EQ(fps.size(), expected.size());
+  for (std::size_t k = 0; k < fps.size(); ++k) EXPECT_EQ(fps[k], finite[expected[k]]) << k;
 }
 
 TEST(SeedSampler, IndicesNegativeAndRemoved) {

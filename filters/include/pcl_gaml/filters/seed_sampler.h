@@ -20,6 +20,8 @@ namespace pcl_gaml::filters {
 ///    GAML's reference code pads the same way). The order is random.
 ///  - kFarthestPoint: farthest point sampling in 3D, starting from the point farthest from
 ///    the centroid (deterministic; the seed is unused). Padded like kRandom when short.
+///    O(points x seeds): 3600 seeds cost ~0.25 s at 240x240 and ~1.5 s at 640x480 on one
+///    core, against ~0.3 ms for kRandom (bench_filters).
 /// setNegative(true) returns the finite candidates that were not picked (sorted).
 /// Removed indices (setExtractRemovedIndices) are the candidates not returned.
 /// No finite candidate -> InvalidInput.
