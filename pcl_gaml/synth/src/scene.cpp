@@ -33,6 +33,13 @@ Placed onFloor(const SynthObject* obj, const TexturedMesh::ConstPtr& mesh, Rng& 
   return p;
 }
 
+TexturedMesh::ConstPtr scaledCopy(const TexturedMesh& mesh, float s) {
+  auto copy = std::make_shared<TexturedMesh>(mesh);
+  copy->centerAndScale(s);
+  for (auto& m : copy->materials) m.frequency /= s;
+  return copy;
+}
+
 std::vector<RenderItem> toCamera(const std::vector<Placed>& placed, const Pose& cam_from_world) {
   std::vector<RenderItem> items;
   for (const auto& p : placed) items.push_back({p.mesh, cam_from_world * p.world});
@@ -107,8 +114,10 @@ SynthView SceneGenerator::render(const SynthObject& query, const std::vector<Tex
     std::vector<RenderItem> items = toCamera(scene, cam_from_world);
     if (config_.preset == Preset::Occlusion) {
       // Bisection on the occluder's sideways offset: visibility grows as it moves aside.
-      const auto& mesh = distractors.empty() ? query.render_mesh : distractors[rng.integer(0, static_cast<int>(distractors.size()) - 1)];
-      const double od = mesh->mesh.boundingBox().sizes().norm();
+      // The occluder is rescaled to the query's size so that any object can occlude any other.
+      const auto& source = distractors.empty() ? query.render_mesh : distractors[rng.integer(0, static_cast<int>(distractors.size()) - 1)];
+      const double od = qd * rng.uniform(0.5, 0.9);
+      const auto mesh = scaledCopy(*source, static_cast<float>(od / source->mesh.boundingBox().sizes().norm()));
       const double cam_dist = query_pose.t.norm(), gap = 0.5 * (qd + od) + 0.01;
       if (cam_dist - gap < 0.5 * od + 0.05) continue;
       const Eigen::Vector3d c_cam = query_pose * query.model.bbox.center().cast<double>();

@@ -1,0 +1,112 @@
+// Dataset generator: byte-identical output for a seed (any thread count), resume, user meshes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/io/bop.h"
+#include "pcl_gaml/synth/dataset_generator.h"
+#include "pcl_gaml/synth/user_meshes.h"
+
+namespace fs = std::filesystem;
+
+namespace pcl_gaml::synth {
+namespace {
+
+std::string tempDir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("gaml_synth_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p.string();
+}
+
+std::map<std::string, std::string> readTree(const std::string& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    if (e.is_regular_file()) {
+      std::ifstream in(e.path(), std::ios::binary);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      files[fs::relative(e.path(), root).string()] = ss.str();
+    }
+  return files;
+}
+
+DatasetConfig smallConfig(const std::string& out, int threads) {
+  DatasetConfig c;
+  c.out = out;
+  c.scene.preset = Preset::Occlusion;
+  c.categories = {"mug", "laptop"};
+  c.objects_per_category = 2;
+  c.images_per_object = 2;
+  c.seed = 5;
+  c.threads = threads;
+  return c;
+}
+
+TEST(Dataset, SameSeedIdenticalBytesAnyThreadCountAndResumes) {
+  const std::string a = tempDir("a"), b = tempDir("b");
+  const DatasetReport ra = DatasetGenerator(smallConfig(a, 1)).run();
+  const DatasetReport rb = DatasetGenerator(smallConfig(b, 2)).run();
+  EXPECT_EQ(ra.objects, 4);
+  EXPECT_EQ(ra.scenes_written, 4);
+  EXPECT_EQ(ra.images, 8);
+  EXPECT_EQ(rb.scenes_written, 4);
+  const auto fa = readTree(a), fb = readTree(b);
+  ASSERT_GT(fa.size(), 20u);
+  ASSERT_EQ(fa.size(), fb.size());
+  for (const auto& [name, bytes] : fa) {
+    ASSERT_TRUE(fb.count(name)) << name;
+    EXPECT_TRUE(fb.at(name) == bytes) << name << " differs";
+  }
+  // A second run finds every scene complete and rewrites none of them.
+  const DatasetReport again = DatasetGenerator(smallConfig(a, 2)).run();
+  EXPECT_EQ(again.scenes_skipped, 4);
+  EXPECT_EQ(again.scenes_written, 0);
+  fs::remove_all(b);
+
+  // Read it back: one gt per image (the scene's object), visib_fract in the occlusion range.
+  const io::BopDataset ds(a, "train");
+  EXPECT_EQ(ds.objectIds().size(), 4u);
+  EXPECT_EQ(ds.categories().at(3), "laptop");
+  for (const auto& key : ds.images()) {
+    const auto gt = ds.groundTruth(key);
+    ASSERT_EQ(gt.size(), 1u);
+    EXPECT_EQ(gt[0].obj_id, key.scene_id);
+    EXPECT_GE(gt[0].visible_fraction, 0.80);
+    EXPECT_LE(gt[0].visible_fraction, 0.95);
+  }
+  fs::remove_all(a);
+}
+
+TEST(Dataset, TrainAndTestSplitsHaveDifferentObjects) {
+  DatasetConfig c = smallConfig("", 1);
+  const auto train = DatasetGenerator(c).buildObjects();
+  c.split = "test";
+  const auto test = DatasetGenerator(c).buildObjects();
+  ASSERT_EQ(train.size(), test.size());
+  EXPECT_NE(train[0].model.diameter, test[0].model.diameter);
+}
+
+TEST(UserMeshes, LoadsObjFolderInMillimetres) {
+  const std::string dir = tempDir("meshes") + "/widgets";
+  fs::create_directories(dir);
+  std::ofstream obj(dir + "/cube.obj");
+  // A 100 mm cube as 6 quads.
+  obj << "v 0 0 0\nv 100 0 0\nv 100 100 0\nv 0 100 0\nv 0 0 100\nv 100 0 100\nv 100 100 100\nv 0 100 100\n"
+         "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+  obj.close();
+  const auto objects = loadUserCategory(dir, 0.001f, 40, 1);
+  ASSERT_EQ(objects.size(), 1u);
+  EXPECT_EQ(objects[0].model.id, 40);
+  EXPECT_EQ(objects[0].model.category, "widgets");
+  EXPECT_EQ(objects[0].model.mesh.faces.size(), 12u);
+  EXPECT_NEAR(objects[0].model.diameter, 0.1 * std::sqrt(3.0), 1e-5);
+  EXPECT_NEAR(objects[0].model.bbox.center().norm(), 0.0, 1e-6);
+  EXPECT_THROW(loadUserCategory(dir + "/missing", 1.f, 1, 1), IoError);
+  fs::remove_all(fs::path(dir).parent_path());
+}
+
+}  // namespace
+}  // namespace pcl_gaml::synth
