@@ -1,0 +1,3 @@
+gaml_add_benchmark(bench_synth
+  SOURCES bench_synth.cpp
+  LIBS pcl_gaml_synth)
