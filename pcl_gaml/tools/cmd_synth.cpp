@@ -86,7 +86,10 @@ int runSynth(const std::vector<std::string>& argv) {
   if (!args.parse(argv)) return kExitOk;
   DatasetConfig config;
   config.out = args.str("out");
-  config.scene.preset = parsePreset(args.str("preset"));
+  const std::string preset = args.str("preset");
+  if (preset != "toy" && preset != "pbr" && preset != "occlusion")
+    throw UsageError("gaml synth: --preset must be toy, pbr or occlusion, got '" + preset + "'");
+  config.scene.preset = parsePreset(preset);
   config.scene.noise.enabled = !args.on("no-noise");
   config.categories = resolveCategories(args.list("categories"), args.str("preset"));
   config.objects_per_category = args.integer("objects-per-category");
