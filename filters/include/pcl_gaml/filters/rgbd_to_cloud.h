@@ -69,7 +69,7 @@ class RgbdToCloud {
   void setConfig(const Config& config) { config_ = config; }
   const Config& getConfig() const { return config_; }
 
-  /// The frame to convert; validated in compute().
+  /// The frame to convert (not copied: it must outlive compute()); validated in compute().
   void setInputFrame(const RgbdFrame& frame) { frame_ = &frame; }
   /// Optional CV_8UC1 mask of the frame's size; zero pixels are dropped. Empty = no mask.
   void setMask(const cv::Mat& mask) { mask_ = mask; }
