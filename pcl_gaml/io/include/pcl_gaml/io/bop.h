@@ -7,7 +7,24 @@
 ///         scene_camera.json. LineMOD's BOP form ("lm") loads as it is.
 /// pcl_gaml extensions, ignored by other BOP tools:
 ///  - models_info.json may hold "keypoints": 9 [x,y,z] in mm, the canonical keypoints;
-///  - root/categories.json maps obj_id (as a string) to a category name.
+///  - root/categories.json maps obj_id (as a string) to a category name;
+///  - scene_camera.json entries may hold "width" and "height" (BopWriter writes them).
+///
+/// Reading:
+///  - an object is symmetric when symmetries_discrete or symmetries_continuous is non-empty;
+///  - the image size is the scene_camera.json "width"/"height", else root/camera_<sensor>.json
+///    for a split "<type>_<sensor>" (T-LESS), else root/camera.json, else the rgb image's own;
+///  - rgb/XXXXXX.png, else rgb/XXXXXX.jpg (train_pbr);
+///  - a scene folder without scene_gt.json is incomplete and skipped; scene_gt_info.json is
+///    optional (visible_fraction is then -1);
+///  - every error names the file and the field, e.g. "scene_gt.json: field '3/0/cam_R_m2c'".
+/// Writing:
+///  - a symmetric ObjectModel (which has no axis) is written as
+///    "symmetries_continuous": [{"axis": [0, 0, 1], "offset": [0, 0, 0]}];
+///  - model quantities in mm are rounded to 1e-5 mm; poses are written at full double precision;
+///  - visib_fract is GtInstance::visible_fraction, else px_count_visib / px_count_all from the
+///    full mask, else -1 (unknown); bbox_obj and px_count_all only when full masks are given;
+///  - the output is a function of the input only (same input, same bytes).
 #include "pcl_gaml/io/dataset.h"
 
 namespace pcl_gaml::io {
@@ -54,7 +71,13 @@ class BopWriter {
   /// Writes models/models_info.json for all models (diameter, extents, keypoints, symmetry).
   void writeModelsInfo(const std::vector<ObjectModel>& models) const;
   void writeCategories(const std::map<int, std::string>& categories) const;
-  /// Writes split/XXXXXX/ with rgb, depth, masks and the three scene JSONs.
+  /// Writes BOP's dataset-level camera.json (nominal intrinsics and image size), which BOP tools
+  /// expect. BopDataset does not need it: writeScene stores every image's camera and size.
+  void writeCamera(const CameraIntrinsics& camera, double depth_scale_mm = 0.1) const;
+  /// Writes split/XXXXXX/ with rgb, depth, masks and the three scene JSONs. Throws InvalidInput
+  /// before writing anything when a frame fails RgbdFrame::validate, masks are missing or not
+  /// frame-sized CV_8UC1, or an im_id repeats; and while writing when a depth does not fit
+  /// 16 bits (max 65535 * depth_scale_mm, 6.55 m at 0.1 mm). The scene then stays incomplete.
   void writeScene(const std::string& split, int scene_id, const std::vector<BopImageRecord>& images,
                   double depth_scale_mm = 0.1) const;
   /// True when split/XXXXXX/scene_gt.json exists (the scene was written completely).
