@@ -2,8 +2,9 @@
 # header includes it, so users of the library compile without its (slow) headers.
 gaml_add_library(pcl_gaml_learn
   SOURCES src/networks.cpp src/seed_tensors.cpp src/model.cpp src/trainer.cpp
-          src/container.cpp src/config_json.cpp src/embedding.cpp
-  PUBLIC pcl_gaml_core
-  PRIVATE pcl_gaml_io ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+          src/container.cpp src/config_json.cpp src/embedding.cpp src/frame_seeds.cpp src/episode_sampler.cpp
+          src/runtime.cpp
+  PUBLIC pcl_gaml_core pcl_gaml_filters pcl_gaml_io
+  PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
 # LibTorch's headers trip -Wpedantic/-Wextra; they are system headers for us.
 target_include_directories(pcl_gaml_learn SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

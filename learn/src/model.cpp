@@ -169,8 +169,4 @@ void GamlModel::setGraphNeighbours(int k) {
   impl_->meta->config.graph_neighbours = k;
 }
 
-void GamlModel::setThreads(int threads) {
-  if (threads > 0) torch::set_num_threads(threads);
-}
-
 }  // namespace pcl_gaml::learn

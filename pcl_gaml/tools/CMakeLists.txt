@@ -1,5 +1,11 @@
-add_executable(gaml main.cpp cli.cpp commands.cpp cmd_version.cpp cmd_keypoints.cpp cmd_synth.cpp)
-target_link_libraries(gaml PRIVATE pcl_gaml_core pcl_gaml_io pcl_gaml_synth)
+add_executable(gaml main.cpp cli.cpp commands.cpp plot.cpp cmd_version.cpp cmd_keypoints.cpp cmd_synth.cpp)
+target_link_libraries(gaml PRIVATE pcl_gaml_core pcl_gaml_io pcl_gaml_synth opencv_imgproc)
+if(TARGET pcl_gaml_learn)
+  # The learned commands exist only in a build with LibTorch.
+  target_sources(gaml PRIVATE cmd_train.cpp)
+  target_link_libraries(gaml PRIVATE pcl_gaml_learn)
+  target_compile_definitions(gaml PRIVATE GAML_WITH_LEARN=1)
+endif()
 target_compile_options(gaml PRIVATE ${GAML_WARNINGS})
 target_compile_definitions(gaml PRIVATE GAML_VERSION="${PROJECT_VERSION}")
 install(TARGETS gaml EXPORT pcl_gamlTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,14 +1,10 @@
 // gaml synth: generate an MCMS-style synthetic BOP dataset, or a contact sheet of it.
-#include <unistd.h>
-
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
 #include <iostream>
-#include <mutex>
 
 #include "cli.h"
 #include "commands.h"
+#include "progress.h"
 #include "pcl_gaml/io/image.h"
 #include "pcl_gaml/synth/contact_sheet.h"
 #include "pcl_gaml/synth/dataset_generator.h"
@@ -35,30 +31,6 @@ std::vector<std::string> resolveCategories(const std::vector<std::string>& given
   }
   return out;
 }
-
-/// A progress bar with ETA on a terminal, one plain line per 10% otherwise.
-class ProgressPrinter {
- public:
-  ProgressPrinter() : tty_(isatty(fileno(stderr)) != 0), start_(std::chrono::steady_clock::now()) {}
-  void operator()(int done, int total) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double eta = done > 0 ? elapsed * (total - done) / done : 0.0;
-    if (tty_) {
-      const int width = 30, filled = total > 0 ? width * done / total : width;
-      std::fprintf(stderr, "\r[%s%s] %d/%d scenes  %.0fs elapsed  ETA %.0fs ", std::string(filled, '#').c_str(),
-                   std::string(width - filled, '.').c_str(), done, total, elapsed, eta);
-      if (done == total) std::fprintf(stderr, "\n");
-    } else if (done == total || done * 10 / total != (done - 1) * 10 / total) {
-      std::fprintf(stderr, "synth: %d/%d scenes, %.0fs elapsed, ETA %.0fs\n", done, total, elapsed, eta);
-    }
-  }
-
- private:
-  bool tty_;
-  std::chrono::steady_clock::time_point start_;
-  std::mutex mutex_;
-};
 
 bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -107,7 +79,7 @@ int runSynth(const std::vector<std::string>& argv) {
   const bool sheet_only = args.on("preview") && endsWith(config.out, ".png");
   if (!sheet_only) {
     DatasetGenerator generator(config);
-    ProgressPrinter progress;
+    ProgressPrinter progress("synth", "scenes");
     generator.setProgressCallback([&](int done, int total) { progress(done, total); });
     const DatasetReport r = generator.run();
     std::cout << "synth: " << r.objects << " objects, " << r.scenes_written << " scenes written ("

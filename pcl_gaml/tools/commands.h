@@ -6,5 +6,6 @@
 namespace gaml_cli {
 int runVersion(const std::vector<std::string>& args);
 int runKeypoints(const std::vector<std::string>& args);
+int runTrain(const std::vector<std::string>& args);
 int runSynth(const std::vector<std::string>& args);
 }  // namespace gaml_cli

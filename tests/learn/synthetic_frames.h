@@ -1,6 +1,7 @@
 #pragma once
 // Tiny analytic training frames for the learn/ tests: a coloured sphere (the object) in
 // front of a plane, seeds with exact labels. No renderer needed.
+#include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 #include <random>

@@ -53,8 +53,6 @@ class GamlModel {
 
   /// Changes k of the keypoint graph without touching weights (for the k ablation).
   void setGraphNeighbours(int k);
-  /// Threads used by LibTorch in this process.
-  static void setThreads(int threads);
 
   /// For MetaTrainer (learn/trainer.h): the torch internals.
   struct Impl;

@@ -1,0 +1,46 @@
+#pragma once
+/// \file frame_seeds.h
+/// RGB-D frame -> backbone input: organized cloud (RgbdToCloud), seeds (SeedSampler),
+/// seed neighbourhoods (PCL kd-tree) and, for annotated views, labels (SeedLabeler).
+#include <memory>
+
+#include "pcl_gaml/annotated_view.h"
+#include "pcl_gaml/filters/rgbd_to_cloud.h"
+#include "pcl_gaml/filters/seed_sampler.h"
+#include "pcl_gaml/learn/types.h"
+
+namespace pcl_gaml::learn {
+
+struct FrameSeedsConfig {
+  /// Seeds per frame. GAML uses 3600 on 240x240; 1024 keeps training within the CPU budget.
+  int num_seeds = 1024;
+  /// Neighbours per seed stored in SeedInput::neighbours (itself first).
+  int neighbours = 16;
+  filters::SeedSampler::Method method = filters::SeedSampler::Method::kRandom;
+};
+
+/// Turns frames into SeedInput / LabeledFrame. Deterministic for a given `seed` argument.
+///
+///   FrameSeeds seeder;
+///   pcl::Indices seeds;
+///   SeedInput in = seeder.compute(frame, /*seed=*/0, &seeds, &cloud);
+class FrameSeeds {
+ public:
+  using Ptr = std::shared_ptr<FrameSeeds>;
+  explicit FrameSeeds(const FrameSeedsConfig& config = {}) : config_(config) {}
+  const FrameSeedsConfig& config() const { return config_; }
+
+  /// Backbone input of a frame. Optionally returns the seed indices (into the organized
+  /// cloud, so idx = v * width + u) and the cloud. Throws InvalidInput on a bad frame.
+  SeedInput compute(const RgbdFrame& frame, unsigned seed, pcl::Indices* seeds = nullptr,
+                    filters::SeedCloud::Ptr* cloud = nullptr) const;
+  /// Backbone input plus labels of an annotated view.
+  LabeledFrame computeLabeled(const AnnotatedView& view, const Keypoints& keypoints, unsigned seed) const;
+  /// Backbone input from an organized cloud and its seeds (the PCL-pipeline entry point).
+  SeedInput fromCloud(const filters::SeedCloud& organized, const pcl::Indices& seeds, const cv::Mat& image) const;
+
+ private:
+  FrameSeedsConfig config_;
+};
+
+}  // namespace pcl_gaml::learn

@@ -1,0 +1,90 @@
+#include "pcl_gaml/learn/frame_seeds.h"
+
+#include <pcl/kdtree/kdtree_flann.h>
+
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/filters/seed_labeler.h"
+
+namespace pcl_gaml::learn {
+
+SeedInput FrameSeeds::fromCloud(const filters::SeedCloud& organized, const pcl::Indices& seeds,
+                                const cv::Mat& image) const {
+  if (seeds.empty()) throw InvalidInput("FrameSeeds: no seed indices");
+  if (organized.height <= 1) throw InvalidInput("FrameSeeds: the cloud must be organized (one point per pixel)");
+  const int n = static_cast<int>(seeds.size());
+  SeedInput in;
+  in.xyz.resize(n, 3);
+  in.normals.resize(n, 3);
+  in.rgb.resize(n, 3);
+  in.pixels.resize(n, 2);
+  in.image = image;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr seed_xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  seed_xyz->resize(n);
+  for (int i = 0; i < n; ++i) {
+    const auto idx = seeds[i];
+    if (idx < 0 || static_cast<size_t>(idx) >= organized.size()) throw InvalidInput("FrameSeeds: seed index out of range");
+    const filters::SeedPoint& p = organized[idx];
+    if (!std::isfinite(p.x)) throw InvalidInput("FrameSeeds: seed " + std::to_string(i) + " is not a valid point");
+    in.xyz.row(i) << p.x, p.y, p.z;
+    // A normal PCL could not estimate (NaN) becomes the viewing direction's opposite.
+    if (std::isfinite(p.normal_x)) in.normals.row(i) << p.normal_x, p.normal_y, p.normal_z;
+    else in.normals.row(i) << 0.f, 0.f, -1.f;
+    in.rgb.row(i) << p.r / 255.f, p.g / 255.f, p.b / 255.f;
+    in.pixels.row(i) << static_cast<int>(idx % organized.width), static_cast<int>(idx / organized.width);
+    (*seed_xyz)[i] = pcl::PointXYZ(p.x, p.y, p.z);
+  }
+  const int k = std::min(config_.neighbours, n);
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(seed_xyz);
+  in.neighbours.resize(n, config_.neighbours);
+  pcl::Indices found;
+  std::vector<float> dist;
+  for (int i = 0; i < n; ++i) {
+    tree.nearestKSearch((*seed_xyz)[i], k, found, dist);
+    // Itself first (duplicates of a point may come back in any order), then by distance;
+    // with fewer seeds than neighbours the last one is repeated.
+    in.neighbours(i, 0) = i;
+    int col = 1;
+    for (size_t j = 0; j < found.size() && col < config_.neighbours; ++j)
+      if (found[j] != i) in.neighbours(i, col++) = found[j];
+    for (; col < config_.neighbours; ++col) in.neighbours(i, col) = in.neighbours(i, col - 1);
+  }
+  return in;
+}
+
+SeedInput FrameSeeds::compute(const RgbdFrame& frame, unsigned seed, pcl::Indices* seeds_out,
+                              filters::SeedCloud::Ptr* cloud_out) const {
+  filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
+  filters::RgbdToCloud to_cloud;
+  to_cloud.setInputFrame(frame);
+  to_cloud.compute(*cloud);
+  filters::SeedSampler sampler;
+  sampler.setInputCloud(cloud);
+  sampler.setNumSeeds(config_.num_seeds);
+  sampler.setMethod(config_.method);
+  sampler.setSeed(seed);
+  pcl::Indices seeds;
+  sampler.filter(seeds);
+  SeedInput in = fromCloud(*cloud, seeds, frame.rgb);
+  if (seeds_out) *seeds_out = seeds;
+  if (cloud_out) *cloud_out = cloud;
+  return in;
+}
+
+LabeledFrame FrameSeeds::computeLabeled(const AnnotatedView& view, const Keypoints& keypoints, unsigned seed) const {
+  pcl::Indices seeds;
+  filters::SeedCloud::Ptr cloud;
+  LabeledFrame f;
+  f.input = compute(view.frame, seed, &seeds, &cloud);
+  filters::SeedLabeler labeler;
+  labeler.setInputCloud(cloud);
+  labeler.setSeedIndices(seeds);
+  labeler.setObject(view.object_to_camera, view.visible_mask, keypoints);
+  filters::SeedLabels labels;
+  labeler.compute(labels);
+  f.targets.is_object = labels.is_object;
+  f.targets.offsets = labels.offsets;
+  return f;
+}
+
+}  // namespace pcl_gaml::learn

@@ -1,0 +1,20 @@
+#include "pcl_gaml/learn/runtime.h"
+
+#include <torch/torch.h>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+namespace pcl_gaml::learn {
+
+void configureRuntime(int threads) {
+  if (threads > 0) torch::set_num_threads(threads);
+#if defined(__GLIBC__)
+  // Serve tensors up to 32 MB from the heap, and keep up to 1 GB of freed heap mapped.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
+
+}  // namespace pcl_gaml::learn

@@ -1,0 +1,181 @@
+// gaml train: episodic meta-training of a GAML model on a BOP dataset.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "cli.h"
+#include "commands.h"
+#include "pcl_gaml/io/atomic_file.h"
+#include "pcl_gaml/learn/episode_sampler.h"
+#include "pcl_gaml/learn/runtime.h"
+#include "plot.h"
+#include "progress.h"
+
+namespace gaml_cli {
+namespace {
+
+using namespace pcl_gaml;
+using namespace pcl_gaml::learn;
+
+// Episode i draws from its own generator, so a resumed run sees the same episodes as an
+// uninterrupted one without the sampler's state in the checkpoint.
+std::mt19937_64 episodeRng(unsigned seed, int iteration) {
+  return std::mt19937_64(static_cast<uint64_t>(seed) * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(iteration));
+}
+
+struct LogRow {
+  int iteration;
+  double loss, seg, offset, l1, lr, val_l1;
+};
+
+std::string csv(const std::vector<LogRow>& rows) {
+  std::ostringstream os;
+  os << "iteration,loss,segmentation_loss,offset_loss,offset_l1_m,learning_rate,val_offset_l1_m\n";
+  for (const auto& r : rows)
+    os << r.iteration << ',' << r.loss << ',' << r.seg << ',' << r.offset << ',' << r.l1 << ',' << r.lr << ','
+       << (r.val_l1 >= 0 ? std::to_string(r.val_l1) : "") << '\n';
+  return os.str();
+}
+
+// Rows of an earlier run's log up to (excluding) `iteration`, for --resume.
+std::vector<LogRow> readLog(const std::string& path, int iteration) {
+  std::vector<LogRow> rows;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    LogRow r{};
+    r.val_l1 = -1;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream ls(line);
+    if (!(ls >> r.iteration >> r.loss >> r.seg >> r.offset >> r.l1 >> r.lr)) continue;
+    ls >> r.val_l1;
+    if (r.iteration < iteration) rows.push_back(r);
+  }
+  return rows;
+}
+
+void plotCurves(const std::string& path, const std::vector<LogRow>& rows) {
+  Series loss{"train loss", {}, {}}, l1{"train L1 x10 (m)", {}, {}}, val{"val L1 x10 (m)", {}, {}};
+  for (const auto& r : rows) {
+    loss.x.push_back(r.iteration), loss.y.push_back(r.loss);
+    l1.x.push_back(r.iteration), l1.y.push_back(10 * r.l1);
+    if (r.val_l1 >= 0) val.x.push_back(r.iteration), val.y.push_back(10 * r.val_l1);
+  }
+  writeLinePlot(path, "gaml train", "iteration", {loss, l1, val});
+}
+
+}  // namespace
+
+int runTrain(const std::vector<std::string>& argv) {
+  Args args("train",
+            "Meta-train a GAML model on a BOP dataset (e.g. from gaml synth). Each iteration samples\n"
+            "objects x images; 2..max-context of them are context, the rest targets.");
+  args.required("data", "BOP dataset root (or Linemod_preprocessed root)")
+      .option("split", "train", "split folder")
+      .option("val-data", "", "held-out objects for validation (BOP root); empty: none")
+      .option("val-split", "test", "split of --val-data")
+      .required("out", "model file to write")
+      .option("decoder", "gnn", "gnn (GAML) | mlp (Vanilla-ML)")
+      .option("backbone", "learned", "learned (CNN + edge convolutions)")
+      .option("k", "8", "keypoint graph neighbours besides itself (gnn)")
+      .option("iterations", "2000", "training iterations")
+      .option("objects", "4", "objects per episode")
+      .option("images", "6", "images per object")
+      .option("min-context", "2", "fewest context views")
+      .option("max-context", "4", "most context views")
+      .option("seeds", "1024", "seed points per frame")
+      .option("lr-min", "1e-5", "cyclic learning rate, low end")
+      .option("lr-max", "5e-4", "cyclic learning rate, high end")
+      .option("half-cycle", "500", "iterations from low to high learning rate")
+      .option("clip", "5", "gradient norm clip")
+      .option("checkpoint-every", "100", "write a checkpoint (and validate) every N iterations")
+      .flag("resume", "continue from OUT.ckpt")
+      .option("seed", "0", "seed of initialisation and sampling")
+      .option("threads", "2", "LibTorch threads");
+  if (!args.parse(argv)) return kExitOk;
+  const std::string out = args.str("out"), ckpt = out + ".ckpt", log = out + ".csv", curve = out + ".png";
+  if (args.str("backbone") != "learned") throw UsageError("gaml train: --backbone: only 'learned' is available");
+  const std::string decoder = args.str("decoder");
+  if (decoder != "gnn" && decoder != "mlp") throw UsageError("gaml train: --decoder must be gnn or mlp");
+  const unsigned seed = static_cast<unsigned>(args.integer("seed"));
+  configureRuntime(args.integer("threads"));
+
+  ModelConfig mc;
+  mc.meta.decoder = decoder == "gnn" ? KeypointDecoderType::kGnn : KeypointDecoderType::kMlp;
+  mc.meta.graph_neighbours = args.integer("k");
+  mc.name = "gaml-" + decoder;
+  FrameSeedsConfig fc;
+  fc.num_seeds = args.integer("seeds");
+  fc.neighbours = mc.backbone.point_neighbours;
+  EpisodeConfig ec;
+  ec.objects_per_episode = args.integer("objects");
+  ec.images_per_object = args.integer("images");
+  ec.min_context = args.integer("min-context");
+  ec.max_context = args.integer("max-context");
+  TrainerConfig tc;
+  tc.lr_min = args.real("lr-min");
+  tc.lr_max = args.real("lr-max");
+  tc.lr_half_cycle = args.integer("half-cycle");
+  tc.grad_clip = args.real("clip");
+  tc.seed = seed;
+
+  const EpisodeSampler sampler(io::openDataset(args.str("data"), args.str("split")), FrameSeeds(fc), ec);
+  std::vector<ObjectTask> validation;
+  if (!args.str("val-data").empty()) {
+    const EpisodeSampler val(io::openDataset(args.str("val-data"), args.str("val-split")), FrameSeeds(fc), ec);
+    std::mt19937_64 vrng(seed + 1);
+    for (int id : val.objectIds()) {
+      validation.push_back(val.task(id, ec.max_context, vrng));
+      if (validation.size() >= 8) break;  // a fixed, small set: validation must stay cheap
+    }
+  }
+  std::cerr << "train: " << sampler.objectIds().size() << " objects, " << validation.size()
+            << " validation objects, decoder " << decoder << "\n";
+
+  GamlModel model(mc, seed);
+  MetaTrainer trainer(model, tc);
+  std::vector<LogRow> rows;
+  if (args.on("resume")) {
+    trainer.loadCheckpoint(ckpt);
+    rows = readLog(log, trainer.iteration());
+    std::cerr << "train: resumed at iteration " << trainer.iteration() << " from " << ckpt << "\n";
+  }
+  const int iterations = args.integer("iterations"), every = std::max(1, args.integer("checkpoint-every"));
+  ProgressPrinter progress("train", "iterations");
+  double data_s = 0, step_s = 0;  // where the time goes, shown with the progress
+  while (trainer.iteration() < iterations) {
+    const int it = trainer.iteration();
+    std::mt19937_64 rng = episodeRng(seed, it);
+    const auto t0 = std::chrono::steady_clock::now();
+    const Episode episode = sampler.sample(rng);
+    const auto t1 = std::chrono::steady_clock::now();
+    const StepStats s = trainer.step(episode);
+    const auto t2 = std::chrono::steady_clock::now();
+    data_s += std::chrono::duration<double>(t1 - t0).count();
+    step_s += std::chrono::duration<double>(t2 - t1).count();
+    LogRow row{it, s.loss, s.segmentation_loss, s.offset_loss, s.offset_l1_m, s.learning_rate, -1};
+    const bool save = trainer.iteration() % every == 0 || trainer.iteration() == iterations;
+    if (save && !validation.empty()) row.val_l1 = trainer.evaluate(validation).offset_l1_m;
+    rows.push_back(row);
+    char extra[128];
+    const int done = trainer.iteration() - (rows.front().iteration);
+    std::snprintf(extra, sizeof(extra), "loss %.3f  L1 %.1f mm  (data %.2fs + step %.2fs per it)", s.loss,
+                  1000 * s.offset_l1_m, data_s / done, step_s / done);
+    progress(trainer.iteration(), iterations, extra);
+    if (save) {
+      trainer.saveCheckpoint(ckpt);
+      io::writeFileAtomically(log, csv(rows));
+      plotCurves(curve, rows);
+    }
+  }
+  model.save(out);
+  io::writeFileAtomically(log, csv(rows));
+  plotCurves(curve, rows);
+  std::cout << "wrote " << out << " (log " << log << ", curve " << curve << ")\n";
+  return kExitOk;
+}
+
+}  // namespace gaml_cli

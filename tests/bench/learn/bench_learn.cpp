@@ -1,0 +1,79 @@
+// Speed of the learned stages at the default sizes (1024 seeds on 240x240 frames), and the
+// machine's sgemm rate in the same run as the baseline for GFLOP/s figures.
+#include <benchmark/benchmark.h>
+#include <torch/torch.h>
+
+#include "../../learn/synthetic_frames.h"
+#include "pcl_gaml/learn/runtime.h"
+
+using namespace gaml_test;
+
+namespace {
+
+LabeledFrame frame(int object, unsigned seed) { return makeFrame(makeObject(object), seed, 1024); }
+
+void BM_SgemmBaseline(benchmark::State& state) {
+  torch::set_num_threads(2);
+  const int64_t n = state.range(0);
+  const torch::Tensor a = torch::randn({n, 128}), b = torch::randn({128, 128});
+  for (auto _ : state) benchmark::DoNotOptimize(torch::mm(a, b));
+  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * n * 128 * 128, benchmark::Counter::kIsIterationInvariantRate,
+                                                 benchmark::Counter::OneK::kIs1000) ;
+}
+BENCHMARK(BM_SgemmBaseline)->Arg(1024)->Arg(32768)->Unit(benchmark::kMillisecond);
+
+void BM_BackbonePerFrame(benchmark::State& state) {
+  configureRuntime(2);
+  const GamlModel model(ModelConfig{}, 0);
+  const LabeledFrame f = frame(0, 1);
+  for (auto _ : state) benchmark::DoNotOptimize(model.features(f.input));
+}
+BENCHMARK(BM_BackbonePerFrame)->Unit(benchmark::kMillisecond);
+
+void BM_EncodeContext(benchmark::State& state) {
+  configureRuntime(2);
+  const GamlModel model(ModelConfig{}, 0);
+  std::vector<LabeledFrame> views;
+  for (int i = 0; i < state.range(0); ++i) views.push_back(frame(1, 10 + i));
+  const Keypoints kp = makeObject(1).keypoints;
+  for (auto _ : state) benchmark::DoNotOptimize(model.encode(views, kp));
+  state.counters["ms/view"] = benchmark::Counter(1e-3 * state.range(0), benchmark::Counter::kIsIterationInvariantRate |
+                                                                           benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_EncodeContext)->Arg(1)->Arg(8)->Unit(benchmark::kMillisecond);
+
+void BM_PredictPerTarget(benchmark::State& state) {
+  configureRuntime(2);
+  ModelConfig c;
+  c.meta.decoder = state.range(0) ? KeypointDecoderType::kGnn : KeypointDecoderType::kMlp;
+  const GamlModel model(c, 0);
+  const ObjectTask task = makeTask(2, 3, 2, 1);
+  const ObjectEmbedding e = model.encode(task.context, task.keypoints);
+  const LabeledFrame target = frame(2, 99);
+  PredictOptions opt;
+  opt.object_threshold = 0.f;  // untrained model: decode max_object_points points, the worst case
+  for (auto _ : state) benchmark::DoNotOptimize(model.predict(target.input, e, opt));
+  state.SetLabel(state.range(0) ? "gnn" : "mlp");
+}
+BENCHMARK(BM_PredictPerTarget)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_TrainStep(benchmark::State& state) {
+  configureRuntime(2);
+  GamlModel model(ModelConfig{}, 0);
+  MetaTrainer trainer(model, TrainerConfig{});
+  Episode episode;
+  for (int o = 0; o < 4; ++o) {
+    ObjectTask t;
+    t.keypoints = makeObject(o).keypoints;
+    for (int i = 0; i < 3; ++i) t.context.push_back(frame(o, 100 * o + i));
+    for (int i = 0; i < 3; ++i) t.targets.push_back(frame(o, 100 * o + 50 + i));
+    episode.push_back(std::move(t));
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(trainer.step(episode));
+  state.SetLabel("4 objects x (3 context + 3 targets) x 1024 seeds");
+}
+BENCHMARK(BM_TrainStep)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();
