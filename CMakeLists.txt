@@ -36,6 +36,7 @@ add_subdirectory(filters)
 add_subdirectory(registration)
 if(GAML_WITH_TORCH)
   add_subdirectory(learn)
+  add_subdirectory(pcl_gaml/pipeline)
 endif()
 add_subdirectory(pcl_gaml/tools)
 

@@ -148,8 +148,14 @@ Prediction GamlModel::predict(const SeedInput& target, const ObjectEmbedding& ob
 
   Prediction p;
   p.object_probability.assign(prob.data_ptr<float>(), prob.data_ptr<float>() + prob.numel());
-  for (int i = 0; i < static_cast<int>(p.object_probability.size()); ++i)
-    if (p.object_probability[i] > options.object_threshold) p.object_indices.push_back(i);
+  if (!options.given_object_indices.empty()) {
+    for (int i : options.given_object_indices)
+      if (i < 0 || i >= target.size()) throw InvalidInput("predict: given object index out of range");
+    p.object_indices = options.given_object_indices;
+  } else {
+    for (int i = 0; i < static_cast<int>(p.object_probability.size()); ++i)
+      if (p.object_probability[i] > options.object_threshold) p.object_indices.push_back(i);
+  }
   if (static_cast<int>(p.object_indices.size()) > options.max_object_points) {
     std::mt19937 rng(options.seed);
     std::shuffle(p.object_indices.begin(), p.object_indices.end(), rng);

@@ -2,8 +2,10 @@ add_executable(gaml main.cpp cli.cpp commands.cpp plot.cpp cmd_version.cpp cmd_k
 target_link_libraries(gaml PRIVATE pcl_gaml_core pcl_gaml_io pcl_gaml_synth opencv_imgproc)
 if(TARGET pcl_gaml_learn)
   # The learned commands exist only in a build with LibTorch.
-  target_sources(gaml PRIVATE cmd_train.cpp)
-  target_link_libraries(gaml PRIVATE pcl_gaml_learn)
+  target_sources(gaml PRIVATE cmd_train.cpp cmd_register.cpp cmd_estimate.cpp cmd_eval.cpp cmd_demo.cpp
+                              cmd_bench.cpp eval_report.cpp pipeline_args.cpp)
+  target_link_libraries(gaml PRIVATE pcl_gaml_learn pcl_gaml_pipeline)
+  target_compile_definitions(gaml PRIVATE GAML_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(gaml PRIVATE GAML_WITH_LEARN=1)
 endif()
 target_compile_options(gaml PRIVATE ${GAML_WARNINGS})

@@ -7,5 +7,10 @@ namespace gaml_cli {
 int runVersion(const std::vector<std::string>& args);
 int runKeypoints(const std::vector<std::string>& args);
 int runTrain(const std::vector<std::string>& args);
+int runRegister(const std::vector<std::string>& args);
+int runEstimate(const std::vector<std::string>& args);
+int runEval(const std::vector<std::string>& args);
+int runDemo(const std::vector<std::string>& args);
+int runBench(const std::vector<std::string>& args);
 int runSynth(const std::vector<std::string>& args);
 }  // namespace gaml_cli

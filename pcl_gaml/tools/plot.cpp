@@ -56,4 +56,34 @@ void writeLinePlot(const std::string& path, const std::string& title, const std:
   pcl_gaml::io::writeImage(path, img);
 }
 
+void writeBarChart(const std::string& path, const std::string& title, const std::vector<std::string>& labels,
+                   const std::vector<double>& values) {
+  const int bar = 34, gap = 14, left = 50, top = 40, bottom = 110, plot_h = 300;
+  const int W = std::max(400, left + static_cast<int>(labels.size()) * (bar + gap) + 20), H = top + plot_h + bottom;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  const cv::Scalar axis(60, 60, 60), grid(225, 225, 225), fill(200, 120, 40);
+  for (int g = 0; g <= 4; ++g) {
+    const int y = top + plot_h - plot_h * g / 4;
+    cv::line(img, {left, y}, {W - 10, y}, grid, 1);
+    cv::putText(img, std::to_string(25 * g), {8, y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, axis, 1, cv::LINE_AA);
+  }
+  for (size_t i = 0; i < labels.size(); ++i) {
+    const int x = left + static_cast<int>(i) * (bar + gap) + gap / 2;
+    const double v = std::clamp(values[i], 0.0, 100.0);
+    const int h = static_cast<int>(plot_h * v / 100.0);
+    cv::rectangle(img, {x, top + plot_h - h}, {x + bar, top + plot_h}, fill, cv::FILLED);
+    char text[16];
+    std::snprintf(text, sizeof(text), "%.0f", values[i]);
+    cv::putText(img, text, {x + 4, top + plot_h - h - 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, axis, 1, cv::LINE_AA);
+    // Rotated label: draw on a strip, then rotate it into place.
+    cv::Mat strip(bar, bottom - 8, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::putText(strip, labels[i], {2, bar / 2 + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, axis, 1, cv::LINE_AA);
+    cv::Mat rotated;
+    cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+    rotated.copyTo(img(cv::Rect(x, top + plot_h + 6, rotated.cols, rotated.rows)));
+  }
+  cv::putText(img, title, {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.55, axis, 1, cv::LINE_AA);
+  pcl_gaml::io::writeImage(path, img);
+}
+
 }  // namespace gaml_cli

@@ -14,4 +14,8 @@ struct Series {
 void writeLinePlot(const std::string& path, const std::string& title, const std::string& x_label,
                    const std::vector<Series>& series);
 
+/// Writes a bar chart (values in percent, 0..100) with one labelled bar per entry.
+void writeBarChart(const std::string& path, const std::string& title, const std::vector<std::string>& labels,
+                   const std::vector<double>& values);
+
 }  // namespace gaml_cli

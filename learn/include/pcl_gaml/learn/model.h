@@ -17,6 +17,9 @@ struct PredictOptions {
   /// At most this many object points go to the keypoint decoder (random, seeded).
   int max_object_points = 400;
   unsigned seed = 0;
+  /// When non-empty, these seeds are the object points (ground-truth segmentation, as in
+  /// the paper's LineMOD protocol) and the segmentation head is only reported.
+  std::vector<int> given_object_indices;
 };
 
 /// Inference API. Typical use:

@@ -1,0 +1,90 @@
+#pragma once
+/// \file gaml_pose_estimation.h
+/// The whole GAML pipeline in the PCL idiom: context (or a saved object embedding) + target
+/// frame or organized cloud -> pose, confidence, segmented indices and voted keypoints.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pcl_gaml/annotated_view.h"
+#include "pcl_gaml/filters/rgbd_to_cloud.h"
+#include "pcl_gaml/learn/frame_seeds.h"
+#include "pcl_gaml/learn/model.h"
+#include "pcl_gaml/registration/keypoint_pose_estimator.h"
+
+namespace pcl_gaml {
+
+struct GamlPoseEstimationConfig {
+  learn::FrameSeedsConfig seeds;
+  learn::PredictOptions predict;
+  registration::KeypointPoseEstimatorConfig pose;
+  /// Fewer seeds segmented as the object than this: "object not found".
+  int min_object_points = 20;
+  /// Model points sampled for the dense Ceres stage (used when pose.refinement.dense).
+  int dense_model_points = 500;
+  /// Seed of seed sampling (and of the object-point subsample): same seed, same answer.
+  unsigned seed = 0;
+};
+
+/// Where one estimate's time went, milliseconds.
+struct StageTimes {
+  double cloud_and_seeds = 0, network = 0, voting_and_pose = 0, total = 0;
+};
+
+struct GamlPoseResult {
+  bool found = false;
+  std::string reason;  ///< why not found (empty when found)
+  Pose pose;           ///< object -> camera
+  double confidence = 0.0;
+  pcl::Indices object_indices;  ///< segmented seeds, indices into the organized cloud
+  std::array<Eigen::Vector3f, kNumKeypoints> voted_keypoints{};  ///< camera frame
+  registration::KeypointPoseResult details;
+  StageTimes times;
+};
+
+/// Usage:
+///
+///   auto model = std::make_shared<learn::GamlModel>(learn::GamlModel::load("gaml.model"));
+///   GamlPoseEstimation est(model);
+///   est.setContext(views, object);          // or est.setObjectEmbedding("mug.emb", &object)
+///   est.setInputFrame(frame);               // or est.setInputCloud(organized_cloud)
+///   GamlPoseResult r = est.estimate();      // r.found, r.pose, r.confidence
+class GamlPoseEstimation {
+ public:
+  using Ptr = std::shared_ptr<GamlPoseEstimation>;
+  explicit GamlPoseEstimation(std::shared_ptr<const learn::GamlModel> model,
+                              const GamlPoseEstimationConfig& config = {});
+
+  void setConfig(const GamlPoseEstimationConfig& config) { config_ = config; }
+  const GamlPoseEstimationConfig& config() const { return config_; }
+
+  /// Registers the object from annotated views (no fine-tuning): seeds, labels, CNP encoding.
+  /// Throws InvalidInput when no view shows the object.
+  void setContext(const std::vector<AnnotatedView>& views, const ObjectModel& object);
+  /// Uses a saved embedding; `object` (optional) enables the dense refinement stage.
+  void setObjectEmbedding(const learn::ObjectEmbedding& embedding, const ObjectModel* object = nullptr);
+  void setObjectEmbedding(const std::string& path, const ObjectModel* object = nullptr);
+  const learn::ObjectEmbedding& objectEmbedding() const { return embedding_; }
+
+  /// The target as an RGB-D frame...
+  void setInputFrame(const RgbdFrame& frame);
+  /// ...or as an organized cloud (e.g. from filters::RgbdToCloud); its colours are the image.
+  void setInputCloud(const filters::SeedCloud::ConstPtr& cloud);
+  /// Ground-truth segmentation (LineMOD protocol): object seeds are those inside `mask`.
+  void setSegmentationMask(const cv::Mat& mask) { gt_mask_ = mask; }
+
+  /// Runs the pipeline. "Not found" is an answer (found == false, reason set); bad input throws.
+  GamlPoseResult estimate();
+
+ private:
+  std::shared_ptr<const learn::GamlModel> model_;
+  GamlPoseEstimationConfig config_;
+  learn::ObjectEmbedding embedding_;
+  bool has_embedding_ = false;
+  std::vector<Eigen::Vector3f> model_points_;
+  filters::SeedCloud::ConstPtr cloud_;
+  cv::Mat image_;
+  cv::Mat gt_mask_;
+};
+
+}  // namespace pcl_gaml

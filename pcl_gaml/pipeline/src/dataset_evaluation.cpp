@@ -1,0 +1,107 @@
+#include "pcl_gaml/pipeline/dataset_evaluation.h"
+
+#include <chrono>
+#include <filesystem>
+#include <random>
+
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/eval/metrics.h"
+#include "pcl_gaml/io/image.h"
+#include "pcl_gaml/pipeline/overlay.h"
+
+namespace pcl_gaml {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+// Model vertices for ADD (BOP's definition), thinned by a fixed stride beyond 2000.
+std::vector<Eigen::Vector3f> metricPoints(const TriangleMesh& mesh) {
+  const size_t stride = std::max<size_t>(1, mesh.vertices.size() / 2000);
+  std::vector<Eigen::Vector3f> pts;
+  for (size_t i = 0; i < mesh.vertices.size(); i += stride) pts.push_back(mesh.vertices[i]);
+  return pts;
+}
+
+void accumulate(StageTimes& sum, const StageTimes& t) {
+  sum.cloud_and_seeds += t.cloud_and_seeds;
+  sum.network += t.network;
+  sum.voting_and_pose += t.voting_and_pose;
+  sum.total += t.total;
+}
+}  // namespace
+
+DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstimation& estimator,
+                                  const DatasetEvaluationConfig& config, const EvaluationProgress& progress) {
+  if (config.context_views < 1) throw InvalidInput("evaluation: need at least one context view");
+  std::vector<int> ids = config.object_ids.empty() ? dataset.objectIds() : config.object_ids;
+  const std::map<int, std::string> categories = dataset.categories();
+  DatasetEvaluation out;
+  StageTimes sum;
+  double register_ms = 0;
+  int registered = 0, done = 0;
+
+  // Plan first, so progress knows the total.
+  std::map<int, std::vector<io::ImageKey>> plan;
+  int total = 0;
+  for (int id : ids) {
+    std::vector<io::ImageKey> keys = dataset.imagesOf(id);
+    if (static_cast<int>(keys.size()) <= config.context_views) continue;
+    std::mt19937_64 rng(config.seed * 1000003ull + static_cast<uint64_t>(id));
+    for (size_t i = keys.size(); i > 1; --i) std::swap(keys[i - 1], keys[rng() % i]);
+    if (config.max_targets_per_object > 0)
+      keys.resize(std::min<size_t>(keys.size(), config.context_views + config.max_targets_per_object));
+    total += static_cast<int>(keys.size()) - config.context_views;
+    plan[id] = std::move(keys);
+  }
+  if (plan.empty()) throw InvalidInput("evaluation: no object has more than " + std::to_string(config.context_views) +
+                                       " images");
+
+  for (const auto& [id, keys] : plan) {
+    const ObjectModel model = dataset.loadModel(id);
+    std::vector<AnnotatedView> context;
+    for (int i = 0; i < config.context_views; ++i) context.push_back(dataset.loadView(keys[i], id));
+    const auto t0 = Clock::now();
+    estimator.setContext(context, model);
+    register_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    ++registered;
+    const eval::AddsEvaluator metric(metricPoints(model.mesh));
+    const auto cat = categories.count(id) ? categories.at(id) : model.category;
+    for (size_t i = config.context_views; i < keys.size(); ++i) {
+      const AnnotatedView target = dataset.loadView(keys[i], id);
+      estimator.setInputFrame(target.frame);
+      estimator.setSegmentationMask(config.gt_segmentation ? target.visible_mask : cv::Mat());
+      const GamlPoseResult r = estimator.estimate();
+      accumulate(sum, r.times);
+      eval::ImageResult ir;
+      ir.obj_id = id;
+      ir.category = cat;
+      ir.novel_category = config.novel_categories.count(cat) > 0;
+      ir.diameter = model.diameter;
+      ir.symmetric = model.symmetric;
+      ir.found = r.found;
+      if (r.found) {
+        ir.add = metric.computeAdd(r.pose, target.object_to_camera);
+        ir.adds = metric.compute(r.pose, target.object_to_camera);
+        out.bop.push_back({keys[i].scene_id, keys[i].im_id, id, r.confidence, r.pose, r.times.total / 1000.0});
+      }
+      out.summary.add(ir);
+      if (!config.overlay_dir.empty() && static_cast<int>(i) - config.context_views < config.overlays_per_object) {
+        const cv::Mat img = drawPoseOverlay(target.frame.rgb, target.frame.camera, model, r.found ? &r.pose : nullptr,
+                                            r.found ? &r.voted_keypoints : nullptr, &target.object_to_camera);
+        const std::string path = (std::filesystem::path(config.overlay_dir) /
+                                  ("obj_" + std::to_string(id) + "_im_" + std::to_string(keys[i].im_id) + ".png"))
+                                     .string();
+        io::writeImage(path, img);
+        out.overlays.push_back(path);
+      }
+      ++out.targets;
+      if (progress) progress(++done, total);
+    }
+  }
+  const double n = std::max(1, out.targets);
+  out.mean_times = {sum.cloud_and_seeds / n, sum.network / n, sum.voting_and_pose / n, sum.total / n};
+  out.mean_register_ms = register_ms / std::max(1, registered);
+  return out;
+}
+
+}  // namespace pcl_gaml

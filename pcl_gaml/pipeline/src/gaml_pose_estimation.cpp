@@ -1,0 +1,152 @@
+#include "pcl_gaml/pipeline/gaml_pose_estimation.h"
+
+#include <chrono>
+
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/keypoints.h"
+
+namespace pcl_gaml {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// The organized cloud's colours as a BGR image, so a cloud alone is a complete target.
+cv::Mat imageOf(const filters::SeedCloud& cloud) {
+  cv::Mat img(static_cast<int>(cloud.height), static_cast<int>(cloud.width), CV_8UC3);
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 0; u < img.cols; ++u) {
+      const auto& p = cloud.at(u, v);
+      img.at<cv::Vec3b>(v, u) = cv::Vec3b(p.b, p.g, p.r);
+    }
+  return img;
+}
+}  // namespace
+
+GamlPoseEstimation::GamlPoseEstimation(std::shared_ptr<const learn::GamlModel> model,
+                                       const GamlPoseEstimationConfig& config)
+    : model_(std::move(model)), config_(config) {
+  if (!model_) throw InvalidInput("GamlPoseEstimation: no model");
+}
+
+void GamlPoseEstimation::setContext(const std::vector<AnnotatedView>& views, const ObjectModel& object) {
+  if (views.empty()) throw InvalidInput("setContext: no context view of object " + std::to_string(object.id));
+  const learn::FrameSeeds seeder(config_.seeds);
+  std::vector<learn::LabeledFrame> context;
+  for (size_t i = 0; i < views.size(); ++i) {
+    if (views[i].visible_mask.empty() || cv::countNonZero(views[i].visible_mask) == 0)
+      throw InvalidInput("setContext: view " + std::to_string(i) + " (" + views[i].frame.source +
+                         ") has an empty visible mask");
+    context.push_back(seeder.computeLabeled(views[i], object.keypoints, config_.seed + static_cast<unsigned>(i)));
+  }
+  learn::ObjectEmbedding e = model_->encode(context, object.keypoints);
+  e.object_id = object.id;
+  e.diameter = object.diameter;
+  setObjectEmbedding(e, &object);
+}
+
+void GamlPoseEstimation::setObjectEmbedding(const learn::ObjectEmbedding& embedding, const ObjectModel* object) {
+  if (!(embedding.diameter > 0)) throw InvalidInput("object embedding has no diameter");
+  embedding_ = embedding;
+  has_embedding_ = true;
+  model_points_.clear();
+  if (object != nullptr && !object->mesh.faces.empty())
+    model_points_ = sampleSurface(object->mesh, config_.dense_model_points, config_.seed);
+}
+
+void GamlPoseEstimation::setObjectEmbedding(const std::string& path, const ObjectModel* object) {
+  setObjectEmbedding(learn::ObjectEmbedding::load(path), object);
+}
+
+void GamlPoseEstimation::setInputFrame(const RgbdFrame& frame) {
+  frame.validate();
+  filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
+  filters::RgbdToCloud to_cloud;
+  to_cloud.setInputFrame(frame);
+  to_cloud.compute(*cloud);
+  cloud_ = cloud;
+  image_ = frame.rgb;
+}
+
+void GamlPoseEstimation::setInputCloud(const filters::SeedCloud::ConstPtr& cloud) {
+  if (!cloud || cloud->empty()) throw InvalidInput("setInputCloud: empty cloud");
+  if (!cloud->isOrganized()) throw InvalidInput("setInputCloud: the cloud must be organized (one point per pixel)");
+  cloud_ = cloud;
+  image_ = imageOf(*cloud);
+}
+
+GamlPoseResult GamlPoseEstimation::estimate() {
+  if (!has_embedding_) throw InvalidInput("estimate: no object (call setContext or setObjectEmbedding)");
+  if (!cloud_) throw InvalidInput("estimate: no target (call setInputFrame or setInputCloud)");
+  const auto start = Clock::now();
+  GamlPoseResult r;
+
+  filters::SeedSampler sampler;
+  sampler.setInputCloud(cloud_);
+  sampler.setNumSeeds(config_.seeds.num_seeds);
+  sampler.setMethod(config_.seeds.method);
+  sampler.setSeed(config_.seed);
+  pcl::Indices seeds;
+  sampler.filter(seeds);
+  const learn::SeedInput input = learn::FrameSeeds(config_.seeds).fromCloud(*cloud_, seeds, image_);
+  r.times.cloud_and_seeds = msSince(start);
+
+  const auto net = Clock::now();
+  learn::PredictOptions opt = config_.predict;
+  opt.seed = config_.seed;
+  if (!gt_mask_.empty()) {
+    if (gt_mask_.cols != static_cast<int>(cloud_->width) || gt_mask_.rows != static_cast<int>(cloud_->height))
+      throw InvalidInput("segmentation mask size differs from the target");
+    for (int i = 0; i < input.size(); ++i)
+      if (gt_mask_.at<uchar>(input.pixels(i, 1), input.pixels(i, 0)) != 0) opt.given_object_indices.push_back(i);
+    if (opt.given_object_indices.empty()) opt.given_object_indices.push_back(-1);  // -> "not found" below
+  }
+  learn::Prediction p;
+  if (opt.given_object_indices != std::vector<int>{-1}) p = model_->predict(input, embedding_, opt);
+  r.times.network = msSince(net);
+  for (int i : p.object_indices) r.object_indices.push_back(seeds[i]);
+  if (static_cast<int>(p.object_indices.size()) < config_.min_object_points) {
+    r.reason = "segmentation found " + std::to_string(p.object_indices.size()) + " object seeds (need " +
+               std::to_string(config_.min_object_points) + ")";
+    r.times.total = msSince(start);
+    return r;
+  }
+
+  const auto pose_start = Clock::now();
+  registration::KeypointVotes votes;
+  votes.resize(static_cast<int>(p.object_indices.size()));
+  for (size_t j = 0; j < p.object_indices.size(); ++j) {
+    votes.points.row(j) = input.xyz.row(p.object_indices[j]);
+    votes.offsets.row(j) = p.offsets.row(j);
+  }
+  registration::KeypointPoseEstimator pose;
+  pose.setConfig(config_.pose);
+  pose.setCanonicalKeypoints(embedding_.keypoints);
+  pose.setDiameter(embedding_.diameter);
+  pose.setVotes(votes);
+  if (config_.pose.refinement.dense && !model_points_.empty()) {
+    registration::CeresPoseRefinement::Cloud::Ptr scene(new registration::CeresPoseRefinement::Cloud);
+    for (int i : r.object_indices) scene->push_back(pcl::PointXYZ((*cloud_)[i].x, (*cloud_)[i].y, (*cloud_)[i].z));
+    pose.setModelPoints(model_points_);
+    pose.setScene(scene);
+  }
+  try {
+    r.details = pose.estimate();
+  } catch (const InvalidInput& e) {
+    // Degenerate votes from a real frame (all on one line, collapsed) mean no object here.
+    r.reason = std::string("votes are degenerate: ") + e.what();
+    r.times.total = msSince(start);
+    return r;
+  }
+  r.times.voting_and_pose = msSince(pose_start);
+  r.found = r.details.found;
+  r.reason = r.details.reason;
+  r.pose = r.details.pose;
+  r.confidence = r.details.confidence;
+  for (int k = 0; k < kNumKeypoints && k < static_cast<int>(r.details.clustering.keypoints.size()); ++k)
+    r.voted_keypoints[k] = r.details.clustering.keypoints[k].position;
+  r.times.total = msSince(start);
+  return r;
+}
+
+}  // namespace pcl_gaml

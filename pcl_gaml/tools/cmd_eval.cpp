@@ -1,0 +1,57 @@
+// gaml eval: the few-shot protocol on a BOP split -> ADD / ADD-S tables, CSV, bar chart.
+#include <filesystem>
+#include <iostream>
+
+#include "cli.h"
+#include "commands.h"
+#include "eval_report.h"
+#include "pcl_gaml/io/dataset.h"
+#include "pcl_gaml/synth/categories.h"
+#include "pipeline_args.h"
+#include "progress.h"
+
+namespace gaml_cli {
+
+int runEval(const std::vector<std::string>& argv) {
+  Args args("eval",
+            "Few-shot evaluation: for each object of the split, register it from --context-views of its\n"
+            "images and estimate its pose in the others. Writes results.md, results.csv, results_bop.csv,\n"
+            "results.png and overlays/ under --out.");
+  args.required("data", "BOP dataset root (or Linemod_preprocessed root)")
+      .option("split", "test", "split folder")
+      .required("out", "output folder")
+      .option("objects", "", "comma list of object ids (default: all)")
+      .option("context-views", "8", "context views per object")
+      .option("max-targets", "0", "targets per object (0 = all the others)")
+      .option("novel-categories", "", "categories unseen in training (default: the pbr novel split)")
+      .option("overlays", "1", "overlay PNGs per object")
+      .flag("gt-seg", "use the ground-truth mask as segmentation (LineMOD protocol)");
+  declarePipelineArgs(args);
+  if (!args.parse(argv)) return kExitOk;
+
+  EvalRequest req;
+  req.config.context_views = args.integer("context-views");
+  req.config.max_targets_per_object = args.integer("max-targets");
+  req.config.gt_segmentation = args.on("gt-seg");
+  req.config.seed = static_cast<unsigned>(args.integer("seed"));
+  req.config.overlays_per_object = args.integer("overlays");
+  for (const auto& id : args.list("objects")) {
+    try {
+      req.config.object_ids.push_back(std::stoi(id));
+    } catch (const std::exception&) {
+      throw UsageError("gaml eval: --objects: '" + id + "' is not an object id");
+    }
+  }
+  std::vector<std::string> novel = args.list("novel-categories");
+  if (novel.empty()) novel = pcl_gaml::synth::categorySplit("pbr", true);
+  req.config.novel_categories = {novel.begin(), novel.end()};
+  req.out_dir = args.str("out");
+
+  auto estimator = makeEstimator(args);
+  const auto dataset = pcl_gaml::io::openDataset(args.str("data"), args.str("split"));
+  const EvalReport report = runEvaluation(*dataset, *estimator, req);
+  std::cout << report.markdown;
+  return kExitOk;
+}
+
+}  // namespace gaml_cli

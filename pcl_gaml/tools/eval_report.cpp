@@ -1,0 +1,45 @@
+#include "eval_report.h"
+
+#include <filesystem>
+#include <sstream>
+
+#include "pcl_gaml/io/atomic_file.h"
+#include "plot.h"
+#include "progress.h"
+
+namespace gaml_cli {
+
+EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::GamlPoseEstimation& estimator,
+                         EvalRequest req) {
+  namespace fs = std::filesystem;
+  const fs::path out(req.out_dir);
+  req.config.overlay_dir = (out / "overlays").string();
+  ProgressPrinter progress("eval", "targets");
+  EvalReport report;
+  report.evaluation = pcl_gaml::evaluateDataset(dataset, estimator, req.config,
+                                                [&](int done, int total) { progress(done, total); });
+  const auto& e = report.evaluation;
+  std::ostringstream md;
+  md << e.summary.markdown() << "\n";
+  char timing[256];
+  std::snprintf(timing, sizeof(timing),
+                "Per target frame: %.1f ms (cloud + seeds %.1f, network %.1f, voting + pose %.1f); "
+                "registration %.0f ms per object (%d views).\n",
+                e.mean_times.total, e.mean_times.cloud_and_seeds, e.mean_times.network, e.mean_times.voting_and_pose,
+                e.mean_register_ms, req.config.context_views);
+  md << timing;
+  report.markdown = md.str();
+  pcl_gaml::io::writeFileAtomically((out / "results.md").string(), report.markdown);
+  e.summary.writeCsv((out / "results.csv").string());
+  pcl_gaml::eval::writeBopResults((out / "results_bop.csv").string(), e.bop);
+  std::vector<std::string> labels;
+  std::vector<double> values;
+  for (const auto& g : e.summary.perCategory()) labels.push_back(g.name), values.push_back(g.add_s_01d);
+  for (const auto& g : e.summary.perSplit()) labels.push_back("[" + g.name + "]"), values.push_back(g.add_s_01d);
+  labels.push_back("[all]");
+  values.push_back(e.summary.overall().add_s_01d);
+  writeBarChart((out / "results.png").string(), "ADD(-S)-0.1d % per category", labels, values);
+  return report;
+}
+
+}  // namespace gaml_cli

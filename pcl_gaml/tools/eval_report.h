@@ -1,0 +1,24 @@
+#pragma once
+// The evaluation run and its files, shared by `gaml eval` and `gaml demo`.
+#include <string>
+
+#include "pcl_gaml/pipeline/dataset_evaluation.h"
+
+namespace gaml_cli {
+
+struct EvalRequest {
+  pcl_gaml::DatasetEvaluationConfig config;
+  std::string out_dir;
+};
+
+struct EvalReport {
+  pcl_gaml::DatasetEvaluation evaluation;
+  std::string markdown;  ///< tables + timing, as printed
+};
+
+/// Runs the evaluation with a progress bar and writes out_dir/{results.md, results.csv,
+/// results_bop.csv, results.png, overlays/}.
+EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::GamlPoseEstimation& estimator,
+                         EvalRequest request);
+
+}  // namespace gaml_cli

@@ -1,0 +1,39 @@
+#pragma once
+// Flags shared by the commands that run the pipeline (register, estimate, eval, demo, bench).
+#include <memory>
+#include <string>
+
+#include "cli.h"
+#include "pcl_gaml/learn/runtime.h"
+#include "pcl_gaml/pipeline/gaml_pose_estimation.h"
+
+namespace gaml_cli {
+
+/// The shipped model, found beside the binary's share/ (build tree or install prefix).
+std::string defaultModelPath();
+
+inline void declarePipelineArgs(Args& args) {
+  args.option("model", "", "model file (default: the shipped share/models/gaml_pbr_gnn.model)")
+      .option("seeds", "1024", "seed points per frame")
+      .option("k", "", "keypoint graph neighbours besides itself (default: the model's)")
+      .flag("no-refine", "skip the Ceres refinement (report the SVD pose)")
+      .flag("dense", "add the dense Ceres stage (model points against the segmented scene)")
+      .option("threads", "2", "LibTorch threads")
+      .option("seed", "0", "seed of seed sampling");
+}
+
+/// Loads the model (exit 1 with the file named when it is bad) and builds the estimator.
+inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& args) {
+  pcl_gaml::learn::configureRuntime(args.integer("threads"));
+  const std::string path = args.str("model").empty() ? defaultModelPath() : args.str("model");
+  auto model = std::make_shared<pcl_gaml::learn::GamlModel>(pcl_gaml::learn::GamlModel::load(path));
+  if (!args.str("k").empty()) model->setGraphNeighbours(args.integer("k"));
+  pcl_gaml::GamlPoseEstimationConfig c;
+  c.seeds.num_seeds = args.integer("seeds");
+  c.pose.refine = !args.on("no-refine");
+  c.pose.refinement.dense = args.on("dense");
+  c.seed = static_cast<unsigned>(args.integer("seed"));
+  return std::make_shared<pcl_gaml::GamlPoseEstimation>(model, c);
+}
+
+}  // namespace gaml_cli
