@@ -4,6 +4,7 @@
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/filters/seed_labeler.h"
+#include "pcl_gaml/learn/learned_feature.h"
 
 namespace pcl_gaml::learn {
 
@@ -49,7 +50,18 @@ SeedInput FrameSeeds::fromCloud(const filters::SeedCloud& organized, const pcl::
       if (found[j] != i) in.neighbours(i, col++) = found[j];
     for (; col < config_.neighbours; ++col) in.neighbours(i, col) = in.neighbours(i, col - 1);
   }
+  if (config_.fpfh_features) in.precomputed = fpfhColorFeatures(organized, seeds);
   return in;
+}
+
+cv::Mat FrameSeeds::imageOf(const filters::SeedCloud& cloud) {
+  cv::Mat img(static_cast<int>(cloud.height), static_cast<int>(cloud.width), CV_8UC3);
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 0; u < img.cols; ++u) {
+      const auto& p = cloud.at(u, v);
+      img.at<cv::Vec3b>(v, u) = cv::Vec3b(p.b, p.g, p.r);
+    }
+  return img;
 }
 
 SeedInput FrameSeeds::compute(const RgbdFrame& frame, unsigned seed, pcl::Indices* seeds_out,

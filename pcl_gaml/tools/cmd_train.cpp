@@ -79,7 +79,7 @@ int runTrain(const std::vector<std::string>& argv) {
       .option("val-split", "test", "split of --val-data")
       .required("out", "model file to write")
       .option("decoder", "gnn", "gnn (GAML) | mlp (Vanilla-ML)")
-      .option("backbone", "learned", "learned (CNN + edge convolutions)")
+      .option("backbone", "learned", "learned (CNN + edge convolutions) | fpfh (FPFH + colour + normal, a baseline)")
       .option("k", "8", "keypoint graph neighbours besides itself (gnn)")
       .option("iterations", "2000", "training iterations")
       .option("objects", "4", "objects per episode")
@@ -97,7 +97,8 @@ int runTrain(const std::vector<std::string>& argv) {
       .option("threads", "2", "LibTorch threads");
   if (!args.parse(argv)) return kExitOk;
   const std::string out = args.str("out"), ckpt = out + ".ckpt", log = out + ".csv", curve = out + ".png";
-  if (args.str("backbone") != "learned") throw UsageError("gaml train: --backbone: only 'learned' is available");
+  const std::string backbone = args.str("backbone");
+  if (backbone != "learned" && backbone != "fpfh") throw UsageError("gaml train: --backbone must be learned or fpfh");
   const std::string decoder = args.str("decoder");
   if (decoder != "gnn" && decoder != "mlp") throw UsageError("gaml train: --decoder must be gnn or mlp");
   const unsigned seed = static_cast<unsigned>(args.integer("seed"));
@@ -106,10 +107,12 @@ int runTrain(const std::vector<std::string>& argv) {
   ModelConfig mc;
   mc.meta.decoder = decoder == "gnn" ? KeypointDecoderType::kGnn : KeypointDecoderType::kMlp;
   mc.meta.graph_neighbours = args.integer("k");
-  mc.name = "gaml-" + decoder;
+  mc.name = "gaml-" + decoder + "-" + backbone;
+  if (backbone == "fpfh") mc.backbone.type = BackboneType::kPrecomputed;
   FrameSeedsConfig fc;
   fc.num_seeds = args.integer("seeds");
   fc.neighbours = mc.backbone.point_neighbours;
+  fc.fpfh_features = backbone == "fpfh";
   EpisodeConfig ec;
   ec.objects_per_episode = args.integer("objects");
   ec.images_per_object = args.integer("images");

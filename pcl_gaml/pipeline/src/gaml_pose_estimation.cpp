@@ -11,33 +11,45 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
-// The organized cloud's colours as a BGR image, so a cloud alone is a complete target.
-cv::Mat imageOf(const filters::SeedCloud& cloud) {
-  cv::Mat img(static_cast<int>(cloud.height), static_cast<int>(cloud.width), CV_8UC3);
-  for (int v = 0; v < img.rows; ++v)
-    for (int u = 0; u < img.cols; ++u) {
-      const auto& p = cloud.at(u, v);
-      img.at<cv::Vec3b>(v, u) = cv::Vec3b(p.b, p.g, p.r);
-    }
-  return img;
-}
 }  // namespace
 
 GamlPoseEstimation::GamlPoseEstimation(std::shared_ptr<const learn::GamlModel> model,
                                        const GamlPoseEstimationConfig& config)
     : model_(std::move(model)), config_(config) {
   if (!model_) throw InvalidInput("GamlPoseEstimation: no model");
+  setConfig(config);
+}
+
+void GamlPoseEstimation::setConfig(const GamlPoseEstimationConfig& config) {
+  config_ = config;
+  // The seeds must carry what the model's backbone eats.
+  config_.seeds.fpfh_features = model_->config().backbone.type == learn::BackboneType::kPrecomputed;
 }
 
 void GamlPoseEstimation::setContext(const std::vector<AnnotatedView>& views, const ObjectModel& object) {
-  if (views.empty()) throw InvalidInput("setContext: no context view of object " + std::to_string(object.id));
+  if (static_cast<int>(views.size()) < config_.min_context_views)
+    throw InvalidInput("setContext: " + std::to_string(views.size()) + " context view(s) of object " +
+                       std::to_string(object.id) + "; at least " + std::to_string(config_.min_context_views) +
+                       " are needed");
+  if (!(object.diameter > 0)) throw InvalidInput("setContext: object " + std::to_string(object.id) + " has no diameter");
   const learn::FrameSeeds seeder(config_.seeds);
   std::vector<learn::LabeledFrame> context;
   for (size_t i = 0; i < views.size(); ++i) {
+    const std::string which = "setContext: view " + std::to_string(i) + " (" + views[i].frame.source + ")";
     if (views[i].visible_mask.empty() || cv::countNonZero(views[i].visible_mask) == 0)
-      throw InvalidInput("setContext: view " + std::to_string(i) + " (" + views[i].frame.source +
-                         ") has an empty visible mask");
-    context.push_back(seeder.computeLabeled(views[i], object.keypoints, config_.seed + static_cast<unsigned>(i)));
+      throw InvalidInput(which + " has an empty visible mask");
+    learn::LabeledFrame f = seeder.computeLabeled(views[i], object.keypoints, config_.seed + static_cast<unsigned>(i));
+    int on = 0, far = 0;
+    for (int j = 0; j < f.input.size(); ++j) {
+      if (!f.targets.is_object[j]) continue;
+      ++on;
+      far += f.targets.offsets.block<1, 3>(j, 3 * kCenterKeypoint).norm() > 0.75 * object.diameter;
+    }
+    if (on == 0) throw InvalidInput(which + ": no seed fell on the visible mask");
+    if (far * 2 > on)
+      throw InvalidInput(which + ": the pose does not fit the view (" + std::to_string(far) + " of " +
+                         std::to_string(on) + " object seeds lie farther than 0.75 diameter from the posed centre)");
+    context.push_back(std::move(f));
   }
   learn::ObjectEmbedding e = model_->encode(context, object.keypoints);
   e.object_id = object.id;
@@ -72,7 +84,7 @@ void GamlPoseEstimation::setInputCloud(const filters::SeedCloud::ConstPtr& cloud
   if (!cloud || cloud->empty()) throw InvalidInput("setInputCloud: empty cloud");
   if (!cloud->isOrganized()) throw InvalidInput("setInputCloud: the cloud must be organized (one point per pixel)");
   cloud_ = cloud;
-  image_ = imageOf(*cloud);
+  image_ = learn::FrameSeeds::imageOf(*cloud);
 }
 
 GamlPoseResult GamlPoseEstimation::estimate() {

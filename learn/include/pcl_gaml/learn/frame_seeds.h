@@ -17,6 +17,9 @@ struct FrameSeedsConfig {
   /// Neighbours per seed stored in SeedInput::neighbours (itself first).
   int neighbours = 16;
   filters::SeedSampler::Method method = filters::SeedSampler::Method::kRandom;
+  /// Also fill SeedInput::precomputed with the 39 FPFH + colour + normal values (for a model
+  /// whose backbone is BackboneType::kPrecomputed).
+  bool fpfh_features = false;
 };
 
 /// Turns frames into SeedInput / LabeledFrame. Deterministic for a given `seed` argument.
@@ -38,6 +41,8 @@ class FrameSeeds {
   LabeledFrame computeLabeled(const AnnotatedView& view, const Keypoints& keypoints, unsigned seed) const;
   /// Backbone input from an organized cloud and its seeds (the PCL-pipeline entry point).
   SeedInput fromCloud(const filters::SeedCloud& organized, const pcl::Indices& seeds, const cv::Mat& image) const;
+  /// The colours of an organized cloud as a BGR image (NaN points keep their colour).
+  static cv::Mat imageOf(const filters::SeedCloud& organized);
 
  private:
   FrameSeedsConfig config_;

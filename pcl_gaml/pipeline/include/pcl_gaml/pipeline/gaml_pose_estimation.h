@@ -22,6 +22,8 @@ struct GamlPoseEstimationConfig {
   int min_object_points = 20;
   /// Model points sampled for the dense Ceres stage (used when pose.refinement.dense).
   int dense_model_points = 500;
+  /// Fewer context views than this is refused (the model was meta-trained on 2..8).
+  int min_context_views = 2;
   /// Seed of seed sampling (and of the object-point subsample): same seed, same answer.
   unsigned seed = 0;
 };
@@ -55,11 +57,14 @@ class GamlPoseEstimation {
   explicit GamlPoseEstimation(std::shared_ptr<const learn::GamlModel> model,
                               const GamlPoseEstimationConfig& config = {});
 
-  void setConfig(const GamlPoseEstimationConfig& config) { config_ = config; }
+  /// seeds.fpfh_features follows the model's backbone type whatever `config` says.
+  void setConfig(const GamlPoseEstimationConfig& config);
   const GamlPoseEstimationConfig& config() const { return config_; }
 
   /// Registers the object from annotated views (no fine-tuning): seeds, labels, CNP encoding.
-  /// Throws InvalidInput when no view shows the object.
+  /// Throws InvalidInput naming the view when there are too few views, a mask is empty, or
+  /// a pose does not fit its view (most object seeds farther than 0.75 diameter from the
+  /// posed centre: a wrong pose, mask or object).
   void setContext(const std::vector<AnnotatedView>& views, const ObjectModel& object);
   /// Uses a saved embedding; `object` (optional) enables the dense refinement stage.
   void setObjectEmbedding(const learn::ObjectEmbedding& embedding, const ObjectModel* object = nullptr);
