@@ -1,6 +1,6 @@
 include(GoogleTest)
 # One folder of suites per module; each folder's CMakeLists calls gaml_add_test().
-foreach(module core io eval filters registration synth learn pipeline examples)
+foreach(module core io eval filters registration synth learn pipeline cli examples)
   if(module MATCHES "^(learn|pipeline)$" AND NOT TARGET pcl_gaml_learn)
     continue()  # built without LibTorch (GAML_WITH_TORCH=OFF)
   endif()

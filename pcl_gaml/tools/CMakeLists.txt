@@ -1,5 +1,5 @@
 add_executable(gaml main.cpp cli.cpp commands.cpp plot.cpp cmd_version.cpp cmd_keypoints.cpp cmd_synth.cpp)
-target_link_libraries(gaml PRIVATE pcl_gaml_core pcl_gaml_io pcl_gaml_synth opencv_imgproc)
+target_link_libraries(gaml PRIVATE pcl_gaml_core pcl_gaml_io pcl_gaml_synth opencv_imgproc nlohmann_json::nlohmann_json)
 if(TARGET pcl_gaml_learn)
   # The learned commands exist only in a build with LibTorch.
   target_sources(gaml PRIVATE cmd_train.cpp cmd_register.cpp cmd_estimate.cpp cmd_eval.cpp cmd_demo.cpp

@@ -1,10 +1,66 @@
+// gaml keypoints: the 9 canonical keypoints of a mesh, or of every model of a BOP dataset
+// (written into models_info.json, other fields kept), so users' own objects get keypoint
+// files in one command.
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
 #include "cli.h"
 #include "commands.h"
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/io/atomic_file.h"
+#include "pcl_gaml/io/ply.h"
+#include "pcl_gaml/keypoints.h"
 
 namespace gaml_cli {
-int runKeypoints(const std::vector<std::string>& argv) {
-  Args args("keypoints", "Not yet available.");
-  if (!args.parse(argv)) return kExitOk;
-  return kExitError;
+
+namespace {
+nlohmann::json toJson(const pcl_gaml::Keypoints& kp, float scale) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& k : kp) a.push_back({k.x() * scale, k.y() * scale, k.z() * scale});
+  return a;
 }
+}  // namespace
+
+int runKeypoints(const std::vector<std::string>& argv) {
+  Args args("keypoints",
+            "Computes the 9 canonical keypoints (8 by farthest point sampling over area-weighted surface\n"
+            "samples, then the bounding-box centre). --mesh prints them as JSON in the mesh's units;\n"
+            "--models writes them into a BOP models folder's models_info.json (key \"keypoints\", mm).");
+  args.option("mesh", "", "a PLY mesh")
+      .option("models", "", "a BOP models/ folder (obj_XXXXXX.ply + models_info.json)")
+      .option("seed", "0", "sampling seed (same seed, same keypoints)");
+  if (!args.parse(argv)) return kExitOk;
+  const unsigned seed = static_cast<unsigned>(args.integer("seed"));
+  if (!args.str("mesh").empty()) {
+    const auto mesh = pcl_gaml::io::readPly(args.str("mesh"));
+    mesh.validate(args.str("mesh"));
+    std::cout << nlohmann::json({{"keypoints", toJson(pcl_gaml::computeKeypoints(mesh, seed), 1.f)}}).dump(2) << "\n";
+    return kExitOk;
+  }
+  if (args.str("models").empty()) throw UsageError("gaml keypoints: give --mesh or --models");
+  namespace fs = std::filesystem;
+  const fs::path dir(args.str("models"));
+  const std::string info_path = (dir / "models_info.json").string();
+  nlohmann::json info;
+  try {
+    info = nlohmann::json::parse(pcl_gaml::io::readFile(info_path));
+  } catch (const nlohmann::json::exception& e) {
+    throw pcl_gaml::FormatError(info_path, "json", e.what());
+  }
+  if (!info.is_object()) throw pcl_gaml::FormatError(info_path, "json", "expected an object keyed by obj_id");
+  for (auto& [id, entry] : info.items()) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "obj_%06d.ply", std::stoi(id));
+    // BOP models are in mm; keypoints are computed and stored in the file's units.
+    const auto mesh = pcl_gaml::io::readPly((dir / name).string());
+    mesh.validate((dir / name).string());
+    entry["keypoints"] = toJson(pcl_gaml::computeKeypoints(mesh, seed), 1.f);
+    std::cout << "object " << id << ": keypoints from " << mesh.vertices.size() << " vertices\n";
+  }
+  pcl_gaml::io::writeFileAtomically(info_path, info.dump(2));
+  std::cout << "wrote keypoints of " << info.size() << " models into " << info_path << "\n";
+  return kExitOk;
+}
+
 }  // namespace gaml_cli

@@ -1,0 +1,88 @@
+// The gaml tool as a user runs it: exit codes, messages naming the file, keypoint files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+
+#include "pcl_gaml/io/bop.h"
+#include "pcl_gaml/io/ply.h"
+#include "pcl_gaml/keypoints.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+struct CliRun {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+CliRun gaml(const std::string& args) {
+  const std::string cmd = std::string(GAML_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string tempDir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("gaml_cli_" + std::to_string(::getpid()) + "_" + name);
+  fs::create_directories(p);
+  return p.string();
+}
+}  // namespace
+
+TEST(Cli, HelpAndUsageErrors) {
+  EXPECT_EQ(gaml("--help").code, 0);
+  EXPECT_EQ(gaml("").code, 2);
+  const CliRun unknown = gaml("frobnicate");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.output.find("unknown command 'frobnicate'"), std::string::npos);
+  const CliRun flag = gaml("eval --data x --out y --bogus 1");
+  EXPECT_EQ(flag.code, 2);
+  EXPECT_NE(flag.output.find("unknown option --bogus"), std::string::npos) << flag.output;
+  const CliRun missing = gaml("eval --out y");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.output.find("--data is required"), std::string::npos) << missing.output;
+  for (const char* cmd : {"synth", "train", "register", "estimate", "eval", "demo", "bench", "keypoints"})
+    EXPECT_EQ(gaml(std::string(cmd) + " --help").code, 0) << cmd;
+}
+
+TEST(Cli, BadFilesExitOneAndNameTheFile) {
+  const std::string dir = tempDir("bad");
+  const CliRun no_model = gaml("eval --data " + dir + " --out " + dir + "/o --model " + dir + "/none.model");
+  EXPECT_EQ(no_model.code, 1);
+  EXPECT_NE(no_model.output.find(dir + "/none.model"), std::string::npos) << no_model.output;
+  std::FILE* f = std::fopen((dir + "/corrupt.model").c_str(), "w");
+  std::fputs("PCLGAML\ngarbage", f);
+  std::fclose(f);
+  const CliRun corrupt = gaml("eval --data " + dir + " --out " + dir + "/o --model " + dir + "/corrupt.model");
+  EXPECT_EQ(corrupt.code, 1);
+  EXPECT_NE(corrupt.output.find("corrupt.model"), std::string::npos) << corrupt.output;
+  const CliRun mesh = gaml("keypoints --mesh " + dir + "/missing.ply");
+  EXPECT_EQ(mesh.code, 1);
+  EXPECT_NE(mesh.output.find("missing.ply: file not found"), std::string::npos) << mesh.output;
+}
+
+TEST(Cli, KeypointsAreWrittenIntoModelsInfoAndReloaded) {
+  const std::string dir = tempDir("kp");
+  ASSERT_EQ(gaml("synth --preset toy --categories mug,laptop --objects-per-category 1 --images-per-object 1 --out " +
+                 dir + " --split test --seed 4").code, 0);
+  const CliRun r = gaml("keypoints --models " + dir + "/models --seed 3");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const pcl_gaml::io::BopDataset data(dir, "test");
+  for (int id : data.objectIds()) {
+    const pcl_gaml::ObjectModel m = data.loadModel(id);  // metres, keypoints from the file
+    char name[64];
+    std::snprintf(name, sizeof(name), "/models/obj_%06d.ply", id);
+    pcl_gaml::TriangleMesh mesh = pcl_gaml::io::readPly(dir + name);
+    mesh.scale(0.001f);
+    const pcl_gaml::Keypoints expected = pcl_gaml::computeKeypoints(mesh, 3);
+    for (int k = 0; k < pcl_gaml::kNumKeypoints; ++k)
+      EXPECT_LT((m.keypoints[k] - expected[k]).norm(), 1e-4f) << "object " << id << " keypoint " << k;
+  }
+}
