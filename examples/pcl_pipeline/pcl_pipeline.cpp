@@ -1,0 +1,183 @@
+// pcl_pipeline: GAML as one stage of an ordinary PCL pipeline.
+//
+// usage: pcl_pipeline --data BOP_ROOT --object N --image IM [--scene S] [--split test]
+//                     (--embedding OBJ.emb | --views 8 [--context-split SPLIT]) [--gt-seg] [--model M]
+//
+// RGB-D frame -> pcl_gaml::filters::RgbdToCloud (organized cloud) -> GamlPoseEstimation (pose)
+// -> the object's scene points -> pcl::VoxelGrid -> pcl::StatisticalOutlierRemoval
+// -> pcl::IterativeClosestPoint against the mesh posed by GAML -> refined pose.
+// Both poses are printed, with their errors when the image has ground truth.
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <set>
+
+#include <opencv2/imgproc.hpp>
+#include <pcl/common/transforms.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/registration/icp.h>
+
+#include "example_common.h"
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/eval/metrics.h"
+#include "pcl_gaml/filters/rgbd_to_cloud.h"
+#include "pcl_gaml/keypoints.h"
+
+namespace {
+using namespace gaml_examples;
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+constexpr double kDegrees = 180.0 / 3.14159265358979323846;
+
+// The segmented seeds are sparse (about one pixel in fifty), too few for ICP: take every
+// finite pixel inside their image-space convex hull and within their depth range.
+Cloud::Ptr objectRegion(const pcl_gaml::filters::SeedCloud& cloud, const pcl::Indices& seeds, double diameter) {
+  std::vector<cv::Point> pixels;
+  float z_min = std::numeric_limits<float>::max(), z_max = 0;
+  for (int i : seeds) {
+    pixels.push_back(pcl_gaml::filters::indexToPixel(i, static_cast<int>(cloud.width)));
+    z_min = std::min(z_min, cloud[i].z);
+    z_max = std::max(z_max, cloud[i].z);
+  }
+  std::vector<cv::Point> hull;
+  cv::convexHull(pixels, hull);
+  cv::Mat mask = cv::Mat::zeros(static_cast<int>(cloud.height), static_cast<int>(cloud.width), CV_8UC1);
+  cv::fillConvexPoly(mask, hull, cv::Scalar(255));
+  const float margin = static_cast<float>(0.1 * diameter);
+  Cloud::Ptr out(new Cloud);
+  for (int v = 0; v < mask.rows; ++v)
+    for (int u = 0; u < mask.cols; ++u) {
+      const auto& p = cloud.at(u, v);
+      if (mask.at<uchar>(v, u) && pcl::isFinite(p) && p.z >= z_min - margin && p.z <= z_max + margin)
+        out->push_back(pcl::PointXYZ(p.x, p.y, p.z));
+    }
+  return out;
+}
+
+void printPose(const std::string& label, const pcl_gaml::Pose& pose, const pcl_gaml::ObjectModel& model,
+               const pcl_gaml::Pose* gt) {
+  const Eigen::AngleAxisd aa(pose.R);
+  std::cout << label << ": t (mm) = " << (1000.0 * pose.t).transpose() << ", rotation " << aa.angle() * kDegrees
+            << " deg about " << aa.axis().transpose() << "\n";
+  if (!gt) return;
+  const auto pts = metricPoints(model.mesh);
+  std::cout << "  vs ground truth: " << pcl_gaml::Pose::rotationError(pose, *gt) * kDegrees << " deg, "
+            << 1000 * pcl_gaml::Pose::translationError(pose, *gt) << " mm, "
+            << (model.symmetric ? "ADD-S " : "ADD ")
+            << 1000 * (model.symmetric ? pcl_gaml::eval::adds(pts, pose, *gt) : pcl_gaml::eval::add(pts, pose, *gt))
+            << " mm (diameter " << 1000 * model.diameter << " mm)\n";
+}
+
+int run(int argc, char** argv) {
+  Flags flags("pcl_pipeline",
+              "usage: pcl_pipeline --data BOP_ROOT --object N --image IM (--embedding E | --views N) [options]\n"
+              "GAML pose, then VoxelGrid + StatisticalOutlierRemoval + ICP refinement, on one image.");
+  flags.option("data", "", "BOP (or Linemod_preprocessed) root (required)")
+      .option("split", "test", "split of the image")
+      .option("object", "", "object id (required)")
+      .option("image", "", "im_id (required)")
+      .option("scene", "-1", "scene_id (-1 = the first scene with that im_id)")
+      .option("embedding", "", "object embedding file (from `gaml register`)")
+      .option("views", "8", "without --embedding: context views of the object")
+      .option("context-split", "", "split of the context views (default: --split, target excluded)")
+      .flag("gt-seg", "segment with the ground-truth mask")
+      .option("model", "", "model file (default: share/models/gaml_pbr_gnn.model)");
+  if (!flags.parse(argc, argv)) return kExitOk;
+  for (const char* required : {"data", "object", "image"})
+    if (flags.str(required).empty()) throw UsageError(std::string("--") + required + " is required (see --help)");
+  if (!std::filesystem::is_directory(flags.str("data")))
+    throw pcl_gaml::IoError(flags.str("data"), "no such dataset folder");
+  const int obj = flags.integer("object"), im = flags.integer("image"), scene = flags.integer("scene");
+
+  const auto dataset = pcl_gaml::io::openDataset(flags.str("data"), flags.str("split"));
+  requireObject(*dataset, obj, flags.str("data"));
+  const pcl_gaml::ObjectModel model = dataset->loadModel(obj);
+  pcl_gaml::io::ImageKey key{-1, -1};
+  for (const auto& k : dataset->images())
+    if (k.im_id == im && (scene < 0 || k.scene_id == scene)) {
+      key = k;
+      break;
+    }
+  if (key.scene_id < 0)
+    throw pcl_gaml::InvalidInput(flags.str("data") + " split '" + flags.str("split") + "': no image " +
+                                 std::to_string(im) + (scene >= 0 ? " in scene " + std::to_string(scene) : ""));
+  std::optional<pcl_gaml::io::GtInstance> gt;
+  for (const auto& g : dataset->groundTruth(key))
+    if (g.obj_id == obj) gt = g;
+
+  auto estimator = makeEstimator(flags.str("model"));
+  if (!flags.str("embedding").empty()) {
+    estimator->setObjectEmbedding(flags.str("embedding"), &model);
+  } else {
+    const std::string ctx_split = flags.str("context-split").empty() ? flags.str("split") : flags.str("context-split");
+    const auto ctx = ctx_split == flags.str("split") ? dataset : pcl_gaml::io::openDataset(flags.str("data"), ctx_split);
+    std::set<pcl_gaml::io::ImageKey> exclude;
+    if (ctx == dataset) exclude.insert(key);
+    estimator->setContext(contextViews(*ctx, obj, flags.integer("views"), exclude), model);
+  }
+
+  // 1. RGB-D -> organized cloud with normals (one point per pixel).
+  const pcl_gaml::RgbdFrame frame = dataset->loadFrame(key);
+  pcl_gaml::filters::SeedCloud::Ptr cloud(new pcl_gaml::filters::SeedCloud);
+  pcl_gaml::filters::RgbdToCloud to_cloud;
+  to_cloud.setInputFrame(frame);
+  to_cloud.compute(*cloud);
+  std::cout << "organized cloud " << cloud->width << " x " << cloud->height << ", "
+            << pcl_gaml::filters::countFinitePoints(*cloud) << " finite points\n";
+
+  // 2. GAML: segmentation, keypoint votes, pose.
+  estimator->setInputCloud(cloud);
+  if (flags.on("gt-seg")) {
+    if (!gt) throw pcl_gaml::InvalidInput("--gt-seg: image " + std::to_string(im) + " has no ground truth of object " +
+                                          std::to_string(obj));
+    estimator->setSegmentationMask(dataset->loadVisibleMask(key, gt->gt_index));
+  }
+  const pcl_gaml::GamlPoseResult r = estimator->estimate();
+  if (!r.found) throw pcl_gaml::NotFound("object " + std::to_string(obj) + " in image " + std::to_string(im) + ": " + r.reason);
+  const pcl_gaml::Pose* gt_pose = gt ? &gt->object_to_camera : nullptr;
+  std::cout << "GAML: " << r.object_indices.size() << " object seeds, confidence " << r.confidence << "\n";
+  printPose("GAML pose", r.pose, model, gt_pose);
+
+  // 3. Stock PCL on the object's scene points: downsample, drop outliers.
+  Cloud::Ptr region = objectRegion(*cloud, r.object_indices, model.diameter);
+  Cloud::Ptr voxels(new Cloud), scene_points(new Cloud);
+  pcl::VoxelGrid<pcl::PointXYZ> grid;
+  const float leaf = static_cast<float>(model.diameter / 40.0);
+  grid.setLeafSize(leaf, leaf, leaf);
+  grid.setInputCloud(region);
+  grid.filter(*voxels);
+  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> outliers;
+  outliers.setMeanK(20);
+  outliers.setStddevMulThresh(1.0);
+  outliers.setInputCloud(voxels);
+  outliers.filter(*scene_points);
+  std::cout << "scene points: " << region->size() << " in the object region, " << voxels->size() << " after VoxelGrid, "
+            << scene_points->size() << " after StatisticalOutlierRemoval\n";
+  if (scene_points->size() < 10) throw pcl_gaml::NotFound("too few scene points left for ICP");
+
+  // 4. ICP. The scene is partial and the model whole, so align scene -> posed model: every
+  // scene point has a true partner on the model, not the other way round.
+  Cloud::Ptr posed_model(new Cloud);
+  for (const auto& p : pcl_gaml::sampleSurface(model.mesh, 3000, 0)) posed_model->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  pcl::transformPointCloud(*posed_model, *posed_model, r.pose.matrix4f());
+  // Double precision: the pose is accumulated in double anyway (and GCC 12 reports a false
+  // -Warray-bounds inside Eigen's float Umeyama).
+  pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ, double> icp;
+  icp.setInputSource(scene_points);
+  icp.setInputTarget(posed_model);
+  icp.setMaxCorrespondenceDistance(0.1 * model.diameter);
+  icp.setMaximumIterations(50);
+  Cloud aligned;
+  icp.align(aligned);
+  const pcl_gaml::Pose scene_to_model = pcl_gaml::Pose::fromMatrix(icp.getFinalTransformation());
+  const pcl_gaml::Pose refined = scene_to_model.inverse() * r.pose;
+  std::cout << "ICP: " << (icp.hasConverged() ? "converged" : "did not converge") << ", fitness "
+            << icp.getFitnessScore() << " m^2\n";
+  printPose("GAML + ICP pose", refined, model, gt_pose);
+  return kExitOk;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  return runMain("pcl_pipeline", [&] { return run(argc, argv); });
+}
