@@ -31,22 +31,23 @@ torch::Tensor GamlModel::Impl::features(const std::vector<const SeedInput*>& fra
 
 torch::Tensor GamlModel::Impl::encodeContext(const std::vector<LabeledFrame>& context) {
   if (context.empty()) throw InvalidInput("encode: no context view");
-  std::vector<const SeedInput*> inputs;
-  std::vector<torch::Tensor> offsets, seg;
+  // One view at a time, then the max over views: max aggregation makes this exact, and it
+  // keeps the P x 9 x 128 encoder activations of many views out of fresh (page-faulting)
+  // mmap'd memory: 8 views at once took 3.7 s, one by one 0.3 s.
+  std::vector<torch::Tensor> latents;
   int object_points = 0;
   for (size_t i = 0; i < context.size(); ++i) {
     const LabeledFrame& f = context[i];
     const auto n = f.input.size();
     if (f.targets.offsets.rows() != n || f.targets.offsets.cols() != 27 || static_cast<int>(f.targets.is_object.size()) != n)
       throw InvalidInput("encode: context view " + std::to_string(i) + ": labels must be N x 27 offsets and N flags");
-    inputs.push_back(&f.input);
-    offsets.push_back(toTensor(f.targets.offsets).reshape({n, 9, 3}) * config.meta.geometry_scale);
-    std::vector<float> s(f.targets.is_object.begin(), f.targets.is_object.end());
+    const torch::Tensor offsets = toTensor(f.targets.offsets).reshape({n, 9, 3}) * config.meta.geometry_scale;
+    const torch::Tensor seg = torch::tensor(std::vector<float>(f.targets.is_object.begin(), f.targets.is_object.end()));
     object_points += static_cast<int>(std::count(f.targets.is_object.begin(), f.targets.is_object.end(), 1));
-    seg.push_back(torch::tensor(s));
+    latents.push_back(meta->encode(features({&f.input}), offsets, seg));
   }
   if (object_points == 0) throw InvalidInput("encode: no context view has a seed on the object");
-  return meta->encode(features(inputs), torch::cat(offsets, 0), torch::cat(seg, 0));
+  return std::get<0>(torch::stack(latents, 0).max(0));
 }
 
 torch::Tensor GamlModel::Impl::keypointTensor(const Keypoints& kp) const {

@@ -3,9 +3,14 @@
 
 #include <numeric>
 
+#include "pcl_gaml/learn/runtime.h"
 #include "synthetic_frames.h"
 
 using namespace gaml_test;
+
+// Every suite here runs with the library's allocator settings and 1 thread: ctest runs suites
+// in parallel, and OpenMP teams of 2 on a busy 2-core machine stall (180 s instead of 9).
+static const bool kRuntimeConfigured = (pcl_gaml::learn::configureRuntime(1), true);
 
 namespace {
 

@@ -33,7 +33,7 @@ learn::ModelConfig smallModel() {
 class PoseEstimation : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    learn::configureRuntime(2);
+    learn::configureRuntime(1);  // ctest runs suites in parallel: one thread each
     root_ = (fs::temp_directory_path() / ("gaml_pipeline_" + std::to_string(::getpid()))).string();
     synth::DatasetConfig dc;
     dc.out = root_;
