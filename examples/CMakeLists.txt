@@ -2,8 +2,8 @@
 #   linemod_fewshot - the paper's few-shot LineMOD protocol (novel objects 13, 14, 15)
 #   pcl_pipeline    - GAML between stock PCL stages: RgbdToCloud -> GAML -> VoxelGrid/SOR -> ICP
 #   batch_clouds    - a folder of organized PCDs -> BOP results CSV
-# The logic of linemod_fewshot and batch_clouds lives in small libraries so that
-# tests/examples can run it on generated datasets of the same layout.
+# The logic of linemod_fewshot, batch_clouds and pcl_pipeline's ICP stage lives in small
+# libraries so that tests/examples can run it on generated datasets of the same layout.
 if(NOT TARGET pcl_gaml_pipeline)
   message(STATUS "examples: skipped (they need the learned pipeline, GAML_WITH_TORCH=ON)")
   return()
@@ -27,12 +27,17 @@ target_link_libraries(gaml_example_batch PUBLIC gaml_example_common pcl_gaml_eva
                                          PRIVATE pcl_io pcl_features)
 target_compile_options(gaml_example_batch PRIVATE ${GAML_WARNINGS})
 
+add_library(gaml_example_icp STATIC pcl_pipeline/icp_refinement.cpp)
+target_include_directories(gaml_example_icp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pcl_pipeline)
+target_link_libraries(gaml_example_icp PUBLIC pcl_gaml_filters pcl_gaml_core
+                                       PRIVATE pcl_filters pcl_registration opencv_imgproc)
+target_compile_options(gaml_example_icp PRIVATE ${GAML_WARNINGS})
+
 add_executable(linemod_fewshot linemod_fewshot/main.cpp)
 target_link_libraries(linemod_fewshot PRIVATE gaml_example_linemod)
 
 add_executable(pcl_pipeline pcl_pipeline/pcl_pipeline.cpp)
-target_link_libraries(pcl_pipeline PRIVATE gaml_example_common pcl_gaml_filters pcl_gaml_eval
-                                           pcl_filters pcl_registration opencv_imgproc)
+target_link_libraries(pcl_pipeline PRIVATE gaml_example_common gaml_example_icp pcl_gaml_eval)
 
 add_executable(batch_clouds batch_clouds/main.cpp)
 target_link_libraries(batch_clouds PRIVATE gaml_example_batch)

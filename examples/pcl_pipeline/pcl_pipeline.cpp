@@ -12,47 +12,16 @@
 #include <optional>
 #include <set>
 
-#include <opencv2/imgproc.hpp>
-#include <pcl/common/transforms.h>
-#include <pcl/filters/statistical_outlier_removal.h>
-#include <pcl/filters/voxel_grid.h>
-#include <pcl/registration/icp.h>
 
 #include "example_common.h"
+#include "icp_refinement.h"
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/eval/metrics.h"
 #include "pcl_gaml/filters/rgbd_to_cloud.h"
-#include "pcl_gaml/keypoints.h"
 
 namespace {
 using namespace gaml_examples;
-using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 constexpr double kDegrees = 180.0 / 3.14159265358979323846;
-
-// The segmented seeds are sparse (about one pixel in fifty), too few for ICP: take every
-// finite pixel inside their image-space convex hull and within their depth range.
-Cloud::Ptr objectRegion(const pcl_gaml::filters::SeedCloud& cloud, const pcl::Indices& seeds, double diameter) {
-  std::vector<cv::Point> pixels;
-  float z_min = std::numeric_limits<float>::max(), z_max = 0;
-  for (int i : seeds) {
-    pixels.push_back(pcl_gaml::filters::indexToPixel(i, static_cast<int>(cloud.width)));
-    z_min = std::min(z_min, cloud[i].z);
-    z_max = std::max(z_max, cloud[i].z);
-  }
-  std::vector<cv::Point> hull;
-  cv::convexHull(pixels, hull);
-  cv::Mat mask = cv::Mat::zeros(static_cast<int>(cloud.height), static_cast<int>(cloud.width), CV_8UC1);
-  cv::fillConvexPoly(mask, hull, cv::Scalar(255));
-  const float margin = static_cast<float>(0.1 * diameter);
-  Cloud::Ptr out(new Cloud);
-  for (int v = 0; v < mask.rows; ++v)
-    for (int u = 0; u < mask.cols; ++u) {
-      const auto& p = cloud.at(u, v);
-      if (mask.at<uchar>(v, u) && pcl::isFinite(p) && p.z >= z_min - margin && p.z <= z_max + margin)
-        out->push_back(pcl::PointXYZ(p.x, p.y, p.z));
-    }
-  return out;
-}
 
 void printPose(const std::string& label, const pcl_gaml::Pose& pose, const pcl_gaml::ObjectModel& model,
                const pcl_gaml::Pose* gt) {
@@ -138,42 +107,12 @@ int run(int argc, char** argv) {
   std::cout << "GAML: " << r.object_indices.size() << " object seeds, confidence " << r.confidence << "\n";
   printPose("GAML pose", r.pose, model, gt_pose);
 
-  // 3. Stock PCL on the object's scene points: downsample, drop outliers.
-  Cloud::Ptr region = objectRegion(*cloud, r.object_indices, model.diameter);
-  Cloud::Ptr voxels(new Cloud), scene_points(new Cloud);
-  pcl::VoxelGrid<pcl::PointXYZ> grid;
-  const float leaf = static_cast<float>(model.diameter / 40.0);
-  grid.setLeafSize(leaf, leaf, leaf);
-  grid.setInputCloud(region);
-  grid.filter(*voxels);
-  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> outliers;
-  outliers.setMeanK(20);
-  outliers.setStddevMulThresh(1.0);
-  outliers.setInputCloud(voxels);
-  outliers.filter(*scene_points);
-  std::cout << "scene points: " << region->size() << " in the object region, " << voxels->size() << " after VoxelGrid, "
-            << scene_points->size() << " after StatisticalOutlierRemoval\n";
-  if (scene_points->size() < 10) throw pcl_gaml::NotFound("too few scene points left for ICP");
-
-  // 4. ICP. The scene is partial and the model whole, so align scene -> posed model: every
-  // scene point has a true partner on the model, not the other way round.
-  Cloud::Ptr posed_model(new Cloud);
-  for (const auto& p : pcl_gaml::sampleSurface(model.mesh, 3000, 0)) posed_model->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-  pcl::transformPointCloud(*posed_model, *posed_model, r.pose.matrix4f());
-  // Double precision: the pose is accumulated in double anyway (and GCC 12 reports a false
-  // -Warray-bounds inside Eigen's float Umeyama).
-  pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ, double> icp;
-  icp.setInputSource(scene_points);
-  icp.setInputTarget(posed_model);
-  icp.setMaxCorrespondenceDistance(0.1 * model.diameter);
-  icp.setMaximumIterations(50);
-  Cloud aligned;
-  icp.align(aligned);
-  const pcl_gaml::Pose scene_to_model = pcl_gaml::Pose::fromMatrix(icp.getFinalTransformation());
-  const pcl_gaml::Pose refined = scene_to_model.inverse() * r.pose;
-  std::cout << "ICP: " << (icp.hasConverged() ? "converged" : "did not converge") << ", fitness "
-            << icp.getFitnessScore() << " m^2\n";
-  printPose("GAML + ICP pose", refined, model, gt_pose);
+  // 3. Stock PCL on the object's scene points: VoxelGrid, StatisticalOutlierRemoval, ICP.
+  const IcpRefinementResult icp = refineWithIcp(*cloud, r.object_indices, model, r.pose);
+  std::cout << "scene points: " << icp.region_points << " in the object region, " << icp.voxel_points
+            << " after VoxelGrid, " << icp.scene_points << " after StatisticalOutlierRemoval\n"
+            << "ICP: " << (icp.converged ? "converged" : "did not converge") << ", fitness " << icp.fitness << " m^2\n";
+  printPose("GAML + ICP pose", icp.pose, model, gt_pose);
   return kExitOk;
 }
 }  // namespace

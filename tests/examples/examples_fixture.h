@@ -19,12 +19,22 @@ struct ExampleData {
   int images_per_object = 5;
 };
 
+/// Removes the scratch folder when the test process exits.
+struct ScratchCleanup {
+  std::string dir;
+  ~ScratchCleanup() {
+    std::error_code ignored;
+    fs::remove_all(dir, ignored);
+  }
+};
+
 /// Generates the data once per process (2 objects: 1 mug, 2 laptop).
 inline const ExampleData& exampleData() {
   static const ExampleData data = [] {
     ExampleData d;
     d.tmp = (fs::temp_directory_path() / ("gaml_examples_test_" + std::to_string(::getpid()))).string();
     fs::remove_all(d.tmp);
+    static ScratchCleanup cleanup{d.tmp};
     d.root = d.tmp + "/lm";
     pcl_gaml::synth::DatasetConfig c;
     c.out = d.root;
