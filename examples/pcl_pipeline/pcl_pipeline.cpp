@@ -45,7 +45,7 @@ int run(int argc, char** argv) {
       .option("split", "test", "split of the image")
       .option("object", "", "object id (required)")
       .option("image", "", "im_id (required)")
-      .option("scene", "-1", "scene_id (-1 = the first scene with that im_id)")
+      .option("scene", "-1", "scene_id (-1 = the first showing the object with that im_id)")
       .option("embedding", "", "object embedding file (from `gaml register`)")
       .option("views", "8", "without --embedding: context views of the object")
       .option("context-split", "", "split of the context views (default: --split, target excluded)")
@@ -61,12 +61,11 @@ int run(int argc, char** argv) {
   const auto dataset = pcl_gaml::io::openDataset(flags.str("data"), flags.str("split"));
   requireObject(*dataset, obj, flags.str("data"));
   const pcl_gaml::ObjectModel model = dataset->loadModel(obj);
+  // Without --scene, prefer a scene where the object is annotated (BOP lm: scene = object).
   pcl_gaml::io::ImageKey key{-1, -1};
-  for (const auto& k : dataset->images())
-    if (k.im_id == im && (scene < 0 || k.scene_id == scene)) {
-      key = k;
-      break;
-    }
+  for (const auto& keys : {dataset->imagesOf(obj), dataset->images()})
+    for (const auto& k : keys)
+      if (key.scene_id < 0 && k.im_id == im && (scene < 0 || k.scene_id == scene)) key = k;
   if (key.scene_id < 0)
     throw pcl_gaml::InvalidInput(flags.str("data") + " split '" + flags.str("split") + "': no image " +
                                  std::to_string(im) + (scene >= 0 ? " in scene " + std::to_string(scene) : ""));

@@ -51,6 +51,11 @@ expect 2 "--object is required" "$PIPELINE" --data "$D" --image 0
 expect 0 "wrote 3 organized PCD files" "$BATCH" --make-demo-folder "$WORK/clouds" --data "$D" --max-images 3
 expect 0 "3 files: " "$BATCH" --input "$WORK/clouds" --data "$D" --object 1 --views 2 --model "$M" --out "$WORK/r.csv"
 head -1 "$WORK/r.csv" | grep -q "^scene_id,im_id,obj_id,score,R,t,time" || { echo "FAIL: CSV header"; failures=$((failures + 1)); }
+"$GAML" register --data "$D" --object 2 --views 2 --out "$WORK/o2.emb" --model "$M" >/dev/null || exit 1
+expect 0 "3 files: " "$BATCH" --input "$WORK/clouds" --embedding "$WORK/o2.emb" --model "$M" --out "$WORK/r2.csv"
+rows=$(($(wc -l <"$WORK/r2.csv") - 1))
+grep -q "3 files: $rows found" "$WORK/out.txt" || { echo "FAIL: CSV rows ($rows) != found count"; failures=$((failures + 1)); }
+expect 2 "pcl_pipeline: --object is required" "$PIPELINE" --data "$D" --image 0 --embedding "$WORK/o2.emb"
 echo "not a pcd" >"$WORK/clouds/broken.pcd"
 expect 1 "broken.pcd" "$BATCH" --input "$WORK/clouds" --data "$D" --object 1 --views 2 --model "$M" --out "$WORK/r.csv"
 expect 2 "either as --embedding or as --data with --object" "$BATCH" --input "$WORK/clouds"
