@@ -7,117 +7,9 @@
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/learn/runtime.h"
+#include "pcl_gaml/pipeline/dataset_evaluation.h"
 
 namespace gaml_examples {
-
-Flags::Flags(std::string program, std::string usage) : program_(std::move(program)), usage_(std::move(usage)) {}
-
-Flags& Flags::option(const std::string& name, const std::string& default_value, const std::string& help) {
-  specs_.push_back({name, {default_value, help, false, false}});
-  return *this;
-}
-
-Flags& Flags::flag(const std::string& name, const std::string& help) {
-  specs_.push_back({name, {"", help, true, false}});
-  return *this;
-}
-
-const Flags::Spec& Flags::spec(const std::string& name) const {
-  for (const auto& [n, s] : specs_)
-    if (n == name) return s;
-  throw std::logic_error(program_ + ": undeclared flag --" + name);
-}
-
-bool Flags::parse(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::cout << help();
-      return false;
-    }
-    if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "' (see --help)");
-    a = a.substr(2);
-    std::string value;
-    const auto eq = a.find('=');
-    const bool inline_value = eq != std::string::npos;
-    if (inline_value) {
-      value = a.substr(eq + 1);
-      a = a.substr(0, eq);
-    }
-    auto it = std::find_if(specs_.begin(), specs_.end(), [&](const auto& s) { return s.first == a; });
-    if (it == specs_.end()) throw UsageError("unknown flag --" + a + " (see --help)");
-    Spec& s = it->second;
-    if (s.is_flag) {
-      if (inline_value) throw UsageError("--" + a + " takes no value");
-    } else if (!inline_value) {
-      if (i + 1 >= argc) throw UsageError("--" + a + " needs a value");
-      value = argv[++i];
-    }
-    s.value = s.is_flag ? "1" : value;
-    s.given = true;
-  }
-  return true;
-}
-
-std::string Flags::str(const std::string& name) const { return spec(name).value; }
-
-int Flags::integer(const std::string& name) const {
-  const std::string v = str(name);
-  try {
-    size_t used = 0;
-    const int x = std::stoi(v, &used);
-    if (used == v.size()) return x;
-  } catch (const std::exception&) {
-  }
-  throw UsageError("--" + name + " expects an integer, got '" + v + "'");
-}
-
-bool Flags::on(const std::string& name) const { return spec(name).given; }
-
-std::vector<int> Flags::integers(const std::string& name) const {
-  std::vector<int> out;
-  std::stringstream ss(str(name));
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (item.empty()) continue;
-    try {
-      size_t used = 0;
-      out.push_back(std::stoi(item, &used));
-      if (used == item.size()) continue;
-    } catch (const std::exception&) {
-    }
-    throw UsageError("--" + name + ": '" + item + "' is not an integer");
-  }
-  return out;
-}
-
-std::string Flags::help() const {
-  std::ostringstream os;
-  os << usage_ << "\n\noptions:\n";
-  for (const auto& [name, s] : specs_) {
-    const std::string left = "  --" + name + (s.is_flag ? "" : " VALUE");
-    os << left << std::string(left.size() < 28 ? 28 - left.size() : 1, ' ') << s.help;
-    if (!s.is_flag && !s.value.empty()) os << " [" << s.value << "]";
-    os << "\n";
-  }
-  os << "exit codes: 0 ok, 1 bad input or failure, 2 usage error, 3 object not found\n";
-  return os.str();
-}
-
-int runMain(const std::string& program, const std::function<int()>& body) {
-  try {
-    return body();
-  } catch (const UsageError& e) {
-    std::cerr << program << ": " << e.what() << "\n";
-    return kExitUsage;
-  } catch (const pcl_gaml::NotFound& e) {
-    std::cerr << program << ": not found: " << e.what() << "\n";
-    return kExitNotFound;
-  } catch (const std::exception& e) {
-    std::cerr << program << ": error: " << e.what() << "\n";
-    return kExitError;
-  }
-}
 
 std::string defaultModelPath() { return GAML_EXAMPLES_DEFAULT_MODEL; }
 
@@ -160,11 +52,6 @@ std::vector<pcl_gaml::AnnotatedView> contextViews(const pcl_gaml::io::PoseDatase
   return views;
 }
 
-std::vector<Eigen::Vector3f> metricPoints(const pcl_gaml::TriangleMesh& mesh) {
-  const size_t stride = std::max<size_t>(1, mesh.vertices.size() / 2000);
-  std::vector<Eigen::Vector3f> pts;
-  for (size_t i = 0; i < mesh.vertices.size(); i += stride) pts.push_back(mesh.vertices[i]);
-  return pts;
-}
+std::vector<Eigen::Vector3f> metricPoints(const pcl_gaml::TriangleMesh& mesh) { return pcl_gaml::evaluationPoints(mesh); }
 
 }  // namespace gaml_examples

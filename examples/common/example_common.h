@@ -9,56 +9,31 @@
 #include <string>
 #include <vector>
 
+#include "cli.h"
 #include "pcl_gaml/io/dataset.h"
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
 
 namespace gaml_examples {
 
 /// The exit codes of the `gaml` tool (pcl_gaml/tools/cli.h).
-constexpr int kExitOk = 0;        ///< success
-constexpr int kExitError = 1;     ///< bad input or a runtime failure
-constexpr int kExitUsage = 2;     ///< unknown flag, missing value
-constexpr int kExitNotFound = 3;  ///< the object was not found
+// gaml's parser, exit codes and error mapping, so the examples behave like the tool.
+using gaml_cli::kExitError;
+using gaml_cli::kExitNotFound;
+using gaml_cli::kExitOk;
+using gaml_cli::kExitUsage;
+using gaml_cli::UsageError;
 
-/// A usage error; runMain() turns it into exit code 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-/// `--name value`, `--name=value` and `--flag`. Declare, parse(), read.
-///
-///   Flags f("linemod_fewshot", "usage: ...");
-///   f.option("views", "8", "context views").flag("gt-seg", "ground-truth masks");
-///   if (!f.parse(argc, argv)) return kExitOk;   // --help printed
-class Flags {
+/// gaml_cli::Args for a whole program: Flags("linemod_fewshot", summary) parses argc/argv.
+class Flags : public gaml_cli::Args {
  public:
-  Flags(std::string program, std::string usage);
-  Flags& option(const std::string& name, const std::string& default_value, const std::string& help);
-  Flags& flag(const std::string& name, const std::string& help);
-  /// Throws UsageError on an unknown flag or a missing value; false when --help was given.
-  bool parse(int argc, char** argv);
-
-  std::string str(const std::string& name) const;
-  /// Throws UsageError when the value is not an integer.
-  int integer(const std::string& name) const;
-  bool on(const std::string& name) const;
-  /// Comma-separated integers ("13,14,15"); empty value -> empty list.
-  std::vector<int> integers(const std::string& name) const;
-  std::string help() const;
-
- private:
-  struct Spec {
-    std::string value, help;
-    bool is_flag = false, given = false;
-  };
-  const Spec& spec(const std::string& name) const;
-  std::string program_, usage_;
-  std::vector<std::pair<std::string, Spec>> specs_;
+  Flags(std::string program, std::string summary) : Args("", std::move(summary), std::move(program)) {}
+  bool parse(int argc, char** argv) { return Args::parse({argv + 1, argv + argc}); }
 };
 
-/// Runs `body` and maps exceptions to exit codes: UsageError -> 2, pcl_gaml::NotFound -> 3,
-/// any other exception -> 1, each with its message on stderr prefixed by `program`.
-int runMain(const std::string& program, const std::function<int()>& body);
+/// Runs a main body, mapping exceptions to exit codes (gaml_cli::runGuarded).
+inline int runMain(const std::string& program, const std::function<int()>& body) {
+  return gaml_cli::runGuarded(program, body);
+}
 
 /// The shipped model (share/models/gaml_pbr_gnn.model in the source tree).
 std::string defaultModelPath();

@@ -1,5 +1,11 @@
-add_executable(gaml main.cpp cli.cpp commands.cpp plot.cpp cmd_version.cpp cmd_keypoints.cpp cmd_synth.cpp)
-target_link_libraries(gaml PRIVATE pcl_gaml_core pcl_gaml_io pcl_gaml_synth opencv_imgproc nlohmann_json::nlohmann_json)
+# The argument parser, exit codes and error mapping, shared with examples/.
+add_library(gaml_cli STATIC cli.cpp)
+target_include_directories(gaml_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gaml_cli PUBLIC pcl_gaml_core)
+target_compile_options(gaml_cli PRIVATE ${GAML_WARNINGS})
+
+add_executable(gaml main.cpp commands.cpp plot.cpp cmd_version.cpp cmd_keypoints.cpp cmd_synth.cpp)
+target_link_libraries(gaml PRIVATE gaml_cli pcl_gaml_core pcl_gaml_io pcl_gaml_synth opencv_imgproc nlohmann_json::nlohmann_json)
 if(TARGET pcl_gaml_learn)
   # The learned commands exist only in a build with LibTorch.
   target_sources(gaml PRIVATE cmd_train.cpp cmd_register.cpp cmd_estimate.cpp cmd_eval.cpp cmd_demo.cpp

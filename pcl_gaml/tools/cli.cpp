@@ -1,12 +1,14 @@
 #include "cli.h"
 
+#include "pcl_gaml/error.h"
+
 #include <iostream>
 #include <sstream>
 
 namespace gaml_cli {
 
-Args::Args(std::string command, std::string summary)
-    : command_(std::move(command)), summary_(std::move(summary)) {}
+Args::Args(std::string command, std::string summary, std::string program)
+    : command_(std::move(command)), summary_(std::move(summary)), program_(std::move(program)) {}
 
 Args& Args::option(const std::string& name, const std::string& default_value, const std::string& help) {
   order_.push_back(name);
@@ -26,7 +28,7 @@ Args& Args::flag(const std::string& name, const std::string& help) {
 
 const Args::Spec& Args::spec(const std::string& name) const {
   auto it = specs_.find(name);
-  if (it == specs_.end()) throw std::logic_error("gaml " + command_ + ": undeclared option --" + name);
+  if (it == specs_.end()) throw std::logic_error(who() + ": undeclared option --" + name);
   return it->second;
 }
 
@@ -37,7 +39,7 @@ bool Args::parse(const std::vector<std::string>& argv) {
       std::cout << help();
       return false;
     }
-    if (a.rfind("--", 0) != 0) throw UsageError("gaml " + command_ + ": unexpected argument '" + a + "'");
+    if (a.rfind("--", 0) != 0) throw UsageError(who() + ": unexpected argument '" + a + "'");
     a = a.substr(2);
     std::string value;
     bool has_value = false;
@@ -47,21 +49,21 @@ bool Args::parse(const std::vector<std::string>& argv) {
       has_value = true;
     }
     auto it = specs_.find(a);
-    if (it == specs_.end()) throw UsageError("gaml " + command_ + ": unknown option --" + a + " (see --help)");
+    if (it == specs_.end()) throw UsageError(who() + ": unknown option --" + a + " (see --help)");
     if (it->second.is_flag) {
-      if (has_value) throw UsageError("gaml " + command_ + ": --" + a + " takes no value");
+      if (has_value) throw UsageError(who() + ": --" + a + " takes no value");
       values_[a] = "1";
       continue;
     }
     if (!has_value) {
-      if (i + 1 >= argv.size()) throw UsageError("gaml " + command_ + ": --" + a + " needs a value");
+      if (i + 1 >= argv.size()) throw UsageError(who() + ": --" + a + " needs a value");
       value = argv[++i];
     }
     values_[a] = value;
   }
   for (const auto& [name, s] : specs_)
     if (s.is_required && !values_.count(name))
-      throw UsageError("gaml " + command_ + ": --" + name + " is required (see --help)");
+      throw UsageError(who() + ": --" + name + " is required (see --help)");
   return true;
 }
 
@@ -78,7 +80,7 @@ int Args::integer(const std::string& name) const {
     if (used == v.size()) return x;
   } catch (const std::exception&) {
   }
-  throw UsageError("gaml " + command_ + ": --" + name + " expects an integer, got '" + v + "'");
+  throw UsageError(who() + ": --" + name + " expects an integer, got '" + v + "'");
 }
 double Args::real(const std::string& name) const {
   const std::string v = str(name);
@@ -88,7 +90,7 @@ double Args::real(const std::string& name) const {
     if (used == v.size()) return x;
   } catch (const std::exception&) {
   }
-  throw UsageError("gaml " + command_ + ": --" + name + " expects a number, got '" + v + "'");
+  throw UsageError(who() + ": --" + name + " expects a number, got '" + v + "'");
 }
 bool Args::on(const std::string& name) const {
   spec(name);
@@ -103,9 +105,43 @@ std::vector<std::string> Args::list(const std::string& name) const {
   return out;
 }
 
+std::vector<int> Args::integers(const std::string& name) const {
+  std::vector<int> out;
+  for (const auto& item : list(name)) {
+    size_t used = 0;
+    int x = 0;
+    try {
+      x = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || item.empty())
+      throw UsageError(who() + ": --" + name + " expects comma-separated integers, got '" + item + "'");
+    out.push_back(x);
+  }
+  return out;
+}
+
+int runGuarded(const std::string& program, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const UsageError& e) {
+    // Args' own messages already start with the program's name; a caller's may not.
+    const std::string what = e.what();
+    std::cerr << (what.rfind(program, 0) == 0 ? what : program + ": " + what) << "\n";
+    return kExitUsage;
+  } catch (const pcl_gaml::NotFound& e) {
+    std::cerr << program << ": not found: " << e.what() << "\n";
+    return kExitNotFound;
+  } catch (const std::exception& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+    return kExitError;
+  }
+}
+
 std::string Args::help() const {
   std::ostringstream os;
-  os << "usage: gaml " << command_ << " [options]\n\n" << summary_ << "\n\noptions:\n";
+  os << "usage: " << who() << " [options]\n\n" << summary_ << "\n\noptions:\n";
   for (const auto& name : order_) {
     const Spec& s = specs_.at(name);
     std::string left = "  --" + name + (s.is_flag ? "" : " VALUE");

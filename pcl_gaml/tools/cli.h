@@ -28,7 +28,9 @@ struct UsageError : std::runtime_error {
 /// Declarative flags: declare, then parse(), then read. `--name value` and `--name=value`.
 class Args {
  public:
-  Args(std::string command, std::string summary);
+  /// `program` is what help and errors call it: "gaml" for subcommands, or an example's name
+  /// with an empty `command`.
+  Args(std::string command, std::string summary, std::string program = "gaml");
   Args& option(const std::string& name, const std::string& default_value, const std::string& help);
   Args& required(const std::string& name, const std::string& help);
   Args& flag(const std::string& name, const std::string& help);
@@ -41,6 +43,8 @@ class Args {
   bool on(const std::string& name) const;
   /// Comma-separated list; empty when the value is empty.
   std::vector<std::string> list(const std::string& name) const;
+  /// Comma-separated integers ("13,14,15"); UsageError on anything else.
+  std::vector<int> integers(const std::string& name) const;
   std::string help() const;
 
  private:
@@ -48,7 +52,8 @@ class Args {
     std::string default_value, help;
     bool is_flag = false, is_required = false;
   };
-  std::string command_, summary_;
+  std::string command_, summary_, program_;
+  std::string who() const { return command_.empty() ? program_ : program_ + " " + command_; }
   std::vector<std::string> order_;
   std::map<std::string, Spec> specs_;
   std::map<std::string, std::string> values_;
@@ -60,6 +65,10 @@ struct Command {
   std::string summary;
   std::function<int(const std::vector<std::string>&)> run;
 };
+
+/// Runs `body` and maps the project's exceptions to the exit codes above, printing the
+/// message prefixed by `program` on stderr. Used by gaml's main() and the examples.
+int runGuarded(const std::string& program, const std::function<int()>& body);
 
 /// Every subcommand, in the order `gaml --help` lists them.
 const std::vector<Command>& commands();

@@ -2,7 +2,6 @@
 #include <iostream>
 
 #include "cli.h"
-#include "pcl_gaml/error.h"
 
 namespace {
 void printUsage() {
@@ -26,21 +25,8 @@ int main(int argc, char** argv) {
     return gaml_cli::kExitOk;
   }
   const std::vector<std::string> args(argv + 2, argv + argc);
-  for (const auto& c : gaml_cli::commands()) {
-    if (c.name != name) continue;
-    try {
-      return c.run(args);
-    } catch (const gaml_cli::UsageError& e) {
-      std::cerr << e.what() << "\n";
-      return gaml_cli::kExitUsage;
-    } catch (const pcl_gaml::NotFound& e) {
-      std::cerr << "not found: " << e.what() << "\n";
-      return gaml_cli::kExitNotFound;
-    } catch (const std::exception& e) {
-      std::cerr << "gaml " << name << ": error: " << e.what() << "\n";
-      return gaml_cli::kExitError;
-    }
-  }
+  for (const auto& c : gaml_cli::commands())
+    if (c.name == name) return gaml_cli::runGuarded("gaml " + name, [&] { return c.run(args); });
   std::cerr << "gaml: unknown command '" << name << "' (see gaml --help)\n";
   return gaml_cli::kExitUsage;
 }

@@ -33,7 +33,7 @@ grep -q "| mean |" "$WORK/t.md" || { echo "FAIL: --out table"; failures=$((failu
 expect 1 "no_such_lm: no such dataset folder" "$LINEMOD" --data "$WORK/no_such_lm" --model "$M"
 expect 1 "no object 13 (objects: 1,2)" "$LINEMOD" --data "$D" --model "$M"
 expect 1 "absent.model" "$LINEMOD" --data "$D" --objects 1 --model "$WORK/absent.model"
-expect 2 "unknown flag --bogus" "$LINEMOD" --bogus
+expect 2 "unknown option --bogus" "$LINEMOD" --bogus
 expect 2 "--data is required" "$LINEMOD"
 expect 2 "expects an integer" "$LINEMOD" --data "$D" --views many
 

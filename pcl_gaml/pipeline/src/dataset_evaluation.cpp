@@ -14,14 +14,6 @@ namespace pcl_gaml {
 namespace {
 using Clock = std::chrono::steady_clock;
 
-// Model vertices for ADD (BOP's definition), thinned by a fixed stride beyond 2000.
-std::vector<Eigen::Vector3f> metricPoints(const TriangleMesh& mesh) {
-  const size_t stride = std::max<size_t>(1, mesh.vertices.size() / 2000);
-  std::vector<Eigen::Vector3f> pts;
-  for (size_t i = 0; i < mesh.vertices.size(); i += stride) pts.push_back(mesh.vertices[i]);
-  return pts;
-}
-
 void accumulate(StageTimes& sum, const StageTimes& t) {
   sum.cloud_and_seeds += t.cloud_and_seeds;
   sum.network += t.network;
@@ -29,6 +21,13 @@ void accumulate(StageTimes& sum, const StageTimes& t) {
   sum.total += t.total;
 }
 }  // namespace
+
+std::vector<Eigen::Vector3f> evaluationPoints(const TriangleMesh& mesh) {
+  const size_t stride = std::max<size_t>(1, mesh.vertices.size() / 2000);
+  std::vector<Eigen::Vector3f> pts;
+  for (size_t i = 0; i < mesh.vertices.size(); i += stride) pts.push_back(mesh.vertices[i]);
+  return pts;
+}
 
 DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstimation& estimator,
                                   const DatasetEvaluationConfig& config, const EvaluationProgress& progress) {
@@ -64,7 +63,7 @@ DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstima
     estimator.setContext(context, model);
     register_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     ++registered;
-    const eval::AddsEvaluator metric(metricPoints(model.mesh));
+    const eval::AddsEvaluator metric(evaluationPoints(model.mesh));
     const auto cat = categories.count(id) ? categories.at(id) : model.category;
     for (size_t i = config.context_views; i < keys.size(); ++i) {
       const AnnotatedView target = dataset.loadView(keys[i], id);

@@ -40,6 +40,10 @@ struct DatasetEvaluation {
   int targets = 0;
 };
 
+/// The model points ADD and ADD-S average over: the mesh vertices (BOP's definition),
+/// thinned by a fixed stride to at most about 2000.
+std::vector<Eigen::Vector3f> evaluationPoints(const TriangleMesh& mesh);
+
 using EvaluationProgress = std::function<void(int done, int total)>;
 
 /// Runs the protocol. Objects without context views + 1 images are skipped.
