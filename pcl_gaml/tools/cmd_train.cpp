@@ -10,6 +10,7 @@
 #include "pcl_gaml/io/atomic_file.h"
 #include "pcl_gaml/learn/episode_sampler.h"
 #include "pcl_gaml/learn/runtime.h"
+#include "pcl_gaml/pipeline/dataset_evaluation.h"
 #include "plot.h"
 #include "progress.h"
 
@@ -28,14 +29,16 @@ std::mt19937_64 episodeRng(unsigned seed, int iteration) {
 struct LogRow {
   int iteration;
   double loss, seg, offset, l1, lr, val_l1;
+  double val_add = -1;  ///< ADD(-S)-0.1d % through the whole pipeline, at checkpoints
 };
 
 std::string csv(const std::vector<LogRow>& rows) {
   std::ostringstream os;
-  os << "iteration,loss,segmentation_loss,offset_loss,offset_l1_m,learning_rate,val_offset_l1_m\n";
+  os << "iteration,loss,segmentation_loss,offset_loss,offset_l1_m,learning_rate,val_offset_l1_m,val_add_s_01d\n";
   for (const auto& r : rows)
     os << r.iteration << ',' << r.loss << ',' << r.seg << ',' << r.offset << ',' << r.l1 << ',' << r.lr << ','
-       << (r.val_l1 >= 0 ? std::to_string(r.val_l1) : "") << '\n';
+       << (r.val_l1 >= 0 ? std::to_string(r.val_l1) : "") << ','
+       << (r.val_add >= 0 ? std::to_string(r.val_add) : "") << '\n';
   return os.str();
 }
 
@@ -51,20 +54,44 @@ std::vector<LogRow> readLog(const std::string& path, int iteration) {
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream ls(line);
     if (!(ls >> r.iteration >> r.loss >> r.seg >> r.offset >> r.l1 >> r.lr)) continue;
-    ls >> r.val_l1;
+    if (!(ls >> r.val_l1)) r.val_l1 = -1;
+    if (!(ls >> r.val_add)) r.val_add = -1;
     if (r.iteration < iteration) rows.push_back(r);
   }
   return rows;
 }
 
 void plotCurves(const std::string& path, const std::vector<LogRow>& rows) {
-  Series loss{"train loss", {}, {}}, l1{"train L1 x10 (m)", {}, {}}, val{"val L1 x10 (m)", {}, {}};
-  for (const auto& r : rows) {
-    loss.x.push_back(r.iteration), loss.y.push_back(r.loss);
-    l1.x.push_back(r.iteration), l1.y.push_back(10 * r.l1);
+  // Per-iteration losses of random episodes are noisy: plot means over 25 iterations.
+  constexpr size_t kWindow = 25;
+  Series loss{"train loss (mean of 25)", {}, {}}, l1{"train L1 x10 m (mean of 25)", {}, {}}, val{"val L1 x10 m", {}, {}};
+  double loss_sum = 0, l1_sum = 0;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    loss_sum += r.loss, l1_sum += r.l1;
+    if (i >= kWindow) loss_sum -= rows[i - kWindow].loss, l1_sum -= rows[i - kWindow].l1;
+    const double n = static_cast<double>(std::min(i + 1, kWindow));
+    loss.x.push_back(r.iteration), loss.y.push_back(loss_sum / n);
+    l1.x.push_back(r.iteration), l1.y.push_back(10 * l1_sum / n);
     if (r.val_l1 >= 0) val.x.push_back(r.iteration), val.y.push_back(10 * r.val_l1);
   }
   writeLinePlot(path, "gaml train", "iteration", {loss, l1, val});
+}
+
+// ADD(-S)-0.1d of the model so far through the whole pipeline (segmentation, voting, pose) on
+// a fixed few held-out objects: 4 context views, 2 targets each. The L1 error alone can fall
+// while poses stay wrong.
+double validationAdd(const GamlModel& model, const io::PoseDataset& data, unsigned seed) {
+  // Non-owning: the trainer keeps the model alive, and the estimator lives only in here.
+  const std::shared_ptr<const GamlModel> view(&model, [](const GamlModel*) {});
+  GamlPoseEstimation estimator(view);
+  DatasetEvaluationConfig c;
+  c.context_views = 4;
+  c.max_targets_per_object = 2;
+  c.seed = seed;
+  const std::vector<int> ids = data.objectIds();
+  c.object_ids.assign(ids.begin(), ids.begin() + std::min<size_t>(ids.size(), 12));
+  return evaluateDataset(data, estimator, c).summary.overall().add_s_01d;
 }
 
 }  // namespace
@@ -127,8 +154,10 @@ int runTrain(const std::vector<std::string>& argv) {
 
   const EpisodeSampler sampler(io::openDataset(args.str("data"), args.str("split")), FrameSeeds(fc), ec);
   std::vector<ObjectTask> validation;
+  io::PoseDataset::Ptr val_data;
   if (!args.str("val-data").empty()) {
-    const EpisodeSampler val(io::openDataset(args.str("val-data"), args.str("val-split")), FrameSeeds(fc), ec);
+    val_data = io::openDataset(args.str("val-data"), args.str("val-split"));
+    const EpisodeSampler val(val_data, FrameSeeds(fc), ec);
     std::mt19937_64 vrng(seed + 1);
     for (int id : val.objectIds()) {
       validation.push_back(val.task(id, ec.max_context, vrng));
@@ -161,12 +190,16 @@ int runTrain(const std::vector<std::string>& argv) {
     step_s += std::chrono::duration<double>(t2 - t1).count();
     LogRow row{it, s.loss, s.segmentation_loss, s.offset_loss, s.offset_l1_m, s.learning_rate, -1};
     const bool save = trainer.iteration() % every == 0 || trainer.iteration() == iterations;
-    if (save && !validation.empty()) row.val_l1 = trainer.evaluate(validation).offset_l1_m;
+    if (save && !validation.empty()) {
+      row.val_l1 = trainer.evaluate(validation).offset_l1_m;
+      row.val_add = validationAdd(model, *val_data, seed);
+    }
     rows.push_back(row);
-    char extra[128];
+    char extra[192];
     const int done = trainer.iteration() - (rows.front().iteration);
-    std::snprintf(extra, sizeof(extra), "loss %.3f  L1 %.1f mm  (data %.2fs + step %.2fs per it)", s.loss,
-                  1000 * s.offset_l1_m, data_s / done, step_s / done);
+    std::snprintf(extra, sizeof(extra), "loss %.3f  L1 %.1f mm  (data %.2fs + step %.2fs per it)%s", s.loss,
+                  1000 * s.offset_l1_m, data_s / done, step_s / done,
+                  row.val_add >= 0 ? ("  val ADD(-S)-0.1d " + std::to_string(row.val_add).substr(0, 5) + "%").c_str() : "");
     progress(trainer.iteration(), iterations, extra);
     if (save) {
       trainer.saveCheckpoint(ckpt);
