@@ -138,8 +138,12 @@ void MetaTrainer::loadCheckpoint(const std::string& path) {
   try {
     const nlohmann::json j = nlohmann::json::parse(c.json);
     field = "model";
-    if (j.at(field).get<std::string>() != toJson(impl_->model.config))
-      throw FormatError(path, field, "the checkpoint was made with another model config");
+    // Everything but the free-form name must match: it is the architecture and the loss.
+    nlohmann::json stored = nlohmann::json::parse(j.at(field).get<std::string>());
+    nlohmann::json ours = nlohmann::json::parse(toJson(impl_->model.config));
+    stored.erase("name");
+    ours.erase("name");
+    if (stored != ours) throw FormatError(path, field, "the checkpoint was made with another model config");
     field = "weights_size";
     const auto wsize = j.at(field).get<size_t>();
     if (wsize > c.blob.size()) throw FormatError(path, field, "larger than the data");
