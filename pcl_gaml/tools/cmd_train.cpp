@@ -64,7 +64,7 @@ std::vector<LogRow> readLog(const std::string& path, int iteration) {
 void plotCurves(const std::string& path, const std::vector<LogRow>& rows) {
   // Per-iteration losses of random episodes are noisy: plot means over 25 iterations.
   constexpr size_t kWindow = 25;
-  Series loss{"train loss (mean of 25)", {}, {}}, l1{"train L1 x10 m (mean of 25)", {}, {}}, val{"val L1 x10 m", {}, {}};
+  Series loss{"loss (avg 25)", {}, {}}, l1{"L1 x10 m (avg 25)", {}, {}}, val{"val L1 x10 m", {}, {}};
   double loss_sum = 0, l1_sum = 0;
   for (size_t i = 0; i < rows.size(); ++i) {
     const auto& r = rows[i];

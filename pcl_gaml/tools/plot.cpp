@@ -10,7 +10,7 @@ namespace gaml_cli {
 
 void writeLinePlot(const std::string& path, const std::string& title, const std::string& x_label,
                    const std::vector<Series>& series) {
-  const int W = 900, H = 500, left = 80, right = 170, top = 40, bottom = 50;
+  const int W = 920, H = 500, left = 80, right = 190, top = 40, bottom = 50;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (const auto& s : series)
