@@ -1,9 +1,12 @@
 #include "pcl_gaml/learn/learned_feature.h"
 
 #include <pcl/features/fpfh.h>
+#include <pcl/features/impl/feature.hpp>
 #include <pcl/search/kdtree.h>
 
 #include "pcl_gaml/error.h"
+
+template class pcl::Feature<pcl::PointXYZRGBNormal, pcl_gaml::GamlSignature128>;
 
 namespace pcl_gaml::learn {
 

@@ -53,7 +53,9 @@ int runDemo(const std::vector<std::string>& argv) {
   const EvalReport report = runEvaluation(*dataset, *estimator, req);
   std::cout << report.markdown << "\nTables, bar chart and " << report.evaluation.overlays.size()
             << " overlays (truth: red outline and triangles; estimate: green outline, yellow circles) in "
-            << args.str("out") << "/\n";
+            << args.str("out") << "/\n"
+            << "Model: " << (args.str("model").empty() ? defaultModelPath() : args.str("model"))
+            << " (share/doc/RESULTS.md says what it achieves and how it was trained)\n";
   return kExitOk;
 }
 

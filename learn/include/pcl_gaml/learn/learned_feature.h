@@ -10,6 +10,9 @@
 #include "pcl_gaml/learn/model.h"
 #include "pcl_gaml/learn/point_types.h"
 
+// pcl::Feature's members for our descriptor type are compiled once, in pcl_gaml_learn.
+extern template class pcl::Feature<pcl::PointXYZRGBNormal, pcl_gaml::GamlSignature128>;
+
 namespace pcl_gaml::learn {
 
 using FeatureCloud = pcl::PointCloud<GamlSignature128>;

@@ -2,7 +2,6 @@
 /// \file point_types.h
 /// The descriptor point type of the learned and FPFH backbones, registered with PCL so that
 /// pcl::PointCloud<GamlSignature128> works with PCL's I/O, search and correspondence code.
-#define PCL_NO_PRECOMPILE
 #include <pcl/point_types.h>
 #include <pcl/register_point_struct.h>
 
