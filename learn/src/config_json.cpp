@@ -39,7 +39,8 @@ std::string toJson(const ModelConfig& c) {
                {"global_layers", c.meta.global_layers},
                {"decoder", name(c.meta.decoder)},
                {"graph_neighbours", c.meta.graph_neighbours},
-               {"geometry_scale", c.meta.geometry_scale}};
+               {"geometry_scale", c.meta.geometry_scale},
+               {"object_context", c.meta.object_context}};
   j["loss"] = {{"segmentation_weight", c.loss.segmentation_weight},
                {"offset_weight", c.loss.offset_weight},
                {"focal_gamma", c.loss.focal_gamma},
@@ -82,6 +83,7 @@ ModelConfig modelConfigFromJson(const std::string& text, const std::string& sour
   else throw FormatError(source, "meta.decoder", "expected mlp or gnn, got '" + decoder + "'");
   read(m, "meta", "graph_neighbours", c.meta.graph_neighbours, source);
   read(m, "meta", "geometry_scale", c.meta.geometry_scale, source);
+  read(m, "meta", "object_context", c.meta.object_context, source);
 
   const json l = j.value("loss", json::object());
   read(l, "loss", "segmentation_weight", c.loss.segmentation_weight, source);

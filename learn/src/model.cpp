@@ -165,7 +165,10 @@ Prediction GamlModel::predict(const SeedInput& target, const ObjectEmbedding& ob
   }
   if (p.object_indices.empty()) return p;
   const torch::Tensor index = torch::tensor(std::vector<int64_t>(p.object_indices.begin(), p.object_indices.end()));
-  const torch::Tensor offsets = impl_->meta->decode(x.index_select(0, index), z_kp, impl_->keypointTensor(object.keypoints));
+  const torch::Tensor xyz = toTensor(target.xyz).index_select(0, index) * impl_->config.meta.geometry_scale;
+  const torch::Tensor relative = xyz - xyz.mean(0, true);
+  const torch::Tensor offsets =
+      impl_->meta->decode(x.index_select(0, index), z_kp, impl_->keypointTensor(object.keypoints), relative);
   p.offsets = toMatrix(offsets.reshape({offsets.size(0), 27}) / impl_->config.meta.geometry_scale);
   return p;
 }

@@ -95,6 +95,7 @@ MetaNetImpl::MetaNetImpl(const MetaLearnerConfig& cfg, int d) : config(cfg) {
   const int l0 = cfg.local_layers[0];
   dec_x = register_module("dec_x", linear(d, l0));
   dec_z = register_module("dec_z", linear(L, l0, false));
+  if (cfg.object_context) dec_rel = register_module("dec_rel", linear(3, l0, false));
   if (cfg.decoder == KeypointDecoderType::kMlp) {
     dec_rest = register_module("dec_rest", makeMlp(l0, plus(tail(cfg.local_layers), 3), false));
   } else {
@@ -126,8 +127,13 @@ torch::Tensor MetaNetImpl::graph(const torch::Tensor& keypoints) const {
   return std::get<1>(biased.sort(1)).narrow(1, 0, k + 1);
 }
 
-torch::Tensor MetaNetImpl::decode(const torch::Tensor& x, const torch::Tensor& z_kp, const torch::Tensor& keypoints) {
-  const torch::Tensor hx = dec_x(x);  // M x l0
+torch::Tensor MetaNetImpl::decode(const torch::Tensor& x, const torch::Tensor& z_kp, const torch::Tensor& keypoints,
+                                  const torch::Tensor& relative) {
+  torch::Tensor hx = dec_x(x);  // M x l0
+  if (config.object_context) {
+    if (!relative.defined() || relative.size(0) != x.size(0)) throw InvalidInput("decode: object context missing");
+    hx = hx + dec_rel(relative);
+  }
   if (config.decoder == KeypointDecoderType::kMlp)
     return dec_rest->forward(torch::relu(hx.unsqueeze(1) + dec_z(z_kp).unsqueeze(0)));
   const torch::Tensor g = graph(keypoints);                   // 9 x E

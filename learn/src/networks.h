@@ -47,7 +47,9 @@ struct MetaNetImpl : torch::nn::Module {
   /// x: N x D, z_seg: L -> N x 2 logits.
   torch::Tensor segment(const torch::Tensor& x, const torch::Tensor& z_seg);
   /// x: M x D, z_kp: 9 x L, keypoints: 9 x 3 (scaled) -> M x 9 x 3 scaled offsets.
-  torch::Tensor decode(const torch::Tensor& x, const torch::Tensor& z_kp, const torch::Tensor& keypoints);
+  /// `relative` (M x 3, scaled point - object centroid) is used when config.object_context.
+  torch::Tensor decode(const torch::Tensor& x, const torch::Tensor& z_kp, const torch::Tensor& keypoints,
+                       const torch::Tensor& relative = {});
 
   /// Neighbour lists of the keypoint graph: 9 x (k + 1), self first.
   torch::Tensor graph(const torch::Tensor& keypoints) const;
@@ -57,7 +59,7 @@ struct MetaNetImpl : torch::nn::Module {
   torch::nn::Sequential enc_rest{nullptr};
   torch::nn::Linear seg_x{nullptr}, seg_z{nullptr};
   torch::nn::Sequential seg_rest{nullptr};
-  torch::nn::Linear dec_x{nullptr}, dec_z{nullptr}, dec_edge{nullptr};
+  torch::nn::Linear dec_x{nullptr}, dec_z{nullptr}, dec_edge{nullptr}, dec_rel{nullptr};
   torch::nn::Sequential dec_rest{nullptr}, dec_global{nullptr};
 };
 TORCH_MODULE(MetaNet);

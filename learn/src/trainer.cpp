@@ -37,7 +37,7 @@ struct MetaTrainer::Impl {
 
     std::vector<const SeedInput*> inputs;
     std::vector<int64_t> labels, chosen;
-    std::vector<float> gt;
+    std::vector<float> gt, relative;
     int64_t offset = 0;
     for (const LabeledFrame& t : task.targets) {
       inputs.push_back(&t.input);
@@ -48,9 +48,13 @@ struct MetaTrainer::Impl {
       }
       std::shuffle(object.begin(), object.end(), gen);
       if (static_cast<int>(object.size()) > lc.max_object_points) object.resize(lc.max_object_points);
+      Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+      for (int64_t i : object) centroid += t.input.xyz.row(i).transpose();
+      if (!object.empty()) centroid /= static_cast<float>(object.size());
       for (int64_t i : object) {
         chosen.push_back(offset + i);
         for (int k = 0; k < 27; ++k) gt.push_back(t.targets.offsets(i, k) * scale);
+        for (int c = 0; c < 3; ++c) relative.push_back((t.input.xyz(i, c) - centroid[c]) * scale);
       }
       offset += t.input.size();
     }
@@ -63,7 +67,8 @@ struct MetaTrainer::Impl {
     if (!chosen.empty()) {
       const auto m = static_cast<int64_t>(chosen.size());
       const torch::Tensor pred = model.meta->decode(x.index_select(0, torch::tensor(chosen)), z_kp,
-                                                    model.keypointTensor(task.keypoints));
+                                                    model.keypointTensor(task.keypoints),
+                                                    torch::tensor(relative).reshape({m, 3}));
       const torch::Tensor err = (pred - torch::tensor(gt).reshape({m, 9, 3})).abs().sum(2);  // m x 9
       const torch::Tensor w = torch::tensor(std::vector<float>(lc.keypoint_weights.begin(), lc.keypoint_weights.end()));
       offset_loss = (err * w).sum() / (m * 9.0);

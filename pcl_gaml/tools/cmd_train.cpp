@@ -108,6 +108,7 @@ int runTrain(const std::vector<std::string>& argv) {
       .option("decoder", "gnn", "gnn (GAML) | mlp (Vanilla-ML)")
       .option("backbone", "learned", "learned (CNN + edge convolutions) | fpfh (FPFH + colour + normal, a baseline)")
       .option("k", "8", "keypoint graph neighbours besides itself (gnn)")
+      .flag("object-context", "give the decoder each point's position relative to the object's centroid")
       .option("iterations", "2000", "training iterations")
       .option("objects", "4", "objects per episode")
       .option("images", "6", "images per object")
@@ -134,6 +135,7 @@ int runTrain(const std::vector<std::string>& argv) {
   ModelConfig mc;
   mc.meta.decoder = decoder == "gnn" ? KeypointDecoderType::kGnn : KeypointDecoderType::kMlp;
   mc.meta.graph_neighbours = args.integer("k");
+  mc.meta.object_context = args.on("object-context");
   mc.name = "gaml-" + decoder + "-" + backbone;
   if (backbone == "fpfh") mc.backbone.type = BackboneType::kPrecomputed;
   FrameSeedsConfig fc;

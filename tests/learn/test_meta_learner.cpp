@@ -128,3 +128,35 @@ TEST(MetaLearner, BadInputIsRejected) {
   const ObjectEmbedding e = other.encode(task.context, task.keypoints);
   EXPECT_THROW(model.predict(task.context[0].input, e), pcl_gaml::InvalidInput);
 }
+
+TEST(MetaLearner, ObjectContextDecoderUsesThePointsPlaceOnTheObject) {
+  ModelConfig c = smallConfig();
+  c.meta.object_context = true;
+  GamlModel model(c, 8);
+  const ObjectTask task = makeTask(1, 8, 2, 1);
+  const ObjectEmbedding e = model.encode(task.context, task.keypoints);
+  PredictOptions opt;
+  opt.given_object_indices = {};
+  for (int i = 0; i < task.targets[0].input.size(); ++i)
+    if (task.targets[0].targets.is_object[i]) opt.given_object_indices.push_back(i);
+  const Prediction p = model.predict(task.targets[0].input, e, opt);
+  ASSERT_EQ(p.offsets.rows(), static_cast<int>(opt.given_object_indices.size()));
+  EXPECT_TRUE(p.offsets.allFinite());
+  // Half the object points move the centroid, and with it point 0's prediction...
+  PredictOptions half_opt = opt;
+  half_opt.given_object_indices.resize(opt.given_object_indices.size() / 2);
+  const Prediction half = model.predict(task.targets[0].input, e, half_opt);
+  EXPECT_GT((half.offsets.row(0) - p.offsets.row(0)).cwiseAbs().maxCoeff(), 1e-6f);
+  // ...while without object context each point's prediction is its own business.
+  GamlModel plain(smallConfig(), 8);
+  const ObjectEmbedding pe = plain.encode(task.context, task.keypoints);
+  const Prediction full_plain = plain.predict(task.targets[0].input, pe, opt);
+  const Prediction half_plain = plain.predict(task.targets[0].input, pe, half_opt);
+  EXPECT_TRUE(half_plain.offsets.row(0).isApprox(full_plain.offsets.row(0), 1e-6f));
+  // A file written with the option loads with it.
+  const std::string path = ::testing::TempDir() + "ctx.model";
+  model.save(path);
+  EXPECT_TRUE(GamlModel::load(path).config().meta.object_context);
+  MetaTrainer trainer(model, TrainerConfig{});
+  EXPECT_TRUE(std::isfinite(trainer.step({task}).loss));
+}

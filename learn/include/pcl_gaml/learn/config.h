@@ -46,6 +46,10 @@ struct MetaLearnerConfig {
   /// Offsets and keypoint positions are multiplied by this inside the network so that
   /// table-top objects (0.1-0.5 m) give inputs of order one; predictions are divided back.
   float geometry_scale = 10.f;
+  /// Also give the keypoint decoder each object point's position relative to the centroid of
+  /// the frame's object points: context beyond the backbone's small receptive field. Off in
+  /// the session-1 model (files without the key load with it off).
+  bool object_context = false;
 };
 
 struct LossConfig {
