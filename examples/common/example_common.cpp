@@ -7,7 +7,6 @@
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/learn/runtime.h"
-#include "pcl_gaml/pipeline/dataset_evaluation.h"
 
 namespace gaml_examples {
 
@@ -52,6 +51,5 @@ std::vector<pcl_gaml::AnnotatedView> contextViews(const pcl_gaml::io::PoseDatase
   return views;
 }
 
-std::vector<Eigen::Vector3f> metricPoints(const pcl_gaml::TriangleMesh& mesh) { return pcl_gaml::evaluationPoints(mesh); }
 
 }  // namespace gaml_examples

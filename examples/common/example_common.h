@@ -11,6 +11,7 @@
 
 #include "cli.h"
 #include "pcl_gaml/io/dataset.h"
+#include "pcl_gaml/pipeline/dataset_evaluation.h"  // evaluationPoints, scoreEstimate
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
 
 namespace gaml_examples {
@@ -52,7 +53,5 @@ std::vector<pcl_gaml::AnnotatedView> contextViews(const pcl_gaml::io::PoseDatase
                                                   const std::set<pcl_gaml::io::ImageKey>& exclude = {},
                                                   std::vector<pcl_gaml::io::ImageKey>* keys = nullptr);
 
-/// Model vertices for ADD (BOP's definition), thinned to about 2000 by a fixed stride.
-std::vector<Eigen::Vector3f> metricPoints(const pcl_gaml::TriangleMesh& mesh);
 
 }  // namespace gaml_examples

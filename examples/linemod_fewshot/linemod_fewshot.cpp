@@ -69,7 +69,7 @@ LinemodFewshotReport runLinemodFewshot(const LinemodFewshotOptions& options, pcl
       throw pcl_gaml::InvalidInput(options.data + " split '" + options.target_split + "': object " +
                                    std::to_string(id) + " has no target image");
 
-    const pcl_gaml::eval::AddsEvaluator metric(metricPoints(model.mesh));
+    const pcl_gaml::eval::AddsEvaluator metric(pcl_gaml::evaluationPoints(model.mesh));
     LinemodObjectScore score{id, objectName(*target_set, model), model.symmetric, 0, 0, 0.0};
     std::vector<pcl_gaml::eval::ImageResult> results;
     for (const auto& key : targets) {
@@ -77,17 +77,9 @@ LinemodFewshotReport runLinemodFewshot(const LinemodFewshotOptions& options, pcl
       estimator.setInputFrame(target.frame);
       estimator.setSegmentationMask(options.gt_segmentation ? target.visible_mask : cv::Mat());
       const pcl_gaml::GamlPoseResult r = estimator.estimate();
-      pcl_gaml::eval::ImageResult ir;
-      ir.obj_id = id;
-      ir.category = score.name;
-      ir.diameter = model.diameter;
-      ir.symmetric = model.symmetric;
-      ir.found = r.found;
-      if (r.found) {
-        ir.add = metric.computeAdd(r.pose, target.object_to_camera);
-        ir.adds = metric.compute(r.pose, target.object_to_camera);
-        ++score.found;
-      }
+      const pcl_gaml::eval::ImageResult ir =
+          pcl_gaml::scoreEstimate(model, metric, r, target.object_to_camera, score.name, false);
+      score.found += r.found;
       results.push_back(ir);
       report.summary.add(ir);
       ++score.targets;

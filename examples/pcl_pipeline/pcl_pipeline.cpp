@@ -29,7 +29,7 @@ void printPose(const std::string& label, const pcl_gaml::Pose& pose, const pcl_g
   std::cout << label << ": t (mm) = " << (1000.0 * pose.t).transpose() << ", rotation " << aa.angle() * kDegrees
             << " deg about " << aa.axis().transpose() << "\n";
   if (!gt) return;
-  const auto pts = metricPoints(model.mesh);
+  const auto pts = pcl_gaml::evaluationPoints(model.mesh);
   std::cout << "  vs ground truth: " << pcl_gaml::Pose::rotationError(pose, *gt) * kDegrees << " deg, "
             << 1000 * pcl_gaml::Pose::translationError(pose, *gt) << " mm, "
             << (model.symmetric ? "ADD-S " : "ADD ")

@@ -64,12 +64,7 @@ cv::Mat FrameSeeds::imageOf(const filters::SeedCloud& cloud) {
   return img;
 }
 
-SeedInput FrameSeeds::compute(const RgbdFrame& frame, unsigned seed, pcl::Indices* seeds_out,
-                              filters::SeedCloud::Ptr* cloud_out) const {
-  filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
-  filters::RgbdToCloud to_cloud;
-  to_cloud.setInputFrame(frame);
-  to_cloud.compute(*cloud);
+pcl::Indices FrameSeeds::sampleSeeds(const filters::SeedCloud::ConstPtr& cloud, unsigned seed) const {
   filters::SeedSampler sampler;
   sampler.setInputCloud(cloud);
   sampler.setNumSeeds(config_.num_seeds);
@@ -77,6 +72,16 @@ SeedInput FrameSeeds::compute(const RgbdFrame& frame, unsigned seed, pcl::Indice
   sampler.setSeed(seed);
   pcl::Indices seeds;
   sampler.filter(seeds);
+  return seeds;
+}
+
+SeedInput FrameSeeds::compute(const RgbdFrame& frame, unsigned seed, pcl::Indices* seeds_out,
+                              filters::SeedCloud::Ptr* cloud_out) const {
+  filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
+  filters::RgbdToCloud to_cloud;
+  to_cloud.setInputFrame(frame);
+  to_cloud.compute(*cloud);
+  const pcl::Indices seeds = sampleSeeds(cloud, seed);
   SeedInput in = fromCloud(*cloud, seeds, frame.rgb);
   if (seeds_out) *seeds_out = seeds;
   if (cloud_out) *cloud_out = cloud;

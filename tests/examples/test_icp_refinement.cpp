@@ -50,7 +50,7 @@ TEST(IcpRefinement, PullsAPerturbedPoseTowardsTheTruth) {
     EXPECT_TRUE(r.converged);
     EXPECT_GT(r.region_points, r.voxel_points);
     EXPECT_GE(r.voxel_points, r.scene_points);
-    const auto pts = metricPoints(s.model.mesh);
+    const auto pts = pcl_gaml::evaluationPoints(s.model.mesh);
     const double before = pcl_gaml::eval::adds(pts, initial, s.truth);
     const double after = pcl_gaml::eval::adds(pts, r.pose, s.truth);
     EXPECT_LT(after, 0.5 * before) << "object " << obj << ": ADD-S " << before << " -> " << after << " m";

@@ -29,6 +29,22 @@ std::vector<Eigen::Vector3f> evaluationPoints(const TriangleMesh& mesh) {
   return pts;
 }
 
+eval::ImageResult scoreEstimate(const ObjectModel& model, const eval::AddsEvaluator& metric, const GamlPoseResult& r,
+                                const Pose& ground_truth, const std::string& category, bool novel_category) {
+  eval::ImageResult ir;
+  ir.obj_id = model.id;
+  ir.category = category;
+  ir.novel_category = novel_category;
+  ir.diameter = model.diameter;
+  ir.symmetric = model.symmetric;
+  ir.found = r.found;
+  if (r.found) {
+    ir.add = metric.computeAdd(r.pose, ground_truth);
+    ir.adds = metric.compute(r.pose, ground_truth);
+  }
+  return ir;
+}
+
 DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstimation& estimator,
                                   const DatasetEvaluationConfig& config, const EvaluationProgress& progress) {
   if (config.context_views < 1) throw InvalidInput("evaluation: need at least one context view");
@@ -71,19 +87,8 @@ DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstima
       estimator.setSegmentationMask(config.gt_segmentation ? target.visible_mask : cv::Mat());
       const GamlPoseResult r = estimator.estimate();
       accumulate(sum, r.times);
-      eval::ImageResult ir;
-      ir.obj_id = id;
-      ir.category = cat;
-      ir.novel_category = config.novel_categories.count(cat) > 0;
-      ir.diameter = model.diameter;
-      ir.symmetric = model.symmetric;
-      ir.found = r.found;
-      if (r.found) {
-        ir.add = metric.computeAdd(r.pose, target.object_to_camera);
-        ir.adds = metric.compute(r.pose, target.object_to_camera);
-        out.bop.push_back({keys[i].scene_id, keys[i].im_id, id, r.confidence, r.pose, r.times.total / 1000.0});
-      }
-      out.summary.add(ir);
+      out.summary.add(scoreEstimate(model, metric, r, target.object_to_camera, cat, config.novel_categories.count(cat) > 0));
+      if (r.found) out.bop.push_back({keys[i].scene_id, keys[i].im_id, id, r.confidence, r.pose, r.times.total / 1000.0});
       if (!config.overlay_dir.empty() && static_cast<int>(i) - config.context_views < config.overlays_per_object) {
         const cv::Mat img = drawPoseOverlay(target.frame.rgb, target.frame.camera, model, r.found ? &r.pose : nullptr,
                                             r.found ? &r.voted_keypoints : nullptr, &target.object_to_camera);

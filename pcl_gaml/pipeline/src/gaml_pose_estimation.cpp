@@ -93,14 +93,9 @@ GamlPoseResult GamlPoseEstimation::estimate() {
   const auto start = Clock::now();
   GamlPoseResult r;
 
-  filters::SeedSampler sampler;
-  sampler.setInputCloud(cloud_);
-  sampler.setNumSeeds(config_.seeds.num_seeds);
-  sampler.setMethod(config_.seeds.method);
-  sampler.setSeed(config_.seed);
-  pcl::Indices seeds;
-  sampler.filter(seeds);
-  const learn::SeedInput input = learn::FrameSeeds(config_.seeds).fromCloud(*cloud_, seeds, image_);
+  const learn::FrameSeeds seeder(config_.seeds);
+  const pcl::Indices seeds = seeder.sampleSeeds(cloud_, config_.seed);
+  const learn::SeedInput input = seeder.fromCloud(*cloud_, seeds, image_);
   r.times.cloud_and_seeds = msSince(start);
 
   const auto net = Clock::now();

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pcl_gaml/eval/bop_results.h"
+#include "pcl_gaml/eval/metrics.h"
 #include "pcl_gaml/eval/summary.h"
 #include "pcl_gaml/io/dataset.h"
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
@@ -43,6 +44,10 @@ struct DatasetEvaluation {
 /// The model points ADD and ADD-S average over: the mesh vertices (BOP's definition),
 /// thinned by a fixed stride to at most about 2000.
 std::vector<Eigen::Vector3f> evaluationPoints(const TriangleMesh& mesh);
+
+/// The ImageResult of one estimate against the ground truth (ADD and ADD-S when found).
+eval::ImageResult scoreEstimate(const ObjectModel& model, const eval::AddsEvaluator& metric, const GamlPoseResult& result,
+                                const Pose& ground_truth, const std::string& category, bool novel_category);
 
 using EvaluationProgress = std::function<void(int done, int total)>;
 
