@@ -40,7 +40,9 @@ std::string toJson(const ModelConfig& c) {
                {"decoder", name(c.meta.decoder)},
                {"graph_neighbours", c.meta.graph_neighbours},
                {"geometry_scale", c.meta.geometry_scale},
-               {"object_context", c.meta.object_context}};
+               {"object_context", c.meta.object_context},
+               {"global_context", c.meta.global_context},
+               {"context_free", c.meta.context_free}};
   j["loss"] = {{"segmentation_weight", c.loss.segmentation_weight},
                {"offset_weight", c.loss.offset_weight},
                {"focal_gamma", c.loss.focal_gamma},
@@ -84,6 +86,8 @@ ModelConfig modelConfigFromJson(const std::string& text, const std::string& sour
   read(m, "meta", "graph_neighbours", c.meta.graph_neighbours, source);
   read(m, "meta", "geometry_scale", c.meta.geometry_scale, source);
   read(m, "meta", "object_context", c.meta.object_context, source);
+  read(m, "meta", "global_context", c.meta.global_context, source);
+  read(m, "meta", "context_free", c.meta.context_free, source);
 
   const json l = j.value("loss", json::object());
   read(l, "loss", "segmentation_weight", c.loss.segmentation_weight, source);

@@ -96,6 +96,11 @@ MetaNetImpl::MetaNetImpl(const MetaLearnerConfig& cfg, int d) : config(cfg) {
   dec_x = register_module("dec_x", linear(d, l0));
   dec_z = register_module("dec_z", linear(L, l0, false));
   if (cfg.object_context) dec_rel = register_module("dec_rel", linear(3, l0, false));
+  if (cfg.global_context) {
+    if (!cfg.object_context) throw InvalidInput("meta-learner config: global_context needs object_context");
+    view_net = register_module("view_net", makeMlp(d + 3, {l0, l0}, true));
+    dec_view = register_module("dec_view", linear(l0, l0, false));
+  }
   if (cfg.decoder == KeypointDecoderType::kMlp) {
     dec_rest = register_module("dec_rest", makeMlp(l0, plus(tail(cfg.local_layers), 3), false));
   } else {
@@ -112,7 +117,8 @@ torch::Tensor MetaNetImpl::encode(const torch::Tensor& x, const torch::Tensor& o
   const torch::Tensor labels = torch::cat({offsets, seg.reshape({P, 1, 1}).expand({P, 9, 1})}, 2);
   torch::Tensor r = torch::relu(enc_x(x).unsqueeze(1) + enc_label(labels));
   r = forwardOrIdentity(enc_rest, r);
-  return std::get<0>(r.max(0));
+  const torch::Tensor z = std::get<0>(r.max(0));
+  return config.context_free ? torch::zeros_like(z) : z;
 }
 
 torch::Tensor MetaNetImpl::segment(const torch::Tensor& x, const torch::Tensor& z_seg) {
@@ -133,6 +139,10 @@ torch::Tensor MetaNetImpl::decode(const torch::Tensor& x, const torch::Tensor& z
   if (config.object_context) {
     if (!relative.defined() || relative.size(0) != x.size(0)) throw InvalidInput("decode: object context missing");
     hx = hx + dec_rel(relative);
+  }
+  if (config.global_context) {
+    const torch::Tensor view = std::get<0>(view_net->forward(torch::cat({x, relative}, 1)).max(0, true));  // 1 x l0
+    hx = hx + dec_view(view);
   }
   if (config.decoder == KeypointDecoderType::kMlp)
     return dec_rest->forward(torch::relu(hx.unsqueeze(1) + dec_z(z_kp).unsqueeze(0)));

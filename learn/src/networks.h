@@ -61,6 +61,8 @@ struct MetaNetImpl : torch::nn::Module {
   torch::nn::Sequential seg_rest{nullptr};
   torch::nn::Linear dec_x{nullptr}, dec_z{nullptr}, dec_edge{nullptr}, dec_rel{nullptr};
   torch::nn::Sequential dec_rest{nullptr}, dec_global{nullptr};
+  torch::nn::Sequential view_net{nullptr};  ///< global_context: per-point MLP before the max
+  torch::nn::Linear dec_view{nullptr};
 };
 TORCH_MODULE(MetaNet);
 

@@ -109,6 +109,8 @@ int runTrain(const std::vector<std::string>& argv) {
       .option("backbone", "learned", "learned (CNN + edge convolutions) | fpfh (FPFH + colour + normal, a baseline)")
       .option("k", "8", "keypoint graph neighbours besides itself (gnn)")
       .flag("object-context", "give the decoder each point's position relative to the object's centroid")
+      .flag("global-context", "also give it a descriptor of the whole segmented object (needs --object-context)")
+      .flag("no-context", "instance-level baseline: zero latents, the context views are ignored")
       .option("iterations", "2000", "training iterations")
       .option("objects", "4", "objects per episode")
       .option("images", "6", "images per object")
@@ -136,7 +138,9 @@ int runTrain(const std::vector<std::string>& argv) {
   mc.meta.decoder = decoder == "gnn" ? KeypointDecoderType::kGnn : KeypointDecoderType::kMlp;
   mc.meta.graph_neighbours = args.integer("k");
   mc.meta.object_context = args.on("object-context");
-  mc.name = "gaml-" + decoder + "-" + backbone;
+  mc.meta.global_context = args.on("global-context");
+  mc.meta.context_free = args.on("no-context");
+  mc.name = std::string(mc.meta.context_free ? "instance-" : "gaml-") + decoder + "-" + backbone;
   if (backbone == "fpfh") mc.backbone.type = BackboneType::kPrecomputed;
   FrameSeedsConfig fc;
   fc.num_seeds = args.integer("seeds");

@@ -18,6 +18,7 @@ inline void declarePipelineArgs(Args& args) {
       .option("k", "", "keypoint graph neighbours besides itself (default: the model's)")
       .flag("no-refine", "skip the Ceres refinement (report the SVD pose)")
       .flag("dense", "add the dense Ceres stage (model points against the segmented scene)")
+      .option("search", "cube", "multi-start ICP of the model against the scene: none|flips|cube|off")
       .option("threads", "2", "LibTorch threads")
       .option("seed", "0", "seed of seed sampling");
 }
@@ -32,6 +33,13 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.seeds.num_seeds = args.integer("seeds");
   c.pose.refine = !args.on("no-refine");
   c.pose.refinement.dense = args.on("dense");
+  const std::string search = args.str("search");
+  if (search != "none" && search != "flips" && search != "cube" && search != "off")
+    throw UsageError("--search must be none, flips, cube or off, got '" + search + "'");
+  c.pose.dense_search = search != "off";
+  c.pose.search.hypotheses = search == "cube"    ? pcl_gaml::registration::RotationHypotheses::kCube
+                             : search == "flips" ? pcl_gaml::registration::RotationHypotheses::kFlips
+                                                 : pcl_gaml::registration::RotationHypotheses::kNone;
   c.seed = static_cast<unsigned>(args.integer("seed"));
   return std::make_shared<pcl_gaml::GamlPoseEstimation>(model, c);
 }

@@ -79,6 +79,17 @@ KeypointPoseResult KeypointPoseEstimator::estimate() const {
     result.pose = result.refinement.pose;
     dense_ratio = result.refinement.dense_inlier_ratio;
   }
+  if (config_.dense_search && scene_ && !scene_->empty() && model_points_.size() >= 3) {
+    DensePoseSearch search;
+    search.setConfig(config_.search);
+    search.setModelPoints(model_points_);
+    search.setCenter(canonical_[kCenterKeypoint].cast<double>());
+    search.setScene(scene_);
+    search.setDiameter(diameter_);
+    result.search = search.search(result.pose);
+    result.pose = result.search.pose;
+    dense_ratio = result.search.inlier_ratio;
+  }
   result.found = true;
   result.confidence = mean_support * dense_ratio;
   return result;

@@ -160,3 +160,51 @@ TEST(MetaLearner, ObjectContextDecoderUsesThePointsPlaceOnTheObject) {
   MetaTrainer trainer(model, TrainerConfig{});
   EXPECT_TRUE(std::isfinite(trainer.step({task}).loss));
 }
+
+// The instance-level baseline ignores its context: zero latents, so two different objects'
+// context views give the same embedding and the same predictions.
+TEST(MetaLearner, ContextFreeBaselineIgnoresTheContext) {
+  ModelConfig c = smallConfig();
+  c.meta.context_free = true;
+  GamlModel model(c, 9);
+  const ObjectTask a = makeTask(1, 6, 2, 1), b = makeTask(2, 6, 2, 1);
+  const ObjectEmbedding ea = model.encode(a.context, a.keypoints), eb = model.encode(b.context, a.keypoints);
+  EXPECT_EQ(ea.z_kp.cwiseAbs().maxCoeff(), 0.f);
+  EXPECT_EQ(ea.z_seg.cwiseAbs().maxCoeff(), 0.f);
+  const Prediction pa = model.predict(a.targets[0].input, ea), pb = model.predict(a.targets[0].input, eb);
+  EXPECT_EQ(pa.object_probability, pb.object_probability);
+  // A meta-learner is conditioned on its context: other views, another embedding.
+  GamlModel meta(smallConfig(), 9);
+  EXPECT_GT((meta.encode(a.context, a.keypoints).z_kp - meta.encode(b.context, a.keypoints).z_kp).cwiseAbs().maxCoeff(),
+            1e-6f);
+  const std::string path = ::testing::TempDir() + "instance.model";
+  model.save(path);
+  EXPECT_TRUE(GamlModel::load(path).config().meta.context_free);
+  MetaTrainer trainer(model, TrainerConfig{});
+  EXPECT_TRUE(std::isfinite(trainer.step({a}).loss));
+}
+
+// The view descriptor (an option measured to add nothing after 300 iterations; see DESIGN.md)
+// needs the object context, trains, and survives a save.
+TEST(MetaLearner, GlobalContextNeedsObjectContextAndRoundTrips) {
+  ModelConfig c = smallConfig();
+  c.meta.global_context = true;
+  EXPECT_THROW(GamlModel(c, 3), pcl_gaml::InvalidInput);
+  c.meta.object_context = true;
+  GamlModel model(c, 3);
+  const ObjectTask task = makeTask(1, 8, 2, 1);
+  const ObjectEmbedding e = model.encode(task.context, task.keypoints);
+  PredictOptions opt;
+  for (int i = 0; i < task.targets[0].input.size(); ++i)
+    if (task.targets[0].targets.is_object[i]) opt.given_object_indices.push_back(i);
+  ASSERT_GE(opt.given_object_indices.size(), 4u);
+  const Prediction p = model.predict(task.targets[0].input, e, opt);
+  EXPECT_TRUE(p.offsets.allFinite());
+  const std::string path = ::testing::TempDir() + "global.model";
+  model.save(path);
+  const GamlModel loaded = GamlModel::load(path);
+  EXPECT_TRUE(loaded.config().meta.global_context);
+  EXPECT_TRUE(loaded.predict(task.targets[0].input, e, opt).offsets.isApprox(p.offsets));
+  MetaTrainer trainer(model, TrainerConfig{});
+  EXPECT_TRUE(std::isfinite(trainer.step({task}).loss));
+}

@@ -6,4 +6,5 @@ gaml_add_test(test_registration
     test_outliers.cpp
     test_ceres_refinement.cpp
     test_estimator_dense.cpp
+    test_dense_pose_search.cpp
   LIBS pcl_gaml_registration pcl_features)

@@ -32,6 +32,9 @@ TEST(KeypointPoseEstimatorDense, ConfidenceCombinesSupportAndSceneAgreement) {
   const std::vector<Eigen::Vector3f> rest(obj.points.begin() + 500, obj.points.end());
 
   KeypointPoseEstimator est;
+  KeypointPoseEstimatorConfig config;
+  config.dense_search = false;  // the Ceres dense stage alone; the search is tested below
+  est.setConfig(config);
   est.setCanonicalKeypoints(obj.keypoints);
   est.setDiameter(obj.diameter);
   est.setVotes(test::makeVotes(obj, truth, 200, 0.002, 0.2, rng));
@@ -55,4 +58,27 @@ TEST(KeypointPoseEstimatorDense, ConfidenceCombinesSupportAndSceneAgreement) {
   EXPECT_LT(bad.confidence, 0.25 * good.confidence);
   // Correspondences beyond 0.1 d are ignored, so the far scene cannot drag the pose.
   EXPECT_LT(Pose::translationError(bad.pose, truth), 0.01 * obj.diameter);
+}
+
+// With the search on (the default), it runs after Ceres and its inlier ratio is the one in
+// the confidence; on an ellipsoid seen whole it keeps the right pose.
+TEST(KeypointPoseEstimatorDense, SearchRunsAfterRefinementAndSetsConfidence) {
+  std::mt19937 rng(16);
+  const auto obj = test::makeObject(rng, 2500);
+  const Pose truth = test::randomPose(rng);
+  const std::vector<Eigen::Vector3f> model(obj.points.begin(), obj.points.begin() + 1000);
+  const std::vector<Eigen::Vector3f> rest(obj.points.begin() + 1000, obj.points.end());
+  KeypointPoseEstimator est;
+  est.setCanonicalKeypoints(obj.keypoints);
+  est.setDiameter(obj.diameter);
+  est.setVotes(test::makeVotes(obj, truth, 200, 0.002, 0.2, rng));
+  est.setModelPoints(model);
+  est.setScene(sceneOf(rest, truth));
+  const KeypointPoseResult r = est.estimate();
+  ASSERT_TRUE(r.found) << r.reason;
+  EXPECT_EQ(r.search.starts, 24);
+  double mean_support = 0.0;
+  for (const auto& k : r.clustering.keypoints) mean_support += k.support / kNumKeypoints;
+  EXPECT_NEAR(r.confidence, mean_support * r.search.inlier_ratio, 1e-12);
+  EXPECT_LT(test::add(obj.points, r.pose, truth), 0.02 * obj.diameter);
 }

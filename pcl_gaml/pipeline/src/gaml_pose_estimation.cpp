@@ -131,7 +131,7 @@ GamlPoseResult GamlPoseEstimation::estimate() {
   pose.setCanonicalKeypoints(embedding_.keypoints);
   pose.setDiameter(embedding_.diameter);
   pose.setVotes(votes);
-  if (config_.pose.refinement.dense && !model_points_.empty()) {
+  if ((config_.pose.refinement.dense || config_.pose.dense_search) && !model_points_.empty()) {
     registration::CeresPoseRefinement::Cloud::Ptr scene(new registration::CeresPoseRefinement::Cloud);
     for (int i : r.object_indices) scene->push_back(pcl::PointXYZ((*cloud_)[i].x, (*cloud_)[i].y, (*cloud_)[i].z));
     pose.setModelPoints(model_points_);

@@ -50,6 +50,14 @@ struct MetaLearnerConfig {
   /// the frame's object points: context beyond the backbone's small receptive field. Off in
   /// the session-1 model (files without the key load with it off).
   bool object_context = false;
+  /// Also give the keypoint decoder a descriptor of the whole segmented object in the target:
+  /// max over its points of an MLP on [feature ⊕ object context]. Orientation is a property of
+  /// the whole view, which local features cannot see. Needs object_context; off in older files.
+  bool global_context = false;
+  /// Instance-level baseline (FFB6D-style): the latents are zero, so the heads learn the
+  /// training objects from their features alone and the context views are ignored. It
+  /// measures what meta-learning adds.
+  bool context_free = false;
 };
 
 struct LossConfig {

@@ -8,6 +8,7 @@
 #include "pcl_gaml/object_model.h"
 #include "pcl_gaml/pose.h"
 #include "pcl_gaml/registration/ceres_pose_refinement.h"
+#include "pcl_gaml/registration/dense_pose_search.h"
 #include "pcl_gaml/registration/keypoint_vote_clustering.h"
 #include "pcl_gaml/registration/keypoint_votes.h"
 
@@ -20,6 +21,10 @@ struct KeypointPoseEstimatorConfig {
   PoseRefinementConfig refinement;
   /// Run the Ceres refinement after the SVD fit (the SVD pose is always reported too).
   bool refine = true;
+  /// Then a multi-start ICP search of the model against the scene (DensePoseSearch), when
+  /// model points and a scene are set. It fixes rotations the keypoints got wrong.
+  bool dense_search = true;
+  DensePoseSearchConfig search;
   /// Fewer voting points than this (before or after the centre filter): not found.
   int min_points = 20;
   /// Centre-vote support fraction below this: the votes do not agree on an object.
@@ -41,6 +46,7 @@ struct KeypointPoseResult {
   double confidence = 0.0;
   VoteClusteringResult clustering;
   RefinementResult refinement;
+  DensePoseSearchResult search;  ///< search.starts == 0 when the search did not run
 };
 
 /// Ties the stages together.

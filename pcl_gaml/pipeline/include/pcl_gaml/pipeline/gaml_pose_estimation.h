@@ -20,8 +20,9 @@ struct GamlPoseEstimationConfig {
   registration::KeypointPoseEstimatorConfig pose;
   /// Fewer seeds segmented as the object than this: "object not found".
   int min_object_points = 20;
-  /// Model points sampled for the dense Ceres stage (used when pose.refinement.dense).
-  int dense_model_points = 500;
+  /// Model points sampled for the dense stages (pose.dense_search, pose.refinement.dense).
+  /// Dense enough that a scene point on the surface is within ~1% of the diameter of one.
+  int dense_model_points = 2000;
   /// Fewer context views than this is refused (the model was meta-trained on 2..8).
   int min_context_views = 2;
   /// Seed of seed sampling (and of the object-point subsample): same seed, same answer.

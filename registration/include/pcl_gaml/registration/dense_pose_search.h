@@ -1,0 +1,119 @@
+#pragma once
+/// \file dense_pose_search.h
+/// Multi-start robust ICP of the object model against the segmented scene: the keypoint pose
+/// plus rotated copies of it are each refined, and the one that explains the most scene
+/// points wins. Keypoint votes get the translation right far more often than the rotation
+/// (ADD-S passes where ADD fails), so the search spends its effort on rotation.
+#include <memory>
+#include <vector>
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "pcl_gaml/pose.h"
+
+namespace pcl_gaml {
+namespace registration {
+
+/// Which rotations about the object centre are tried besides the start pose. Axes are the
+/// principal axes of the model points, so the flips swap the ends of an elongated object.
+enum class RotationHypotheses {
+  kNone,   ///< refine the start pose only
+  kFlips,  ///< + the three 180-degree turns about the principal axes (4 starts)
+  kCube,   ///< + all 23 other rotations mapping the principal frame onto itself (24 starts)
+};
+
+/// Scales are fractions of the object diameter.
+struct DensePoseSearchConfig {
+  RotationHypotheses hypotheses = RotationHypotheses::kCube;
+  /// ICP rounds of a full refinement (each: correspondences, Huber weights, weighted SVD).
+  int iterations = 30;
+  /// Coarse pass over the rotated starts: this many rounds on this many scene points; only
+  /// the `refined_starts` best of them are then refined fully (the given pose always is).
+  int coarse_iterations = 20;
+  /// Full refinements use at most this many scene points (an even subsample); the final
+  /// score uses them all.
+  int max_scene_points = 256;
+  int coarse_scene_points = 48;
+  int refined_starts = 4;
+  /// Correspondence gate: scene points farther than this from the model are ignored. It
+  /// shrinks geometrically from `initial` to `final` so a rotated start can still move.
+  double relative_initial_gate = 0.3;
+  double relative_final_gate = 0.05;
+  /// Huber threshold of the residual weights.
+  double relative_huber = 0.02;
+  /// Scene points within this of the posed model are inliers (the score).
+  double relative_inlier_distance = 0.03;
+  /// A scene point is seen, so nothing of the object may lie in front of it: model points
+  /// on its line of sight closer to the camera by more than this count as a violation.
+  double relative_free_space_tolerance = 0.1;
+  /// Line-of-sight bins are this x diameter wide at the scene's mean depth. Fine bins keep
+  /// the false violations at depth edges (a near and a far surface in one bin) rare: on a
+  /// box with a block, 1.5% of the scene at the true pose, against 19% with 0.04.
+  double relative_ray_bin = 0.01;
+  /// Another start must beat the refined start pose by this much score to replace it:
+  /// geometry alone cannot tell the two ends of a symmetric shape apart, the keypoints can.
+  double switch_margin = 0.03;
+};
+
+struct DensePoseSearchResult {
+  Pose pose;
+  /// Score = inlier ratio - free-space violation ratio, both over scene points.
+  double score = 0.0;
+  double inlier_ratio = 0.0;     ///< of scene points, at the chosen pose
+  double violation_ratio = 0.0;  ///< scene points with the posed model in front of them
+  double start_score = 0.0;      ///< of the refined start pose
+  int chosen = 0;   ///< index of the winning start (0 = the given pose)
+  int starts = 0;   ///< starts tried (coarse pass included)
+};
+
+/// Usage:
+///
+///   DensePoseSearch search;
+///   search.setModelPoints(model_points);  // object coordinates
+///   search.setScene(segmented_scene);     // camera coordinates
+///   search.setDiameter(object.diameter);
+///   DensePoseSearchResult r = search.search(keypoint_pose);
+class DensePoseSearch {
+ public:
+  using Ptr = std::shared_ptr<DensePoseSearch>;
+  using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+  void setConfig(const DensePoseSearchConfig& config) { config_ = config; }
+  const DensePoseSearchConfig& config() const { return config_; }
+  /// Model surface samples in object coordinates; throws InvalidInput when fewer than 3.
+  void setModelPoints(const std::vector<Eigen::Vector3f>& points);
+  /// Rotation centre in object coordinates (default: the model points' centroid).
+  void setCenter(const Eigen::Vector3d& center) { center_ = center; }
+  /// Segmented object points in camera coordinates; throws InvalidInput when empty.
+  void setScene(Cloud::ConstPtr scene);
+  void setDiameter(double diameter) { diameter_ = diameter; }
+
+  /// Throws InvalidInput when the model, scene or diameter is missing or `start` is NaN.
+  DensePoseSearchResult search(const Pose& start) const;
+
+  /// The start poses search() refines, the given one first.
+  std::vector<Pose> starts(const Pose& start) const;
+  /// Robust ICP of the whole scene from `start` (config().iterations rounds).
+  Pose icp(const Pose& start) const { return icp(start, *scene_, config_.iterations); }
+  /// Inlier and free-space violation ratios of the model posed by `pose` (camera at the origin).
+  void score(const Pose& pose, double& inlier_ratio, double& violation_ratio) const {
+    score(pose, *scene_, inlier_ratio, violation_ratio);
+  }
+
+ private:
+  Pose icp(const Pose& start, const Cloud& scene, int iterations) const;
+  void score(const Pose& pose, const Cloud& scene, double& inlier_ratio, double& violation_ratio) const;
+
+  DensePoseSearchConfig config_;
+  Cloud::Ptr model_;  ///< object coordinates
+  pcl::KdTreeFLANN<pcl::PointXYZ> model_tree_;
+  Eigen::Matrix3d axes_ = Eigen::Matrix3d::Identity();  ///< principal axes (columns)
+  Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
+  Cloud::ConstPtr scene_;
+  double diameter_ = 0.0;
+};
+
+}  // namespace registration
+}  // namespace pcl_gaml

@@ -1,0 +1,201 @@
+#include "pcl_gaml/registration/dense_pose_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+
+#include <Eigen/Eigenvalues>
+
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/registration/weighted_rigid_fit.h"
+
+namespace pcl_gaml {
+namespace registration {
+namespace {
+
+pcl::PointXYZ toPcl(const Eigen::Vector3d& v) {
+  return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+}
+
+// The 24 rotations that map the coordinate axes onto themselves: signed permutation
+// matrices with determinant +1. The identity comes first.
+std::vector<Eigen::Matrix3d> cubeRotations() {
+  std::vector<Eigen::Matrix3d> out;
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (const auto& p : perms)
+    for (int signs = 0; signs < 8; ++signs) {
+      Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+      for (int r = 0; r < 3; ++r) m(r, p[r]) = (signs >> r & 1) ? -1.0 : 1.0;
+      if (m.determinant() > 0) out.push_back(m);
+    }
+  return out;
+}
+
+// At most `count` points of `cloud`, evenly strided.
+pcl::PointCloud<pcl::PointXYZ> subsample(const pcl::PointCloud<pcl::PointXYZ>& cloud, int count) {
+  pcl::PointCloud<pcl::PointXYZ> out;
+  const size_t stride = (cloud.size() + std::max(1, count) - 1) / std::max(1, count);
+  for (size_t i = 0; i < cloud.size(); i += std::max<size_t>(1, stride)) out.push_back(cloud[i]);
+  return out;
+}
+
+}  // namespace
+
+void DensePoseSearch::setModelPoints(const std::vector<Eigen::Vector3f>& points) {
+  if (points.size() < 3) throw InvalidInput("DensePoseSearch: field 'model points': fewer than 3");
+  model_.reset(new Cloud);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3f& p : points) {
+    if (!p.allFinite()) throw InvalidInput("DensePoseSearch: field 'model points': NaN point");
+    model_->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+    mean += p.cast<double>() / static_cast<double>(points.size());
+  }
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3f& p : points) {
+    const Eigen::Vector3d d = p.cast<double>() - mean;
+    cov += d * d.transpose();
+  }
+  axes_ = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors();
+  if (axes_.determinant() < 0) axes_.col(0) = -axes_.col(0);
+  center_ = mean;
+  model_tree_.setInputCloud(model_);
+}
+
+void DensePoseSearch::setScene(Cloud::ConstPtr scene) {
+  if (!scene || scene->empty()) throw InvalidInput("DensePoseSearch: field 'scene': empty cloud");
+  scene_ = scene;
+}
+
+std::vector<Pose> DensePoseSearch::starts(const Pose& start) const {
+  std::vector<Eigen::Matrix3d> turns;
+  if (config_.hypotheses == RotationHypotheses::kNone) {
+    turns.push_back(Eigen::Matrix3d::Identity());
+  } else if (config_.hypotheses == RotationHypotheses::kFlips) {
+    turns.push_back(Eigen::Matrix3d::Identity());
+    for (int a = 0; a < 3; ++a) turns.push_back(2.0 * Eigen::Vector3d::Unit(a) * Eigen::Vector3d::Unit(a).transpose() -
+                                                Eigen::Matrix3d::Identity());
+  } else {
+    turns = cubeRotations();
+  }
+  std::vector<Pose> out;
+  for (const Eigen::Matrix3d& turn : turns) {
+    // Turn about the object centre, in the principal frame: x -> c + Q (x - c).
+    const Eigen::Matrix3d q = axes_ * turn * axes_.transpose();
+    out.push_back({start.R * q, start.R * (center_ - q * center_) + start.t});
+  }
+  return out;
+}
+
+Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations) const {
+  Pose pose = start;
+  const int n = std::max(1, iterations);
+  const double huber = config_.relative_huber * diameter_;
+  pcl::Indices nn(1);
+  std::vector<float> d2(1);
+  std::vector<Eigen::Vector3d> src, tgt;
+  std::vector<double> weights;
+  for (int it = 0; it < n; ++it) {
+    const double f = n == 1 ? 1.0 : static_cast<double>(it) / (n - 1);
+    const double gate = diameter_ * config_.relative_initial_gate *
+                        std::pow(config_.relative_final_gate / config_.relative_initial_gate, f);
+    const Pose to_object = pose.inverse();
+    src.clear();
+    tgt.clear();
+    weights.clear();
+    for (const pcl::PointXYZ& s : scene) {
+      const Eigen::Vector3d sc = s.getVector3fMap().cast<double>();
+      if (model_tree_.nearestKSearch(toPcl(to_object * sc), 1, nn, d2) != 1) continue;
+      const double d = std::sqrt(d2[0]);
+      if (d > gate) continue;
+      src.push_back((*model_)[nn[0]].getVector3fMap().cast<double>());
+      tgt.push_back(sc);
+      weights.push_back(d <= huber ? 1.0 : huber / d);
+    }
+    if (src.size() < 3) break;
+    try {
+      pose = fitWeightedRigid(src, tgt, weights).pose;
+    } catch (const InvalidInput&) {
+      break;  // correspondences on a line: keep the last good pose
+    }
+  }
+  return pose;
+}
+
+void DensePoseSearch::score(const Pose& pose, const Cloud& scene, double& inlier_ratio,
+                            double& violation_ratio) const {
+  const double max_d = config_.relative_inlier_distance * diameter_;
+  const float max_d2 = static_cast<float>(max_d * max_d);
+  const Pose to_object = pose.inverse();
+  double mean_depth = 0.0;
+  for (const pcl::PointXYZ& s : scene) mean_depth += s.z / static_cast<double>(scene.size());
+  // Nearest posed model depth per line-of-sight bin (angular bins: x/z, y/z).
+  const double bin = std::max(1e-6, config_.relative_ray_bin * diameter_ / std::max(mean_depth, 1e-3));
+  auto key = [bin](double x, double y, double z) {
+    const int64_t ix = static_cast<int64_t>(std::floor(x / z / bin)), iy = static_cast<int64_t>(std::floor(y / z / bin));
+    return (ix << 32) ^ (iy & 0xffffffff);
+  };
+  std::unordered_map<int64_t, double> front;
+  for (const pcl::PointXYZ& m : *model_) {
+    const Eigen::Vector3d x = pose * m.getVector3fMap().cast<double>();
+    if (!(x.z() > 1e-6)) continue;
+    auto [it, fresh] = front.emplace(key(x.x(), x.y(), x.z()), x.z());
+    if (!fresh) it->second = std::min(it->second, x.z());
+  }
+  const double tolerance = config_.relative_free_space_tolerance * diameter_;
+  pcl::Indices nn(1);
+  std::vector<float> d2(1);
+  int inliers = 0, violations = 0;
+  for (const pcl::PointXYZ& s : scene) {
+    const Eigen::Vector3d sc = s.getVector3fMap().cast<double>();
+    if (model_tree_.nearestKSearch(toPcl(to_object * sc), 1, nn, d2) == 1 && d2[0] <= max_d2) ++inliers;
+    if (!(sc.z() > 1e-6)) continue;
+    const auto it = front.find(key(sc.x(), sc.y(), sc.z()));
+    if (it != front.end() && it->second < sc.z() - tolerance) ++violations;
+  }
+  inlier_ratio = static_cast<double>(inliers) / static_cast<double>(scene.size());
+  violation_ratio = static_cast<double>(violations) / static_cast<double>(scene.size());
+}
+
+DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
+  if (!model_) throw InvalidInput("DensePoseSearch: field 'model points': not set");
+  if (!scene_) throw InvalidInput("DensePoseSearch: field 'scene': not set");
+  if (!(diameter_ > 0.0) || !std::isfinite(diameter_))
+    throw InvalidInput("DensePoseSearch: field 'diameter': must be > 0");
+  if (!start.R.allFinite() || !start.t.allFinite()) throw InvalidInput("DensePoseSearch: field 'start': NaN pose");
+  const std::vector<Pose> poses = starts(start);
+  // Coarse pass: the rotated starts on a subsample of the scene.
+  const Cloud coarse = subsample(*scene_, config_.coarse_scene_points);
+  const Cloud fine = subsample(*scene_, config_.max_scene_points);
+  std::vector<std::pair<double, size_t>> ranked;
+  for (size_t i = 1; i < poses.size(); ++i) {
+    double inliers = 0.0, violations = 0.0;
+    score(icp(poses[i], coarse, config_.coarse_iterations), coarse, inliers, violations);
+    ranked.emplace_back(inliers - violations, i);
+  }
+  std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<size_t> refine = {0};
+  for (size_t r = 0; r < ranked.size() && static_cast<int>(r) < config_.refined_starts; ++r)
+    refine.push_back(ranked[r].second);
+
+  DensePoseSearchResult best;
+  best.starts = static_cast<int>(poses.size());
+  for (size_t i : refine) {
+    const Pose refined = icp(poses[i], fine, config_.iterations);
+    double inliers = 0.0, violations = 0.0;
+    score(refined, inliers, violations);
+    const double value = inliers - violations;
+    if (i == 0 || (value > best.score && value > best.start_score + config_.switch_margin)) {
+      best.pose = refined;
+      best.score = value;
+      best.inlier_ratio = inliers;
+      best.violation_ratio = violations;
+      best.chosen = static_cast<int>(i);
+      if (i == 0) best.start_score = value;
+    }
+  }
+  return best;
+}
+
+}  // namespace registration
+}  // namespace pcl_gaml

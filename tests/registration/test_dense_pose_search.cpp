@@ -1,0 +1,174 @@
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/registration/dense_pose_search.h"
+#include "synthetic_votes.h"
+
+using namespace pcl_gaml;
+using namespace pcl_gaml::registration;
+
+namespace {
+
+struct Surface {
+  std::vector<Eigen::Vector3f> points, normals;
+};
+
+// Surface samples of an axis-aligned box (centre c, half-sizes h) with outward normals.
+void addBox(Surface& s, const Eigen::Vector3f& c, const Eigen::Vector3f& h, int n, std::mt19937& rng) {
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  std::uniform_int_distribution<int> face(0, 5);
+  for (int i = 0; i < n; ++i) {
+    const int f = face(rng), axis = f / 2;
+    const float sign = f % 2 ? 1.f : -1.f;
+    Eigen::Vector3f p(u(rng), u(rng), u(rng));
+    p[axis] = sign;
+    Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+    normal[axis] = sign;
+    s.points.push_back(c + p.cwiseProduct(h));
+    s.normals.push_back(normal);
+  }
+}
+
+// A box with a block on one end of its top: no rotation maps it onto itself, so a turned
+// start can only be told from the truth by the geometry the search scores.
+Surface asymmetricObject(std::mt19937& rng) {
+  Surface s;
+  addBox(s, {0, 0, 0}, {0.10f, 0.05f, 0.03f}, 3000, rng);
+  addBox(s, {0.07f, 0.02f, 0.05f}, {0.03f, 0.03f, 0.02f}, 1000, rng);
+  return s;
+}
+
+// What a camera at the origin sees: samples facing it and in front in a z-buffer of
+// 2 mm pixels at 0.7 m (f = 350 px per unit of x/z).
+DensePoseSearch::Cloud::Ptr visibleScene(const Surface& s, const Pose& pose) {
+  std::map<std::pair<int, int>, double> zbuffer;
+  std::vector<Eigen::Vector3d> posed;
+  auto pixel = [](const Eigen::Vector3d& x) {
+    return std::make_pair(static_cast<int>(std::floor(350 * x.x() / x.z())), static_cast<int>(std::floor(350 * x.y() / x.z())));
+  };
+  for (size_t i = 0; i < s.points.size(); ++i) {
+    posed.push_back(pose * s.points[i].cast<double>());
+    auto [it, fresh] = zbuffer.emplace(pixel(posed.back()), posed.back().z());
+    if (!fresh) it->second = std::min(it->second, posed.back().z());
+  }
+  DensePoseSearch::Cloud::Ptr cloud(new DensePoseSearch::Cloud);
+  for (size_t i = 0; i < s.points.size(); ++i) {
+    const Eigen::Vector3d& x = posed[i];
+    if ((pose.R * s.normals[i].cast<double>()).dot(-x) <= 0.0 || x.z() > zbuffer[pixel(x)] + 0.005) continue;
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(x.x()), static_cast<float>(x.y()), static_cast<float>(x.z())));
+  }
+  return cloud;
+}
+
+double add(const std::vector<Eigen::Vector3f>& pts, const Pose& a, const Pose& b) {
+  double sum = 0.0;
+  for (const auto& p : pts) sum += (a * p.cast<double>() - b * p.cast<double>()).norm();
+  return sum / static_cast<double>(pts.size());
+}
+
+std::vector<Eigen::Vector3f> everyOther(const std::vector<Eigen::Vector3f>& v) {
+  std::vector<Eigen::Vector3f> out;
+  for (size_t i = 0; i < v.size(); i += 2) out.push_back(v[i]);
+  return out;
+}
+
+constexpr double kDiameter = 0.26;  // of asymmetricObject, rounded up
+
+struct Fixture {
+  std::mt19937 rng{21};
+  Surface object = asymmetricObject(rng);
+  std::vector<Eigen::Vector3f> model = everyOther(object.points);
+  Pose truth{Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 2, 0.5).normalized()).toRotationMatrix(),
+             Eigen::Vector3d(0.05, -0.03, 0.7)};
+  DensePoseSearch search;
+  Fixture(RotationHypotheses h = RotationHypotheses::kCube) {
+    DensePoseSearchConfig c;
+    c.hypotheses = h;
+    search.setConfig(c);
+    search.setModelPoints(model);
+    search.setScene(visibleScene(object, truth));
+    search.setDiameter(kDiameter);
+  }
+};
+
+}  // namespace
+
+TEST(DensePoseSearch, StartSetsAreDistinctProperRotationsAboutTheCentre) {
+  Fixture f;
+  const Pose start = f.truth;
+  const std::vector<Pose> cube = f.search.starts(start);
+  ASSERT_EQ(cube.size(), 24u);
+  EXPECT_LT(Pose::rotationError(cube[0], start), 1e-12);
+  for (size_t i = 0; i < cube.size(); ++i) {
+    EXPECT_NEAR(cube[i].R.determinant(), 1.0, 1e-9);
+    EXPECT_LT((cube[i].R.transpose() * cube[i].R - Eigen::Matrix3d::Identity()).norm(), 1e-9);
+    for (size_t j = 0; j < i; ++j) EXPECT_GT(Pose::rotationError(cube[i], cube[j]), 1.0) << i << " vs " << j;
+  }
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : f.model) centroid += p.cast<double>() / static_cast<double>(f.model.size());
+  // Turns are about the object centre: it stays where the start put it.
+  for (const Pose& p : cube) EXPECT_LT((p * centroid - start * centroid).norm(), 1e-9);
+  f.search.setConfig({});
+  DensePoseSearchConfig flips;
+  flips.hypotheses = RotationHypotheses::kFlips;
+  f.search.setConfig(flips);
+  EXPECT_EQ(f.search.starts(start).size(), 4u);
+  flips.hypotheses = RotationHypotheses::kNone;
+  f.search.setConfig(flips);
+  EXPECT_EQ(f.search.starts(start).size(), 1u);
+}
+
+TEST(DensePoseSearch, PerturbedStartConvergesToTheTruth) {
+  Fixture f;
+  const Pose start = test::perturb(f.truth, 10.0 * M_PI / 180.0, 0.01, f.rng);
+  const DensePoseSearchResult r = f.search.search(start);
+  EXPECT_LT(add(f.model, r.pose, f.truth), 0.01 * kDiameter);
+  EXPECT_GT(r.inlier_ratio, 0.95);
+  EXPECT_LT(r.violation_ratio, 0.02);
+  EXPECT_EQ(r.starts, 24);
+}
+
+// The keypoints' typical failure: the right place, the object turned end over end.
+TEST(DensePoseSearch, TurnedStartIsRecoveredByTheCubeSearchOnly) {
+  const Eigen::Matrix3d half_turn = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Fixture f;
+  const Pose turned = test::perturb({f.truth.R * half_turn, f.truth.t}, 5.0 * M_PI / 180.0, 0.005, f.rng);
+  ASSERT_GT(add(f.model, turned, f.truth), 0.3 * kDiameter);
+  const DensePoseSearchResult r = f.search.search(turned);
+  EXPECT_LT(add(f.model, r.pose, f.truth), 0.05 * kDiameter);
+  EXPECT_NE(r.chosen, 0);
+  EXPECT_GT(r.score, r.start_score);
+
+  Fixture single(RotationHypotheses::kNone);
+  const DensePoseSearchResult icp_only = single.search.search(turned);
+  EXPECT_GT(add(single.model, icp_only.pose, single.truth), 0.2 * kDiameter);
+  EXPECT_EQ(icp_only.chosen, 0);
+}
+
+// A model pushed towards the camera hides the points the camera saw: free-space violations.
+TEST(DensePoseSearch, ScoreCountsInliersAndFreeSpaceViolations) {
+  Fixture f;
+  double inliers = 0, violations = 0;
+  f.search.score(f.truth, inliers, violations);
+  EXPECT_GT(inliers, 0.98);
+  EXPECT_LT(violations, 0.02);
+  const Eigen::Vector3d towards_camera = -f.truth.t.normalized() * 0.1;
+  f.search.score({f.truth.R, f.truth.t + towards_camera}, inliers, violations);
+  EXPECT_GT(violations, 0.25);
+}
+
+TEST(DensePoseSearch, MissingOrBadInputIsRejected) {
+  DensePoseSearch search;
+  EXPECT_THROW(search.search(Pose{}), InvalidInput);  // no model
+  EXPECT_THROW(search.setModelPoints({Eigen::Vector3f::Zero()}), InvalidInput);
+  EXPECT_THROW(search.setScene(DensePoseSearch::Cloud::Ptr(new DensePoseSearch::Cloud)), InvalidInput);
+  Fixture f;
+  Pose nan = f.truth;
+  nan.t.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(f.search.search(nan), InvalidInput);
+  f.search.setDiameter(0.0);
+  EXPECT_THROW(f.search.search(f.truth), InvalidInput);
+}
