@@ -29,6 +29,7 @@ std::string toJson(const ModelConfig& c) {
   j["backbone"] = {{"type", name(c.backbone.type)},
                    {"feature_dim", c.backbone.feature_dim},
                    {"image_channels", c.backbone.image_channels},
+                   {"image_context_channels", c.backbone.image_context_channels},
                    {"point_channels", c.backbone.point_channels},
                    {"point_neighbours", c.backbone.point_neighbours},
                    {"precomputed_dim", c.backbone.precomputed_dim}};
@@ -68,6 +69,7 @@ ModelConfig modelConfigFromJson(const std::string& text, const std::string& sour
   else throw FormatError(source, "backbone.type", "expected learned or precomputed, got '" + type + "'");
   read(b, "backbone", "feature_dim", c.backbone.feature_dim, source);
   read(b, "backbone", "image_channels", c.backbone.image_channels, source);
+  read(b, "backbone", "image_context_channels", c.backbone.image_context_channels, source);
   read(b, "backbone", "point_channels", c.backbone.point_channels, source);
   read(b, "backbone", "point_neighbours", c.backbone.point_neighbours, source);
   read(b, "backbone", "precomputed_dim", c.backbone.precomputed_dim, source);

@@ -51,6 +51,17 @@ BackboneNetImpl::BackboneNetImpl(const BackboneConfig& cfg) : config(cfg) {
     in = c;
   }
   register_module("image_net", image_net);
+  int image_out = in;
+  if (!cfg.image_context_channels.empty()) {
+    image_context_net = torch::nn::Sequential();
+    for (int c : cfg.image_context_channels) {
+      image_context_net->push_back(torch::nn::Conv2d(torch::nn::Conv2dOptions(in, c, 3).stride(2).padding(1)));
+      image_context_net->push_back(torch::nn::ReLU());
+      in = c;
+    }
+    register_module("image_context_net", image_context_net);
+    image_out += in;
+  }
   const int c1 = cfg.point_channels[0], c2 = cfg.point_channels[1];
   edge1_point = register_module("edge1_point", linear(6, c1));
   edge1_rel = register_module("edge1_rel", linear(3, c1, false));
@@ -58,7 +69,7 @@ BackboneNetImpl::BackboneNetImpl(const BackboneConfig& cfg) : config(cfg) {
   edge2_point = register_module("edge2_point", linear(c1, c2));
   edge2_rel = register_module("edge2_rel", linear(3, c2, false));
   post2 = register_module("post2", makeMlp(c2, {c2}, true));
-  fusion = register_module("fusion", makeMlp(in + c2, {d, d}, true));
+  fusion = register_module("fusion", makeMlp(image_out + c2, {d, d}, true));
 }
 
 torch::Tensor BackboneNetImpl::forward(const SeedTensors& s) {
@@ -68,7 +79,13 @@ torch::Tensor BackboneNetImpl::forward(const SeedTensors& s) {
     const torch::Tensor map = image_net->forward(s.images[f]);
     const auto opts = F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kBorder).align_corners(false);
     // 1 x C x 1 x N -> N x C
-    appearance.push_back(F::grid_sample(map, s.grids[f], opts).squeeze(0).squeeze(1).transpose(0, 1));
+    auto sample = [&](const torch::Tensor& m) {
+      return F::grid_sample(m, s.grids[f], opts).squeeze(0).squeeze(1).transpose(0, 1);
+    };
+    if (image_context_net)
+      appearance.push_back(torch::cat({sample(map), sample(image_context_net->forward(map))}, 1));
+    else
+      appearance.push_back(sample(map));
   }
   const torch::Tensor rel = gather(s.xyz, s.neighbours) - s.xyz.unsqueeze(1);
   const torch::Tensor attributes = torch::cat({s.normals, s.rgb}, 1);

@@ -31,6 +31,7 @@ struct BackboneNetImpl : torch::nn::Module {
 
   BackboneConfig config;
   torch::nn::Sequential image_net{nullptr};
+  torch::nn::Sequential image_context_net{nullptr};  ///< optional, on image_net's output
   // Edge convolution = per-point linear (gathered) + per-edge linear on relative position.
   torch::nn::Linear edge1_point{nullptr}, edge1_rel{nullptr}, edge2_point{nullptr}, edge2_rel{nullptr};
   torch::nn::Sequential post1{nullptr}, post2{nullptr}, fusion{nullptr};

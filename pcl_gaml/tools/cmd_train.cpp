@@ -110,6 +110,7 @@ int runTrain(const std::vector<std::string>& argv) {
       .option("k", "8", "keypoint graph neighbours besides itself (gnn)")
       .flag("object-context", "give the decoder each point's position relative to the object's centroid")
       .flag("global-context", "also give it a descriptor of the whole segmented object (needs --object-context)")
+      .option("image-context", "", "coarse image branch channels, e.g. 96,128 (empty: off)")
       .flag("no-context", "instance-level baseline: zero latents, the context views are ignored")
       .option("iterations", "2000", "training iterations")
       .option("objects", "4", "objects per episode")
@@ -140,6 +141,7 @@ int runTrain(const std::vector<std::string>& argv) {
   mc.meta.object_context = args.on("object-context");
   mc.meta.global_context = args.on("global-context");
   mc.meta.context_free = args.on("no-context");
+  mc.backbone.image_context_channels = args.integers("image-context");
   mc.name = std::string(mc.meta.context_free ? "instance-" : "gaml-") + decoder + "-" + backbone;
   if (backbone == "fpfh") mc.backbone.type = BackboneType::kPrecomputed;
   FrameSeedsConfig fc;

@@ -6,16 +6,52 @@
 #include <unordered_map>
 
 #include <Eigen/Eigenvalues>
+#include <flann/flann.hpp>
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/registration/weighted_rigid_fit.h"
 
 namespace pcl_gaml {
 namespace registration {
+
+class DensePoseSearch::ModelIndex {
+ public:
+  explicit ModelIndex(const Cloud& model) : data_(3 * model.size()) {
+    for (size_t i = 0; i < model.size(); ++i)
+      for (int c = 0; c < 3; ++c) data_[3 * i + c] = model[i].data[c];
+    index_ = std::make_unique<flann::Index<flann::L2_Simple<float>>>(flann::Matrix<float>(data_.data(), model.size(), 3),
+                                                                    flann::KDTreeSingleIndexParams(15));
+    index_->buildIndex();
+  }
+  /// Nearest model point of each query (n x 3, row-major): indices and squared distances.
+  void nearest(std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2) const {
+    const size_t n = queries.size() / 3;
+    index.resize(n);
+    d2.resize(n);
+    if (n == 0) return;
+    flann::Matrix<int> i(index.data(), n, 1);
+    flann::Matrix<float> d(d2.data(), n, 1);
+    flann::SearchParams params(-1, 0.f, false);
+    params.cores = 1;
+    index_->knnSearch(flann::Matrix<float>(queries.data(), n, 3), i, d, 1, params);
+  }
+
+ private:
+  std::vector<float> data_;
+  std::unique_ptr<flann::Index<flann::L2_Simple<float>>> index_;
+};
+
 namespace {
 
-pcl::PointXYZ toPcl(const Eigen::Vector3d& v) {
-  return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+// Scene points mapped into object coordinates by `to_object`, row-major n x 3.
+void toObject(const pcl::PointCloud<pcl::PointXYZ>& scene, const Pose& to_object, std::vector<float>& out) {
+  out.resize(3 * scene.size());
+  const Eigen::Matrix3f r = to_object.R.cast<float>();
+  const Eigen::Vector3f t = to_object.t.cast<float>();
+  for (size_t i = 0; i < scene.size(); ++i) {
+    Eigen::Map<Eigen::Vector3f> row(&out[3 * i]);
+    row = r * scene[i].getVector3fMap() + t;
+  }
 }
 
 // The 24 rotations that map the coordinate axes onto themselves: signed permutation
@@ -59,7 +95,7 @@ void DensePoseSearch::setModelPoints(const std::vector<Eigen::Vector3f>& points)
   axes_ = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors();
   if (axes_.determinant() < 0) axes_.col(0) = -axes_.col(0);
   center_ = mean;
-  model_tree_.setInputCloud(model_);
+  model_index_ = std::make_shared<const ModelIndex>(*model_);
 }
 
 void DensePoseSearch::setScene(Cloud::ConstPtr scene) {
@@ -91,25 +127,24 @@ Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations)
   Pose pose = start;
   const int n = std::max(1, iterations);
   const double huber = config_.relative_huber * diameter_;
-  pcl::Indices nn(1);
-  std::vector<float> d2(1);
+  std::vector<float> queries, d2;
+  std::vector<int> nn;
   std::vector<Eigen::Vector3d> src, tgt;
   std::vector<double> weights;
   for (int it = 0; it < n; ++it) {
     const double f = n == 1 ? 1.0 : static_cast<double>(it) / (n - 1);
     const double gate = diameter_ * config_.relative_initial_gate *
                         std::pow(config_.relative_final_gate / config_.relative_initial_gate, f);
-    const Pose to_object = pose.inverse();
+    toObject(scene, pose.inverse(), queries);
+    model_index_->nearest(queries, nn, d2);
     src.clear();
     tgt.clear();
     weights.clear();
-    for (const pcl::PointXYZ& s : scene) {
-      const Eigen::Vector3d sc = s.getVector3fMap().cast<double>();
-      if (model_tree_.nearestKSearch(toPcl(to_object * sc), 1, nn, d2) != 1) continue;
-      const double d = std::sqrt(d2[0]);
+    for (size_t j = 0; j < scene.size(); ++j) {
+      const double d = std::sqrt(d2[j]);
       if (d > gate) continue;
-      src.push_back((*model_)[nn[0]].getVector3fMap().cast<double>());
-      tgt.push_back(sc);
+      src.push_back((*model_)[nn[j]].getVector3fMap().cast<double>());
+      tgt.push_back(scene[j].getVector3fMap().cast<double>());
       weights.push_back(d <= huber ? 1.0 : huber / d);
     }
     if (src.size() < 3) break;
@@ -143,12 +178,14 @@ void DensePoseSearch::score(const Pose& pose, const Cloud& scene, double& inlier
     if (!fresh) it->second = std::min(it->second, x.z());
   }
   const double tolerance = config_.relative_free_space_tolerance * diameter_;
-  pcl::Indices nn(1);
-  std::vector<float> d2(1);
+  std::vector<float> queries, d2;
+  std::vector<int> nn;
+  toObject(scene, to_object, queries);
+  model_index_->nearest(queries, nn, d2);
   int inliers = 0, violations = 0;
-  for (const pcl::PointXYZ& s : scene) {
-    const Eigen::Vector3d sc = s.getVector3fMap().cast<double>();
-    if (model_tree_.nearestKSearch(toPcl(to_object * sc), 1, nn, d2) == 1 && d2[0] <= max_d2) ++inliers;
+  for (size_t j = 0; j < scene.size(); ++j) {
+    const Eigen::Vector3d sc = scene[j].getVector3fMap().cast<double>();
+    if (d2[j] <= max_d2) ++inliers;
     if (!(sc.z() > 1e-6)) continue;
     const auto it = front.find(key(sc.x(), sc.y(), sc.z()));
     if (it != front.end() && it->second < sc.z() - tolerance) ++violations;
@@ -167,16 +204,20 @@ DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
   // Coarse pass: the rotated starts on a subsample of the scene.
   const Cloud coarse = subsample(*scene_, config_.coarse_scene_points);
   const Cloud fine = subsample(*scene_, config_.max_scene_points);
-  std::vector<std::pair<double, size_t>> ranked;
-  for (size_t i = 1; i < poses.size(); ++i) {
-    double inliers = 0.0, violations = 0.0;
-    score(icp(poses[i], coarse, config_.coarse_iterations), coarse, inliers, violations);
-    ranked.emplace_back(inliers - violations, i);
-  }
-  std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   std::vector<size_t> refine = {0};
-  for (size_t r = 0; r < ranked.size() && static_cast<int>(r) < config_.refined_starts; ++r)
-    refine.push_back(ranked[r].second);
+  if (config_.refined_starts + 1 >= static_cast<int>(poses.size())) {
+    for (size_t i = 1; i < poses.size(); ++i) refine.push_back(i);
+  } else {
+    std::vector<std::pair<double, size_t>> ranked;
+    for (size_t i = 1; i < poses.size(); ++i) {
+      double inliers = 0.0, violations = 0.0;
+      score(icp(poses[i], coarse, config_.coarse_iterations), coarse, inliers, violations);
+      ranked.emplace_back(inliers - violations, i);
+    }
+    std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (size_t r = 0; r < ranked.size() && static_cast<int>(r) < config_.refined_starts; ++r)
+      refine.push_back(ranked[r].second);
+  }
 
   DensePoseSearchResult best;
   best.starts = static_cast<int>(poses.size());

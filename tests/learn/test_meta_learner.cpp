@@ -208,3 +208,30 @@ TEST(MetaLearner, GlobalContextNeedsObjectContextAndRoundTrips) {
   MetaTrainer trainer(model, TrainerConfig{});
   EXPECT_TRUE(std::isfinite(trainer.step({task}).loss));
 }
+
+// The coarse image branch widens what a seed's feature sees: a change of the image far from
+// a seed (beyond the fine branch's receptive field) now reaches its feature, and the option
+// survives a save.
+TEST(MetaLearner, CoarseImageBranchSeesFartherAndRoundTrips) {
+  const ObjectTask task = makeTask(1, 4, 2, 1);
+  SeedInput far = task.targets[0].input;
+  far.image = far.image.clone();
+  // Paint the columns more than 20 px from seed 0: outside the fine branch's field (7 px,
+  // +-8 with bilinear sampling), inside the coarse branch's (63 px).
+  const int u0 = far.pixels(0, 0), w = far.image.cols;
+  for (int y = 0; y < far.image.rows; ++y)
+    for (int x = 0; x < w; ++x)
+      if (std::abs(x - u0) > 20) far.image.at<cv::Vec3b>(y, x) = cv::Vec3b(255, 0, 255);
+  auto feature0 = [](const GamlModel& m, const SeedInput& in) { return m.features(in).row(0).eval(); };
+  const GamlModel fine(smallConfig(), 4);
+  ModelConfig c = smallConfig();
+  c.backbone.image_context_channels = {16, 16, 16};
+  const GamlModel coarse(c, 4);
+  EXPECT_GT((feature0(coarse, far) - feature0(coarse, task.targets[0].input)).cwiseAbs().maxCoeff(), 1e-6f);
+  EXPECT_LT((feature0(fine, far) - feature0(fine, task.targets[0].input)).cwiseAbs().maxCoeff(), 1e-6f);
+  const std::string path = ::testing::TempDir() + "coarse.model";
+  coarse.save(path);
+  const GamlModel loaded = GamlModel::load(path);
+  EXPECT_EQ(loaded.config().backbone.image_context_channels, (std::vector<int>{16, 16, 16}));
+  EXPECT_TRUE(feature0(loaded, far).isApprox(feature0(coarse, far)));
+}

@@ -142,6 +142,12 @@ TEST(DensePoseSearch, TurnedStartIsRecoveredByTheCubeSearchOnly) {
   EXPECT_NE(r.chosen, 0);
   EXPECT_GT(r.score, r.start_score);
 
+  // The coarse pass (rank the turned starts on 48 scene points, refine the best 2) finds it too.
+  DensePoseSearchConfig coarse = f.search.config();
+  coarse.refined_starts = 2;
+  f.search.setConfig(coarse);
+  EXPECT_LT(add(f.model, f.search.search(turned).pose, f.truth), 0.05 * kDiameter);
+
   Fixture single(RotationHypotheses::kNone);
   const DensePoseSearchResult icp_only = single.search.search(turned);
   EXPECT_GT(add(single.model, icp_only.pose, single.truth), 0.2 * kDiameter);

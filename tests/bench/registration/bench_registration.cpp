@@ -6,6 +6,7 @@
 #include <pcl/features/normal_3d.h>
 
 #include "pcl_gaml/registration/ceres_pose_refinement.h"
+#include "pcl_gaml/registration/dense_pose_search.h"
 #include "pcl_gaml/registration/keypoint_pose_estimator.h"
 #include "pcl_gaml/registration/keypoint_vote_clustering.h"
 #include "pcl_gaml/registration/weighted_rigid_fit.h"
@@ -109,3 +110,29 @@ BENCHMARK(BM_DenseRefinement)->Args({10, 0})->Args({30, 0})->Args({10, 1})->Args
 }  // namespace
 
 BENCHMARK_MAIN();
+
+// DensePoseSearch of a 2000-point model against 256 scene points (a partial view of the
+// posed ellipsoid), from a start turned by 90 degrees: args = hypotheses (0 none, 1 flips,
+// 2 cube). Compare with BM_MeanVotesPlusSvd in the same run.
+void BM_DensePoseSearch(benchmark::State& state) {
+  std::mt19937 rng(7);
+  const test::SyntheticObject obj = test::makeObject(rng, 4000);
+  const Pose truth = test::randomPose(rng);
+  const std::vector<Eigen::Vector3f> model(obj.points.begin(), obj.points.begin() + 2000);
+  DensePoseSearch::Cloud::Ptr scene(new DensePoseSearch::Cloud);
+  for (size_t i = 2000; i < obj.points.size() && scene->size() < 256; ++i) {
+    const Eigen::Vector3d x = truth * obj.points[i].cast<double>();
+    if ((truth.R * obj.points[i].cast<double>()).dot(-x) > 0)  // ellipsoid: the radius faces out
+      scene->push_back(pcl::PointXYZ(static_cast<float>(x.x()), static_cast<float>(x.y()), static_cast<float>(x.z())));
+  }
+  DensePoseSearchConfig config;
+  config.hypotheses = static_cast<RotationHypotheses>(state.range(0));
+  DensePoseSearch search;
+  search.setConfig(config);
+  search.setModelPoints(model);
+  search.setScene(scene);
+  search.setDiameter(obj.diameter);
+  const Pose start = test::perturb(truth, M_PI / 2, 0.01, rng);
+  for (auto _ : state) benchmark::DoNotOptimize(search.search(start));
+}
+BENCHMARK(BM_DensePoseSearch)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);

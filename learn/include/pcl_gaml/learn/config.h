@@ -25,6 +25,11 @@ struct BackboneConfig {
   int feature_dim = 128;
   /// Image branch: channels of its stride-2 convolutions (feature map at 1/8 resolution).
   std::vector<int> image_channels = {16, 32, 64};
+  /// Optional coarse image branch: more stride-2 convolutions after image_channels, sampled
+  /// at the seeds too and concatenated, so a point also sees its surroundings (about 15
+  /// pixels of receptive field at 1/8 resolution, 60+ with two more). Empty: off (the
+  /// session-1 architecture; files without the key load with it off).
+  std::vector<int> image_context_channels = {};
   /// Point branch: widths of its two edge-convolution layers.
   std::vector<int> point_channels = {64, 64};
   /// Neighbours per seed used by the point branch (columns of SeedInput::neighbours used).

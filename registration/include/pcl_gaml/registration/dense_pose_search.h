@@ -7,7 +7,6 @@
 #include <memory>
 #include <vector>
 
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -29,14 +28,16 @@ struct DensePoseSearchConfig {
   RotationHypotheses hypotheses = RotationHypotheses::kCube;
   /// ICP rounds of a full refinement (each: correspondences, Huber weights, weighted SVD).
   int iterations = 30;
-  /// Coarse pass over the rotated starts: this many rounds on this many scene points; only
-  /// the `refined_starts` best of them are then refined fully (the given pose always is).
+  /// Optional coarse pass over the rotated starts: this many rounds on this many scene
+  /// points, then only the `refined_starts` best are refined fully (the given pose always
+  /// is). The default refines all 23 (no coarse pass): on the PBR validation objects that
+  /// gave ADD-0.1d 43.9 / 38.3 % (intra / cross) against 41.2 / 36.7 with 4, for +24 ms.
   int coarse_iterations = 20;
   /// Full refinements use at most this many scene points (an even subsample); the final
   /// score uses them all.
   int max_scene_points = 256;
   int coarse_scene_points = 48;
-  int refined_starts = 4;
+  int refined_starts = 23;
   /// Correspondence gate: scene points farther than this from the model are ignored. It
   /// shrinks geometrically from `initial` to `final` so a rotated start can still move.
   double relative_initial_gate = 0.3;
@@ -107,8 +108,12 @@ class DensePoseSearch {
   void score(const Pose& pose, const Cloud& scene, double& inlier_ratio, double& violation_ratio) const;
 
   DensePoseSearchConfig config_;
+  /// FLANN kd-tree over the model points (object coordinates), searched in batches: one
+  /// query at a time through pcl::KdTreeFLANN enters an OpenMP region per point, which cost
+  /// 3 us a query here.
+  class ModelIndex;
+  std::shared_ptr<const ModelIndex> model_index_;
   Cloud::Ptr model_;  ///< object coordinates
-  pcl::KdTreeFLANN<pcl::PointXYZ> model_tree_;
   Eigen::Matrix3d axes_ = Eigen::Matrix3d::Identity();  ///< principal axes (columns)
   Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
   Cloud::ConstPtr scene_;
