@@ -11,4 +11,4 @@ gaml_add_library(pcl_gaml_registration
     src/dense_pose_search.cpp
     src/keypoint_pose_estimator.cpp
   PUBLIC pcl_gaml_core pcl_common pcl_kdtree pcl_search pcl_registration
-  PRIVATE Ceres::ceres)
+  PRIVATE Ceres::ceres pcl_segmentation)

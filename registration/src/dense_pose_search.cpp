@@ -7,6 +7,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <flann/flann.hpp>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/registration/weighted_rigid_fit.h"
@@ -76,7 +78,39 @@ pcl::PointCloud<pcl::PointXYZ> subsample(const pcl::PointCloud<pcl::PointXYZ>& c
   return out;
 }
 
+Eigen::Vector3d centroidOf(const pcl::PointCloud<pcl::PointXYZ>& cloud, const std::vector<int>& indices) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int i : indices) c += cloud[i].getVector3fMap().cast<double>() / static_cast<double>(indices.size());
+  return c;
+}
+
 }  // namespace
+
+std::vector<Eigen::Vector3d> DensePoseSearch::clusterShifts(const Pose& start) const {
+  std::vector<Eigen::Vector3d> shifts = {Eigen::Vector3d::Zero()};
+  if (!(config_.relative_cluster_tolerance > 0.0) || scene_->size() < 10) return shifts;
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
+  extraction.setClusterTolerance(std::max(0.02, config_.relative_cluster_tolerance * diameter_));
+  extraction.setMinClusterSize(std::max(1, static_cast<int>(config_.min_cluster_fraction * scene_->size())));
+  extraction.setSearchMethod(tree);
+  extraction.setInputCloud(scene_);
+  std::vector<pcl::PointIndices> clusters;
+  extraction.extract(clusters);
+  if (clusters.size() < 2) return shifts;
+  // Move from the cluster the start sits on (centroid nearest its object centre) to each other.
+  std::vector<Eigen::Vector3d> centroids;
+  for (const pcl::PointIndices& c : clusters) centroids.push_back(centroidOf(*scene_, c.indices));
+  const Eigen::Vector3d at = start * center_;
+  size_t home = 0;
+  for (size_t i = 1; i < centroids.size(); ++i)
+    if ((centroids[i] - at).norm() < (centroids[home] - at).norm()) home = i;
+  for (size_t i = 0; i < centroids.size(); ++i) {
+    const Eigen::Vector3d shift = centroids[i] - centroids[home];
+    if (shift.norm() > 0.1 * diameter_) shifts.push_back(shift);
+  }
+  return shifts;
+}
 
 void DensePoseSearch::setModelPoints(const std::vector<Eigen::Vector3f>& points) {
   if (points.size() < 3) throw InvalidInput("DensePoseSearch: field 'model points': fewer than 3");
@@ -200,12 +234,20 @@ DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
   if (!(diameter_ > 0.0) || !std::isfinite(diameter_))
     throw InvalidInput("DensePoseSearch: field 'diameter': must be > 0");
   if (!start.R.allFinite() || !start.t.allFinite()) throw InvalidInput("DensePoseSearch: field 'start': NaN pose");
-  const std::vector<Pose> poses = starts(start);
+  // Starts: the rotations about the given pose, then the same moved onto each other
+  // cluster of the scene. Index 0 is the given pose.
+  // Fitting each position to its own cluster only was tried: a cluster can be part of the
+  // object, and the fit to it then scores below the truth. All fit the whole scene.
+  const std::vector<Eigen::Vector3d> shifts = clusterShifts(start);
+  std::vector<Pose> poses;
+  for (const Eigen::Vector3d& shift : shifts)
+    for (const Pose& p : starts(start)) poses.push_back({p.R, p.t + shift});
+  const Cloud fine = subsample(*scene_, config_.max_scene_points);
   // Coarse pass: the rotated starts on a subsample of the scene.
   const Cloud coarse = subsample(*scene_, config_.coarse_scene_points);
-  const Cloud fine = subsample(*scene_, config_.max_scene_points);
   std::vector<size_t> refine = {0};
-  if (config_.refined_starts + 1 >= static_cast<int>(poses.size())) {
+  const int per_position = static_cast<int>(poses.size() / shifts.size());
+  if (config_.refined_starts + 1 >= per_position) {
     for (size_t i = 1; i < poses.size(); ++i) refine.push_back(i);
   } else {
     std::vector<std::pair<double, size_t>> ranked;
@@ -215,12 +257,13 @@ DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
       ranked.emplace_back(inliers - violations, i);
     }
     std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-    for (size_t r = 0; r < ranked.size() && static_cast<int>(r) < config_.refined_starts; ++r)
-      refine.push_back(ranked[r].second);
+    const size_t keep = static_cast<size_t>(config_.refined_starts) * shifts.size();
+    for (size_t r = 0; r < ranked.size() && r < keep; ++r) refine.push_back(ranked[r].second);
   }
 
   DensePoseSearchResult best;
   best.starts = static_cast<int>(poses.size());
+  best.clusters = static_cast<int>(shifts.size());
   for (size_t i : refine) {
     const Pose refined = icp(poses[i], fine, config_.iterations);
     double inliers = 0.0, violations = 0.0;

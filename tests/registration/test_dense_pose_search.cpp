@@ -178,3 +178,35 @@ TEST(DensePoseSearch, MissingOrBadInputIsRejected) {
   f.search.setDiameter(0.0);
   EXPECT_THROW(f.search.search(f.truth), InvalidInput);
 }
+
+// An occluder the segmentation also took: the votes put the object on it. The start moved
+// onto the scene's other cluster gets back to the object (within 0.15 d: the occluder's
+// points still pull the fit a little); with cluster starts off it stays on the occluder.
+TEST(DensePoseSearch, ClusterStartsRecoverAPoseVotedOntoAnOccluder) {
+  Fixture f;
+  DensePoseSearch::Cloud::Ptr scene(new DensePoseSearch::Cloud(*visibleScene(f.object, f.truth)));
+  const size_t object_points = scene->size();
+  std::mt19937 rng(5);
+  std::normal_distribution<float> g(0.f, 1.f);
+  // 0.8 diameter in front of the object centre, its back 7 cm clear of the object's front.
+  const Eigen::Vector3f occluder_centre = (f.truth.t - 0.8 * f.truth.t.normalized() * kDiameter).cast<float>();
+  while (scene->size() < object_points * 3 / 2) {  // the hemisphere of a 4 cm ball facing the camera
+    const Eigen::Vector3f n = Eigen::Vector3f(g(rng), g(rng), g(rng)).normalized();
+    if (n.dot(occluder_centre) > 0) continue;
+    const Eigen::Vector3f p = occluder_centre + 0.04f * n;
+    scene->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  }
+  f.search.setScene(scene);
+  const Pose on_occluder{f.truth.R, occluder_centre.cast<double>()};
+  ASSERT_GT(add(f.model, on_occluder, f.truth), 0.5 * kDiameter);
+  const DensePoseSearchResult r = f.search.search(on_occluder);
+  EXPECT_GE(r.clusters, 2);
+  EXPECT_LT(add(f.model, r.pose, f.truth), 0.15 * kDiameter);
+
+  DensePoseSearchConfig no_clusters = f.search.config();
+  no_clusters.relative_cluster_tolerance = 0.0;
+  f.search.setConfig(no_clusters);
+  const DensePoseSearchResult lost = f.search.search(on_occluder);
+  EXPECT_EQ(lost.clusters, 1);
+  EXPECT_GT(add(f.model, lost.pose, f.truth), 0.5 * kDiameter);
+}

@@ -53,6 +53,13 @@ struct DensePoseSearchConfig {
   /// the false violations at depth edges (a near and a far surface in one bin) rare: on a
   /// box with a block, 1.5% of the scene at the true pose, against 19% with 0.04.
   double relative_ray_bin = 0.01;
+  /// The scene may hold more than the object (an occluder or a neighbour the segmentation
+  /// also took). Each Euclidean cluster of the scene (tolerance: this x diameter, at least
+  /// 2 cm) with at least `min_cluster_fraction` of its points, other than the one the
+  /// start sits on, adds the rotation starts moved by the offset between the two clusters'
+  /// centroids. All are scored on the whole scene. 0 turns this off.
+  double relative_cluster_tolerance = 0.1;
+  double min_cluster_fraction = 0.15;
   /// Another start must beat the refined start pose by this much score to replace it:
   /// geometry alone cannot tell the two ends of a symmetric shape apart, the keypoints can.
   double switch_margin = 0.03;
@@ -66,6 +73,7 @@ struct DensePoseSearchResult {
   double violation_ratio = 0.0;  ///< scene points with the posed model in front of them
   double start_score = 0.0;      ///< of the refined start pose
   int chosen = 0;   ///< index of the winning start (0 = the given pose)
+  int clusters = 1; ///< scene positions searched (1 = the given one only)
   int starts = 0;   ///< starts tried (coarse pass included)
 };
 
@@ -105,6 +113,9 @@ class DensePoseSearch {
 
  private:
   Pose icp(const Pose& start, const Cloud& scene, int iterations) const;
+  /// Translations of the start: 0, then from the cluster the start sits on to each other
+  /// large cluster.
+  std::vector<Eigen::Vector3d> clusterShifts(const Pose& start) const;
   void score(const Pose& pose, const Cloud& scene, double& inlier_ratio, double& violation_ratio) const;
 
   DensePoseSearchConfig config_;
