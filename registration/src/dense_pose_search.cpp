@@ -97,18 +97,25 @@ std::vector<Eigen::Vector3d> DensePoseSearch::clusterShifts(const Pose& start) c
   extraction.setInputCloud(scene_);
   std::vector<pcl::PointIndices> clusters;
   extraction.extract(clusters);
-  if (clusters.size() < 2) return shifts;
-  // Move from the cluster the start sits on (centroid nearest its object centre) to each other.
+  if (clusters.empty()) return shifts;
   std::vector<Eigen::Vector3d> centroids;
   for (const pcl::PointIndices& c : clusters) centroids.push_back(centroidOf(*scene_, c.indices));
-  const Eigen::Vector3d at = start * center_;
+  std::vector<int> all(scene_->size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  // Two kinds of move: from the scene's centroid to each cluster's (re-centres a start that
+  // small stray blobs pulled aside), and from the cluster the start sits on (centroid nearest
+  // its object centre) to each other (a start voted onto an occluder).
+  const Eigen::Vector3d everything = centroidOf(*scene_, all), at = start * center_;
   size_t home = 0;
   for (size_t i = 1; i < centroids.size(); ++i)
     if ((centroids[i] - at).norm() < (centroids[home] - at).norm()) home = i;
-  for (size_t i = 0; i < centroids.size(); ++i) {
-    const Eigen::Vector3d shift = centroids[i] - centroids[home];
-    if (shift.norm() > 0.1 * diameter_) shifts.push_back(shift);
-  }
+  auto add = [&](const Eigen::Vector3d& shift) {
+    for (const Eigen::Vector3d& s : shifts)
+      if ((s - shift).norm() <= 0.1 * diameter_) return;
+    shifts.push_back(shift);
+  };
+  for (const Eigen::Vector3d& c : centroids) add(c - everything);
+  for (const Eigen::Vector3d& c : centroids) add(c - centroids[home]);
   return shifts;
 }
 

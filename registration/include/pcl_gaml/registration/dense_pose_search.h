@@ -55,9 +55,10 @@ struct DensePoseSearchConfig {
   double relative_ray_bin = 0.01;
   /// The scene may hold more than the object (an occluder or a neighbour the segmentation
   /// also took). Each Euclidean cluster of the scene (tolerance: this x diameter, at least
-  /// 2 cm) with at least `min_cluster_fraction` of its points, other than the one the
-  /// start sits on, adds the rotation starts moved by the offset between the two clusters'
-  /// centroids. All are scored on the whole scene. 0 turns this off.
+  /// 2 cm) with at least `min_cluster_fraction` of its points adds the rotation starts moved
+  /// by the offset from the scene's centroid to the cluster's, and by the offset from the
+  /// cluster the start sits on to it (moves under 0.1 diameter from one already taken are
+  /// dropped). All are scored on the whole scene. 0 turns this off.
   double relative_cluster_tolerance = 0.1;
   double min_cluster_fraction = 0.15;
   /// Another start must beat the refined start pose by this much score to replace it:
@@ -113,8 +114,7 @@ class DensePoseSearch {
 
  private:
   Pose icp(const Pose& start, const Cloud& scene, int iterations) const;
-  /// Translations of the start: 0, then from the cluster the start sits on to each other
-  /// large cluster.
+  /// Translations of the start: 0, then the moves onto the large clusters (see config).
   std::vector<Eigen::Vector3d> clusterShifts(const Pose& start) const;
   void score(const Pose& pose, const Cloud& scene, double& inlier_ratio, double& violation_ratio) const;
 
