@@ -26,14 +26,15 @@ class DensePoseSearch::ModelIndex {
     index_->buildIndex();
   }
   /// Nearest model point of each query (n x 3, row-major): indices and squared distances.
-  void nearest(std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2) const {
+  /// `eps` > 0: approximate, the returned point may be up to (1 + eps) x farther than the nearest.
+  void nearest(std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2, float eps = 0.f) const {
     const size_t n = queries.size() / 3;
     index.resize(n);
     d2.resize(n);
     if (n == 0) return;
     flann::Matrix<int> i(index.data(), n, 1);
     flann::Matrix<float> d(d2.data(), n, 1);
-    flann::SearchParams params(-1, 0.f, false);
+    flann::SearchParams params(-1, eps, false);
     params.cores = 1;
     index_->knnSearch(flann::Matrix<float>(queries.data(), n, 3), i, d, 1, params);
   }
@@ -172,12 +173,14 @@ Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations)
   std::vector<int> nn;
   std::vector<Eigen::Vector3d> src, tgt;
   std::vector<double> weights;
+  // The gate shrinks over all the rounds: shrinking it over the first 2/3 and stopping once
+  // converged lost the turned start of the unit test.
   for (int it = 0; it < n; ++it) {
     const double f = n == 1 ? 1.0 : static_cast<double>(it) / (n - 1);
     const double gate = diameter_ * config_.relative_initial_gate *
                         std::pow(config_.relative_final_gate / config_.relative_initial_gate, f);
     toObject(scene, pose.inverse(), queries);
-    model_index_->nearest(queries, nn, d2);
+    model_index_->nearest(queries, nn, d2, static_cast<float>(config_.icp_search_eps));
     src.clear();
     tgt.clear();
     weights.clear();
@@ -266,12 +269,15 @@ DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
     std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
     const size_t keep = static_cast<size_t>(config_.refined_starts) * shifts.size();
     for (size_t r = 0; r < ranked.size() && r < keep; ++r) refine.push_back(ranked[r].second);
+    std::sort(refine.begin(), refine.end());  // own position first (see the loop below)
   }
 
   DensePoseSearchResult best;
   best.starts = static_cast<int>(poses.size());
   best.clusters = static_cast<int>(shifts.size());
   for (size_t i : refine) {
+    // The other positions are only worth their cost when the start's own explains too little.
+    if (static_cast<int>(i) >= per_position && best.score >= config_.cluster_search_below) break;
     const Pose refined = icp(poses[i], fine, config_.iterations);
     double inliers = 0.0, violations = 0.0;
     score(refined, inliers, violations);

@@ -3,6 +3,8 @@
 #include <map>
 #include <random>
 
+#include <Eigen/Eigenvalues>
+
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/registration/dense_pose_search.h"
 #include "synthetic_votes.h"
@@ -133,13 +135,20 @@ TEST(DensePoseSearch, PerturbedStartConvergesToTheTruth) {
 
 // The keypoints' typical failure: the right place, the object turned end over end.
 TEST(DensePoseSearch, TurnedStartIsRecoveredByTheCubeSearchOnly) {
-  const Eigen::Matrix3d half_turn = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   Fixture f;
-  const Pose turned = test::perturb({f.truth.R * half_turn, f.truth.t}, 5.0 * M_PI / 180.0, 0.005, f.rng);
+  // End over end: half a turn about the model's shortest principal axis, through its centroid.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : f.model) centroid += p.cast<double>() / static_cast<double>(f.model.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : f.model) cov += (p.cast<double>() - centroid) * (p.cast<double>() - centroid).transpose();
+  const Eigen::Vector3d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
+  const Eigen::Matrix3d half_turn = Eigen::AngleAxisd(M_PI, axis).toRotationMatrix();
+  const Pose flipped{f.truth.R * half_turn, f.truth.R * (centroid - half_turn * centroid) + f.truth.t};
+  const Pose turned = test::perturb(flipped, 5.0 * M_PI / 180.0, 0.005, f.rng);
   ASSERT_GT(add(f.model, turned, f.truth), 0.3 * kDiameter);
   const DensePoseSearchResult r = f.search.search(turned);
   EXPECT_LT(add(f.model, r.pose, f.truth), 0.05 * kDiameter);
-  EXPECT_NE(r.chosen, 0);
+  EXPECT_NE(r.chosen, 0) << r.starts << " starts, " << r.clusters << " positions";
   EXPECT_GT(r.score, r.start_score);
 
   // The coarse pass (rank the turned starts on 48 scene points, refine the best 2) finds it too.

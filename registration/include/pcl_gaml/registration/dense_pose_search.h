@@ -28,6 +28,9 @@ struct DensePoseSearchConfig {
   RotationHypotheses hypotheses = RotationHypotheses::kCube;
   /// ICP rounds of a full refinement (each: correspondences, Huber weights, weighted SVD).
   int iterations = 30;
+  /// ICP correspondences may be up to (1 + this) x farther than the nearest model point
+  /// (FLANN's eps; the kd-tree search was most of the cost). Scores use exact search.
+  double icp_search_eps = 0.5;
   /// Optional coarse pass over the rotated starts: this many rounds on this many scene
   /// points, then only the `refined_starts` best are refined fully (the given pose always
   /// is). The default refines all 23 (no coarse pass): on the PBR validation objects that
@@ -61,6 +64,8 @@ struct DensePoseSearchConfig {
   /// dropped). All are scored on the whole scene. 0 turns this off.
   double relative_cluster_tolerance = 0.1;
   double min_cluster_fraction = 0.15;
+  /// ...searched only when the best score at the start's own position is below this.
+  double cluster_search_below = 0.8;
   /// Another start must beat the refined start pose by this much score to replace it:
   /// geometry alone cannot tell the two ends of a symmetric shape apart, the keypoints can.
   double switch_margin = 0.03;
