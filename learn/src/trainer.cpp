@@ -144,7 +144,10 @@ void MetaTrainer::loadCheckpoint(const std::string& path) {
     const nlohmann::json j = nlohmann::json::parse(c.json);
     field = "model";
     // Everything but the free-form name must match: it is the architecture and the loss.
-    nlohmann::json stored = nlohmann::json::parse(j.at(field).get<std::string>());
+    // The stored text goes through the parser first, so keys added since (at their
+    // defaults: the old architecture) compare equal.
+    nlohmann::json stored =
+        nlohmann::json::parse(toJson(modelConfigFromJson(j.at(field).get<std::string>(), path)));
     nlohmann::json ours = nlohmann::json::parse(toJson(impl_->model.config));
     stored.erase("name");
     ours.erase("name");

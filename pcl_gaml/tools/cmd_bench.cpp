@@ -76,7 +76,7 @@ int runBench(const std::vector<std::string>& argv) {
   row("baseline: RGB-D -> cloud + normals", base);
   row("cloud + normals + seeds + kNN", sum.cloud_and_seeds / n);
   row("network (backbone + seg + decoder)", sum.network / n);
-  row("voting + SVD + Ceres", sum.voting_and_pose / n);
+  row("voting + SVD + Ceres + search", sum.voting_and_pose / n);
   row("end to end", sum.total / n);
   std::printf("%-34s %10.1f ms per object (%d views)\n", "registration", register_ms / std::max(1, registrations), views);
   return kExitOk;
