@@ -19,26 +19,39 @@ CeresPoseRefinement::Cloud::Ptr sceneOf(const std::vector<Eigen::Vector3f>& pts,
   return cloud;
 }
 
+// An ellipsoid, its pose, votes from it, `model_points` of its samples as the model and the
+// rest as the scene's source, and an estimator set up on them.
+struct DenseCase {
+  std::mt19937 rng;
+  test::SyntheticObject obj;
+  Pose truth;
+  std::vector<Eigen::Vector3f> model, rest;
+  KeypointPoseEstimator est;
+  DenseCase(unsigned seed, size_t model_points, bool dense_search)
+      : rng(seed), obj(test::makeObject(rng, 2500)), truth(test::randomPose(rng)),
+        model(obj.points.begin(), obj.points.begin() + model_points),
+        rest(obj.points.begin() + model_points, obj.points.end()) {
+    KeypointPoseEstimatorConfig config;
+    config.dense_search = dense_search;
+    est.setConfig(config);
+    est.setCanonicalKeypoints(obj.keypoints);
+    est.setDiameter(obj.diameter);
+    est.setVotes(test::makeVotes(obj, truth, 200, 0.002, 0.2, rng));
+    est.setModelPoints(model);
+  }
+};
+
 }  // namespace
 
 // Confidence = mean keypoint support x dense inlier ratio: a scene that matches the voted
 // pose keeps it high, a segment that does not (here: the scene is displaced by a
 // diameter) drives it down while the keypoint answer is unchanged.
 TEST(KeypointPoseEstimatorDense, ConfidenceCombinesSupportAndSceneAgreement) {
-  std::mt19937 rng(15);
-  const auto obj = test::makeObject(rng, 2500);
-  const Pose truth = test::randomPose(rng);
-  const std::vector<Eigen::Vector3f> model(obj.points.begin(), obj.points.begin() + 500);
-  const std::vector<Eigen::Vector3f> rest(obj.points.begin() + 500, obj.points.end());
-
-  KeypointPoseEstimator est;
-  KeypointPoseEstimatorConfig config;
-  config.dense_search = false;  // the Ceres dense stage alone; the search is tested below
-  est.setConfig(config);
-  est.setCanonicalKeypoints(obj.keypoints);
-  est.setDiameter(obj.diameter);
-  est.setVotes(test::makeVotes(obj, truth, 200, 0.002, 0.2, rng));
-  est.setModelPoints(model);
+  DenseCase c(15, 500, false);  // the Ceres dense stage alone; the search is tested below
+  const auto& obj = c.obj;
+  const Pose& truth = c.truth;
+  const auto& rest = c.rest;
+  KeypointPoseEstimator& est = c.est;
 
   est.setScene(sceneOf(rest, truth));
   const KeypointPoseResult good = est.estimate();
@@ -63,22 +76,13 @@ TEST(KeypointPoseEstimatorDense, ConfidenceCombinesSupportAndSceneAgreement) {
 // With the search on (the default), it runs after Ceres and its inlier ratio is the one in
 // the confidence; on an ellipsoid seen whole it keeps the right pose.
 TEST(KeypointPoseEstimatorDense, SearchRunsAfterRefinementAndSetsConfidence) {
-  std::mt19937 rng(16);
-  const auto obj = test::makeObject(rng, 2500);
-  const Pose truth = test::randomPose(rng);
-  const std::vector<Eigen::Vector3f> model(obj.points.begin(), obj.points.begin() + 1000);
-  const std::vector<Eigen::Vector3f> rest(obj.points.begin() + 1000, obj.points.end());
-  KeypointPoseEstimator est;
-  est.setCanonicalKeypoints(obj.keypoints);
-  est.setDiameter(obj.diameter);
-  est.setVotes(test::makeVotes(obj, truth, 200, 0.002, 0.2, rng));
-  est.setModelPoints(model);
-  est.setScene(sceneOf(rest, truth));
-  const KeypointPoseResult r = est.estimate();
+  DenseCase c(16, 1000, true);
+  c.est.setScene(sceneOf(c.rest, c.truth));
+  const KeypointPoseResult r = c.est.estimate();
   ASSERT_TRUE(r.found) << r.reason;
   EXPECT_EQ(r.search.starts, 24);
   double mean_support = 0.0;
   for (const auto& k : r.clustering.keypoints) mean_support += k.support / kNumKeypoints;
   EXPECT_NEAR(r.confidence, mean_support * r.search.inlier_ratio, 1e-12);
-  EXPECT_LT(test::add(obj.points, r.pose, truth), 0.02 * obj.diameter);
+  EXPECT_LT(test::add(c.obj.points, r.pose, c.truth), 0.02 * c.obj.diameter);
 }
