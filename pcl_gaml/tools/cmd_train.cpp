@@ -185,7 +185,9 @@ int runTrain(const std::vector<std::string>& argv) {
   }
   const int iterations = args.integer("iterations"), every = std::max(1, args.integer("checkpoint-every"));
   ProgressPrinter progress("train", "iterations");
-  double data_s = 0, step_s = 0;  // where the time goes, shown with the progress
+  const int first_iteration = trainer.iteration();  // > 0 when resumed
+  progress.resumeFrom(first_iteration);
+  double data_s = 0, step_s = 0;  // where the time goes in this run, shown with the progress
   while (trainer.iteration() < iterations) {
     const int it = trainer.iteration();
     std::mt19937_64 rng = episodeRng(seed, it);
@@ -204,7 +206,7 @@ int runTrain(const std::vector<std::string>& argv) {
     }
     rows.push_back(row);
     char extra[192];
-    const int done = trainer.iteration() - (rows.front().iteration);
+    const int done = trainer.iteration() - first_iteration;
     std::snprintf(extra, sizeof(extra), "loss %.3f  L1 %.1f mm  (data %.2fs + step %.2fs per it)%s", s.loss,
                   1000 * s.offset_l1_m, data_s / done, step_s / done,
                   row.val_add >= 0 ? ("  val ADD(-S)-0.1d " + std::to_string(row.val_add).substr(0, 5) + "%").c_str() : "");

@@ -16,11 +16,15 @@ class ProgressPrinter {
       : what_(std::move(what)), unit_(std::move(unit)), tty_(isatty(fileno(stderr)) != 0),
         start_(std::chrono::steady_clock::now()) {}
 
+  /// A resumed job: `done` units were finished before this run, so they do not count towards
+  /// the rate the ETA is computed from.
+  void resumeFrom(int done) { first_ = done; }
+
   /// Thread-safe. `extra` is appended (e.g. "loss 0.42").
   void operator()(int done, int total, const std::string& extra = "") {
     std::lock_guard<std::mutex> lock(mutex_);
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double eta = done > 0 ? elapsed * (total - done) / done : 0.0;
+    const double eta = done > first_ ? elapsed * (total - done) / (done - first_) : 0.0;
     if (tty_) {
       const int width = 30, filled = total > 0 ? width * done / total : width;
       std::fprintf(stderr, "\r[%s%s] %d/%d %s  %.0fs elapsed  ETA %.0fs  %s ", std::string(filled, '#').c_str(),
@@ -35,6 +39,7 @@ class ProgressPrinter {
  private:
   std::string what_, unit_;
   bool tty_;
+  int first_ = 0;
   std::chrono::steady_clock::time_point start_;
   std::mutex mutex_;
 };
