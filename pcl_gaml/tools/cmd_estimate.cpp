@@ -69,9 +69,13 @@ int runEstimate(const std::vector<std::string>& argv) {
     return kExitOk;
   }
   const auto dataset = pcl_gaml::io::openDataset(args.str("data"), args.str("split"));
-  const bool have_model = !dataset->objectIds().empty() &&
-      std::count(dataset->objectIds().begin(), dataset->objectIds().end(), obj) > 0;
-  if (have_model) object = dataset->loadModel(obj);
+  const std::vector<int> ids = dataset->objectIds();  // by value: one copy for begin and end
+  const bool have_model = std::count(ids.begin(), ids.end(), obj) > 0;
+  if (have_model) {
+    object = dataset->loadModel(obj);
+    // The object's model enables the dense search (DensePoseSearch) after the keypoint pose.
+    est->setObjectEmbedding(est->objectEmbedding(), &object);
+  }
   std::vector<pcl_gaml::eval::BopResult> results;
   const auto images = dataset->images();
   ProgressPrinter progress("estimate", "images");
