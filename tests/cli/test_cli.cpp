@@ -86,3 +86,33 @@ TEST(Cli, KeypointsAreWrittenIntoModelsInfoAndReloaded) {
       EXPECT_LT((m.keypoints[k] - expected[k]).norm(), 1e-4f) << "object " << id << " keypoint " << k;
   }
 }
+
+// register then estimate over a split, as a user batch-processes a folder: the shipped model,
+// a BOP results CSV with a row per image the object was found in, and its scene's rows
+// carry the object's id. (This path once crashed on a dangling iterator.)
+TEST(Cli, RegisterThenEstimateOverASplitWritesBopResults) {
+  const std::string dir = tempDir("est");
+  ASSERT_EQ(gaml("synth --preset pbr --categories mug --objects-per-category 1 --images-per-object 6 --out " + dir +
+                 " --split test --seed 5").code, 0);
+  const CliRun reg = gaml("register --data " + dir + " --split test --object 1 --views 4 --threads 1 --out " + dir +
+                          "/mug.emb");
+  ASSERT_EQ(reg.code, 0) << reg.output;
+  const CliRun est = gaml("estimate --embedding " + dir + "/mug.emb --data " + dir + " --split test --threads 1 --out " +
+                          dir + "/results.csv");
+  ASSERT_EQ(est.code, 0) << est.output;
+  EXPECT_NE(est.output.find("of 6 images"), std::string::npos) << est.output;
+  std::FILE* f = std::fopen((dir + "/results.csv").c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  char line[4096];
+  int rows = 0;
+  ASSERT_NE(std::fgets(line, sizeof(line), f), nullptr);
+  EXPECT_EQ(std::string(line).rfind("scene_id,im_id,obj_id", 0), 0u) << line;
+  while (std::fgets(line, sizeof(line), f)) {
+    ++rows;
+    int scene = 0, im = 0, obj = 0;
+    ASSERT_EQ(std::sscanf(line, "%d,%d,%d", &scene, &im, &obj), 3) << line;
+    EXPECT_EQ(obj, 1);
+  }
+  std::fclose(f);
+  EXPECT_GT(rows, 0);
+}
