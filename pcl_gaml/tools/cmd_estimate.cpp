@@ -50,13 +50,14 @@ int runEstimate(const std::vector<std::string>& argv) {
   declarePipelineArgs(args);
   if (!args.parse(argv)) return kExitOk;
   auto est = makeEstimator(args);
-  est->setObjectEmbedding(args.str("embedding"));
-  const int obj = est->objectEmbedding().object_id;
+  const pcl_gaml::learn::ObjectEmbedding embedding = pcl_gaml::learn::ObjectEmbedding::load(args.str("embedding"));
+  const int obj = embedding.object_id;
   pcl_gaml::ObjectModel object;
-  object.keypoints = est->objectEmbedding().keypoints;
+  object.keypoints = embedding.keypoints;
 
   if (args.str("data").empty()) {
     if (args.str("rgb").empty() || args.str("depth").empty()) throw UsageError("gaml estimate: give --data, or --rgb and --depth");
+    est->setObjectEmbedding(embedding);
     pcl_gaml::RgbdFrame frame;
     frame.rgb = pcl_gaml::io::readColor(args.str("rgb"));
     frame.camera = parseCamera(args, frame.rgb);
@@ -71,11 +72,9 @@ int runEstimate(const std::vector<std::string>& argv) {
   const auto dataset = pcl_gaml::io::openDataset(args.str("data"), args.str("split"));
   const std::vector<int> ids = dataset->objectIds();  // by value: one copy for begin and end
   const bool have_model = std::count(ids.begin(), ids.end(), obj) > 0;
-  if (have_model) {
-    object = dataset->loadModel(obj);
-    // The object's model enables the dense search (DensePoseSearch) after the keypoint pose.
-    est->setObjectEmbedding(est->objectEmbedding(), &object);
-  }
+  if (have_model) object = dataset->loadModel(obj);
+  // The object's model enables the dense search (DensePoseSearch) after the keypoint pose.
+  est->setObjectEmbedding(embedding, have_model ? &object : nullptr);
   std::vector<pcl_gaml::eval::BopResult> results;
   const auto images = dataset->images();
   ProgressPrinter progress("estimate", "images");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 
 #include <Eigen/Eigenvalues>
@@ -101,12 +102,12 @@ std::vector<Eigen::Vector3d> DensePoseSearch::clusterShifts(const Pose& start) c
   if (clusters.empty()) return shifts;
   std::vector<Eigen::Vector3d> centroids;
   for (const pcl::PointIndices& c : clusters) centroids.push_back(centroidOf(*scene_, c.indices));
-  std::vector<int> all(scene_->size());
-  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
   // Two kinds of move: from the scene's centroid to each cluster's (re-centres a start that
   // small stray blobs pulled aside), and from the cluster the start sits on (centroid nearest
   // its object centre) to each other (a start voted onto an occluder).
-  const Eigen::Vector3d everything = centroidOf(*scene_, all), at = start * center_;
+  Eigen::Vector3d everything = Eigen::Vector3d::Zero();
+  for (const pcl::PointXYZ& q : *scene_) everything += q.getVector3fMap().cast<double>() / static_cast<double>(scene_->size());
+  const Eigen::Vector3d at = start * center_;
   size_t home = 0;
   for (size_t i = 1; i < centroids.size(); ++i)
     if ((centroids[i] - at).norm() < (centroids[home] - at).norm()) home = i;
@@ -238,47 +239,33 @@ void DensePoseSearch::score(const Pose& pose, const Cloud& scene, double& inlier
   violation_ratio = static_cast<double>(violations) / static_cast<double>(scene.size());
 }
 
-DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
-  if (!model_) throw InvalidInput("DensePoseSearch: field 'model points': not set");
-  if (!scene_) throw InvalidInput("DensePoseSearch: field 'scene': not set");
-  if (!(diameter_ > 0.0) || !std::isfinite(diameter_))
-    throw InvalidInput("DensePoseSearch: field 'diameter': must be > 0");
-  if (!start.R.allFinite() || !start.t.allFinite()) throw InvalidInput("DensePoseSearch: field 'start': NaN pose");
-  // Starts: the rotations about the given pose, then the same moved onto each other
-  // cluster of the scene. Index 0 is the given pose.
-  // Fitting each position to its own cluster only was tried: a cluster can be part of the
-  // object, and the fit to it then scores below the truth. All fit the whole scene.
-  const std::vector<Eigen::Vector3d> shifts = clusterShifts(start);
+void DensePoseSearch::searchPosition(const std::vector<Pose>& turned, const Eigen::Vector3d& shift, size_t first,
+                                     const Cloud& fine, const Cloud& coarse, double stop_at,
+                                     DensePoseSearchResult& best) const {
   std::vector<Pose> poses;
-  for (const Eigen::Vector3d& shift : shifts)
-    for (const Pose& p : starts(start)) poses.push_back({p.R, p.t + shift});
-  const Cloud fine = subsample(*scene_, config_.max_scene_points);
-  // Coarse pass: the rotated starts on a subsample of the scene.
-  const Cloud coarse = subsample(*scene_, config_.coarse_scene_points);
+  for (const Pose& p : turned) poses.push_back({p.R, p.t + shift});
+  // Which starts get the full refinement: all, or (coarse pass) the first and the best
+  // `refined_starts` of the others after a short ICP on a scene subsample.
   std::vector<size_t> refine = {0};
-  const int per_position = static_cast<int>(poses.size() / shifts.size());
-  if (config_.refined_starts + 1 >= per_position) {
-    for (size_t i = 1; i < poses.size(); ++i) refine.push_back(i);
+  if (config_.refined_starts + 1 >= static_cast<int>(poses.size())) {
+    for (size_t j = 1; j < poses.size(); ++j) refine.push_back(j);
   } else {
     std::vector<std::pair<double, size_t>> ranked;
-    for (size_t i = 1; i < poses.size(); ++i) {
+    for (size_t j = 1; j < poses.size(); ++j) {
       double inliers = 0.0, violations = 0.0;
-      score(icp(poses[i], coarse, config_.coarse_iterations), coarse, inliers, violations);
-      ranked.emplace_back(inliers - violations, i);
+      score(icp(poses[j], coarse, config_.coarse_iterations), coarse, inliers, violations);
+      ranked.emplace_back(inliers - violations, j);
     }
-    std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-    const size_t keep = static_cast<size_t>(config_.refined_starts) * shifts.size();
-    for (size_t r = 0; r < ranked.size() && r < keep; ++r) refine.push_back(ranked[r].second);
-    std::sort(refine.begin(), refine.end());  // own position first (see the loop below)
+    std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+    for (size_t r = 0; r < ranked.size() && static_cast<int>(r) < config_.refined_starts; ++r)
+      refine.push_back(ranked[r].second);
+    std::sort(refine.begin(), refine.end());
   }
-
-  DensePoseSearchResult best;
-  best.starts = static_cast<int>(poses.size());
-  best.clusters = static_cast<int>(shifts.size());
-  for (size_t i : refine) {
-    // The other positions are only worth their cost when the start's own explains too little.
-    if (static_cast<int>(i) >= per_position && best.score >= config_.cluster_search_below) break;
-    const Pose refined = icp(poses[i], fine, config_.iterations);
+  best.starts += static_cast<int>(poses.size());
+  for (size_t j : refine) {
+    if (best.score >= stop_at) return;
+    const size_t i = first + j;
+    const Pose refined = icp(poses[j], fine, config_.iterations);
     double inliers = 0.0, violations = 0.0;
     score(refined, inliers, violations);
     const double value = inliers - violations;
@@ -290,6 +277,29 @@ DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
       best.chosen = static_cast<int>(i);
       if (i == 0) best.start_score = value;
     }
+  }
+}
+
+DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
+  if (!model_) throw InvalidInput("DensePoseSearch: field 'model points': not set");
+  if (!scene_) throw InvalidInput("DensePoseSearch: field 'scene': not set");
+  if (!(diameter_ > 0.0) || !std::isfinite(diameter_))
+    throw InvalidInput("DensePoseSearch: field 'diameter': must be > 0");
+  if (!start.R.allFinite() || !start.t.allFinite()) throw InvalidInput("DensePoseSearch: field 'start': NaN pose");
+  const std::vector<Pose> turned = starts(start);
+  const Cloud fine = subsample(*scene_, config_.max_scene_points);
+  const Cloud coarse = subsample(*scene_, config_.coarse_scene_points);
+  DensePoseSearchResult best;
+  // The start's own position first; start index 0 is the given pose.
+  searchPosition(turned, Eigen::Vector3d::Zero(), 0, fine, coarse, std::numeric_limits<double>::infinity(), best);
+  // The other positions are only worth their cost while the best explains too little of the
+  // scene. They fit the whole scene too: fitting each to its own cluster was tried, but a
+  // cluster can be part of the object, and the fit to it then scores below the truth.
+  if (best.score < config_.cluster_search_below) {
+    const std::vector<Eigen::Vector3d> shifts = clusterShifts(start);
+    best.clusters = static_cast<int>(shifts.size());
+    for (size_t p = 1; p < shifts.size(); ++p)
+      searchPosition(turned, shifts[p], p * turned.size(), fine, coarse, config_.cluster_search_below, best);
   }
   return best;
 }

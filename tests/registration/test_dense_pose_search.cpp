@@ -113,7 +113,6 @@ TEST(DensePoseSearch, StartSetsAreDistinctProperRotationsAboutTheCentre) {
   for (const auto& p : f.model) centroid += p.cast<double>() / static_cast<double>(f.model.size());
   // Turns are about the object centre: it stays where the start put it.
   for (const Pose& p : cube) EXPECT_LT((p * centroid - start * centroid).norm(), 1e-9);
-  f.search.setConfig({});
   DensePoseSearchConfig flips;
   flips.hypotheses = RotationHypotheses::kFlips;
   f.search.setConfig(flips);

@@ -32,9 +32,10 @@ struct DensePoseSearchConfig {
   /// (FLANN's eps; the kd-tree search was most of the cost). Scores use exact search.
   double icp_search_eps = 0.5;
   /// Optional coarse pass over the rotated starts: this many rounds on this many scene
-  /// points, then only the `refined_starts` best are refined fully (the given pose always
-  /// is). The default refines all 23 (no coarse pass): on the PBR validation objects that
-  /// gave ADD-0.1d 43.9 / 38.3 % (intra / cross) against 41.2 / 36.7 with 4, for +24 ms.
+  /// points, then only the `refined_starts` best are refined fully (the first start of each
+  /// position always is). The default refines all 23 (no coarse pass): during development,
+  /// before the cluster starts, that gave ADD-0.1d 43.9 / 38.3 % (intra / cross) on the PBR
+  /// validation objects against 41.2 / 36.7 with 4, for +24 ms per frame.
   int coarse_iterations = 20;
   /// Full refinements use at most this many scene points (an even subsample); the final
   /// score uses them all.
@@ -53,8 +54,8 @@ struct DensePoseSearchConfig {
   /// on its line of sight closer to the camera by more than this count as a violation.
   double relative_free_space_tolerance = 0.1;
   /// Line-of-sight bins are this x diameter wide at the scene's mean depth. Fine bins keep
-  /// the false violations at depth edges (a near and a far surface in one bin) rare: on a
-  /// box with a block, 1.5% of the scene at the true pose, against 19% with 0.04.
+  /// the false violations at depth edges (a near and a far surface in one bin) rare: under
+  /// 2% of the scene at the true pose of the unit test's box with a block.
   double relative_ray_bin = 0.01;
   /// The scene may hold more than the object (an occluder or a neighbour the segmentation
   /// also took). Each Euclidean cluster of the scene (tolerance: this x diameter, at least
@@ -64,7 +65,7 @@ struct DensePoseSearchConfig {
   /// dropped). All are scored on the whole scene. 0 turns this off.
   double relative_cluster_tolerance = 0.1;
   double min_cluster_fraction = 0.15;
-  /// ...searched only when the best score at the start's own position is below this.
+  /// ...searched (and the scene clustered) only while the best score is below this.
   double cluster_search_below = 0.8;
   /// Another start must beat the refined start pose by this much score to replace it:
   /// geometry alone cannot tell the two ends of a symmetric shape apart, the keypoints can.
@@ -79,8 +80,8 @@ struct DensePoseSearchResult {
   double violation_ratio = 0.0;  ///< scene points with the posed model in front of them
   double start_score = 0.0;      ///< of the refined start pose
   int chosen = 0;   ///< index of the winning start (0 = the given pose)
-  int clusters = 1; ///< scene positions searched (1 = the given one only)
-  int starts = 0;   ///< starts tried (coarse pass included)
+  int clusters = 1; ///< scene positions found (1: the given one only, or clusters not needed)
+  int starts = 0;   ///< starts of the positions searched (coarse pass included)
 };
 
 /// Usage:
@@ -119,6 +120,10 @@ class DensePoseSearch {
 
  private:
   Pose icp(const Pose& start, const Cloud& scene, int iterations) const;
+  /// Refines the turned starts moved by `shift` (start indices from `first`) into `best`,
+  /// stopping once best.score reaches `stop_at`.
+  void searchPosition(const std::vector<Pose>& turned, const Eigen::Vector3d& shift, size_t first, const Cloud& fine,
+                      const Cloud& coarse, double stop_at, DensePoseSearchResult& best) const;
   /// Translations of the start: 0, then the moves onto the large clusters (see config).
   std::vector<Eigen::Vector3d> clusterShifts(const Pose& start) const;
   void score(const Pose& pose, const Cloud& scene, double& inlier_ratio, double& violation_ratio) const;
