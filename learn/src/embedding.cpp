@@ -19,6 +19,17 @@ void ObjectEmbedding::save(const std::string& path) const {
   std::vector<float> kp;
   for (const auto& k : keypoints) kp.insert(kp.end(), {k.x(), k.y(), k.z()});
   j["keypoints_m"] = kp;
+  if (!appearance_points.empty()) {
+    if (appearance_points.size() != appearance_chroma.size())
+      throw InvalidInput("ObjectEmbedding::save: appearance points and colours differ in number");
+    std::vector<float> pts, chroma;
+    for (size_t i = 0; i < appearance_points.size(); ++i) {
+      pts.insert(pts.end(), appearance_points[i].data(), appearance_points[i].data() + 3);
+      chroma.insert(chroma.end(), appearance_chroma[i].data(), appearance_chroma[i].data() + 3);
+    }
+    j["appearance_points_m"] = pts;
+    j["appearance_chroma"] = chroma;
+  }
   detail::writeContainer(path, detail::FileKind::kEmbedding, {j.dump(), ""});
 }
 
@@ -48,6 +59,19 @@ ObjectEmbedding ObjectEmbedding::load(const std::string& path) {
     const auto kp = j.at(field).get<std::vector<float>>();
     if (kp.size() != 27) throw FormatError(path, field, "expected 27 numbers");
     for (int u = 0; u < 9; ++u) e.keypoints[u] = {kp[3 * u], kp[3 * u + 1], kp[3 * u + 2]};
+    // Optional (files written before it have none): the colour check is then off.
+    field = "appearance_points_m";
+    if (j.contains(field)) {
+      const auto pts = j.at(field).get<std::vector<float>>();
+      field = "appearance_chroma";
+      const auto chroma = j.at(field).get<std::vector<float>>();
+      if (pts.size() % 3 != 0 || chroma.size() != pts.size())
+        throw FormatError(path, field, "expected 3 numbers per appearance point");
+      for (size_t i = 0; i < pts.size(); i += 3) {
+        e.appearance_points.emplace_back(pts[i], pts[i + 1], pts[i + 2]);
+        e.appearance_chroma.emplace_back(chroma[i], chroma[i + 1], chroma[i + 2]);
+      }
+    }
   } catch (const json::exception& ex) {
     throw FormatError(path, field, ex.what());
   }

@@ -156,6 +156,11 @@ Prediction GamlModel::predict(const SeedInput& target, const ObjectEmbedding& ob
   } else {
     for (int i = 0; i < static_cast<int>(p.object_probability.size()); ++i)
       if (p.object_probability[i] > options.object_threshold) p.object_indices.push_back(i);
+    if (options.refine_object_indices) {
+      options.refine_object_indices(p.object_indices);
+      for (int i : p.object_indices)
+        if (i < 0 || i >= target.size()) throw InvalidInput("predict: refined object index out of range");
+    }
   }
   if (static_cast<int>(p.object_indices.size()) > options.max_object_points) {
     std::mt19937 rng(options.seed);

@@ -51,6 +51,8 @@ int runSynth(const std::vector<std::string>& argv) {
       .option("threads", "0", "worker threads (0 = all cores)")
       .option("mesh-dir", "", "folder of .ply/.obj/.stl meshes added as one more category")
       .option("mesh-unit", "m", "unit of the --mesh-dir meshes: m | mm")
+      .option("near-distractors", "0", "pbr/occlusion: distractors (of 4) standing right beside the object, "
+                                       "scaled to its size (training data for segmentation among look-alikes)")
       .flag("no-noise", "disable the depth sensor noise")
       .flag("preview", "also write a contact sheet (one image per category) to OUT/preview.png; "
                        "with an --out ending in .png write only that sheet")
@@ -63,6 +65,9 @@ int runSynth(const std::vector<std::string>& argv) {
     throw UsageError("gaml synth: --preset must be toy, pbr or occlusion, got '" + preset + "'");
   config.scene.preset = parsePreset(preset);
   config.scene.noise.enabled = !args.on("no-noise");
+  config.scene.near_distractors = args.integer("near-distractors");
+  if (config.scene.near_distractors < 0 || config.scene.near_distractors > config.scene.distractors)
+    throw UsageError("gaml synth: --near-distractors must be in [0, " + std::to_string(config.scene.distractors) + "]");
   config.categories = resolveCategories(args.list("categories"), args.str("preset"));
   config.objects_per_category = args.integer("objects-per-category");
   config.images_per_object = args.integer("images-per-object");

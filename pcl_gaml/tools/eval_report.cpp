@@ -28,9 +28,14 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
                 e.mean_times.total, e.mean_times.cloud_and_seeds, e.mean_times.network, e.mean_times.voting_and_pose,
                 e.mean_register_ms, req.config.context_views);
   md << timing;
+  std::snprintf(timing, sizeof(timing),
+                "Segmentation against the visible mask: precision %.1f %%, recall %.1f %% (seeds, mean per frame).\n",
+                100.0 * e.mean_segmentation_precision, 100.0 * e.mean_segmentation_recall);
+  md << timing;
   report.markdown = md.str();
   pcl_gaml::io::writeFileAtomically((out / "results.md").string(), report.markdown);
   e.summary.writeCsv((out / "results.csv").string());
+  pcl_gaml::writeFrameRecords((out / "frames.csv").string(), e.frames);
   pcl_gaml::eval::writeBopResults((out / "results_bop.csv").string(), e.bop);
   std::vector<std::string> labels;
   std::vector<double> values;

@@ -19,6 +19,10 @@ inline void declarePipelineArgs(Args& args) {
       .flag("no-refine", "skip the Ceres refinement (report the SVD pose)")
       .flag("dense", "add the dense Ceres stage (model points against the segmented scene)")
       .option("search", "cube", "multi-start ICP of the model against the scene: none|flips|cube|off")
+      .option("colour-weight", "1", "weight of the context colours in the search's score (0: geometry only)")
+      .option("colour-tolerance", "0.12", "chromaticity difference (L1) counted as a colour mismatch")
+      .option("colour-gate", "0.05", "drop segmented seeds whose colour is this far from all the object showed (0: off)")
+      .option("resegment-below", "0.8", "second pass from the seeds on the posed model when the search scored below this (0: off)")
       .option("threads", "2", "LibTorch threads")
       .option("seed", "0", "seed of seed sampling");
 }
@@ -40,6 +44,14 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.pose.search.hypotheses = search == "cube"    ? pcl_gaml::registration::RotationHypotheses::kCube
                              : search == "flips" ? pcl_gaml::registration::RotationHypotheses::kFlips
                                                  : pcl_gaml::registration::RotationHypotheses::kNone;
+  c.pose.search.colour_weight = args.real("colour-weight");
+  c.pose.search.colour_tolerance = args.real("colour-tolerance");
+  if (!(c.pose.search.colour_weight >= 0) || !(c.pose.search.colour_tolerance > 0))
+    throw UsageError("--colour-weight must be >= 0 and --colour-tolerance > 0");
+  c.colour_gate_tolerance = args.real("colour-gate");
+  if (!(c.colour_gate_tolerance >= 0)) throw UsageError("--colour-gate must be >= 0");
+  c.resegment_below = args.real("resegment-below");
+  c.colour_check = c.pose.search.colour_weight > 0 || c.colour_gate_tolerance > 0;
   c.seed = static_cast<unsigned>(args.integer("seed"));
   return std::make_shared<pcl_gaml::GamlPoseEstimation>(model, c);
 }

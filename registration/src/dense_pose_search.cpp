@@ -202,8 +202,14 @@ Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations)
   return pose;
 }
 
-void DensePoseSearch::score(const Pose& pose, const Cloud& scene, double& inlier_ratio,
-                            double& violation_ratio) const {
+Eigen::Vector3f DensePoseSearch::chromaticity(float r, float g, float b) {
+  const float sum = r + g + b;
+  if (!(sum >= 0.1f)) return Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  return Eigen::Vector3f(r, g, b) / sum;
+}
+
+void DensePoseSearch::score(const Pose& pose, const Cloud& scene, double& inlier_ratio, double& violation_ratio,
+                            double* colour_mismatch) const {
   const double max_d = config_.relative_inlier_distance * diameter_;
   const float max_d2 = static_cast<float>(max_d * max_d);
   const Pose to_object = pose.inverse();
@@ -227,16 +233,23 @@ void DensePoseSearch::score(const Pose& pose, const Cloud& scene, double& inlier
   std::vector<int> nn;
   toObject(scene, to_object, queries);
   model_index_->nearest(queries, nn, d2);
-  int inliers = 0, violations = 0;
+  const bool colours = colour_mismatch != nullptr && hasColours() && &scene == scene_.get();
+  const float colour_tolerance = static_cast<float>(config_.colour_tolerance);
+  int inliers = 0, violations = 0, mismatches = 0;
   for (size_t j = 0; j < scene.size(); ++j) {
     const Eigen::Vector3d sc = scene[j].getVector3fMap().cast<double>();
-    if (d2[j] <= max_d2) ++inliers;
+    if (d2[j] <= max_d2) {
+      ++inliers;
+      // NaN (unseen model point, dark pixel) compares false: no evidence either way.
+      if (colours && (scene_chroma_[j] - model_chroma_[nn[j]]).lpNorm<1>() > colour_tolerance) ++mismatches;
+    }
     if (!(sc.z() > 1e-6)) continue;
     const auto it = front.find(key(sc.x(), sc.y(), sc.z()));
     if (it != front.end() && it->second < sc.z() - tolerance) ++violations;
   }
   inlier_ratio = static_cast<double>(inliers) / static_cast<double>(scene.size());
   violation_ratio = static_cast<double>(violations) / static_cast<double>(scene.size());
+  if (colour_mismatch != nullptr) *colour_mismatch = static_cast<double>(mismatches) / static_cast<double>(scene.size());
 }
 
 void DensePoseSearch::searchPosition(const std::vector<Pose>& turned, const Eigen::Vector3d& shift, size_t first,
@@ -266,14 +279,15 @@ void DensePoseSearch::searchPosition(const std::vector<Pose>& turned, const Eige
     if (best.score >= stop_at) return;
     const size_t i = first + j;
     const Pose refined = icp(poses[j], fine, config_.iterations);
-    double inliers = 0.0, violations = 0.0;
-    score(refined, inliers, violations);
-    const double value = inliers - violations;
+    double inliers = 0.0, violations = 0.0, mismatches = 0.0;
+    score(refined, inliers, violations, &mismatches);
+    const double value = inliers - violations - config_.colour_weight * mismatches;
     if (i == 0 || (value > best.score && value > best.start_score + config_.switch_margin)) {
       best.pose = refined;
       best.score = value;
       best.inlier_ratio = inliers;
       best.violation_ratio = violations;
+      best.colour_mismatch_ratio = mismatches;
       best.chosen = static_cast<int>(i);
       if (i == 0) best.start_score = value;
     }
@@ -286,6 +300,12 @@ DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
   if (!(diameter_ > 0.0) || !std::isfinite(diameter_))
     throw InvalidInput("DensePoseSearch: field 'diameter': must be > 0");
   if (!start.R.allFinite() || !start.t.allFinite()) throw InvalidInput("DensePoseSearch: field 'start': NaN pose");
+  if (!model_chroma_.empty() && model_chroma_.size() != model_->size())
+    throw InvalidInput("DensePoseSearch: field 'model colours': " + std::to_string(model_chroma_.size()) +
+                       " for " + std::to_string(model_->size()) + " model points");
+  if (!scene_chroma_.empty() && scene_chroma_.size() != scene_->size())
+    throw InvalidInput("DensePoseSearch: field 'scene colours': " + std::to_string(scene_chroma_.size()) +
+                       " for " + std::to_string(scene_->size()) + " scene points");
   const std::vector<Pose> turned = starts(start);
   const Cloud fine = subsample(*scene_, config_.max_scene_points);
   const Cloud coarse = subsample(*scene_, config_.coarse_scene_points);

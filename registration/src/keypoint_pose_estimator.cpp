@@ -86,6 +86,7 @@ KeypointPoseResult KeypointPoseEstimator::estimate() const {
     search.setCenter(canonical_[kCenterKeypoint].cast<double>());
     search.setScene(scene_);
     search.setDiameter(diameter_);
+    search.setColours(model_chroma_, scene_chroma_);
     result.search = search.search(result.pose);
     result.pose = result.search.pose;
     dense_ratio = result.search.inlier_ratio;

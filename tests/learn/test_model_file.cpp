@@ -69,6 +69,16 @@ TEST(ModelFile, EmbeddingRoundTrips) {
   EXPECT_DOUBLE_EQ(r.diameter, 0.123);
   EXPECT_EQ(r.model_id, model.modelId());
   for (int u = 0; u < 9; ++u) EXPECT_EQ(r.keypoints[u], e.keypoints[u]);
+  EXPECT_TRUE(r.appearance_points.empty());  // none given, none read
+
+  e.appearance_points = {{0.01f, -0.02f, 0.03f}, {0.f, 0.05f, -0.01f}};
+  e.appearance_chroma = {{0.5f, 0.3f, 0.2f}, {0.1f, 0.1f, 0.8f}};
+  e.save(path);
+  const ObjectEmbedding coloured = ObjectEmbedding::load(path);
+  EXPECT_EQ(coloured.appearance_points, e.appearance_points);
+  EXPECT_EQ(coloured.appearance_chroma, e.appearance_chroma);
+  e.appearance_chroma.pop_back();
+  EXPECT_THROW(e.save(path), InvalidInput);
   // An embedding is not a model, and vice versa.
   EXPECT_NE(messageOf([&] { GamlModel::load(path); }).find("kind"), std::string::npos);
 }

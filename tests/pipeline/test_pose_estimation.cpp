@@ -9,7 +9,11 @@
 #include "pcl_gaml/io/bop.h"
 #include "pcl_gaml/learn/learned_feature.h"
 #include "pcl_gaml/learn/runtime.h"
+#include "pcl_gaml/keypoints.h"
+#include "pcl_gaml/pipeline/dataset_evaluation.h"
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
+#include "pcl_gaml/pipeline/model_colours.h"
+#include "pcl_gaml/registration/dense_pose_search.h"
 #include "pcl_gaml/synth/dataset_generator.h"
 
 using namespace pcl_gaml;
@@ -102,6 +106,19 @@ TEST_F(PoseEstimation, SavedEmbeddingGivesTheSameAnswerAsTheContext) {
   EXPECT_EQ(direct.object_indices, loaded.object_indices);
   EXPECT_EQ(direct.found, loaded.found);
   for (int k = 0; k < kNumKeypoints; ++k) EXPECT_TRUE(direct.voted_keypoints[k].isApprox(loaded.voted_keypoints[k]));
+
+  // With the object's mesh the saved embedding runs the dense search with the context's
+  // colours, as setContext did: the same pose, and the colours are in the file.
+  ASSERT_FALSE(est_->objectEmbedding().appearance_points.empty());
+  other.setObjectEmbedding(path, &object_);
+  EXPECT_EQ(other.objectEmbedding().appearance_points.size(), est_->objectEmbedding().appearance_points.size());
+  const GamlPoseResult searched = other.estimate();
+  ASSERT_EQ(searched.found, direct.found);
+  if (direct.found) {
+    EXPECT_LT(Pose::rotationError(searched.pose, direct.pose), 1e-9);
+    EXPECT_LT((searched.pose.t - direct.pose.t).norm(), 1e-9);
+    EXPECT_DOUBLE_EQ(searched.details.search.colour_mismatch_ratio, direct.details.search.colour_mismatch_ratio);
+  }
 }
 
 TEST_F(PoseEstimation, OrganizedCloudInputEqualsFrameInput) {
@@ -199,3 +216,58 @@ TEST_F(PoseEstimation, BackbonesWorkAsPclFeatures) {
 }
 
 }  // namespace
+
+// The colours recorded on the model are the ones the views show where the model point projects.
+TEST_F(PoseEstimation, ModelColoursAreTheContextPixelsWhereThePointsProject) {
+  const std::vector<Eigen::Vector3f> points = sampleSurface(object_.mesh, 1500, 0);
+  const double near = 0.02 * object_.diameter;
+  const std::vector<Eigen::Vector3f> one = modelChromaticity(points, {views_[0]}, near);
+  const std::vector<Eigen::Vector3f> all = modelChromaticity(points, views_, near);
+  ASSERT_EQ(one.size(), points.size());
+  auto seen = [](const std::vector<Eigen::Vector3f>& c) {
+    return std::count_if(c.begin(), c.end(), [](const Eigen::Vector3f& v) { return v.allFinite(); });
+  };
+  // One view sees less than half of a mug (its back and inside are hidden); more views see more.
+  EXPECT_GT(seen(one), 100);
+  EXPECT_LT(seen(one), static_cast<long>(points.size()) / 2);
+  EXPECT_GT(seen(all), seen(one));
+
+  // Each seen point's colour against the pixel it projects to in view 0 (where the depth agrees).
+  const AnnotatedView& v = views_[0];
+  const CameraIntrinsics& cam = v.frame.camera;
+  int compared = 0, close = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!one[i].allFinite()) continue;
+    const Eigen::Vector3d x = v.object_to_camera * points[i].cast<double>();
+    const int u = static_cast<int>(std::lround(cam.fx() * x.x() / x.z() + cam.cx()));
+    const int r = static_cast<int>(std::lround(cam.fy() * x.y() / x.z() + cam.cy()));
+    if (u < 0 || r < 0 || u >= cam.width || r >= cam.height || !v.visible_mask.at<uchar>(r, u)) continue;
+    if (std::abs(v.frame.depth.at<float>(r, u) - x.z()) > 0.003) continue;
+    const cv::Vec3b bgr = v.frame.rgb.at<cv::Vec3b>(r, u);
+    const Eigen::Vector3f pixel = registration::DensePoseSearch::chromaticity(bgr[2] / 255.f, bgr[1] / 255.f, bgr[0] / 255.f);
+    if (!pixel.allFinite()) continue;
+    ++compared;
+    close += (pixel - one[i]).lpNorm<1>() < 0.08f;
+  }
+  ASSERT_GT(compared, 50);
+  EXPECT_GT(close, compared * 8 / 10) << close << " of " << compared;
+  EXPECT_THROW(modelChromaticity({}, views_, near), InvalidInput);
+}
+
+// Seed precision and recall against the mask: 3 of 4 segmented seeds inside it, 3 of 6 seeds
+// inside it segmented.
+TEST(SegmentationQuality, CountsSeedsInsideTheMask) {
+  cv::Mat mask = cv::Mat::zeros(4, 5, CV_8UC1);
+  mask.rowRange(0, 2).setTo(255);  // pixels 0..9
+  GamlPoseResult r;
+  r.seed_indices = {0, 3, 7, 8, 9, 12, 15, 19, 2};
+  r.object_indices = {0, 3, 7, 12};
+  double precision = 0, recall = 0;
+  segmentationQuality(r, mask, precision, recall);
+  EXPECT_DOUBLE_EQ(precision, 0.75);
+  EXPECT_DOUBLE_EQ(recall, 0.5);
+  r.object_indices.clear();
+  segmentationQuality(r, mask, precision, recall);
+  EXPECT_EQ(precision, 0.0);
+  EXPECT_EQ(recall, 0.0);
+}

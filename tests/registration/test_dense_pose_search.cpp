@@ -218,3 +218,60 @@ TEST(DensePoseSearch, ClusterStartsRecoverAPoseVotedOntoAnOccluder) {
   EXPECT_EQ(lost.clusters, 1);
   EXPECT_GT(add(f.model, lost.pose, f.truth), 0.5 * kDiameter);
 }
+
+namespace {
+// A box that every half turn about its axes maps onto itself, red where x > 0 and blue where
+// x < 0: only the colours tell the truth from its turns.
+Eigen::Vector3f twoToneChroma(const Eigen::Vector3f& object_point) {
+  return object_point.x() > 0 ? DensePoseSearch::chromaticity(0.8f, 0.1f, 0.1f)
+                              : DensePoseSearch::chromaticity(0.1f, 0.1f, 0.8f);
+}
+}  // namespace
+
+TEST(DensePoseSearch, ChromaticityIgnoresBrightnessAndRefusesDarkPixels) {
+  const Eigen::Vector3f c = DensePoseSearch::chromaticity(0.6f, 0.3f, 0.1f);
+  EXPECT_NEAR(c.sum(), 1.f, 1e-6f);
+  EXPECT_LT((c - DensePoseSearch::chromaticity(0.3f, 0.15f, 0.05f)).lpNorm<1>(), 1e-6f);  // half as bright
+  EXPECT_FALSE(DensePoseSearch::chromaticity(0.02f, 0.03f, 0.01f).allFinite());
+}
+
+TEST(DensePoseSearch, ColoursTellTheTurnsOfASymmetricShapeApart) {
+  std::mt19937 rng(8);
+  Surface box;
+  addBox(box, {0, 0, 0}, {0.10f, 0.05f, 0.03f}, 4000, rng);
+  const std::vector<Eigen::Vector3f> model = everyOther(box.points);
+  const double diameter = 0.235;
+  const Pose truth{Eigen::AngleAxisd(0.5, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix(),
+                   Eigen::Vector3d(-0.02, 0.04, 0.65)};
+  const DensePoseSearch::Cloud::Ptr scene = visibleScene(box, truth);
+  std::vector<Eigen::Vector3f> model_chroma, scene_chroma;
+  for (const auto& p : model) model_chroma.push_back(twoToneChroma(p));
+  for (const auto& q : *scene)
+    scene_chroma.push_back(twoToneChroma((truth.inverse() * q.getVector3fMap().cast<double>()).cast<float>()));
+  // Half a turn about z swaps the red and blue ends; the shape is unchanged.
+  const Pose turned{truth.R * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix(), truth.t};
+  ASSERT_GT(add(model, turned, truth), 0.3 * diameter);
+
+  DensePoseSearch search;
+  search.setModelPoints(model);
+  search.setScene(scene);
+  search.setDiameter(diameter);
+  const DensePoseSearchResult geometry_only = search.search(turned);
+  EXPECT_GT(add(model, geometry_only.pose, truth), 0.3 * diameter) << "geometry alone cannot tell the turns apart";
+
+  search.setColours(model_chroma, scene_chroma);
+  const DensePoseSearchResult r = search.search(turned);
+  EXPECT_LT(add(model, r.pose, truth), 0.02 * diameter);
+  EXPECT_NE(r.chosen, 0);
+  EXPECT_LT(r.colour_mismatch_ratio, 0.05);
+  double inliers = 0, violations = 0, mismatch = 0;
+  search.score(turned, inliers, violations, &mismatch);
+  EXPECT_GT(mismatch, 0.8);  // every inlier of the turned pose has the other end's colour
+
+  // Unseen model points (NaN) are no evidence: with none seen the turn stays.
+  search.setColours(std::vector<Eigen::Vector3f>(model.size(), Eigen::Vector3f::Constant(NAN)), scene_chroma);
+  EXPECT_GT(add(model, search.search(turned).pose, truth), 0.3 * diameter);
+
+  search.setColours(model_chroma, std::vector<Eigen::Vector3f>(3, Eigen::Vector3f::Zero()));
+  EXPECT_THROW(search.search(turned), InvalidInput);  // one colour per scene point
+}

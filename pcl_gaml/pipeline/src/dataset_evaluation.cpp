@@ -2,10 +2,13 @@
 
 #include <chrono>
 #include <filesystem>
+#include <algorithm>
 #include <random>
+#include <sstream>
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/eval/metrics.h"
+#include "pcl_gaml/io/atomic_file.h"
 #include "pcl_gaml/io/image.h"
 #include "pcl_gaml/pipeline/overlay.h"
 
@@ -43,6 +46,30 @@ eval::ImageResult scoreEstimate(const ObjectModel& model, const eval::AddsEvalua
     ir.adds = metric.compute(r.pose, ground_truth);
   }
   return ir;
+}
+
+void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& frames) {
+  std::ostringstream csv;
+  csv << "scene_id,im_id,obj_id,found,add_d,adds_d,t_err_d,seg_precision,seg_recall,search_starts,search_chosen,"
+         "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,ms\n";
+  for (const FrameRecord& f : frames) {
+    char row[512];
+    std::snprintf(row, sizeof(row), "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.1f\n",
+                  f.key.scene_id, f.key.im_id, f.obj_id, f.found ? 1 : 0, f.add, f.adds, f.translation_error,
+                  f.segmentation_precision, f.segmentation_recall, f.search.starts, f.search.chosen, f.search.clusters,
+                  f.search.score, f.search.inlier_ratio, f.search.violation_ratio, f.search.colour_mismatch_ratio, f.ms);
+    csv << row;
+  }
+  io::writeFileAtomically(path, csv.str());
+}
+
+void segmentationQuality(const GamlPoseResult& result, const cv::Mat& visible_mask, double& precision,
+                         double& recall) {
+  auto inside = [&](int index) { return visible_mask.at<uchar>(index / visible_mask.cols, index % visible_mask.cols) != 0; };
+  const auto hits = std::count_if(result.object_indices.begin(), result.object_indices.end(), inside);
+  const auto in_mask = std::count_if(result.seed_indices.begin(), result.seed_indices.end(), inside);
+  precision = result.object_indices.empty() ? 0.0 : static_cast<double>(hits) / result.object_indices.size();
+  recall = in_mask == 0 ? 0.0 : static_cast<double>(hits) / in_mask;
 }
 
 DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstimation& estimator,
@@ -87,6 +114,24 @@ DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstima
       estimator.setSegmentationMask(config.gt_segmentation ? target.visible_mask : cv::Mat());
       const GamlPoseResult r = estimator.estimate();
       accumulate(sum, r.times);
+      double precision = 0, recall = 0;
+      segmentationQuality(r, target.visible_mask, precision, recall);
+      out.mean_segmentation_precision += precision;
+      out.mean_segmentation_recall += recall;
+      FrameRecord rec;
+      rec.key = keys[i];
+      rec.obj_id = id;
+      rec.found = r.found;
+      if (r.found) {
+        rec.add = metric.computeAdd(r.pose, target.object_to_camera) / model.diameter;
+        rec.adds = metric.compute(r.pose, target.object_to_camera) / model.diameter;
+        rec.translation_error = (r.pose.t - target.object_to_camera.t).norm() / model.diameter;
+      }
+      rec.segmentation_precision = precision;
+      rec.segmentation_recall = recall;
+      rec.search = r.details.search;
+      rec.ms = r.times.total;
+      out.frames.push_back(rec);
       out.summary.add(scoreEstimate(model, metric, r, target.object_to_camera, cat, config.novel_categories.count(cat) > 0));
       if (r.found) out.bop.push_back({keys[i].scene_id, keys[i].im_id, id, r.confidence, r.pose, r.times.total / 1000.0});
       if (!config.overlay_dir.empty() && static_cast<int>(i) - config.context_views < config.overlays_per_object) {
@@ -105,6 +150,8 @@ DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstima
   const double n = std::max(1, out.targets);
   out.mean_times = {sum.cloud_and_seeds / n, sum.network / n, sum.voting_and_pose / n, sum.total / n};
   out.mean_register_ms = register_ms / std::max(1, registered);
+  out.mean_segmentation_precision /= n;
+  out.mean_segmentation_recall /= n;
   return out;
 }
 

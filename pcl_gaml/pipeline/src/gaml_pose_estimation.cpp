@@ -2,8 +2,11 @@
 
 #include <chrono>
 
+#include <pcl/kdtree/kdtree_flann.h>
+
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/keypoints.h"
+#include "pcl_gaml/pipeline/model_colours.h"
 
 namespace pcl_gaml {
 
@@ -55,6 +58,16 @@ void GamlPoseEstimation::setContext(const std::vector<AnnotatedView>& views, con
   e.object_id = object.id;
   e.diameter = object.diameter;
   setObjectEmbedding(e, &object);
+  if (model_points_.empty()) return;
+  // The appearance goes into the embedding too, so a saved one checks colours as well.
+  const std::vector<Eigen::Vector3f> chroma =
+      modelChromaticity(model_points_, views, config_.relative_colour_distance * object.diameter);
+  for (size_t i = 0; i < chroma.size(); ++i) {
+    if (!chroma[i].allFinite()) continue;
+    embedding_.appearance_points.push_back(model_points_[i]);
+    embedding_.appearance_chroma.push_back(chroma[i]);
+  }
+  if (config_.colour_check) model_chroma_ = chroma;
 }
 
 void GamlPoseEstimation::setObjectEmbedding(const learn::ObjectEmbedding& embedding, const ObjectModel* object) {
@@ -62,8 +75,12 @@ void GamlPoseEstimation::setObjectEmbedding(const learn::ObjectEmbedding& embedd
   embedding_ = embedding;
   has_embedding_ = true;
   model_points_.clear();
+  model_chroma_.clear();
   if (object != nullptr && !object->mesh.faces.empty())
     model_points_ = sampleSurface(object->mesh, config_.dense_model_points, config_.seed);
+  if (config_.colour_check && !model_points_.empty() && !embedding.appearance_points.empty())
+    model_chroma_ = transferChromaticity(embedding.appearance_points, embedding.appearance_chroma, model_points_,
+                                         config_.relative_colour_distance * embedding.diameter);
 }
 
 void GamlPoseEstimation::setObjectEmbedding(const std::string& path, const ObjectModel* object) {
@@ -87,39 +104,40 @@ void GamlPoseEstimation::setInputCloud(const filters::SeedCloud::ConstPtr& cloud
   image_ = learn::FrameSeeds::imageOf(*cloud);
 }
 
-GamlPoseResult GamlPoseEstimation::estimate() {
-  if (!has_embedding_) throw InvalidInput("estimate: no object (call setContext or setObjectEmbedding)");
-  if (!cloud_) throw InvalidInput("estimate: no target (call setInputFrame or setInputCloud)");
-  const auto start = Clock::now();
-  GamlPoseResult r;
+void GamlPoseEstimation::gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const {
+  std::vector<Eigen::Vector3f> chroma;
+  for (int i : object_indices)
+    chroma.push_back(registration::DensePoseSearch::chromaticity(input.rgb(i, 0), input.rgb(i, 1), input.rgb(i, 2)));
+  const std::vector<bool> keep = matchesPalette(model_chroma_, chroma, config_.colour_gate_tolerance);
+  const auto kept = std::count(keep.begin(), keep.end(), true);
+  if (kept < config_.min_object_points || kept < config_.colour_gate_min_kept * static_cast<double>(keep.size())) return;
+  std::vector<int> gated;
+  for (size_t j = 0; j < keep.size(); ++j)
+    if (keep[j]) gated.push_back(object_indices[j]);
+  object_indices = std::move(gated);
+}
 
-  const learn::FrameSeeds seeder(config_.seeds);
-  const pcl::Indices seeds = seeder.sampleSeeds(cloud_, config_.seed);
-  const learn::SeedInput input = seeder.fromCloud(*cloud_, seeds, image_);
-  r.times.cloud_and_seeds = msSince(start);
-
-  const auto net = Clock::now();
-  learn::PredictOptions opt = config_.predict;
-  opt.seed = config_.seed;
-  if (!gt_mask_.empty()) {
-    if (gt_mask_.cols != static_cast<int>(cloud_->width) || gt_mask_.rows != static_cast<int>(cloud_->height))
-      throw InvalidInput("segmentation mask size differs from the target");
-    for (int i = 0; i < input.size(); ++i)
-      if (gt_mask_.at<uchar>(input.pixels(i, 1), input.pixels(i, 0)) != 0) opt.given_object_indices.push_back(i);
-    if (opt.given_object_indices.empty()) opt.given_object_indices.push_back(-1);  // -> "not found" below
+std::vector<int> GamlPoseEstimation::seedsOnModel(const learn::SeedInput& input, const Pose& pose) const {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr posed(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const Eigen::Vector3f& m : model_points_) {
+    const Eigen::Vector3f x = (pose * m.cast<double>()).cast<float>();
+    posed->push_back(pcl::PointXYZ(x.x(), x.y(), x.z()));
   }
-  learn::Prediction p;
-  if (opt.given_object_indices != std::vector<int>{-1}) p = model_->predict(input, embedding_, opt);
-  r.times.network = msSince(net);
-  for (int i : p.object_indices) r.object_indices.push_back(seeds[i]);
-  if (static_cast<int>(p.object_indices.size()) < config_.min_object_points) {
-    r.reason = "segmentation found " + std::to_string(p.object_indices.size()) + " object seeds (need " +
-               std::to_string(config_.min_object_points) + ")";
-    r.times.total = msSince(start);
-    return r;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(posed);
+  const double max_d = config_.relative_resegment_distance * embedding_.diameter;
+  pcl::Indices nn(1);
+  std::vector<float> d2(1);
+  std::vector<int> out;
+  for (int i = 0; i < input.size(); ++i) {
+    const pcl::PointXYZ q(input.xyz(i, 0), input.xyz(i, 1), input.xyz(i, 2));
+    if (tree.nearestKSearch(q, 1, nn, d2) == 1 && d2[0] <= max_d * max_d) out.push_back(i);
   }
+  return out;
+}
 
-  const auto pose_start = Clock::now();
+bool GamlPoseEstimation::poseFromPrediction(const learn::SeedInput& input, const learn::Prediction& p,
+                                            GamlPoseResult& r) const {
   registration::KeypointVotes votes;
   votes.resize(static_cast<int>(p.object_indices.size()));
   for (size_t j = 0; j < p.object_indices.size(); ++j) {
@@ -136,22 +154,94 @@ GamlPoseResult GamlPoseEstimation::estimate() {
     for (int i : r.object_indices) scene->push_back(pcl::PointXYZ((*cloud_)[i].x, (*cloud_)[i].y, (*cloud_)[i].z));
     pose.setModelPoints(model_points_);
     pose.setScene(scene);
+    if (!model_chroma_.empty()) {
+      std::vector<Eigen::Vector3f> scene_chroma;
+      for (int i : r.object_indices) {
+        const auto& q = (*cloud_)[i];
+        scene_chroma.push_back(registration::DensePoseSearch::chromaticity(q.r / 255.f, q.g / 255.f, q.b / 255.f));
+      }
+      pose.setColours(model_chroma_, std::move(scene_chroma));
+    }
   }
   try {
     r.details = pose.estimate();
   } catch (const InvalidInput& e) {
     // Degenerate votes from a real frame (all on one line, collapsed) mean no object here.
     r.reason = std::string("votes are degenerate: ") + e.what();
-    r.times.total = msSince(start);
-    return r;
+    return false;
   }
-  r.times.voting_and_pose = msSince(pose_start);
   r.found = r.details.found;
   r.reason = r.details.reason;
   r.pose = r.details.pose;
   r.confidence = r.details.confidence;
   for (int k = 0; k < kNumKeypoints && k < static_cast<int>(r.details.clustering.keypoints.size()); ++k)
     r.voted_keypoints[k] = r.details.clustering.keypoints[k].position;
+  return true;
+}
+
+GamlPoseResult GamlPoseEstimation::estimate() {
+  if (!has_embedding_) throw InvalidInput("estimate: no object (call setContext or setObjectEmbedding)");
+  if (!cloud_) throw InvalidInput("estimate: no target (call setInputFrame or setInputCloud)");
+  const auto start = Clock::now();
+  GamlPoseResult r;
+
+  const learn::FrameSeeds seeder(config_.seeds);
+  const pcl::Indices seeds = seeder.sampleSeeds(cloud_, config_.seed);
+  r.seed_indices = seeds;
+  const learn::SeedInput input = seeder.fromCloud(*cloud_, seeds, image_);
+  r.times.cloud_and_seeds = msSince(start);
+
+  const auto net = Clock::now();
+  learn::PredictOptions opt = config_.predict;
+  opt.seed = config_.seed;
+  if (!gt_mask_.empty()) {
+    if (gt_mask_.cols != static_cast<int>(cloud_->width) || gt_mask_.rows != static_cast<int>(cloud_->height))
+      throw InvalidInput("segmentation mask size differs from the target");
+    for (int i = 0; i < input.size(); ++i)
+      if (gt_mask_.at<uchar>(input.pixels(i, 1), input.pixels(i, 0)) != 0) opt.given_object_indices.push_back(i);
+    if (opt.given_object_indices.empty()) opt.given_object_indices.push_back(-1);  // -> "not found" below
+  }
+  if (gt_mask_.empty() && !model_chroma_.empty() && config_.colour_gate_tolerance > 0)
+    opt.refine_object_indices = [&](std::vector<int>& indices) { gateByColour(input, indices); };
+  learn::Prediction p;
+  if (opt.given_object_indices != std::vector<int>{-1}) p = model_->predict(input, embedding_, opt);
+  r.times.network = msSince(net);
+  for (int i : p.object_indices) r.object_indices.push_back(seeds[i]);
+  if (static_cast<int>(p.object_indices.size()) < config_.min_object_points) {
+    r.reason = "segmentation found " + std::to_string(p.object_indices.size()) + " object seeds (need " +
+               std::to_string(config_.min_object_points) + ")";
+    r.times.total = msSince(start);
+    return r;
+  }
+
+  const auto pose_start = Clock::now();
+  if (!poseFromPrediction(input, p, r)) {
+    r.times.total = msSince(start);
+    return r;
+  }
+  // Second pass: the seeds on the posed model are a cleaner segmentation than the network's
+  // (an occluder it took shifts the centroid every offset is predicted from), so decode
+  // and search again from them.
+  if (r.found && gt_mask_.empty() && config_.resegment_below > 0 && r.details.search.starts > 0 &&
+      r.details.search.score < config_.resegment_below) {
+    std::vector<int> near = seedsOnModel(input, r.pose);
+    if (!model_chroma_.empty() && config_.colour_gate_tolerance > 0) gateByColour(input, near);
+    if (static_cast<int>(near.size()) >= config_.min_object_points) {
+      learn::PredictOptions again = opt;
+      again.given_object_indices = near;
+      again.refine_object_indices = nullptr;
+      const learn::Prediction p2 = model_->predict(input, embedding_, again);
+      GamlPoseResult r2;
+      for (int i : p2.object_indices) r2.object_indices.push_back(seeds[i]);
+      if (poseFromPrediction(input, p2, r2) && r2.found) {
+        r2.seed_indices = std::move(r.seed_indices);
+        r2.times = r.times;
+        r = std::move(r2);
+        r.resegmented = true;
+      }
+    }
+  }
+  r.times.voting_and_pose = msSince(pose_start);
   r.times.total = msSince(start);
   return r;
 }

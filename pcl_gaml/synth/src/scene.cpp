@@ -93,8 +93,18 @@ SynthView SceneGenerator::render(const SynthObject& query, const std::vector<Tex
       // Fewer distractors as attempts fail, so crowded layouts cannot exhaust the budget.
       const int wanted = distractors.empty() ? 0 : std::max(0, config_.distractors - attempt / 12);
       for (int k = 0, tries = 0; k < wanted && tries < 40; ++tries) {
-        const auto& mesh = distractors[rng.integer(0, static_cast<int>(distractors.size()) - 1)];
-        const double a = rng.uniform(0.0, 6.2832), r = rng.uniform(0.55, 1.6) * (qd + 0.3);
+        const auto& source = distractors[rng.integer(0, static_cast<int>(distractors.size()) - 1)];
+        const bool near = k < config_.near_distractors;
+        const TexturedMesh::ConstPtr mesh =
+            near ? scaledCopy(*source, static_cast<float>(qd * rng.uniform(0.5, 1.0) / source->mesh.boundingBox().sizes().norm()))
+                 : source;
+        const double a = rng.uniform(0.0, 6.2832);
+        double r = rng.uniform(0.55, 1.6) * (qd + 0.3);
+        if (near) {
+          const Eigen::AlignedBox3f box = mesh->mesh.boundingBox();
+          // At least the 2 cm the overlap check below keeps between any two objects.
+          r = scene[qi].radius + 0.5 * box.sizes().head<2>().norm() + std::max(0.021, qd * rng.uniform(0.01, 0.4));
+        }
         Placed p = onFloor(nullptr, mesh, rng, r * std::cos(a), r * std::sin(a));
         bool free = true;
         for (size_t j = qi; j < scene.size() && free; ++j)

@@ -2,6 +2,7 @@
 /// \file model.h
 /// The learned GAML model: backbone + CNP encoder + segmentation and keypoint decoders.
 /// LibTorch stays inside learn/src; this header is torch-free.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +21,12 @@ struct PredictOptions {
   /// When non-empty, these seeds are the object points (ground-truth segmentation, as in
   /// the paper's LineMOD protocol) and the segmentation head is only reported.
   std::vector<int> given_object_indices;
+  /// Optional hook between the segmentation and the keypoint decoder: it may remove seeds
+  /// from the thresholded object points (e.g. by appearance). It runs before the decoder
+  /// because the decoder sees each point relative to the centroid of the object points, so
+  /// points dropped later would still have shifted every offset. Not called with
+  /// given_object_indices.
+  std::function<void(std::vector<int>& object_indices)> refine_object_indices;
 };
 
 /// Inference API. Typical use:

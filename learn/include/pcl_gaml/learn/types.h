@@ -52,6 +52,9 @@ struct ObjectEmbedding {
   double diameter = 0.0;  ///< metres (0 when unknown)
   int object_id = 0;
   std::string model_id;   ///< identity of the model that made it (refuses a mismatch)
+  /// Optional appearance from the context views: object-frame surface points and their
+  /// chromaticity (r, g, b summing to 1), for the dense search's colour check. Same size.
+  std::vector<Eigen::Vector3f> appearance_points, appearance_chroma;
 
   /// Writes atomically; see load() for the checks on reading.
   void save(const std::string& path) const;

@@ -70,14 +70,23 @@ struct DensePoseSearchConfig {
   /// Another start must beat the refined start pose by this much score to replace it:
   /// geometry alone cannot tell the two ends of a symmetric shape apart, the keypoints can.
   double switch_margin = 0.03;
+  /// Appearance check (when colours are set): a scene inlier whose chromaticity differs from
+  /// its model point's by more than this (L1, channels summing to 1) is a colour mismatch,
+  /// and the score loses `colour_weight` x the mismatch ratio. Geometry cannot tell the
+  /// turns of a symmetric shape, nor an occluder of the same size, from the object; the
+  /// context views' colours can.
+  double colour_tolerance = 0.12;
+  double colour_weight = 1.0;
 };
 
 struct DensePoseSearchResult {
   Pose pose;
-  /// Score = inlier ratio - free-space violation ratio, both over scene points.
+  /// Score = inlier ratio - free-space violation ratio - colour_weight x colour mismatch
+  /// ratio, all over scene points.
   double score = 0.0;
   double inlier_ratio = 0.0;     ///< of scene points, at the chosen pose
   double violation_ratio = 0.0;  ///< scene points with the posed model in front of them
+  double colour_mismatch_ratio = 0.0;  ///< scene inliers whose colour disagrees (0 without colours)
   double start_score = 0.0;      ///< of the refined start pose
   int chosen = 0;   ///< index of the winning start (0 = the given pose)
   int clusters = 1; ///< scene positions found (1: the given one only, or clusters not needed)
@@ -105,6 +114,16 @@ class DensePoseSearch {
   /// Segmented object points in camera coordinates; throws InvalidInput when empty.
   void setScene(Cloud::ConstPtr scene);
   void setDiameter(double diameter) { diameter_ = diameter; }
+  /// Optional appearance: the chromaticity (see chromaticity()) of each model point (NaN:
+  /// never seen) and of each scene point, in the order of setModelPoints() and setScene().
+  /// Empty vectors turn the colour check off. search() throws InvalidInput on a size mismatch.
+  void setColours(std::vector<Eigen::Vector3f> model_chroma, std::vector<Eigen::Vector3f> scene_chroma) {
+    model_chroma_ = std::move(model_chroma);
+    scene_chroma_ = std::move(scene_chroma);
+  }
+  /// rgb / (r + g + b), which removes the shading's brightness; NaN when r + g + b is under
+  /// 0.1 (in [0, 1] units per channel): too dark for the hue to mean anything.
+  static Eigen::Vector3f chromaticity(float r, float g, float b);
 
   /// Throws InvalidInput when the model, scene or diameter is missing or `start` is NaN.
   DensePoseSearchResult search(const Pose& start) const;
@@ -114,8 +133,9 @@ class DensePoseSearch {
   /// Robust ICP of the whole scene from `start` (config().iterations rounds).
   Pose icp(const Pose& start) const { return icp(start, *scene_, config_.iterations); }
   /// Inlier and free-space violation ratios of the model posed by `pose` (camera at the origin).
-  void score(const Pose& pose, double& inlier_ratio, double& violation_ratio) const {
-    score(pose, *scene_, inlier_ratio, violation_ratio);
+  /// With colours set, `colour_mismatch` (optional) receives the mismatch ratio.
+  void score(const Pose& pose, double& inlier_ratio, double& violation_ratio, double* colour_mismatch = nullptr) const {
+    score(pose, *scene_, inlier_ratio, violation_ratio, colour_mismatch);
   }
 
  private:
@@ -126,7 +146,10 @@ class DensePoseSearch {
                       const Cloud& coarse, double stop_at, DensePoseSearchResult& best) const;
   /// Translations of the start: 0, then the moves onto the large clusters (see config).
   std::vector<Eigen::Vector3d> clusterShifts(const Pose& start) const;
-  void score(const Pose& pose, const Cloud& scene, double& inlier_ratio, double& violation_ratio) const;
+  /// `colour_mismatch` is only computed for the whole scene (scene colours index scene_).
+  void score(const Pose& pose, const Cloud& scene, double& inlier_ratio, double& violation_ratio,
+             double* colour_mismatch = nullptr) const;
+  bool hasColours() const { return !model_chroma_.empty() && !scene_chroma_.empty(); }
 
   DensePoseSearchConfig config_;
   /// FLANN kd-tree over the model points (object coordinates), searched in batches: one
@@ -139,6 +162,7 @@ class DensePoseSearch {
   Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
   Cloud::ConstPtr scene_;
   double diameter_ = 0.0;
+  std::vector<Eigen::Vector3f> model_chroma_, scene_chroma_;
 };
 
 }  // namespace registration

@@ -71,6 +71,12 @@ class KeypointPoseEstimator {
     scene_ = scene;
     normals_ = normals;
   }
+  /// Optional chromaticities of the model points and scene points for the dense search's
+  /// colour check (DensePoseSearch::setColours).
+  void setColours(std::vector<Eigen::Vector3f> model_chroma, std::vector<Eigen::Vector3f> scene_chroma) {
+    model_chroma_ = std::move(model_chroma);
+    scene_chroma_ = std::move(scene_chroma);
+  }
 
   /// Runs the stage. Throws InvalidInput on empty/NaN votes, a non-positive diameter,
   /// or degenerate keypoints (collapsed or collinear votes, collinear canonical set).
@@ -84,6 +90,7 @@ class KeypointPoseEstimator {
   std::vector<Eigen::Vector3f> model_points_;
   CeresPoseRefinement::Cloud::ConstPtr scene_;
   CeresPoseRefinement::Normals::ConstPtr normals_;
+  std::vector<Eigen::Vector3f> model_chroma_, scene_chroma_;
 };
 
 }  // namespace registration

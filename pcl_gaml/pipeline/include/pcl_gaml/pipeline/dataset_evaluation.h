@@ -32,12 +32,28 @@ struct DatasetEvaluationConfig {
   int overlays_per_object = 1;
 };
 
+/// One target frame's outcome, for per-frame analysis (`gaml eval` writes frames.csv).
+struct FrameRecord {
+  io::ImageKey key;
+  int obj_id = 0;
+  bool found = false;
+  double add = 0, adds = 0;  ///< in object diameters (0 when not found)
+  double segmentation_precision = 0, segmentation_recall = 0;
+  double translation_error = 0;  ///< in object diameters (0 when not found)
+  registration::DensePoseSearchResult search;  ///< search.starts == 0: no search ran
+  double ms = 0;
+};
+
 struct DatasetEvaluation {
   eval::ResultSummary summary;
   std::vector<eval::BopResult> bop;  ///< found poses only
+  std::vector<FrameRecord> frames;   ///< every target, in evaluation order
   std::vector<std::string> overlays;  ///< files written
   StageTimes mean_times;              ///< per target frame
   double mean_register_ms = 0;        ///< per object
+  /// Segmentation against the ground-truth visible mask, means over targets: the fraction of
+  /// segmented seeds inside the mask (precision) and of seeds inside it segmented (recall).
+  double mean_segmentation_precision = 0, mean_segmentation_recall = 0;
   int targets = 0;
 };
 
@@ -48,6 +64,15 @@ std::vector<Eigen::Vector3f> evaluationPoints(const TriangleMesh& mesh);
 /// The ImageResult of one estimate against the ground truth (ADD and ADD-S when found).
 eval::ImageResult scoreEstimate(const ObjectModel& model, const eval::AddsEvaluator& metric, const GamlPoseResult& result,
                                 const Pose& ground_truth, const std::string& category, bool novel_category);
+
+/// Precision and recall (see DatasetEvaluation) of one result's segmentation; both 0 when
+/// nothing was segmented or no seed fell in the mask.
+/// The mask has the organized cloud's size.
+/// Writes `frames` as CSV (one row per target), atomically.
+void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& frames);
+
+void segmentationQuality(const GamlPoseResult& result, const cv::Mat& visible_mask, double& precision,
+                         double& recall);
 
 using EvaluationProgress = std::function<void(int done, int total)>;
 

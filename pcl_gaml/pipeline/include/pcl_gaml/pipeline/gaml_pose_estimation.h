@@ -23,6 +23,24 @@ struct GamlPoseEstimationConfig {
   /// Model points sampled for the dense stages (pose.dense_search, pose.refinement.dense).
   /// Dense enough that a scene point on the surface is within ~1% of the diameter of one.
   int dense_model_points = 2000;
+  /// setContext() also records the context views' colours on the model points (and in the
+  /// embedding, so a saved one keeps them), and the dense search then checks the target's
+  /// colours against them (pose.search.colour_*). Embeddings without colours: no check.
+  bool colour_check = true;
+  /// Appearance gate on the segmentation (with colours, not with a given mask): segmented
+  /// seeds whose chromaticity is farther than this (Euclidean) from every colour the context
+  /// views showed on the object are dropped, as long as `colour_gate_min_kept` of them stay.
+  /// An occluder or neighbour the network took along rarely shares the object's colours.
+  /// 0 turns the gate off.
+  double colour_gate_tolerance = 0.05;
+  double colour_gate_min_kept = 0.3;
+  /// Second pass when the dense search's score is below this: the seeds within
+  /// relative_resegment_distance x diameter of the posed model become the segmentation, and
+  /// decoding and search run again on them. 0 turns it off.
+  double resegment_below = 0.8;
+  double relative_resegment_distance = 0.05;
+  /// Model points farther than this x diameter from every context pixel stay "unseen".
+  double relative_colour_distance = 0.02;
   /// Fewer context views than this is refused (the model was meta-trained on 2..8).
   int min_context_views = 2;
   /// Seed of seed sampling (and of the object-point subsample): same seed, same answer.
@@ -40,9 +58,11 @@ struct GamlPoseResult {
   Pose pose;           ///< object -> camera
   double confidence = 0.0;
   pcl::Indices object_indices;  ///< segmented seeds, indices into the organized cloud
+  pcl::Indices seed_indices;    ///< all sampled seeds, indices into the organized cloud
   std::array<Eigen::Vector3f, kNumKeypoints> voted_keypoints{};  ///< camera frame
   registration::KeypointPoseResult details;
   StageTimes times;
+  bool resegmented = false;  ///< the second pass (segmentation from the first pose) gave the answer
 };
 
 /// Usage:
@@ -83,11 +103,20 @@ class GamlPoseEstimation {
   GamlPoseResult estimate();
 
  private:
+  /// Drops segmented seeds whose colour the object never showed (config colour_gate_*).
+  void gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;
+  /// Seeds within relative_resegment_distance of the model posed by `pose`.
+  std::vector<int> seedsOnModel(const learn::SeedInput& input, const Pose& pose) const;
+  /// Votes -> keypoint pose -> dense search for the object points of `p` (r.object_indices
+  /// set); false with r.reason on degenerate votes.
+  bool poseFromPrediction(const learn::SeedInput& input, const learn::Prediction& p, GamlPoseResult& r) const;
+
   std::shared_ptr<const learn::GamlModel> model_;
   GamlPoseEstimationConfig config_;
   learn::ObjectEmbedding embedding_;
   bool has_embedding_ = false;
   std::vector<Eigen::Vector3f> model_points_;
+  std::vector<Eigen::Vector3f> model_chroma_;  ///< per model point (NaN: unseen); empty: no check
   filters::SeedCloud::ConstPtr cloud_;
   cv::Mat image_;
   cv::Mat gt_mask_;

@@ -28,6 +28,12 @@ struct SceneConfig {
   CameraIntrinsics camera = CameraIntrinsics::mcmsDefault();
   DepthNoiseConfig noise;
   int distractors = 4;          ///< pbr/occlusion: objects besides the queried one
+  /// pbr/occlusion: how many of the distractors stand right beside the queried object (a gap
+  /// of 1-40% of its diameter), rescaled to 0.5-1.0 x its size, so that they share the image
+  /// with it (the others stand 0.55-1.6 x (diameter + 0.3 m) away, mostly out of view). The
+  /// query stays unoccluded in pbr. Training data with them teaches the segmentation to tell
+  /// the object from a look-alike neighbour by the context, not by being in the middle.
+  int near_distractors = 0;
   float min_distance = 1.5f;    ///< camera distance range, in object diameters
   float max_distance = 2.8f;
   float min_elevation_deg = 15.f;
