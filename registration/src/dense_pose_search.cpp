@@ -208,8 +208,25 @@ Eigen::Vector3f DensePoseSearch::chromaticity(float r, float g, float b) {
   return Eigen::Vector3f(r, g, b) / sum;
 }
 
-void DensePoseSearch::score(const Pose& pose, const Cloud& scene, double& inlier_ratio, double& violation_ratio,
-                            double* colour_mismatch) const {
+double DensePoseSearch::seeThrough(const Pose& pose) const {
+  const double tolerance = config_.relative_free_space_tolerance * diameter_;
+  int on_depth = 0, through = 0;
+  for (const pcl::PointXYZ& m : *model_) {
+    const Eigen::Vector3d x = pose * m.getVector3fMap().cast<double>();
+    if (!(x.z() > 1e-6)) continue;
+    const long u = std::lround(camera_.fx() * x.x() / x.z() + camera_.cx());
+    const long v = std::lround(camera_.fy() * x.y() / x.z() + camera_.cy());
+    if (u < 0 || v < 0 || u >= camera_.width || v >= camera_.height) continue;
+    const float d = depth_[static_cast<size_t>(v) * camera_.width + u];
+    if (!(d > 0.f)) continue;  // no depth (or NaN): no evidence
+    ++on_depth;
+    through += d > x.z() + tolerance;
+  }
+  return on_depth == 0 ? 0.0 : static_cast<double>(through) / on_depth;
+}
+
+DensePoseScore DensePoseSearch::score(const Pose& pose, const Cloud& scene, bool full) const {
+  DensePoseScore terms;
   const double max_d = config_.relative_inlier_distance * diameter_;
   const float max_d2 = static_cast<float>(max_d * max_d);
   const Pose to_object = pose.inverse();
@@ -233,7 +250,7 @@ void DensePoseSearch::score(const Pose& pose, const Cloud& scene, double& inlier
   std::vector<int> nn;
   toObject(scene, to_object, queries);
   model_index_->nearest(queries, nn, d2);
-  const bool colours = colour_mismatch != nullptr && hasColours() && &scene == scene_.get();
+  const bool colours = full && hasColours();
   const float colour_tolerance = static_cast<float>(config_.colour_tolerance);
   int inliers = 0, violations = 0, mismatches = 0;
   for (size_t j = 0; j < scene.size(); ++j) {
@@ -247,9 +264,11 @@ void DensePoseSearch::score(const Pose& pose, const Cloud& scene, double& inlier
     const auto it = front.find(key(sc.x(), sc.y(), sc.z()));
     if (it != front.end() && it->second < sc.z() - tolerance) ++violations;
   }
-  inlier_ratio = static_cast<double>(inliers) / static_cast<double>(scene.size());
-  violation_ratio = static_cast<double>(violations) / static_cast<double>(scene.size());
-  if (colour_mismatch != nullptr) *colour_mismatch = static_cast<double>(mismatches) / static_cast<double>(scene.size());
+  terms.inlier_ratio = static_cast<double>(inliers) / static_cast<double>(scene.size());
+  terms.violation_ratio = static_cast<double>(violations) / static_cast<double>(scene.size());
+  terms.colour_mismatch_ratio = static_cast<double>(mismatches) / static_cast<double>(scene.size());
+  if (full && !depth_.empty()) terms.see_through_ratio = seeThrough(pose);
+  return terms;
 }
 
 void DensePoseSearch::searchPosition(const std::vector<Pose>& turned, const Eigen::Vector3d& shift, size_t first,
@@ -265,9 +284,7 @@ void DensePoseSearch::searchPosition(const std::vector<Pose>& turned, const Eige
   } else {
     std::vector<std::pair<double, size_t>> ranked;
     for (size_t j = 1; j < poses.size(); ++j) {
-      double inliers = 0.0, violations = 0.0;
-      score(icp(poses[j], coarse, config_.coarse_iterations), coarse, inliers, violations);
-      ranked.emplace_back(inliers - violations, j);
+      ranked.emplace_back(score(icp(poses[j], coarse, config_.coarse_iterations), coarse, false).value(config_), j);
     }
     std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
     for (size_t r = 0; r < ranked.size() && static_cast<int>(r) < config_.refined_starts; ++r)
@@ -279,15 +296,12 @@ void DensePoseSearch::searchPosition(const std::vector<Pose>& turned, const Eige
     if (best.score >= stop_at) return;
     const size_t i = first + j;
     const Pose refined = icp(poses[j], fine, config_.iterations);
-    double inliers = 0.0, violations = 0.0, mismatches = 0.0;
-    score(refined, inliers, violations, &mismatches);
-    const double value = inliers - violations - config_.colour_weight * mismatches;
+    const DensePoseScore terms = score(refined);
+    const double value = terms.value(config_);
     if (i == 0 || (value > best.score && value > best.start_score + config_.switch_margin)) {
       best.pose = refined;
       best.score = value;
-      best.inlier_ratio = inliers;
-      best.violation_ratio = violations;
-      best.colour_mismatch_ratio = mismatches;
+      best.terms = terms;
       best.chosen = static_cast<int>(i);
       if (i == 0) best.start_score = value;
     }
@@ -303,6 +317,10 @@ DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
   if (!model_chroma_.empty() && model_chroma_.size() != model_->size())
     throw InvalidInput("DensePoseSearch: field 'model colours': " + std::to_string(model_chroma_.size()) +
                        " for " + std::to_string(model_->size()) + " model points");
+  if (!depth_.empty() && (camera_.width <= 0 || camera_.height <= 0 ||
+                          depth_.size() != static_cast<size_t>(camera_.width) * camera_.height))
+    throw InvalidInput("DensePoseSearch: field 'depth image': " + std::to_string(depth_.size()) + " values for a " +
+                       std::to_string(camera_.width) + " x " + std::to_string(camera_.height) + " camera");
   if (!scene_chroma_.empty() && scene_chroma_.size() != scene_->size())
     throw InvalidInput("DensePoseSearch: field 'scene colours': " + std::to_string(scene_chroma_.size()) +
                        " for " + std::to_string(scene_->size()) + " scene points");

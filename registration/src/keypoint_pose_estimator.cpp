@@ -87,9 +87,10 @@ KeypointPoseResult KeypointPoseEstimator::estimate() const {
     search.setScene(scene_);
     search.setDiameter(diameter_);
     search.setColours(model_chroma_, scene_chroma_);
+    search.setDepthImage(camera_, depth_);
     result.search = search.search(result.pose);
     result.pose = result.search.pose;
-    dense_ratio = result.search.inlier_ratio;
+    dense_ratio = result.search.terms.inlier_ratio;
   }
   result.found = true;
   result.confidence = mean_support * dense_ratio;

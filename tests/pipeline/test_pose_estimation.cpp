@@ -117,7 +117,7 @@ TEST_F(PoseEstimation, SavedEmbeddingGivesTheSameAnswerAsTheContext) {
   if (direct.found) {
     EXPECT_LT(Pose::rotationError(searched.pose, direct.pose), 1e-9);
     EXPECT_LT((searched.pose.t - direct.pose.t).norm(), 1e-9);
-    EXPECT_DOUBLE_EQ(searched.details.search.colour_mismatch_ratio, direct.details.search.colour_mismatch_ratio);
+    EXPECT_DOUBLE_EQ(searched.details.search.terms.colour_mismatch_ratio, direct.details.search.terms.colour_mismatch_ratio);
   }
 }
 

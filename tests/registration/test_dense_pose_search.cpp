@@ -127,8 +127,8 @@ TEST(DensePoseSearch, PerturbedStartConvergesToTheTruth) {
   const Pose start = test::perturb(f.truth, 10.0 * M_PI / 180.0, 0.01, f.rng);
   const DensePoseSearchResult r = f.search.search(start);
   EXPECT_LT(add(f.model, r.pose, f.truth), 0.01 * kDiameter);
-  EXPECT_GT(r.inlier_ratio, 0.95);
-  EXPECT_LT(r.violation_ratio, 0.02);
+  EXPECT_GT(r.terms.inlier_ratio, 0.95);
+  EXPECT_LT(r.terms.violation_ratio, 0.02);
   EXPECT_EQ(r.starts, 24);
 }
 
@@ -165,13 +165,11 @@ TEST(DensePoseSearch, TurnedStartIsRecoveredByTheCubeSearchOnly) {
 // A model pushed towards the camera hides the points the camera saw: free-space violations.
 TEST(DensePoseSearch, ScoreCountsInliersAndFreeSpaceViolations) {
   Fixture f;
-  double inliers = 0, violations = 0;
-  f.search.score(f.truth, inliers, violations);
-  EXPECT_GT(inliers, 0.98);
-  EXPECT_LT(violations, 0.02);
+  const DensePoseScore at_truth = f.search.score(f.truth);
+  EXPECT_GT(at_truth.inlier_ratio, 0.98);
+  EXPECT_LT(at_truth.violation_ratio, 0.02);
   const Eigen::Vector3d towards_camera = -f.truth.t.normalized() * 0.1;
-  f.search.score({f.truth.R, f.truth.t + towards_camera}, inliers, violations);
-  EXPECT_GT(violations, 0.25);
+  EXPECT_GT(f.search.score({f.truth.R, f.truth.t + towards_camera}).violation_ratio, 0.25);
 }
 
 TEST(DensePoseSearch, MissingOrBadInputIsRejected) {
@@ -263,10 +261,8 @@ TEST(DensePoseSearch, ColoursTellTheTurnsOfASymmetricShapeApart) {
   const DensePoseSearchResult r = search.search(turned);
   EXPECT_LT(add(model, r.pose, truth), 0.02 * diameter);
   EXPECT_NE(r.chosen, 0);
-  EXPECT_LT(r.colour_mismatch_ratio, 0.05);
-  double inliers = 0, violations = 0, mismatch = 0;
-  search.score(turned, inliers, violations, &mismatch);
-  EXPECT_GT(mismatch, 0.8);  // every inlier of the turned pose has the other end's colour
+  EXPECT_LT(r.terms.colour_mismatch_ratio, 0.05);
+  EXPECT_GT(search.score(turned).colour_mismatch_ratio, 0.8);  // every inlier of the turned pose has the other end's colour
 
   // Unseen model points (NaN) are no evidence: with none seen the turn stays.
   search.setColours(std::vector<Eigen::Vector3f>(model.size(), Eigen::Vector3f::Constant(NAN)), scene_chroma);

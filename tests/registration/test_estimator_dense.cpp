@@ -83,6 +83,6 @@ TEST(KeypointPoseEstimatorDense, SearchRunsAfterRefinementAndSetsConfidence) {
   EXPECT_EQ(r.search.starts, 24);
   double mean_support = 0.0;
   for (const auto& k : r.clustering.keypoints) mean_support += k.support / kNumKeypoints;
-  EXPECT_NEAR(r.confidence, mean_support * r.search.inlier_ratio, 1e-12);
+  EXPECT_NEAR(r.confidence, mean_support * r.search.terms.inlier_ratio, 1e-12);
   EXPECT_LT(test::add(c.obj.points, r.pose, c.truth), 0.02 * c.obj.diameter);
 }

@@ -51,13 +51,14 @@ eval::ImageResult scoreEstimate(const ObjectModel& model, const eval::AddsEvalua
 void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& frames) {
   std::ostringstream csv;
   csv << "scene_id,im_id,obj_id,found,add_d,adds_d,t_err_d,seg_precision,seg_recall,search_starts,search_chosen,"
-         "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,ms\n";
+         "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,see_through_ratio,ms\n";
   for (const FrameRecord& f : frames) {
     char row[512];
-    std::snprintf(row, sizeof(row), "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.1f\n",
+    std::snprintf(row, sizeof(row), "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f\n",
                   f.key.scene_id, f.key.im_id, f.obj_id, f.found ? 1 : 0, f.add, f.adds, f.translation_error,
                   f.segmentation_precision, f.segmentation_recall, f.search.starts, f.search.chosen, f.search.clusters,
-                  f.search.score, f.search.inlier_ratio, f.search.violation_ratio, f.search.colour_mismatch_ratio, f.ms);
+                  f.search.score, f.search.terms.inlier_ratio, f.search.terms.violation_ratio,
+                  f.search.terms.colour_mismatch_ratio, f.search.terms.see_through_ratio, f.ms);
     csv << row;
   }
   io::writeFileAtomically(path, csv.str());

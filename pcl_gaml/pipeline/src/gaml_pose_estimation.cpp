@@ -1,6 +1,8 @@
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
 
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 
 #include <pcl/kdtree/kdtree_flann.h>
 
@@ -13,6 +15,34 @@ namespace pcl_gaml {
 namespace {
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+std::vector<float> depthOf(const filters::SeedCloud& cloud) {
+  std::vector<float> depth(cloud.size());
+  for (size_t i = 0; i < cloud.size(); ++i) depth[i] = std::isfinite(cloud[i].z) ? cloud[i].z : 0.f;
+  return depth;
+}
+
+// Least squares of u = fx x/z + cx and v = fy y/z + cy over the valid points; an unfit
+// camera (width 0: fewer than two distinct columns or rows) turns the see-through check off.
+CameraIntrinsics fitIntrinsics(const filters::SeedCloud& cloud) {
+  Eigen::Matrix2d au = Eigen::Matrix2d::Zero(), av = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d bu = Eigen::Vector2d::Zero(), bv = Eigen::Vector2d::Zero();
+  for (std::uint32_t v = 0; v < cloud.height; ++v)
+    for (std::uint32_t u = 0; u < cloud.width; ++u) {
+      const auto& p = cloud.at(u, v);
+      if (!std::isfinite(p.z) || !(p.z > 0.f)) continue;
+      const Eigen::Vector2d xu(p.x / p.z, 1.0), xv(p.y / p.z, 1.0);
+      au += xu * xu.transpose();
+      bu += xu * u;
+      av += xv * xv.transpose();
+      bv += xv * v;
+    }
+  CameraIntrinsics camera;
+  if (std::abs(au.determinant()) < 1e-12 || std::abs(av.determinant()) < 1e-12) return camera;
+  const Eigen::Vector2d fu = au.ldlt().solve(bu), fv = av.ldlt().solve(bv);
+  return CameraIntrinsics::fromFocal(fu[0], fv[0], fu[1], fv[1], static_cast<int>(cloud.width),
+                                     static_cast<int>(cloud.height));
+}
 
 }  // namespace
 
@@ -95,6 +125,8 @@ void GamlPoseEstimation::setInputFrame(const RgbdFrame& frame) {
   to_cloud.compute(*cloud);
   cloud_ = cloud;
   image_ = frame.rgb;
+  camera_ = frame.camera;
+  depth_ = depthOf(*cloud);
 }
 
 void GamlPoseEstimation::setInputCloud(const filters::SeedCloud::ConstPtr& cloud) {
@@ -102,6 +134,8 @@ void GamlPoseEstimation::setInputCloud(const filters::SeedCloud::ConstPtr& cloud
   if (!cloud->isOrganized()) throw InvalidInput("setInputCloud: the cloud must be organized (one point per pixel)");
   cloud_ = cloud;
   image_ = learn::FrameSeeds::imageOf(*cloud);
+  camera_ = fitIntrinsics(*cloud);
+  depth_ = depthOf(*cloud);
 }
 
 void GamlPoseEstimation::gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const {
@@ -154,6 +188,7 @@ bool GamlPoseEstimation::poseFromPrediction(const learn::SeedInput& input, const
     for (int i : r.object_indices) scene->push_back(pcl::PointXYZ((*cloud_)[i].x, (*cloud_)[i].y, (*cloud_)[i].z));
     pose.setModelPoints(model_points_);
     pose.setScene(scene);
+    if (camera_.width > 0) pose.setDepthImage(camera_, depth_);
     if (!model_chroma_.empty()) {
       std::vector<Eigen::Vector3f> scene_chroma;
       for (int i : r.object_indices) {

@@ -10,6 +10,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "pcl_gaml/camera.h"
 #include "pcl_gaml/pose.h"
 
 namespace pcl_gaml {
@@ -77,17 +78,32 @@ struct DensePoseSearchConfig {
   /// context views' colours can.
   double colour_tolerance = 0.12;
   double colour_weight = 1.0;
+  /// See-through check (when the frame's depth is set): a posed model point whose pixel
+  /// shows a surface farther than it by more than relative_free_space_tolerance should have
+  /// been seen. A partial view that slid along the model, or an object turned so that it
+  /// overhangs the segment, leaves such points over the background. The score loses
+  /// `see_through_weight` x their fraction of the model points projecting onto depth.
+  double see_through_weight = 1.0;
+};
+
+/// The terms of a pose's score; value() combines them with the config's weights.
+struct DensePoseScore {
+  double inlier_ratio = 0.0;           ///< of scene points
+  double violation_ratio = 0.0;        ///< scene points with the posed model in front of them
+  double colour_mismatch_ratio = 0.0;  ///< scene inliers whose colour disagrees (0 without colours)
+  double see_through_ratio = 0.0;      ///< model points over farther depth (0 without depth)
+  double value(const DensePoseSearchConfig& c) const {
+    return inlier_ratio - violation_ratio - c.colour_weight * colour_mismatch_ratio - c.see_through_weight * see_through_ratio;
+  }
 };
 
 struct DensePoseSearchResult {
   Pose pose;
-  /// Score = inlier ratio - free-space violation ratio - colour_weight x colour mismatch
-  /// ratio, all over scene points.
+  /// Score = DensePoseScore::value() of `terms`: inliers minus free-space violations, colour
+  /// mismatches and see-through points (the last two when colours and depth are set).
   double score = 0.0;
-  double inlier_ratio = 0.0;     ///< of scene points, at the chosen pose
-  double violation_ratio = 0.0;  ///< scene points with the posed model in front of them
-  double colour_mismatch_ratio = 0.0;  ///< scene inliers whose colour disagrees (0 without colours)
-  double start_score = 0.0;      ///< of the refined start pose
+  DensePoseScore terms;
+  double start_score = 0.0;   ///< of the refined start pose
   int chosen = 0;   ///< index of the winning start (0 = the given pose)
   int clusters = 1; ///< scene positions found (1: the given one only, or clusters not needed)
   int starts = 0;   ///< starts of the positions searched (coarse pass included)
@@ -121,6 +137,13 @@ class DensePoseSearch {
     model_chroma_ = std::move(model_chroma);
     scene_chroma_ = std::move(scene_chroma);
   }
+  /// Optional: the whole frame's depth (row-major camera.width x camera.height, metres; 0 or
+  /// NaN where there is none) for the see-through check. An empty vector turns it off;
+  /// search() throws InvalidInput when its size does not match the camera.
+  void setDepthImage(const CameraIntrinsics& camera, std::vector<float> depth) {
+    camera_ = camera;
+    depth_ = std::move(depth);
+  }
   /// rgb / (r + g + b), which removes the shading's brightness; NaN when r + g + b is under
   /// 0.1 (in [0, 1] units per channel): too dark for the hue to mean anything.
   static Eigen::Vector3f chromaticity(float r, float g, float b);
@@ -133,10 +156,8 @@ class DensePoseSearch {
   /// Robust ICP of the whole scene from `start` (config().iterations rounds).
   Pose icp(const Pose& start) const { return icp(start, *scene_, config_.iterations); }
   /// Inlier and free-space violation ratios of the model posed by `pose` (camera at the origin).
-  /// With colours set, `colour_mismatch` (optional) receives the mismatch ratio.
-  void score(const Pose& pose, double& inlier_ratio, double& violation_ratio, double* colour_mismatch = nullptr) const {
-    score(pose, *scene_, inlier_ratio, violation_ratio, colour_mismatch);
-  }
+  /// The score's terms for the model posed by `pose` against the whole scene (camera at the origin).
+  DensePoseScore score(const Pose& pose) const { return score(pose, *scene_, true); }
 
  private:
   Pose icp(const Pose& start, const Cloud& scene, int iterations) const;
@@ -146,9 +167,9 @@ class DensePoseSearch {
                       const Cloud& coarse, double stop_at, DensePoseSearchResult& best) const;
   /// Translations of the start: 0, then the moves onto the large clusters (see config).
   std::vector<Eigen::Vector3d> clusterShifts(const Pose& start) const;
-  /// `colour_mismatch` is only computed for the whole scene (scene colours index scene_).
-  void score(const Pose& pose, const Cloud& scene, double& inlier_ratio, double& violation_ratio,
-             double* colour_mismatch = nullptr) const;
+  /// `full`: also the colour and see-through terms (scene must be scene_: colours index it).
+  DensePoseScore score(const Pose& pose, const Cloud& scene, bool full) const;
+  double seeThrough(const Pose& pose) const;
   bool hasColours() const { return !model_chroma_.empty() && !scene_chroma_.empty(); }
 
   DensePoseSearchConfig config_;
@@ -163,6 +184,8 @@ class DensePoseSearch {
   Cloud::ConstPtr scene_;
   double diameter_ = 0.0;
   std::vector<Eigen::Vector3f> model_chroma_, scene_chroma_;
+  CameraIntrinsics camera_;
+  std::vector<float> depth_;
 };
 
 }  // namespace registration

@@ -77,6 +77,12 @@ class KeypointPoseEstimator {
     model_chroma_ = std::move(model_chroma);
     scene_chroma_ = std::move(scene_chroma);
   }
+  /// Optional: the frame's depth for the dense search's see-through check
+  /// (DensePoseSearch::setDepthImage).
+  void setDepthImage(const CameraIntrinsics& camera, std::vector<float> depth) {
+    camera_ = camera;
+    depth_ = std::move(depth);
+  }
 
   /// Runs the stage. Throws InvalidInput on empty/NaN votes, a non-positive diameter,
   /// or degenerate keypoints (collapsed or collinear votes, collinear canonical set).
@@ -91,6 +97,8 @@ class KeypointPoseEstimator {
   CeresPoseRefinement::Cloud::ConstPtr scene_;
   CeresPoseRefinement::Normals::ConstPtr normals_;
   std::vector<Eigen::Vector3f> model_chroma_, scene_chroma_;
+  CameraIntrinsics camera_;
+  std::vector<float> depth_;
 };
 
 }  // namespace registration

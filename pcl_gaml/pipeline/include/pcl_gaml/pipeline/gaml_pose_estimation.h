@@ -95,6 +95,7 @@ class GamlPoseEstimation {
   /// The target as an RGB-D frame...
   void setInputFrame(const RgbdFrame& frame);
   /// ...or as an organized cloud (e.g. from filters::RgbdToCloud); its colours are the image.
+  /// Its pinhole intrinsics are fitted to the points (for the see-through check).
   void setInputCloud(const filters::SeedCloud::ConstPtr& cloud);
   /// Ground-truth segmentation (LineMOD protocol): object seeds are those inside `mask`.
   void setSegmentationMask(const cv::Mat& mask) { gt_mask_ = mask; }
@@ -119,6 +120,8 @@ class GamlPoseEstimation {
   std::vector<Eigen::Vector3f> model_chroma_;  ///< per model point (NaN: unseen); empty: no check
   filters::SeedCloud::ConstPtr cloud_;
   cv::Mat image_;
+  CameraIntrinsics camera_;   ///< of the target (fitted to the cloud when given one)
+  std::vector<float> depth_;  ///< the target's z per pixel, row-major (NaN: none)
   cv::Mat gt_mask_;
 };
 
