@@ -225,7 +225,7 @@ double DensePoseSearch::seeThrough(const Pose& pose) const {
   return on_depth == 0 ? 0.0 : static_cast<double>(through) / on_depth;
 }
 
-DensePoseScore DensePoseSearch::score(const Pose& pose, const Cloud& scene, bool full) const {
+DensePoseScore DensePoseSearch::score(const Pose& pose, const Cloud& scene, bool full, bool see_through) const {
   DensePoseScore terms;
   const double max_d = config_.relative_inlier_distance * diameter_;
   const float max_d2 = static_cast<float>(max_d * max_d);
@@ -267,7 +267,7 @@ DensePoseScore DensePoseSearch::score(const Pose& pose, const Cloud& scene, bool
   terms.inlier_ratio = static_cast<double>(inliers) / static_cast<double>(scene.size());
   terms.violation_ratio = static_cast<double>(violations) / static_cast<double>(scene.size());
   terms.colour_mismatch_ratio = static_cast<double>(mismatches) / static_cast<double>(scene.size());
-  if (full && !depth_.empty()) terms.see_through_ratio = seeThrough(pose);
+  if (full && see_through && !depth_.empty()) terms.see_through_ratio = seeThrough(pose);
   return terms;
 }
 
@@ -284,7 +284,7 @@ void DensePoseSearch::searchPosition(const std::vector<Pose>& turned, const Eige
   } else {
     std::vector<std::pair<double, size_t>> ranked;
     for (size_t j = 1; j < poses.size(); ++j) {
-      ranked.emplace_back(score(icp(poses[j], coarse, config_.coarse_iterations), coarse, false).value(config_), j);
+      ranked.emplace_back(score(icp(poses[j], coarse, config_.coarse_iterations), coarse, false, false).value(config_), j);
     }
     std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
     for (size_t r = 0; r < ranked.size() && static_cast<int>(r) < config_.refined_starts; ++r)
@@ -296,9 +296,16 @@ void DensePoseSearch::searchPosition(const std::vector<Pose>& turned, const Eige
     if (best.score >= stop_at) return;
     const size_t i = first + j;
     const Pose refined = icp(poses[j], fine, config_.iterations);
-    const DensePoseScore terms = score(refined);
+    // The see-through term only lowers the score, so it is only worth computing for a start
+    // that wins without it (most of the cost of a score on a 240 x 240 frame).
+    auto wins = [&](double value) {
+      return i == 0 || (value > best.score && value > best.start_score + config_.switch_margin);
+    };
+    DensePoseScore terms = score(refined, *scene_, true, false);
+    if (!wins(terms.value(config_))) continue;
+    if (!depth_.empty()) terms.see_through_ratio = seeThrough(refined);
     const double value = terms.value(config_);
-    if (i == 0 || (value > best.score && value > best.start_score + config_.switch_margin)) {
+    if (wins(value)) {
       best.pose = refined;
       best.score = value;
       best.terms = terms;

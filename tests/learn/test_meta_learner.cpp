@@ -235,3 +235,32 @@ TEST(MetaLearner, CoarseImageBranchSeesFartherAndRoundTrips) {
   EXPECT_EQ(loaded.config().backbone.image_context_channels, (std::vector<int>{16, 16, 16}));
   EXPECT_TRUE(feature0(loaded, far).isApprox(feature0(coarse, far)));
 }
+
+// The refine hook runs between segmentation and decoding: the points it keeps are decoded as
+// if only they had been segmented (same offsets as giving them), and it cannot add seeds
+// that do not exist.
+TEST(MetaLearner, RefineHookChangesTheObjectPointsBeforeDecoding) {
+  ModelConfig c = smallConfig();
+  c.meta.object_context = true;
+  GamlModel model(c, 9);
+  const ObjectTask task = makeTask(1, 8, 2, 1);
+  const ObjectEmbedding e = model.encode(task.context, task.keypoints);
+  const SeedInput& target = task.targets[0].input;
+  PredictOptions opt;
+  opt.object_threshold = 0.f;  // every seed is an object point before the hook
+  std::vector<int> kept;
+  opt.refine_object_indices = [&](std::vector<int>& indices) {
+    std::vector<int> even;
+    for (size_t j = 0; j < indices.size(); j += 2) even.push_back(indices[j]);
+    indices = kept = even;
+  };
+  const Prediction hooked = model.predict(target, e, opt);
+  ASSERT_FALSE(kept.empty());
+  EXPECT_EQ(hooked.object_indices, kept);
+  PredictOptions given;
+  given.given_object_indices = kept;
+  const Prediction direct = model.predict(target, e, given);
+  EXPECT_TRUE(hooked.offsets.isApprox(direct.offsets, 1e-6f));
+  opt.refine_object_indices = [&](std::vector<int>& indices) { indices.push_back(target.size()); };
+  EXPECT_THROW(model.predict(target, e, opt), pcl_gaml::InvalidInput);
+}

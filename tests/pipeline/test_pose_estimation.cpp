@@ -271,3 +271,18 @@ TEST(SegmentationQuality, CountsSeedsInsideTheMask) {
   EXPECT_EQ(precision, 0.0);
   EXPECT_EQ(recall, 0.0);
 }
+
+TEST(ModelColours, PaletteMatchingAndTransfer) {
+  const Eigen::Vector3f red(0.7f, 0.2f, 0.1f), blue(0.1f, 0.2f, 0.7f), nan = Eigen::Vector3f::Constant(NAN);
+  const std::vector<bool> m = matchesPalette({red, blue, nan}, {red + Eigen::Vector3f(0.02f, -0.02f, 0.f),
+                                                                 Eigen::Vector3f(0.2f, 0.6f, 0.2f), nan}, 0.05);
+  EXPECT_EQ(m, (std::vector<bool>{true, false, true}));  // near red; green is not the object's; dark: no evidence
+  EXPECT_EQ(matchesPalette({nan}, {Eigen::Vector3f(0.2f, 0.6f, 0.2f)}, 0.05), std::vector<bool>{true});
+
+  const std::vector<Eigen::Vector3f> to =
+      transferChromaticity({{0, 0, 0}, {0.1f, 0, 0}}, {red, blue}, {{0.001f, 0, 0}, {0.099f, 0, 0}, {0.05f, 0.05f, 0}}, 0.01);
+  EXPECT_EQ(to[0], red);
+  EXPECT_EQ(to[1], blue);
+  EXPECT_FALSE(to[2].allFinite());  // nothing within 1 cm: unseen
+  EXPECT_THROW(transferChromaticity({{0, 0, 0}}, {}, {{0, 0, 0}}, 0.01), InvalidInput);
+}

@@ -271,3 +271,41 @@ TEST(DensePoseSearch, ColoursTellTheTurnsOfASymmetricShapeApart) {
   search.setColours(model_chroma, std::vector<Eigen::Vector3f>(3, Eigen::Vector3f::Zero()));
   EXPECT_THROW(search.search(turned), InvalidInput);  // one colour per scene point
 }
+
+namespace {
+// A depth image of `s` posed by `pose` in front of a wall at 1 m (each sample splatted over
+// 3 x 3 pixels so that the surface has no holes).
+std::vector<float> depthImage(const Surface& s, const Pose& pose, const CameraIntrinsics& cam) {
+  std::vector<float> depth(static_cast<size_t>(cam.width) * cam.height, 1.0f);
+  for (const Eigen::Vector3f& p : s.points) {
+    const Eigen::Vector3d x = pose * p.cast<double>();
+    const long u0 = std::lround(cam.fx() * x.x() / x.z() + cam.cx()), v0 = std::lround(cam.fy() * x.y() / x.z() + cam.cy());
+    for (long v = v0 - 1; v <= v0 + 1; ++v)
+      for (long u = u0 - 1; u <= u0 + 1; ++u)
+        if (u >= 0 && v >= 0 && u < cam.width && v < cam.height) {
+          float& d = depth[static_cast<size_t>(v) * cam.width + u];
+          d = std::min(d, static_cast<float>(x.z()));
+        }
+  }
+  return depth;
+}
+}  // namespace
+
+// A pose slid sideways leaves part of the model over the wall behind: depth farther than it.
+TEST(DensePoseSearch, SeeThroughCountsModelPointsOverFartherDepth) {
+  Fixture f;
+  const CameraIntrinsics cam = CameraIntrinsics::fromFocal(350, 350, 160, 120, 320, 240);
+  f.search.setDepthImage(cam, depthImage(f.object, f.truth, cam));
+  EXPECT_LT(f.search.score(f.truth).see_through_ratio, 0.05);
+  const Pose slid{f.truth.R, f.truth.t + Eigen::Vector3d(0.3 * kDiameter, 0, 0)};
+  const DensePoseScore off = f.search.score(slid);
+  EXPECT_GT(off.see_through_ratio, 0.2);
+  // Without the depth image the term is absent.
+  f.search.setDepthImage(cam, {});
+  EXPECT_EQ(f.search.score(slid).see_through_ratio, 0.0);
+  // Points without depth (0) are no evidence.
+  f.search.setDepthImage(cam, std::vector<float>(static_cast<size_t>(cam.width) * cam.height, 0.f));
+  EXPECT_EQ(f.search.score(slid).see_through_ratio, 0.0);
+  f.search.setDepthImage(cam, std::vector<float>(10, 1.f));
+  EXPECT_THROW(f.search.search(f.truth), InvalidInput);  // one depth per pixel
+}

@@ -157,7 +157,7 @@ class DensePoseSearch {
   Pose icp(const Pose& start) const { return icp(start, *scene_, config_.iterations); }
   /// Inlier and free-space violation ratios of the model posed by `pose` (camera at the origin).
   /// The score's terms for the model posed by `pose` against the whole scene (camera at the origin).
-  DensePoseScore score(const Pose& pose) const { return score(pose, *scene_, true); }
+  DensePoseScore score(const Pose& pose) const { return score(pose, *scene_, true, true); }
 
  private:
   Pose icp(const Pose& start, const Cloud& scene, int iterations) const;
@@ -167,8 +167,9 @@ class DensePoseSearch {
                       const Cloud& coarse, double stop_at, DensePoseSearchResult& best) const;
   /// Translations of the start: 0, then the moves onto the large clusters (see config).
   std::vector<Eigen::Vector3d> clusterShifts(const Pose& start) const;
-  /// `full`: also the colour and see-through terms (scene must be scene_: colours index it).
-  DensePoseScore score(const Pose& pose, const Cloud& scene, bool full) const;
+  /// `full`: also the colour term (scene must be scene_: colours index it), and with
+  /// `see_through` the see-through term.
+  DensePoseScore score(const Pose& pose, const Cloud& scene, bool full, bool see_through) const;
   double seeThrough(const Pose& pose) const;
   bool hasColours() const { return !model_chroma_.empty() && !scene_chroma_.empty(); }
 
