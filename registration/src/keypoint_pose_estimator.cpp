@@ -80,14 +80,12 @@ KeypointPoseResult KeypointPoseEstimator::estimate() const {
     dense_ratio = result.refinement.dense_inlier_ratio;
   }
   if (config_.dense_search && scene_ && !scene_->empty() && model_points_.size() >= 3) {
-    DensePoseSearch search;
+    DensePoseSearch search = search_;
     search.setConfig(config_.search);
     search.setModelPoints(model_points_);
     search.setCenter(canonical_[kCenterKeypoint].cast<double>());
     search.setScene(scene_);
     search.setDiameter(diameter_);
-    search.setColours(model_chroma_, scene_chroma_);
-    search.setDepthImage(camera_, depth_);
     result.search = search.search(result.pose);
     result.pose = result.search.pose;
     dense_ratio = result.search.terms.inlier_ratio;

@@ -4,8 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include <pcl/kdtree/kdtree_flann.h>
-
+#include "nearest_point.h"
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/keypoints.h"
 #include "pcl_gaml/pipeline/model_colours.h"
@@ -152,21 +151,13 @@ void GamlPoseEstimation::gateByColour(const learn::SeedInput& input, std::vector
 }
 
 std::vector<int> GamlPoseEstimation::seedsOnModel(const learn::SeedInput& input, const Pose& pose) const {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr posed(new pcl::PointCloud<pcl::PointXYZ>);
-  for (const Eigen::Vector3f& m : model_points_) {
-    const Eigen::Vector3f x = (pose * m.cast<double>()).cast<float>();
-    posed->push_back(pcl::PointXYZ(x.x(), x.y(), x.z()));
-  }
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(posed);
+  std::vector<Eigen::Vector3f> posed;
+  for (const Eigen::Vector3f& m : model_points_) posed.push_back((pose * m.cast<double>()).cast<float>());
+  const detail::NearestPoint model(posed);
   const double max_d = config_.relative_resegment_distance * embedding_.diameter;
-  pcl::Indices nn(1);
-  std::vector<float> d2(1);
   std::vector<int> out;
-  for (int i = 0; i < input.size(); ++i) {
-    const pcl::PointXYZ q(input.xyz(i, 0), input.xyz(i, 1), input.xyz(i, 2));
-    if (tree.nearestKSearch(q, 1, nn, d2) == 1 && d2[0] <= max_d * max_d) out.push_back(i);
-  }
+  for (int i = 0; i < input.size(); ++i)
+    if (model.within(input.xyz.row(i).transpose(), max_d) >= 0) out.push_back(i);
   return out;
 }
 
@@ -188,14 +179,14 @@ bool GamlPoseEstimation::poseFromPrediction(const learn::SeedInput& input, const
     for (int i : r.object_indices) scene->push_back(pcl::PointXYZ((*cloud_)[i].x, (*cloud_)[i].y, (*cloud_)[i].z));
     pose.setModelPoints(model_points_);
     pose.setScene(scene);
-    if (camera_.width > 0) pose.setDepthImage(camera_, depth_);
+    if (camera_.width > 0) pose.denseSearch().setDepthImage(camera_, depth_);
     if (!model_chroma_.empty()) {
       std::vector<Eigen::Vector3f> scene_chroma;
       for (int i : r.object_indices) {
         const auto& q = (*cloud_)[i];
         scene_chroma.push_back(registration::DensePoseSearch::chromaticity(q.r / 255.f, q.g / 255.f, q.b / 255.f));
       }
-      pose.setColours(model_chroma_, std::move(scene_chroma));
+      pose.denseSearch().setColours(model_chroma_, std::move(scene_chroma));
     }
   }
   try {

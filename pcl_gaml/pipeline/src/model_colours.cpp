@@ -2,19 +2,13 @@
 
 #include <limits>
 
-#include <pcl/kdtree/kdtree_flann.h>
-
+#include "nearest_point.h"
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/registration/dense_pose_search.h"
 
 namespace pcl_gaml {
 
 namespace {
-pcl::PointCloud<pcl::PointXYZ>::Ptr toCloud(const std::vector<Eigen::Vector3f>& points) {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  for (const Eigen::Vector3f& p : points) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-  return cloud;
-}
 const Eigen::Vector3f kUnseen = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
 }  // namespace
 
@@ -22,14 +16,10 @@ std::vector<Eigen::Vector3f> modelChromaticity(const std::vector<Eigen::Vector3f
                                                const std::vector<AnnotatedView>& views, double max_distance,
                                                int pixel_stride) {
   if (model_points.empty()) throw InvalidInput("modelChromaticity: field 'model points': empty");
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(toCloud(model_points));
+  const detail::NearestPoint model(model_points);
   std::vector<Eigen::Vector3f> sum(model_points.size(), Eigen::Vector3f::Zero());
   std::vector<int> count(model_points.size(), 0);
-  const float max_d2 = static_cast<float>(max_distance * max_distance);
   const int stride = std::max(1, pixel_stride);
-  pcl::Indices nn(1);
-  std::vector<float> d2(1);
   for (const AnnotatedView& view : views) {
     const RgbdFrame& f = view.frame;
     if (view.visible_mask.empty() || f.depth.empty() || f.rgb.empty()) continue;
@@ -40,14 +30,13 @@ std::vector<Eigen::Vector3f> modelChromaticity(const std::vector<Eigen::Vector3f
         const float z = f.depth.at<float>(v, u);
         if (!(z > 0.f) || view.visible_mask.at<uchar>(v, u) == 0) continue;
         const Eigen::Vector3d camera_point((u - cam.cx()) * z / cam.fx(), (v - cam.cy()) * z / cam.fy(), z);
-        const Eigen::Vector3d p = to_object * camera_point;
-        const pcl::PointXYZ query(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-        if (tree.nearestKSearch(query, 1, nn, d2) != 1 || d2[0] > max_d2) continue;
+        const int nearest = model.within((to_object * camera_point).cast<float>(), max_distance);
+        if (nearest < 0) continue;
         const cv::Vec3b bgr = f.rgb.at<cv::Vec3b>(v, u);
         const Eigen::Vector3f c = registration::DensePoseSearch::chromaticity(bgr[2] / 255.f, bgr[1] / 255.f, bgr[0] / 255.f);
         if (!c.allFinite()) continue;
-        sum[nn[0]] += c;
-        ++count[nn[0]];
+        sum[nearest] += c;
+        ++count[nearest];
       }
   }
   std::vector<Eigen::Vector3f> out(model_points.size(), kUnseen);
@@ -63,14 +52,10 @@ std::vector<Eigen::Vector3f> transferChromaticity(const std::vector<Eigen::Vecto
     throw InvalidInput("transferChromaticity: " + std::to_string(from_points.size()) + " points but " +
                        std::to_string(from_chroma.size()) + " colours");
   std::vector<Eigen::Vector3f> out(to_points.size(), kUnseen);
-  if (from_points.empty()) return out;
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(toCloud(from_points));
-  pcl::Indices nn(1);
-  std::vector<float> d2(1);
+  const detail::NearestPoint from(from_points);
   for (size_t i = 0; i < to_points.size(); ++i) {
-    const pcl::PointXYZ q(to_points[i].x(), to_points[i].y(), to_points[i].z());
-    if (tree.nearestKSearch(q, 1, nn, d2) == 1 && d2[0] <= max_distance * max_distance) out[i] = from_chroma[nn[0]];
+    const int nearest = from.within(to_points[i], max_distance);
+    if (nearest >= 0) out[i] = from_chroma[nearest];
   }
   return out;
 }
@@ -82,15 +67,9 @@ std::vector<bool> matchesPalette(const std::vector<Eigen::Vector3f>& palette, co
     if (c.allFinite()) seen.push_back(c);
   std::vector<bool> out(colours.size(), true);
   if (seen.empty()) return out;
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(toCloud(seen));
-  pcl::Indices nn(1);
-  std::vector<float> d2(1);
-  for (size_t i = 0; i < colours.size(); ++i) {
-    if (!colours[i].allFinite()) continue;
-    const pcl::PointXYZ q(colours[i].x(), colours[i].y(), colours[i].z());
-    out[i] = tree.nearestKSearch(q, 1, nn, d2) == 1 && d2[0] <= tolerance * tolerance;
-  }
+  const detail::NearestPoint palette_index(seen);
+  for (size_t i = 0; i < colours.size(); ++i)
+    if (colours[i].allFinite()) out[i] = palette_index.within(colours[i], tolerance) >= 0;
   return out;
 }
 

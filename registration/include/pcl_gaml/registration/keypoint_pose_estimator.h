@@ -71,18 +71,11 @@ class KeypointPoseEstimator {
     scene_ = scene;
     normals_ = normals;
   }
-  /// Optional chromaticities of the model points and scene points for the dense search's
-  /// colour check (DensePoseSearch::setColours).
-  void setColours(std::vector<Eigen::Vector3f> model_chroma, std::vector<Eigen::Vector3f> scene_chroma) {
-    model_chroma_ = std::move(model_chroma);
-    scene_chroma_ = std::move(scene_chroma);
-  }
-  /// Optional: the frame's depth for the dense search's see-through check
-  /// (DensePoseSearch::setDepthImage).
-  void setDepthImage(const CameraIntrinsics& camera, std::vector<float> depth) {
-    camera_ = camera;
-    depth_ = std::move(depth);
-  }
+  /// The dense search's optional evidence (DensePoseSearch::setColours, setDepthImage) is set
+  /// here; model points, scene, centre, diameter and config are the estimator's.
+  ///
+  ///   est.denseSearch().setDepthImage(frame.camera, depth);
+  DensePoseSearch& denseSearch() { return search_; }
 
   /// Runs the stage. Throws InvalidInput on empty/NaN votes, a non-positive diameter,
   /// or degenerate keypoints (collapsed or collinear votes, collinear canonical set).
@@ -96,9 +89,7 @@ class KeypointPoseEstimator {
   std::vector<Eigen::Vector3f> model_points_;
   CeresPoseRefinement::Cloud::ConstPtr scene_;
   CeresPoseRefinement::Normals::ConstPtr normals_;
-  std::vector<Eigen::Vector3f> model_chroma_, scene_chroma_;
-  CameraIntrinsics camera_;
-  std::vector<float> depth_;
+  DensePoseSearch search_;
 };
 
 }  // namespace registration
