@@ -286,3 +286,48 @@ TEST(ModelColours, PaletteMatchingAndTransfer) {
   EXPECT_FALSE(to[2].allFinite());  // nothing within 1 cm: unseen
   EXPECT_THROW(transferChromaticity({{0, 0, 0}}, {}, {{0, 0, 0}}, 0.01), InvalidInput);
 }
+
+// The segmentation a pose implies: at the true pose, the seeds near the posed model are the
+// ones in the visible mask.
+TEST_F(PoseEstimation, SeedsNearThePosedModelAreTheObjectsSeeds) {
+  const AnnotatedView target = dataset_->loadView(keys_[4], 1);
+  est_->setContext(views_, object_);
+  est_->setInputFrame(target.frame);
+  const GamlPoseResult r = est_->estimate();  // for its seeds
+  filters::SeedCloud cloud;
+  filters::RgbdToCloud to_cloud;
+  to_cloud.setInputFrame(target.frame);
+  to_cloud.compute(cloud);
+  std::vector<Eigen::Vector3f> xyz;
+  int in_mask = 0;
+  for (int i : r.seed_indices) {
+    xyz.push_back(cloud[i].getVector3fMap());
+    in_mask += target.visible_mask.at<uchar>(i / cloud.width, i % cloud.width) != 0;
+  }
+  const std::vector<Eigen::Vector3f> model = sampleSurface(object_.mesh, 2000, 0);
+  const std::vector<int> near = pointsNearPosedModel(xyz, model, target.object_to_camera, 0.05 * object_.diameter);
+  int hits = 0;
+  for (int j : near) hits += target.visible_mask.at<uchar>(r.seed_indices[j] / cloud.width, r.seed_indices[j] % cloud.width) != 0;
+  ASSERT_GT(in_mask, 20);
+  EXPECT_GT(hits, 0.9 * near.size());   // precision
+  EXPECT_GT(hits, 0.9 * in_mask);       // recall
+  // Posed 2 diameters away, nothing is near.
+  Pose away = target.object_to_camera;
+  away.t.x() += 2 * object_.diameter;
+  EXPECT_LT(pointsNearPosedModel(xyz, model, away, 0.05 * object_.diameter).size(), near.size() / 10 + 1);
+}
+
+// With the second pass off the network's segmentation is the answer's.
+TEST_F(PoseEstimation, SecondPassOffKeepsTheNetworksSegmentation) {
+  GamlPoseEstimationConfig c = est_->config();
+  c.predict.object_threshold = -1.f;  // every seed is "object"
+  c.predict.max_object_points = 10000;
+  c.colour_gate_tolerance = 0.0;
+  c.resegment_below = 0.0;
+  est_->setConfig(c);
+  est_->setContext(views_, object_);
+  est_->setInputFrame(dataset_->loadView(keys_[4], 1).frame);
+  const GamlPoseResult r = est_->estimate();
+  EXPECT_FALSE(r.resegmented);
+  EXPECT_EQ(r.object_indices.size(), r.seed_indices.size());
+}

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 
-#include "nearest_point.h"
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/keypoints.h"
 #include "pcl_gaml/pipeline/model_colours.h"
@@ -150,17 +149,6 @@ void GamlPoseEstimation::gateByColour(const learn::SeedInput& input, std::vector
   object_indices = std::move(gated);
 }
 
-std::vector<int> GamlPoseEstimation::seedsOnModel(const learn::SeedInput& input, const Pose& pose) const {
-  std::vector<Eigen::Vector3f> posed;
-  for (const Eigen::Vector3f& m : model_points_) posed.push_back((pose * m.cast<double>()).cast<float>());
-  const detail::NearestPoint model(posed);
-  const double max_d = config_.relative_resegment_distance * embedding_.diameter;
-  std::vector<int> out;
-  for (int i = 0; i < input.size(); ++i)
-    if (model.within(input.xyz.row(i).transpose(), max_d) >= 0) out.push_back(i);
-  return out;
-}
-
 bool GamlPoseEstimation::poseFromPrediction(const learn::SeedInput& input, const learn::Prediction& p,
                                             GamlPoseResult& r) const {
   registration::KeypointVotes votes;
@@ -245,18 +233,24 @@ GamlPoseResult GamlPoseEstimation::estimate() {
     r.times.total = msSince(start);
     return r;
   }
+  double second_network_ms = 0;
   // Second pass: the seeds on the posed model are a cleaner segmentation than the network's
   // (an occluder it took shifts the centroid every offset is predicted from), so decode
   // and search again from them.
   if (r.found && gt_mask_.empty() && config_.resegment_below > 0 && r.details.search.starts > 0 &&
       r.details.search.score < config_.resegment_below) {
-    std::vector<int> near = seedsOnModel(input, r.pose);
+    std::vector<Eigen::Vector3f> xyz;
+    for (int i = 0; i < input.size(); ++i) xyz.push_back(input.xyz.row(i).transpose());
+    std::vector<int> near = pointsNearPosedModel(xyz, model_points_, r.pose,
+                                                 config_.relative_resegment_distance * embedding_.diameter);
     if (!model_chroma_.empty() && config_.colour_gate_tolerance > 0) gateByColour(input, near);
     if (static_cast<int>(near.size()) >= config_.min_object_points) {
       learn::PredictOptions again = opt;
       again.given_object_indices = near;
       again.refine_object_indices = nullptr;
+      const auto second = Clock::now();
       const learn::Prediction p2 = model_->predict(input, embedding_, again);
+      second_network_ms = msSince(second);
       GamlPoseResult r2;
       for (int i : p2.object_indices) r2.object_indices.push_back(seeds[i]);
       if (poseFromPrediction(input, p2, r2) && r2.found) {
@@ -267,7 +261,8 @@ GamlPoseResult GamlPoseEstimation::estimate() {
       }
     }
   }
-  r.times.voting_and_pose = msSince(pose_start);
+  r.times.network += second_network_ms;
+  r.times.voting_and_pose = msSince(pose_start) - second_network_ms;
   r.times.total = msSince(start);
   return r;
 }

@@ -73,4 +73,16 @@ std::vector<bool> matchesPalette(const std::vector<Eigen::Vector3f>& palette, co
   return out;
 }
 
+std::vector<int> pointsNearPosedModel(const std::vector<Eigen::Vector3f>& points,
+                                      const std::vector<Eigen::Vector3f>& model_points, const Pose& object_to_camera,
+                                      double max_distance) {
+  std::vector<Eigen::Vector3f> posed;
+  for (const Eigen::Vector3f& m : model_points) posed.push_back((object_to_camera * m.cast<double>()).cast<float>());
+  const detail::NearestPoint model(posed);
+  std::vector<int> out;
+  for (size_t i = 0; i < points.size(); ++i)
+    if (model.within(points[i], max_distance) >= 0) out.push_back(static_cast<int>(i));
+  return out;
+}
+
 }  // namespace pcl_gaml

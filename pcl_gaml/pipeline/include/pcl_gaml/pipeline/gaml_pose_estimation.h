@@ -106,8 +106,6 @@ class GamlPoseEstimation {
  private:
   /// Drops segmented seeds whose colour the object never showed (config colour_gate_*).
   void gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;
-  /// Seeds within relative_resegment_distance of the model posed by `pose`.
-  std::vector<int> seedsOnModel(const learn::SeedInput& input, const Pose& pose) const;
   /// Votes -> keypoint pose -> dense search for the object points of `p` (r.object_indices
   /// set); false with r.reason on degenerate votes.
   bool poseFromPrediction(const learn::SeedInput& input, const learn::Prediction& p, GamlPoseResult& r) const;

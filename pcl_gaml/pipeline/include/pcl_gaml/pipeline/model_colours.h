@@ -1,7 +1,8 @@
 #pragma once
 /// \file model_colours.h
 /// The object's appearance as the context views saw it: a chromaticity per model point, for
-/// the dense search's colour check (registration::DensePoseSearch::setColours).
+/// the dense search's colour check (registration::DensePoseSearch::setColours); and the
+/// segmentation a pose implies.
 #include <vector>
 
 #include <Eigen/Core>
@@ -32,5 +33,11 @@ std::vector<Eigen::Vector3f> transferChromaticity(const std::vector<Eigen::Vecto
 /// tell) match. An empty or all-NaN palette matches everything.
 std::vector<bool> matchesPalette(const std::vector<Eigen::Vector3f>& palette, const std::vector<Eigen::Vector3f>& colours,
                                  double tolerance);
+
+/// Indices of `points` (camera frame) within `max_distance` of `model_points` posed by
+/// `object_to_camera`: the segmentation a pose implies (the pipeline's second pass).
+std::vector<int> pointsNearPosedModel(const std::vector<Eigen::Vector3f>& points,
+                                      const std::vector<Eigen::Vector3f>& model_points, const Pose& object_to_camera,
+                                      double max_distance);
 
 }  // namespace pcl_gaml
