@@ -21,10 +21,20 @@ inline void declarePipelineArgs(Args& args) {
       .option("search", "cube", "multi-start ICP of the model against the scene: none|flips|cube|off")
       .option("colour-weight", "1", "weight of the context colours in the search's score (0: geometry only)")
       .option("colour-tolerance", "0.12", "chromaticity difference (L1) counted as a colour mismatch")
+      .option("see-through", "1", "weight of the see-through check (model over farther depth) in the search's score (0: off)")
       .option("colour-gate", "0.05", "drop segmented seeds whose colour is this far from all the object showed (0: off)")
-      .option("resegment-below", "0.8", "second pass from the seeds on the posed model when the search scored below this (0: off)")
+      .option("resegment-below", "0.8", "search again on the seeds near the first pose when it scored below this (0: off)")
+      .option("resegment-search", "cube", "rotation starts of the second pass's search: none|flips|cube")
       .option("threads", "2", "LibTorch threads")
       .option("seed", "0", "seed of seed sampling");
+}
+
+inline pcl_gaml::registration::RotationHypotheses hypotheses(const std::string& name) {
+  using pcl_gaml::registration::RotationHypotheses;
+  if (name == "cube") return RotationHypotheses::kCube;
+  if (name == "flips") return RotationHypotheses::kFlips;
+  if (name == "none") return RotationHypotheses::kNone;
+  throw UsageError("rotation starts must be none, flips or cube (or off for --search), got '" + name + "'");
 }
 
 /// Loads the model (exit 1 with the file named when it is bad) and builds the estimator.
@@ -38,16 +48,15 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.pose.refine = !args.on("no-refine");
   c.pose.refinement.dense = args.on("dense");
   const std::string search = args.str("search");
-  if (search != "none" && search != "flips" && search != "cube" && search != "off")
-    throw UsageError("--search must be none, flips, cube or off, got '" + search + "'");
   c.pose.dense_search = search != "off";
-  c.pose.search.hypotheses = search == "cube"    ? pcl_gaml::registration::RotationHypotheses::kCube
-                             : search == "flips" ? pcl_gaml::registration::RotationHypotheses::kFlips
-                                                 : pcl_gaml::registration::RotationHypotheses::kNone;
+  c.pose.search.hypotheses = hypotheses(search == "off" ? "none" : search);
+  c.resegment_hypotheses = hypotheses(args.str("resegment-search"));
   c.pose.search.colour_weight = args.real("colour-weight");
   c.pose.search.colour_tolerance = args.real("colour-tolerance");
   if (!(c.pose.search.colour_weight >= 0) || !(c.pose.search.colour_tolerance > 0))
     throw UsageError("--colour-weight must be >= 0 and --colour-tolerance > 0");
+  c.pose.search.see_through_weight = args.real("see-through");
+  if (!(c.pose.search.see_through_weight >= 0)) throw UsageError("--see-through must be >= 0");
   c.colour_gate_tolerance = args.real("colour-gate");
   if (!(c.colour_gate_tolerance >= 0)) throw UsageError("--colour-gate must be >= 0");
   c.resegment_below = args.real("resegment-below");

@@ -149,8 +149,25 @@ void GamlPoseEstimation::gateByColour(const learn::SeedInput& input, std::vector
   object_indices = std::move(gated);
 }
 
+registration::DensePoseSearch::Cloud::Ptr GamlPoseEstimation::setSearchEvidence(
+    const pcl::Indices& scene_indices, registration::DensePoseSearch& search) const {
+  registration::DensePoseSearch::Cloud::Ptr scene(new registration::DensePoseSearch::Cloud);
+  for (int i : scene_indices) scene->push_back(pcl::PointXYZ((*cloud_)[i].x, (*cloud_)[i].y, (*cloud_)[i].z));
+  if (camera_.width > 0) search.setDepthImage(camera_, depth_);
+  if (!model_chroma_.empty()) {
+    std::vector<Eigen::Vector3f> scene_chroma;
+    for (int i : scene_indices) {
+      const auto& q = (*cloud_)[i];
+      scene_chroma.push_back(registration::DensePoseSearch::chromaticity(q.r / 255.f, q.g / 255.f, q.b / 255.f));
+    }
+    search.setColours(model_chroma_, std::move(scene_chroma));
+  }
+  return scene;
+}
+
 bool GamlPoseEstimation::poseFromPrediction(const learn::SeedInput& input, const learn::Prediction& p,
                                             GamlPoseResult& r) const {
+  const registration::KeypointPoseEstimatorConfig& config = config_.pose;
   registration::KeypointVotes votes;
   votes.resize(static_cast<int>(p.object_indices.size()));
   for (size_t j = 0; j < p.object_indices.size(); ++j) {
@@ -158,24 +175,13 @@ bool GamlPoseEstimation::poseFromPrediction(const learn::SeedInput& input, const
     votes.offsets.row(j) = p.offsets.row(j);
   }
   registration::KeypointPoseEstimator pose;
-  pose.setConfig(config_.pose);
+  pose.setConfig(config);
   pose.setCanonicalKeypoints(embedding_.keypoints);
   pose.setDiameter(embedding_.diameter);
   pose.setVotes(votes);
-  if ((config_.pose.refinement.dense || config_.pose.dense_search) && !model_points_.empty()) {
-    registration::CeresPoseRefinement::Cloud::Ptr scene(new registration::CeresPoseRefinement::Cloud);
-    for (int i : r.object_indices) scene->push_back(pcl::PointXYZ((*cloud_)[i].x, (*cloud_)[i].y, (*cloud_)[i].z));
+  if ((config.refinement.dense || config.dense_search) && !model_points_.empty()) {
     pose.setModelPoints(model_points_);
-    pose.setScene(scene);
-    if (camera_.width > 0) pose.denseSearch().setDepthImage(camera_, depth_);
-    if (!model_chroma_.empty()) {
-      std::vector<Eigen::Vector3f> scene_chroma;
-      for (int i : r.object_indices) {
-        const auto& q = (*cloud_)[i];
-        scene_chroma.push_back(registration::DensePoseSearch::chromaticity(q.r / 255.f, q.g / 255.f, q.b / 255.f));
-      }
-      pose.denseSearch().setColours(model_chroma_, std::move(scene_chroma));
-    }
+    pose.setScene(setSearchEvidence(r.object_indices, pose.denseSearch()));
   }
   try {
     r.details = pose.estimate();
@@ -233,10 +239,10 @@ GamlPoseResult GamlPoseEstimation::estimate() {
     r.times.total = msSince(start);
     return r;
   }
-  double second_network_ms = 0;
   // Second pass: the seeds on the posed model are a cleaner segmentation than the network's
-  // (an occluder it took shifts the centroid every offset is predicted from), so decode
-  // and search again from them.
+  // (an occluder or a neighbour it took pulls the fit), so the search runs again from the
+  // first pose on them. Decoding again from them and searching from those keypoints was
+  // tried: slower, and no better (DESIGN.md).
   if (r.found && gt_mask_.empty() && config_.resegment_below > 0 && r.details.search.starts > 0 &&
       r.details.search.score < config_.resegment_below) {
     std::vector<Eigen::Vector3f> xyz;
@@ -245,24 +251,25 @@ GamlPoseResult GamlPoseEstimation::estimate() {
                                                  config_.relative_resegment_distance * embedding_.diameter);
     if (!model_chroma_.empty() && config_.colour_gate_tolerance > 0) gateByColour(input, near);
     if (static_cast<int>(near.size()) >= config_.min_object_points) {
-      learn::PredictOptions again = opt;
-      again.given_object_indices = near;
-      again.refine_object_indices = nullptr;
-      const auto second = Clock::now();
-      const learn::Prediction p2 = model_->predict(input, embedding_, again);
-      second_network_ms = msSince(second);
-      GamlPoseResult r2;
-      for (int i : p2.object_indices) r2.object_indices.push_back(seeds[i]);
-      if (poseFromPrediction(input, p2, r2) && r2.found) {
-        r2.seed_indices = std::move(r.seed_indices);
-        r2.times = r.times;
-        r = std::move(r2);
-        r.resegmented = true;
-      }
+      registration::DensePoseSearch search;
+      registration::DensePoseSearchConfig search_config = config_.pose.search;
+      search_config.hypotheses = config_.resegment_hypotheses;
+      search.setConfig(search_config);
+      search.setModelPoints(model_points_);
+      search.setCenter(embedding_.keypoints[kCenterKeypoint].cast<double>());
+      search.setDiameter(embedding_.diameter);
+      pcl::Indices scene_indices;
+      for (int i : near) scene_indices.push_back(seeds[i]);
+      search.setScene(setSearchEvidence(scene_indices, search));
+      const registration::DensePoseSearchResult second = search.search(r.pose);
+      r.confidence *= second.terms.inlier_ratio / std::max(1e-9, r.details.search.terms.inlier_ratio);
+      r.details.search = second;
+      r.pose = r.details.pose = second.pose;
+      r.object_indices = std::move(scene_indices);
+      r.resegmented = true;
     }
   }
-  r.times.network += second_network_ms;
-  r.times.voting_and_pose = msSince(pose_start) - second_network_ms;
+  r.times.voting_and_pose = msSince(pose_start);
   r.times.total = msSince(start);
   return r;
 }

@@ -35,10 +35,12 @@ struct GamlPoseEstimationConfig {
   double colour_gate_tolerance = 0.05;
   double colour_gate_min_kept = 0.3;
   /// Second pass when the dense search's score is below this: the seeds within
-  /// relative_resegment_distance x diameter of the posed model become the segmentation, and
-  /// decoding and search run again on them. 0 turns it off.
+  /// relative_resegment_distance x diameter of the posed model (and of the object's colours)
+  /// become the segmentation, and the search runs again on them from the first pose,
+  /// with `resegment_hypotheses` rotation starts. 0 turns it off.
   double resegment_below = 0.8;
   double relative_resegment_distance = 0.05;
+  registration::RotationHypotheses resegment_hypotheses = registration::RotationHypotheses::kCube;
   /// Model points farther than this x diameter from every context pixel stay "unseen".
   double relative_colour_distance = 0.02;
   /// Fewer context views than this is refused (the model was meta-trained on 2..8).
@@ -62,7 +64,9 @@ struct GamlPoseResult {
   std::array<Eigen::Vector3f, kNumKeypoints> voted_keypoints{};  ///< camera frame
   registration::KeypointPoseResult details;
   StageTimes times;
-  bool resegmented = false;  ///< the second pass (segmentation from the first pose) gave the answer
+  /// The second pass (segmentation from the first pose, search again) gave the answer;
+  /// object_indices are then its segmentation.
+  bool resegmented = false;
 };
 
 /// Usage:
@@ -108,6 +112,10 @@ class GamlPoseEstimation {
   void gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;
   /// Votes -> keypoint pose -> dense search for the object points of `p` (r.object_indices
   /// set); false with r.reason on degenerate votes.
+  /// The scene cloud of `scene_indices` (into the target cloud); sets the search's colours
+  /// and depth evidence.
+  registration::DensePoseSearch::Cloud::Ptr setSearchEvidence(const pcl::Indices& scene_indices,
+                                                              registration::DensePoseSearch& search) const;
   bool poseFromPrediction(const learn::SeedInput& input, const learn::Prediction& p, GamlPoseResult& r) const;
 
   std::shared_ptr<const learn::GamlModel> model_;
