@@ -134,7 +134,8 @@ ObjectEmbedding GamlModel::encode(const std::vector<LabeledFrame>& context, cons
   return e;
 }
 
-Prediction GamlModel::predict(const SeedInput& target, const ObjectEmbedding& object, const PredictOptions& options) const {
+Prediction GamlModel::predict(const SeedInput& target, const ObjectEmbedding& object, const PredictOptions& options,
+                              const ObjectIndicesRefiner& refine_object_indices) const {
   if (object.model_id != modelId())
     throw InvalidInput("predict: the object embedding was made by model " + object.model_id + ", this is model " +
                        modelId() + "; register the object again with this model");
@@ -156,8 +157,8 @@ Prediction GamlModel::predict(const SeedInput& target, const ObjectEmbedding& ob
   } else {
     for (int i = 0; i < static_cast<int>(p.object_probability.size()); ++i)
       if (p.object_probability[i] > options.object_threshold) p.object_indices.push_back(i);
-    if (options.refine_object_indices) {
-      options.refine_object_indices(p.object_indices);
+    if (refine_object_indices) {
+      refine_object_indices(p.object_indices);
       for (int i : p.object_indices)
         if (i < 0 || i >= target.size()) throw InvalidInput("predict: refined object index out of range");
     }

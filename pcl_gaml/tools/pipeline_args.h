@@ -1,5 +1,7 @@
 #pragma once
 // Flags shared by the commands that run the pipeline (register, estimate, eval, demo, bench).
+#include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -25,6 +27,8 @@ inline void declarePipelineArgs(Args& args) {
       .option("colour-gate", "0.05", "drop segmented seeds whose colour is this far from all the object showed (0: off)")
       .option("resegment-below", "0.8", "search again on the seeds near the first pose when it scored below this (0: off)")
       .option("resegment-search", "cube", "rotation starts of the second pass's search: none|flips|cube")
+      .option("line-of-sight", "-0.2,-0.1,0.1,0.2",
+              "second pass: also ICP from its pose moved by these x diameter along the line of sight (comma list; none: off)")
       .option("threads", "2", "LibTorch threads")
       .option("seed", "0", "seed of seed sampling");
 }
@@ -51,6 +55,15 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.pose.dense_search = search != "off";
   c.pose.search.hypotheses = hypotheses(search == "off" ? "none" : search);
   c.resegment_hypotheses = hypotheses(args.str("resegment-search"));
+  c.line_of_sight_shifts.clear();
+  if (args.str("line-of-sight") != "none")
+    for (const std::string& f : args.list("line-of-sight")) {
+      char* end = nullptr;
+      const double v = std::strtod(f.c_str(), &end);
+      if (f.empty() || *end != '\0' || !std::isfinite(v))
+        throw UsageError("--line-of-sight: '" + f + "' is not a number (a comma list of diameters, or none)");
+      c.line_of_sight_shifts.push_back(v);
+    }
   c.pose.search.colour_weight = args.real("colour-weight");
   c.pose.search.colour_tolerance = args.real("colour-tolerance");
   if (!(c.pose.search.colour_weight >= 0) || !(c.pose.search.colour_tolerance > 0))

@@ -349,5 +349,22 @@ DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
   return best;
 }
 
+DensePoseSearchResult DensePoseSearch::searchAlongLineOfSight(const DensePoseSearchResult& result,
+                                                              const std::vector<double>& relative_shifts) const {
+  DensePoseSearch single = *this;
+  single.config_.hypotheses = RotationHypotheses::kNone;
+  single.config_.relative_cluster_tolerance = 0.0;
+  const Eigen::Vector3d ray = (result.pose * center_).normalized();
+  DensePoseSearchResult best = result;
+  for (double f : relative_shifts) {
+    DensePoseSearchResult alt = single.search({result.pose.R, result.pose.t + f * diameter_ * ray});
+    if (alt.score > best.score + config_.switch_margin) {
+      alt.starts += best.starts;
+      best = alt;
+    }
+  }
+  return best;
+}
+
 }  // namespace registration
 }  // namespace pcl_gaml

@@ -249,18 +249,18 @@ TEST(MetaLearner, RefineHookChangesTheObjectPointsBeforeDecoding) {
   PredictOptions opt;
   opt.object_threshold = 0.f;  // every seed is an object point before the hook
   std::vector<int> kept;
-  opt.refine_object_indices = [&](std::vector<int>& indices) {
+  const ObjectIndicesRefiner every_other = [&](std::vector<int>& indices) {
     std::vector<int> even;
     for (size_t j = 0; j < indices.size(); j += 2) even.push_back(indices[j]);
     indices = kept = even;
   };
-  const Prediction hooked = model.predict(target, e, opt);
+  const Prediction hooked = model.predict(target, e, opt, every_other);
   ASSERT_FALSE(kept.empty());
   EXPECT_EQ(hooked.object_indices, kept);
   PredictOptions given;
   given.given_object_indices = kept;
   const Prediction direct = model.predict(target, e, given);
   EXPECT_TRUE(hooked.offsets.isApprox(direct.offsets, 1e-6f));
-  opt.refine_object_indices = [&](std::vector<int>& indices) { indices.push_back(target.size()); };
-  EXPECT_THROW(model.predict(target, e, opt), pcl_gaml::InvalidInput);
+  const ObjectIndicesRefiner bad = [&](std::vector<int>& indices) { indices.push_back(target.size()); };
+  EXPECT_THROW(model.predict(target, e, opt, bad), pcl_gaml::InvalidInput);
 }

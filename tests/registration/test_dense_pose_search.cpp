@@ -309,3 +309,24 @@ TEST(DensePoseSearch, SeeThroughCountsModelPointsOverFartherDepth) {
   f.search.setDepthImage(cam, std::vector<float>(10, 1.f));
   EXPECT_THROW(f.search.search(f.truth), InvalidInput);  // one depth per pixel
 }
+
+// The view's points fitted too far along the line of sight: moving the pose back along it
+// and refining recovers the truth; no shifts, no change.
+TEST(DensePoseSearch, LineOfSightShiftsRecoverAPoseTooFarAway) {
+  Fixture f;
+  const CameraIntrinsics cam = CameraIntrinsics::fromFocal(350, 350, 160, 120, 320, 240);
+  f.search.setDepthImage(cam, depthImage(f.object, f.truth, cam));
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : f.model) centroid += p.cast<double>() / static_cast<double>(f.model.size());
+  const Eigen::Vector3d ray = (f.truth * centroid).normalized();
+  DensePoseSearchResult far;
+  far.pose = {f.truth.R, f.truth.t + 0.4 * kDiameter * ray};
+  const DensePoseScore terms = f.search.score(far.pose);
+  far.terms = terms;
+  far.score = terms.value(f.search.config());
+  ASSERT_GT(add(f.model, far.pose, f.truth), 0.3 * kDiameter);
+  EXPECT_EQ(f.search.searchAlongLineOfSight(far, {}).pose.t, far.pose.t);
+  const DensePoseSearchResult r = f.search.searchAlongLineOfSight(far, {-0.4, -0.2, 0.2});
+  EXPECT_LT(add(f.model, r.pose, f.truth), 0.02 * kDiameter);
+  EXPECT_GT(r.score, far.score + f.search.config().switch_margin);
+}

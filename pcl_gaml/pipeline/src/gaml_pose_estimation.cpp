@@ -44,6 +44,8 @@ CameraIntrinsics fitIntrinsics(const filters::SeedCloud& cloud) {
 
 }  // namespace
 
+GamlPoseEstimationConfig::GamlPoseEstimationConfig() = default;
+
 GamlPoseEstimation::GamlPoseEstimation(std::shared_ptr<const learn::GamlModel> model,
                                        const GamlPoseEstimationConfig& config)
     : model_(std::move(model)), config_(config) {
@@ -221,10 +223,11 @@ GamlPoseResult GamlPoseEstimation::estimate() {
       if (gt_mask_.at<uchar>(input.pixels(i, 1), input.pixels(i, 0)) != 0) opt.given_object_indices.push_back(i);
     if (opt.given_object_indices.empty()) opt.given_object_indices.push_back(-1);  // -> "not found" below
   }
+  learn::ObjectIndicesRefiner gate;
   if (gt_mask_.empty() && !model_chroma_.empty() && config_.colour_gate_tolerance > 0)
-    opt.refine_object_indices = [&](std::vector<int>& indices) { gateByColour(input, indices); };
+    gate = [&](std::vector<int>& indices) { gateByColour(input, indices); };
   learn::Prediction p;
-  if (opt.given_object_indices != std::vector<int>{-1}) p = model_->predict(input, embedding_, opt);
+  if (opt.given_object_indices != std::vector<int>{-1}) p = model_->predict(input, embedding_, opt, gate);
   r.times.network = msSince(net);
   for (int i : p.object_indices) r.object_indices.push_back(seeds[i]);
   if (static_cast<int>(p.object_indices.size()) < config_.min_object_points) {
@@ -261,7 +264,8 @@ GamlPoseResult GamlPoseEstimation::estimate() {
       pcl::Indices scene_indices;
       for (int i : near) scene_indices.push_back(seeds[i]);
       search.setScene(setSearchEvidence(scene_indices, search));
-      const registration::DensePoseSearchResult second = search.search(r.pose);
+      const registration::DensePoseSearchResult second =
+          search.searchAlongLineOfSight(search.search(r.pose), config_.line_of_sight_shifts);
       r.confidence *= second.terms.inlier_ratio / std::max(1e-9, r.details.search.terms.inlier_ratio);
       r.details.search = second;
       r.pose = r.details.pose = second.pose;

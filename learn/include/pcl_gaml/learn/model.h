@@ -12,6 +12,9 @@
 
 namespace pcl_gaml::learn {
 
+/// Edits the object points of a prediction in place (see GamlModel::predict).
+using ObjectIndicesRefiner = std::function<void(std::vector<int>& object_indices)>;
+
 struct PredictOptions {
   /// Seeds whose object probability exceeds this are object points.
   float object_threshold = 0.5f;
@@ -21,12 +24,6 @@ struct PredictOptions {
   /// When non-empty, these seeds are the object points (ground-truth segmentation, as in
   /// the paper's LineMOD protocol) and the segmentation head is only reported.
   std::vector<int> given_object_indices;
-  /// Optional hook between the segmentation and the keypoint decoder: it may remove seeds
-  /// from the thresholded object points (e.g. by appearance). It runs before the decoder
-  /// because the decoder sees each point relative to the centroid of the object points, so
-  /// points dropped later would still have shifted every offset. Not called with
-  /// given_object_indices.
-  std::function<void(std::vector<int>& object_indices)> refine_object_indices;
 };
 
 /// Inference API. Typical use:
@@ -58,8 +55,14 @@ class GamlModel {
   /// Needs at least one frame with at least one object seed.
   ObjectEmbedding encode(const std::vector<LabeledFrame>& context, const Keypoints& keypoints) const;
   /// Segments the target seeds and predicts the offsets of the object points.
-  Prediction predict(const SeedInput& target, const ObjectEmbedding& object,
-                     const PredictOptions& options = {}) const;
+  ///
+  /// `refine_object_indices` (optional) runs between the segmentation and the keypoint
+  /// decoder: it may remove seeds from the thresholded object points (e.g. by appearance).
+  /// It runs before the decoder because the decoder sees each point relative to the centroid
+  /// of the object points, so points dropped later would still have shifted every offset.
+  /// Not called with options.given_object_indices.
+  Prediction predict(const SeedInput& target, const ObjectEmbedding& object, const PredictOptions& options = {},
+                     const ObjectIndicesRefiner& refine_object_indices = nullptr) const;
 
   /// Changes k of the keypoint graph without touching weights (for the k ablation).
   void setGraphNeighbours(int k);

@@ -151,6 +151,16 @@ class DensePoseSearch {
   /// Throws InvalidInput when the model, scene or diameter is missing or `start` is NaN.
   DensePoseSearchResult search(const Pose& start) const;
 
+  /// A partial view can slide along the model and sit too near or too far: robust ICP (no
+  /// turns, no cluster positions) from `result.pose` moved by each of `relative_shifts` x
+  /// diameter along the line of sight to the object centre. Returns `result`, or the best
+  /// of those when it scores switch_margin higher.
+  ///
+  ///   DensePoseSearchResult r = search.search(start);
+  ///   r = search.searchAlongLineOfSight(r, {-0.2, -0.1, 0.1, 0.2});
+  DensePoseSearchResult searchAlongLineOfSight(const DensePoseSearchResult& result,
+                                               const std::vector<double>& relative_shifts) const;
+
   /// The start poses search() refines, the given one first.
   std::vector<Pose> starts(const Pose& start) const;
   /// Robust ICP of the whole scene from `start` (config().iterations rounds).

@@ -15,6 +15,9 @@
 namespace pcl_gaml {
 
 struct GamlPoseEstimationConfig {
+  /// Defined in the .cpp: with the members' defaults inlined into every caller, GCC 12 warns
+  /// (wrongly) that a temporary config's vectors may be used uninitialized.
+  GamlPoseEstimationConfig();
   learn::FrameSeedsConfig seeds;
   learn::PredictOptions predict;
   registration::KeypointPoseEstimatorConfig pose;
@@ -41,6 +44,9 @@ struct GamlPoseEstimationConfig {
   double resegment_below = 0.8;
   double relative_resegment_distance = 0.05;
   registration::RotationHypotheses resegment_hypotheses = registration::RotationHypotheses::kCube;
+  /// Second pass: then also ICP from its pose moved by these x diameter along the line of
+  /// sight (DensePoseSearch::searchAlongLineOfSight). Empty: off.
+  std::vector<double> line_of_sight_shifts = {-0.2, -0.1, 0.1, 0.2};
   /// Model points farther than this x diameter from every context pixel stay "unseen".
   double relative_colour_distance = 0.02;
   /// Fewer context views than this is refused (the model was meta-trained on 2..8).
