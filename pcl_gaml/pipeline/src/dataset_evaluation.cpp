@@ -119,13 +119,17 @@ DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstima
       segmentationQuality(r, target.visible_mask, precision, recall);
       out.mean_segmentation_precision += precision;
       out.mean_segmentation_recall += recall;
+      // One ADD / ADD-S computation serves the summary and the frame record.
+      const eval::ImageResult scored =
+          scoreEstimate(model, metric, r, target.object_to_camera, cat, config.novel_categories.count(cat) > 0);
+      out.summary.add(scored);
       FrameRecord rec;
       rec.key = keys[i];
       rec.obj_id = id;
       rec.found = r.found;
       if (r.found) {
-        rec.add = metric.computeAdd(r.pose, target.object_to_camera) / model.diameter;
-        rec.adds = metric.compute(r.pose, target.object_to_camera) / model.diameter;
+        rec.add = scored.add / model.diameter;
+        rec.adds = scored.adds / model.diameter;
         rec.translation_error = (r.pose.t - target.object_to_camera.t).norm() / model.diameter;
       }
       rec.segmentation_precision = precision;
@@ -133,7 +137,7 @@ DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstima
       rec.search = r.details.search;
       rec.ms = r.times.total;
       out.frames.push_back(rec);
-      out.summary.add(scoreEstimate(model, metric, r, target.object_to_camera, cat, config.novel_categories.count(cat) > 0));
+
       if (r.found) out.bop.push_back({keys[i].scene_id, keys[i].im_id, id, r.confidence, r.pose, r.times.total / 1000.0});
       if (!config.overlay_dir.empty() && static_cast<int>(i) - config.context_views < config.overlays_per_object) {
         const cv::Mat img = drawPoseOverlay(target.frame.rgb, target.frame.camera, model, r.found ? &r.pose : nullptr,
