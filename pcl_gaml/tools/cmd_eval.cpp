@@ -25,7 +25,8 @@ int runEval(const std::vector<std::string>& argv) {
       .option("max-targets", "0", "targets per object (0 = all the others)")
       .option("novel-categories", "", "categories unseen in training (default: the pbr novel split)")
       .option("overlays", "1", "overlay PNGs per object")
-      .flag("gt-seg", "use the ground-truth mask as segmentation (LineMOD protocol)");
+      .flag("gt-seg", "use the ground-truth mask as segmentation (LineMOD protocol)")
+      .flag("score-truth", "also score the ground-truth pose on each segmentation (frames.csv gt_* columns)");
   declarePipelineArgs(args);
   if (!args.parse(argv)) return kExitOk;
 
@@ -35,6 +36,7 @@ int runEval(const std::vector<std::string>& argv) {
   req.config.gt_segmentation = args.on("gt-seg");
   req.config.seed = static_cast<unsigned>(args.integer("seed"));
   req.config.overlays_per_object = args.integer("overlays");
+  req.config.score_ground_truth = args.on("score-truth");
   for (const auto& id : args.list("objects")) {
     try {
       req.config.object_ids.push_back(std::stoi(id));

@@ -21,6 +21,11 @@ inline void declarePipelineArgs(Args& args) {
       .flag("no-refine", "skip the Ceres refinement (report the SVD pose)")
       .flag("dense", "add the dense Ceres stage (model points against the segmented scene)")
       .option("search", "cube", "multi-start ICP of the model against the scene: none|flips|cube|off")
+      .option("uniform-rotations", "0", "the search also starts from this many rotations spread over SO(3)")
+      .option("refined-starts", "", "refine only this many of each position's rotated starts, the best after a short ICP (default: 23)")
+      .option("icp-iterations", "30", "rounds of each of the search's ICP refinements")
+      .option("icp-points", "256", "scene points each of the search's ICP refinements uses at most")
+      .flag("exact-correspondences", "the search's ICP uses the kd-tree, not the voxel grid (slower)")
       .option("colour-weight", "1", "weight of the context colours in the search's score (0: geometry only)")
       .option("colour-tolerance", "0.12", "chromaticity difference (L1) counted as a colour mismatch")
       .option("see-through", "1", "weight of the see-through check (model over farther depth) in the search's score (0: off)")
@@ -55,6 +60,15 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.pose.dense_search = search != "off";
   c.pose.search.hypotheses = hypotheses(search == "off" ? "none" : search);
   c.resegment_hypotheses = hypotheses(args.str("resegment-search"));
+  c.pose.search.uniform_rotations = args.integer("uniform-rotations");
+  if (c.pose.search.uniform_rotations < 0) throw UsageError("--uniform-rotations must be >= 0");
+  c.pose.search.fast_correspondences = !args.on("exact-correspondences");
+
+  c.pose.search.iterations = args.integer("icp-iterations");
+  c.pose.search.max_scene_points = args.integer("icp-points");
+  if (c.pose.search.iterations < 1 || c.pose.search.max_scene_points < 3)
+    throw UsageError("--icp-iterations must be >= 1 and --icp-points >= 3");
+  if (!args.str("refined-starts").empty()) c.pose.search.refined_starts = args.integer("refined-starts");
   c.line_of_sight_shifts.clear();
   if (args.str("line-of-sight") != "none")
     for (const std::string& f : args.list("line-of-sight")) {

@@ -7,42 +7,19 @@
 #include <unordered_map>
 
 #include <Eigen/Eigenvalues>
-#include <flann/flann.hpp>
+#include <Eigen/SVD>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 
 #include "pcl_gaml/error.h"
-#include "pcl_gaml/registration/weighted_rigid_fit.h"
+#include "model_point_index.h"
 
 namespace pcl_gaml {
 namespace registration {
 
-class DensePoseSearch::ModelIndex {
+class DensePoseSearch::ModelIndex : public ModelPointIndex {
  public:
-  explicit ModelIndex(const Cloud& model) : data_(3 * model.size()) {
-    for (size_t i = 0; i < model.size(); ++i)
-      for (int c = 0; c < 3; ++c) data_[3 * i + c] = model[i].data[c];
-    index_ = std::make_unique<flann::Index<flann::L2_Simple<float>>>(flann::Matrix<float>(data_.data(), model.size(), 3),
-                                                                    flann::KDTreeSingleIndexParams(15));
-    index_->buildIndex();
-  }
-  /// Nearest model point of each query (n x 3, row-major): indices and squared distances.
-  /// `eps` > 0: approximate, the returned point may be up to (1 + eps) x farther than the nearest.
-  void nearest(std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2, float eps = 0.f) const {
-    const size_t n = queries.size() / 3;
-    index.resize(n);
-    d2.resize(n);
-    if (n == 0) return;
-    flann::Matrix<int> i(index.data(), n, 1);
-    flann::Matrix<float> d(d2.data(), n, 1);
-    flann::SearchParams params(-1, eps, false);
-    params.cores = 1;
-    index_->knnSearch(flann::Matrix<float>(queries.data(), n, 3), i, d, 1, params);
-  }
-
- private:
-  std::vector<float> data_;
-  std::unique_ptr<flann::Index<flann::L2_Simple<float>>> index_;
+  using ModelPointIndex::ModelPointIndex;
 };
 
 namespace {
@@ -71,6 +48,55 @@ std::vector<Eigen::Matrix3d> cubeRotations() {
     }
   return out;
 }
+
+// `count` rotations spread evenly over SO(3): the super-Fibonacci spiral of Alexa (CVPR
+// 2022), whose i-th unit quaternion is
+// (r sin a, r cos a, R sin b, R cos b), r = sqrt(s / n), R = sqrt(1 - s / n), s = i + 1/2,
+// a = 2 pi s / sqrt(2), b = 2 pi s / psi, with psi the real root of psi^4 = psi + 4.
+std::vector<Eigen::Matrix3d> uniformRotations(int count) {
+  constexpr double kPi = 3.14159265358979323846, kPhi = 1.41421356237309504880, kPsi = 1.53375116875520428812;
+  std::vector<Eigen::Matrix3d> out;
+  for (int i = 0; i < count; ++i) {
+    const double s = i + 0.5, r = std::sqrt(s / count), rr = std::sqrt(1.0 - s / count);
+    const double a = 2.0 * kPi * s / kPhi, b = 2.0 * kPi * s / kPsi;
+    out.push_back(Eigen::Quaterniond(rr * std::cos(b), r * std::sin(a), r * std::cos(a), rr * std::sin(b))
+                      .normalized()
+                      .toRotationMatrix());
+  }
+  return out;
+}
+
+// Weighted correspondence sums, for the rigid fit of one ICP round in a single pass (the
+// general fitWeightedRigid() validates its input and checks each set's scatter: 3 SVDs and
+// 4 passes, which were a third of the search's time).
+struct PairSums {
+  double w = 0.0;
+  int count = 0;
+  Eigen::Vector3d s = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d st = Eigen::Matrix3d::Zero();  ///< sum of w src tgt^T
+  void add(const Eigen::Vector3d& src, const Eigen::Vector3d& tgt, double weight) {
+    w += weight;
+    ++count;
+    s += weight * src;
+    t += weight * tgt;
+    st += weight * src * tgt.transpose();
+  }
+  /// The weighted least-squares rotation and translation (Kabsch); false when fewer than 3
+  /// correspondences or their cross-covariance is of rank < 2 (collinear or coincident).
+  bool fit(Pose& pose) const {
+    if (count < 3 || !(w > 0.0)) return false;
+    const Eigen::Vector3d cs = s / w, ct = t / w;
+    const Eigen::Matrix3d h = st - w * cs * ct.transpose();
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Eigen::Vector3d sv = svd.singularValues();
+    if (!(sv[0] > 1e-18) || !(sv[1] > 1e-6 * sv[0])) return false;
+    Eigen::Matrix3d fix = Eigen::Matrix3d::Identity();
+    fix(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
+    pose.R = svd.matrixV() * fix * svd.matrixU().transpose();
+    pose.t = ct - pose.R * cs;
+    return true;
+  }
+};
 
 // At most `count` points of `cloud`, evenly strided.
 pcl::PointCloud<pcl::PointXYZ> subsample(const pcl::PointCloud<pcl::PointXYZ>& cloud, int count) {
@@ -123,6 +149,14 @@ std::vector<Eigen::Vector3d> DensePoseSearch::clusterShifts(const Pose& start) c
 
 void DensePoseSearch::setModelPoints(const std::vector<Eigen::Vector3f>& points) {
   if (points.size() < 3) throw InvalidInput("DensePoseSearch: field 'model points': fewer than 3");
+  // The same points again (a copy of a prepared search, given its object's points each
+  // frame): keep the index, whose voxel grid is worth building once per object.
+  if (model_ && model_->size() == points.size() &&
+      std::equal(points.begin(), points.end(), model_->begin(),
+                 [](const Eigen::Vector3f& p, const pcl::PointXYZ& q) { return p == q.getVector3fMap(); })) {
+    center_ = model_centroid_;
+    return;
+  }
   model_.reset(new Cloud);
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3f& p : points) {
@@ -137,8 +171,10 @@ void DensePoseSearch::setModelPoints(const std::vector<Eigen::Vector3f>& points)
   }
   axes_ = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors();
   if (axes_.determinant() < 0) axes_.col(0) = -axes_.col(0);
-  center_ = mean;
-  model_index_ = std::make_shared<const ModelIndex>(*model_);
+  center_ = model_centroid_ = mean;
+  std::vector<float> xyz;
+  for (const Eigen::Vector3f& p : points) xyz.insert(xyz.end(), p.data(), p.data() + 3);
+  model_index_ = std::make_shared<const ModelIndex>(std::move(xyz));
 }
 
 void DensePoseSearch::setScene(Cloud::ConstPtr scene) {
@@ -157,6 +193,10 @@ std::vector<Pose> DensePoseSearch::starts(const Pose& start) const {
   } else {
     turns = cubeRotations();
   }
+  if (config_.hypotheses != RotationHypotheses::kNone && config_.uniform_rotations > 0) {
+    const std::vector<Eigen::Matrix3d> more = uniformRotations(config_.uniform_rotations);
+    turns.insert(turns.end(), more.begin(), more.end());
+  }
   std::vector<Pose> out;
   for (const Eigen::Matrix3d& turn : turns) {
     // Turn about the object centre, in the principal frame: x -> c + Q (x - c).
@@ -172,8 +212,6 @@ Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations)
   const double huber = config_.relative_huber * diameter_;
   std::vector<float> queries, d2;
   std::vector<int> nn;
-  std::vector<Eigen::Vector3d> src, tgt;
-  std::vector<double> weights;
   // The gate shrinks over all the rounds: shrinking it over the first 2/3 and stopping once
   // converged lost the turned start of the unit test.
   for (int it = 0; it < n; ++it) {
@@ -181,23 +219,18 @@ Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations)
     const double gate = diameter_ * config_.relative_initial_gate *
                         std::pow(config_.relative_final_gate / config_.relative_initial_gate, f);
     toObject(scene, pose.inverse(), queries);
-    model_index_->nearest(queries, nn, d2, static_cast<float>(config_.icp_search_eps));
-    src.clear();
-    tgt.clear();
-    weights.clear();
+    if (config_.fast_correspondences)
+      model_index_->nearestFast(queries, nn, d2);
+    else
+      model_index_->nearest(queries, nn, d2, static_cast<float>(config_.icp_search_eps));
+    PairSums sums;
     for (size_t j = 0; j < scene.size(); ++j) {
       const double d = std::sqrt(d2[j]);
       if (d > gate) continue;
-      src.push_back((*model_)[nn[j]].getVector3fMap().cast<double>());
-      tgt.push_back(scene[j].getVector3fMap().cast<double>());
-      weights.push_back(d <= huber ? 1.0 : huber / d);
+      sums.add((*model_)[nn[j]].getVector3fMap().cast<double>(), scene[j].getVector3fMap().cast<double>(),
+               d <= huber ? 1.0 : huber / d);
     }
-    if (src.size() < 3) break;
-    try {
-      pose = fitWeightedRigid(src, tgt, weights).pose;
-    } catch (const InvalidInput&) {
-      break;  // correspondences on a line: keep the last good pose
-    }
+    if (!sums.fit(pose)) break;  // too few or collinear correspondences: keep the last pose
   }
   return pose;
 }
@@ -249,7 +282,10 @@ DensePoseScore DensePoseSearch::score(const Pose& pose, const Cloud& scene, bool
   std::vector<float> queries, d2;
   std::vector<int> nn;
   toObject(scene, to_object, queries);
-  model_index_->nearest(queries, nn, d2);
+  if (config_.fast_correspondences)
+    model_index_->nearestFast(queries, nn, d2);
+  else
+    model_index_->nearest(queries, nn, d2);
   const bool colours = full && hasColours();
   const float colour_tolerance = static_cast<float>(config_.colour_tolerance);
   int inliers = 0, violations = 0, mismatches = 0;

@@ -331,3 +331,29 @@ TEST_F(PoseEstimation, SecondPassOffKeepsTheNetworksSegmentation) {
   EXPECT_FALSE(r.resegmented);
   EXPECT_EQ(r.object_indices.size(), r.seed_indices.size());
 }
+
+// With the ground-truth mask as segmentation, the ground truth explains the segment: its
+// ICP stays at it, and most of the segment are inliers. A pose 3 diameters away (beyond
+// the ICP's gate, so it stays there) explains nothing. It needs a segmentation, not a pose: the untrained model's votes may be too spread
+// for one. Without an object model there is nothing to score against.
+TEST_F(PoseEstimation, ScorePoseExplainsAResultAgainstTheTruth) {
+  est_->setContext(views_, object_);
+  const AnnotatedView target = dataset_->loadView(keys_[4], 1);
+  est_->setInputFrame(target.frame);
+  est_->setSegmentationMask(target.visible_mask);
+  const GamlPoseResult r = est_->estimate();
+  ASSERT_GE(r.object_indices.size(), 20u) << r.reason;
+  const registration::DensePoseSearchResult at_truth = est_->scorePose(r, target.object_to_camera);
+  EXPECT_LT((at_truth.pose.t - target.object_to_camera.t).norm(), 0.05 * object_.diameter);
+  EXPECT_GT(at_truth.terms.inlier_ratio, 0.7);
+  Pose away = target.object_to_camera;
+  away.t.x() += 3.0 * object_.diameter;
+  const registration::DensePoseSearchResult far = est_->scorePose(r, away);
+  EXPECT_LT((far.pose.t - away.t).norm(), 1e-9);
+  EXPECT_EQ(far.terms.inlier_ratio, 0.0);
+
+  GamlPoseEstimation no_model(model_, est_->config());
+  no_model.setObjectEmbedding(est_->objectEmbedding());  // no ObjectModel: no dense stage
+  no_model.setInputFrame(target.frame);
+  EXPECT_THROW(no_model.scorePose(r, target.object_to_camera), InvalidInput);
+}

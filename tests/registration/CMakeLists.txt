@@ -7,4 +7,5 @@ gaml_add_test(test_registration
     test_ceres_refinement.cpp
     test_estimator_dense.cpp
     test_dense_pose_search.cpp
+    test_dense_search_starts.cpp
   LIBS pcl_gaml_registration pcl_features)

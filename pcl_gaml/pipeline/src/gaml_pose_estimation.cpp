@@ -106,8 +106,11 @@ void GamlPoseEstimation::setObjectEmbedding(const learn::ObjectEmbedding& embedd
   has_embedding_ = true;
   model_points_.clear();
   model_chroma_.clear();
-  if (object != nullptr && !object->mesh.faces.empty())
+  model_search_ = registration::DensePoseSearch();
+  if (object != nullptr && !object->mesh.faces.empty()) {
     model_points_ = sampleSurface(object->mesh, config_.dense_model_points, config_.seed);
+    model_search_.setModelPoints(model_points_);
+  }
   if (config_.colour_check && !model_points_.empty() && !embedding.appearance_points.empty())
     model_chroma_ = transferChromaticity(embedding.appearance_points, embedding.appearance_chroma, model_points_,
                                          config_.relative_colour_distance * embedding.diameter);
@@ -183,6 +186,7 @@ bool GamlPoseEstimation::poseFromPrediction(const learn::SeedInput& input, const
   pose.setVotes(votes);
   if ((config.refinement.dense || config.dense_search) && !model_points_.empty()) {
     pose.setModelPoints(model_points_);
+    pose.denseSearch() = model_search_;
     pose.setScene(setSearchEvidence(r.object_indices, pose.denseSearch()));
   }
   try {
@@ -199,6 +203,22 @@ bool GamlPoseEstimation::poseFromPrediction(const learn::SeedInput& input, const
   for (int k = 0; k < kNumKeypoints && k < static_cast<int>(r.details.clustering.keypoints.size()); ++k)
     r.voted_keypoints[k] = r.details.clustering.keypoints[k].position;
   return true;
+}
+
+registration::DensePoseSearchResult GamlPoseEstimation::scorePose(const GamlPoseResult& result,
+                                                                   const Pose& pose) const {
+  if (model_points_.empty()) throw InvalidInput("scorePose: no object model (the dense stage is off)");
+  if (!cloud_ || result.object_indices.empty()) throw InvalidInput("scorePose: no target or no segmentation");
+  registration::DensePoseSearch search = model_search_;
+  search.setConfig(config_.pose.search);
+  search.setCenter(embedding_.keypoints[kCenterKeypoint].cast<double>());
+  search.setDiameter(embedding_.diameter);
+  search.setScene(setSearchEvidence(result.object_indices, search));
+  registration::DensePoseSearchResult out;
+  out.pose = search.icp(pose);
+  out.terms = search.score(out.pose);
+  out.score = out.terms.value(search.config());
+  return out;
 }
 
 GamlPoseResult GamlPoseEstimation::estimate() {
@@ -254,11 +274,10 @@ GamlPoseResult GamlPoseEstimation::estimate() {
                                                  config_.relative_resegment_distance * embedding_.diameter);
     if (!model_chroma_.empty() && config_.colour_gate_tolerance > 0) gateByColour(input, near);
     if (static_cast<int>(near.size()) >= config_.min_object_points) {
-      registration::DensePoseSearch search;
+      registration::DensePoseSearch search = model_search_;
       registration::DensePoseSearchConfig search_config = config_.pose.search;
       search_config.hypotheses = config_.resegment_hypotheses;
       search.setConfig(search_config);
-      search.setModelPoints(model_points_);
       search.setCenter(embedding_.keypoints[kCenterKeypoint].cast<double>());
       search.setDiameter(embedding_.diameter);
       pcl::Indices scene_indices;

@@ -113,7 +113,8 @@ BENCHMARK_MAIN();
 
 // DensePoseSearch of a 2000-point model against 256 scene points (a partial view of the
 // posed ellipsoid), from a start turned by 90 degrees: args = hypotheses (0 none, 1 flips,
-// 2 cube). Compare with BM_MeanVotesPlusSvd in the same run.
+// 2 cube), ICP correspondences (0 kd-tree, 1 voxel grid), uniform rotations. Compare with
+// BM_MeanVotesPlusSvd in the same run.
 void BM_DensePoseSearch(benchmark::State& state) {
   std::mt19937 rng(7);
   const test::SyntheticObject obj = test::makeObject(rng, 4000);
@@ -127,12 +128,23 @@ void BM_DensePoseSearch(benchmark::State& state) {
   }
   DensePoseSearchConfig config;
   config.hypotheses = static_cast<RotationHypotheses>(state.range(0));
+  config.fast_correspondences = state.range(1) != 0;
+  config.uniform_rotations = static_cast<int>(state.range(2));
+  config.refined_starts = 1 << 20;
   DensePoseSearch search;
   search.setConfig(config);
   search.setModelPoints(model);
   search.setScene(scene);
   search.setDiameter(obj.diameter);
   const Pose start = test::perturb(truth, M_PI / 2, 0.01, rng);
-  for (auto _ : state) benchmark::DoNotOptimize(search.search(start));
+  DensePoseSearchResult r;
+  for (auto _ : state) benchmark::DoNotOptimize(r = search.search(start));
+  state.counters["starts"] = r.starts;
 }
-BENCHMARK(BM_DensePoseSearch)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DensePoseSearch)
+    ->Args({0, 1, 0})
+    ->Args({1, 1, 0})
+    ->Args({2, 0, 0})
+    ->Args({2, 1, 0})
+    ->Args({2, 1, 48})
+    ->Unit(benchmark::kMillisecond);

@@ -27,10 +27,17 @@ enum class RotationHypotheses {
 /// Scales are fractions of the object diameter.
 struct DensePoseSearchConfig {
   RotationHypotheses hypotheses = RotationHypotheses::kCube;
+  /// Besides `hypotheses` (unless kNone): this many more starts, turned by rotations spread
+  /// evenly over all of SO(3) (a super-Fibonacci spiral, deterministic). The turns of the
+  /// principal frame only help when the start's rotation is close to one of them.
+  int uniform_rotations = 0;
   /// ICP rounds of a full refinement (each: correspondences, Huber weights, weighted SVD).
   int iterations = 30;
-  /// ICP correspondences may be up to (1 + this) x farther than the nearest model point
-  /// (FLANN's eps; the kd-tree search was most of the cost). Scores use exact search.
+  /// ICP correspondences from a voxel grid around the model (ModelPointIndex: a few
+  /// candidates per cell, off by at most a cell's diagonal, 1/32 of the model's box) instead
+  /// of the kd-tree with FLANN eps `icp_search_eps` (up to 1 + eps x farther than the
+  /// nearest). The tree's search was most of the search's cost. Scores use exact search.
+  bool fast_correspondences = true;
   double icp_search_eps = 0.5;
   /// Optional coarse pass over the rotated starts: this many rounds on this many scene
   /// points, then only the `refined_starts` best are refined fully (the first start of each
@@ -184,14 +191,14 @@ class DensePoseSearch {
   bool hasColours() const { return !model_chroma_.empty() && !scene_chroma_.empty(); }
 
   DensePoseSearchConfig config_;
-  /// FLANN kd-tree over the model points (object coordinates), searched in batches: one
-  /// query at a time through pcl::KdTreeFLANN enters an OpenMP region per point, which cost
-  /// 3 us a query here.
+  /// Nearest model point queries (object coordinates): a kd-tree and a voxel grid, shared
+  /// by copies of this search.
   class ModelIndex;
   std::shared_ptr<const ModelIndex> model_index_;
   Cloud::Ptr model_;  ///< object coordinates
   Eigen::Matrix3d axes_ = Eigen::Matrix3d::Identity();  ///< principal axes (columns)
   Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d model_centroid_ = Eigen::Vector3d::Zero();
   Cloud::ConstPtr scene_;
   double diameter_ = 0.0;
   std::vector<Eigen::Vector3f> model_chroma_, scene_chroma_;

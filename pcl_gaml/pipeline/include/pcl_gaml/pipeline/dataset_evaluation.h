@@ -30,6 +30,9 @@ struct DatasetEvaluationConfig {
   /// Write keypoint/outline overlays of the first `overlays_per_object` targets here.
   std::string overlay_dir;
   int overlays_per_object = 1;
+  /// Also score the ground-truth pose (GamlPoseEstimation::scorePose) into each FrameRecord:
+  /// tells a search failure from a scoring one. Costs one ICP per target.
+  bool score_ground_truth = false;
 };
 
 /// One target frame's outcome, for per-frame analysis (`gaml eval` writes frames.csv).
@@ -41,6 +44,11 @@ struct FrameRecord {
   double segmentation_precision = 0, segmentation_recall = 0;
   double translation_error = 0;  ///< in object diameters (0 when not found)
   registration::DensePoseSearchResult search;  ///< search.starts == 0: no search ran
+  /// With score_ground_truth, when found: the search's ICP from the ground truth and its
+  /// score, and that pose's ADD in diameters (its distance from the truth after ICP).
+  bool has_ground_truth_score = false;
+  registration::DensePoseSearchResult ground_truth_search;
+  double ground_truth_icp_add = 0;
   double ms = 0;
 };
 

@@ -113,6 +113,16 @@ class GamlPoseEstimation {
   /// Runs the pipeline. "Not found" is an answer (found == false, reason set); bad input throws.
   GamlPoseResult estimate();
 
+  /// Explains an estimate of the current target: the dense search's robust ICP from `pose`
+  /// (the ground truth, say) on `result`'s segmentation, and that pose's score. A failure
+  /// whose ground truth scores higher than the answer is the search's fault (it never got
+  /// there); one whose ground truth scores lower is the score's. Throws InvalidInput without
+  /// an object model (no dense stage) or a segmentation.
+  ///
+  ///   GamlPoseResult r = est.estimate();
+  ///   registration::DensePoseSearchResult at_truth = est.scorePose(r, gt_pose);
+  registration::DensePoseSearchResult scorePose(const GamlPoseResult& result, const Pose& pose) const;
+
  private:
   /// Drops segmented seeds whose colour the object never showed (config colour_gate_*).
   void gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;
@@ -129,6 +139,9 @@ class GamlPoseEstimation {
   learn::ObjectEmbedding embedding_;
   bool has_embedding_ = false;
   std::vector<Eigen::Vector3f> model_points_;
+  /// A search with the object's model points set: copies share its model index, built once
+  /// per object rather than once per frame.
+  registration::DensePoseSearch model_search_;
   std::vector<Eigen::Vector3f> model_chroma_;  ///< per model point (NaN: unseen); empty: no check
   filters::SeedCloud::ConstPtr cloud_;
   cv::Mat image_;

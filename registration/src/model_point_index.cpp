@@ -1,0 +1,124 @@
+#include "model_point_index.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pcl_gaml {
+namespace registration {
+
+namespace {
+// Cells per model box diagonal, and the margin around the box (x its diagonal). The ICP's
+// correspondence gate starts at 0.3 diameter (at most 0.3 box diagonal), so a query
+// outside the grid gets no correspondence in the default configuration; it falls back to
+// the tree anyway. Building takes one kd-tree query per cell (about 55 000 cells for a
+// round object).
+constexpr float kCellsPerDiagonal = 32.f;
+constexpr float kRelativeMargin = 0.3f;
+}  // namespace
+
+ModelPointIndex::ModelPointIndex(std::vector<float> xyz) : data_(std::move(xyz)) {
+  tree_ = std::make_unique<flann::Index<flann::L2_Simple<float>>>(flann::Matrix<float>(data_.data(), size(), 3),
+                                                                  flann::KDTreeSingleIndexParams(15));
+  tree_->buildIndex();
+}
+
+void ModelPointIndex::nearest(const std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2,
+                              float eps) const {
+  const size_t n = queries.size() / 3;
+  index.resize(n);
+  d2.resize(n);
+  if (n == 0) return;
+  flann::Matrix<int> i(index.data(), n, 1);
+  flann::Matrix<float> d(d2.data(), n, 1);
+  flann::SearchParams params(-1, eps, false);
+  params.cores = 1;
+  // FLANN's interface takes a non-const matrix but only reads the queries.
+  tree_->knnSearch(flann::Matrix<float>(const_cast<float*>(queries.data()), n, 3), i, d, 1, params);
+}
+
+void ModelPointIndex::buildGrid() const {
+  float lo[3], hi[3];
+  for (int c = 0; c < 3; ++c) {
+    lo[c] = hi[c] = data_[c];
+    for (size_t i = 1; i < size(); ++i) {
+      lo[c] = std::min(lo[c], data_[3 * i + c]);
+      hi[c] = std::max(hi[c], data_[3 * i + c]);
+    }
+  }
+  const float diagonal = std::max(1e-6f, std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                                   (hi[2] - lo[2]) * (hi[2] - lo[2])));
+  cell_ = diagonal / kCellsPerDiagonal;
+  const float margin = kRelativeMargin * diagonal;
+  for (int c = 0; c < 3; ++c) {
+    origin_[c] = lo[c] - margin;
+    dims_[c] = static_cast<int>(std::ceil((hi[c] - lo[c] + 2 * margin) / cell_));
+  }
+  const size_t cells = static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2];
+  std::vector<float> centres(3 * cells);
+  size_t k = 0;
+  for (int z = 0; z < dims_[2]; ++z)
+    for (int y = 0; y < dims_[1]; ++y)
+      for (int x = 0; x < dims_[0]; ++x, ++k) {
+        centres[3 * k] = origin_[0] + (x + 0.5f) * cell_;
+        centres[3 * k + 1] = origin_[1] + (y + 0.5f) * cell_;
+        centres[3 * k + 2] = origin_[2] + (z + 0.5f) * cell_;
+      }
+  const int m = std::min<int>(kCandidates, static_cast<int>(size()));
+  candidates_.assign(kCandidates * cells, -1);
+  std::vector<int> nn(m * cells);
+  std::vector<float> d2(m * cells);
+  flann::Matrix<int> i(nn.data(), cells, m);
+  flann::Matrix<float> d(d2.data(), cells, m);
+  flann::SearchParams params(-1, 0.f, false);
+  params.cores = 1;
+  tree_->knnSearch(flann::Matrix<float>(centres.data(), cells, 3), i, d, m, params);
+  // Fewer model points than kCandidates: repeat the last, so queries need no bounds check.
+  for (size_t c = 0; c < cells; ++c)
+    for (int j = 0; j < kCandidates; ++j) candidates_[kCandidates * c + j] = nn[m * c + std::min(j, m - 1)];
+  inverse_cell_ = 1.f / cell_;
+}
+
+void ModelPointIndex::nearestFast(const std::vector<float>& queries, std::vector<int>& index,
+                                  std::vector<float>& d2) const {
+  std::call_once(grid_once_, [this] { buildGrid(); });
+  const size_t n = queries.size() / 3;
+  index.resize(n);
+  d2.resize(n);
+  std::vector<float> outside;
+  std::vector<size_t> outside_at;
+  for (size_t q = 0; q < n; ++q) {
+    const float* p = &queries[3 * q];
+    int cell[3];
+    bool inside = true;
+    for (int c = 0; c < 3 && inside; ++c) {
+      const float f = (p[c] - origin_[c]) * inverse_cell_;
+      inside = f >= 0.f && f < static_cast<float>(dims_[c]);  // also false for NaN
+      cell[c] = inside ? static_cast<int>(f) : 0;
+    }
+    if (!inside) {
+      outside.insert(outside.end(), p, p + 3);
+      outside_at.push_back(q);
+      continue;
+    }
+    const int* cand = &candidates_[kCandidates * ((static_cast<size_t>(cell[2]) * dims_[1] + cell[1]) * dims_[0] + cell[0])];
+    int best = cand[0];
+    float best_d2 = distance2(p, best);
+    for (int j = 1; j < kCandidates; ++j) {
+      const float dj = distance2(p, cand[j]);
+      if (dj < best_d2) best_d2 = dj, best = cand[j];
+    }
+    index[q] = best;
+    d2[q] = best_d2;
+  }
+  if (outside_at.empty()) return;
+  std::vector<int> far_index;
+  std::vector<float> far_d2;
+  nearest(outside, far_index, far_d2, 0.5f);
+  for (size_t j = 0; j < outside_at.size(); ++j) {
+    index[outside_at[j]] = far_index[j];
+    d2[outside_at[j]] = far_d2[j];
+  }
+}
+
+}  // namespace registration
+}  // namespace pcl_gaml

@@ -1,0 +1,55 @@
+#pragma once
+// Nearest model point queries for the dense pose search (private to registration/).
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include <flann/flann.hpp>
+
+namespace pcl_gaml {
+namespace registration {
+
+/// The model points (object coordinates) with two ways to find the nearest one:
+///  - nearest(): a FLANN kd-tree, exact or (eps > 0) approximate, searched in batches (one
+///    query at a time through pcl::KdTreeFLANN enters an OpenMP region per point, which
+///    cost 3 us a query here);
+///  - nearestFast(): a voxel grid around the model whose cells hold the few model points
+///    nearest their centre, built on first use. ICP asks it for each correspondence (tens
+///    of thousands of queries per frame); a query outside the grid falls back to the tree.
+class ModelPointIndex {
+ public:
+  /// `xyz`: n x 3, row-major.
+  explicit ModelPointIndex(std::vector<float> xyz);
+  size_t size() const { return data_.size() / 3; }
+
+  /// Nearest model point of each query (n x 3, row-major): indices and squared distances.
+  /// `eps` > 0: approximate, the returned point may be up to (1 + eps) x farther than the nearest.
+  void nearest(const std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2,
+               float eps = 0.f) const;
+
+  /// The nearest of the candidates of each query's grid cell. The answer can be farther
+  /// than the true nearest point by at most the cell's diagonal (1/32 of the model's box
+  /// diagonal), and is exact when the true one is among the cell's candidates, as it
+  /// almost always is near the surface.
+  void nearestFast(const std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2) const;
+
+ private:
+  void buildGrid() const;
+  float distance2(const float* q, int i) const {
+    const float dx = q[0] - data_[3 * i], dy = q[1] - data_[3 * i + 1], dz = q[2] - data_[3 * i + 2];
+    return dx * dx + dy * dy + dz * dz;
+  }
+
+  std::vector<float> data_;
+  std::unique_ptr<flann::Index<flann::L2_Simple<float>>> tree_;
+  // The grid, built once (copies of a search share this object, maybe across threads).
+  mutable std::once_flag grid_once_;
+  mutable float origin_[3] = {0, 0, 0};
+  mutable float cell_ = 1.f, inverse_cell_ = 1.f;
+  mutable int dims_[3] = {0, 0, 0};
+  mutable std::vector<int> candidates_;  ///< kCandidates per cell, x fastest
+  static constexpr int kCandidates = 8;
+};
+
+}  // namespace registration
+}  // namespace pcl_gaml

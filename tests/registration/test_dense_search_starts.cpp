@@ -1,0 +1,122 @@
+// The dense search's uniform rotation starts and its voxel-grid correspondences.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "../../registration/src/model_point_index.h"  // test-only: the private index
+#include "dense_search_scene.h"
+#include "synthetic_votes.h"
+
+using namespace pcl_gaml;
+using namespace pcl_gaml::registration;
+using namespace pcl_gaml::test;
+
+namespace {
+Fixture withUniformRotations(int count) {
+  Fixture f;
+  DensePoseSearchConfig c = f.search.config();
+  c.uniform_rotations = count;
+  f.search.setConfig(c);
+  return f;
+}
+}  // namespace
+
+TEST(DenseSearchStarts, UniformRotationsCoverAllOfSO3) {
+  Fixture f = withUniformRotations(96);
+  const std::vector<Pose> starts = f.search.starts(f.truth);
+  ASSERT_EQ(starts.size(), 24u + 96u);
+  double closest_pair = M_PI;
+  for (size_t i = 24; i < starts.size(); ++i) {
+    EXPECT_NEAR(starts[i].R.determinant(), 1.0, 1e-9);
+    for (size_t j = 24; j < i; ++j) closest_pair = std::min(closest_pair, Pose::rotationError(starts[i], starts[j]));
+  }
+  // Spread out (no two alike) and covering: every random rotation has a start within 50
+  // degrees (the widest gap between 96 rotations spread evenly is about 45).
+  EXPECT_GT(closest_pair, 10.0 * M_PI / 180.0);
+  std::mt19937 rng(3);
+  double worst = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    const Pose target{test::randomPose(rng).R, f.truth.t};
+    double nearest = M_PI;
+    for (size_t i = 24; i < starts.size(); ++i) nearest = std::min(nearest, Pose::rotationError(starts[i], target));
+    worst = std::max(worst, nearest);
+  }
+  EXPECT_LT(worst, 50.0 * M_PI / 180.0);
+  // Not with kNone: that refines the start alone.
+  DensePoseSearchConfig none = f.search.config();
+  none.hypotheses = RotationHypotheses::kNone;
+  f.search.setConfig(none);
+  EXPECT_EQ(f.search.starts(f.truth).size(), 1u);
+}
+
+// Starts turned obliquely (about no principal axis) by 60 to 120 degrees are not all near a
+// turn of the principal frame: some the cube search cannot recover. With the uniform
+// rotations every one of them is recovered.
+TEST(DenseSearchStarts, ObliquelyTurnedStartsAreRecoveredWithUniformRotations) {
+  Fixture cube_only;
+  Fixture uniform = withUniformRotations(96);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  int cube_failures = 0;
+  for (int k = 0; k < 12; ++k) {
+    const double angle = (60.0 + 5.0 * k) * M_PI / 180.0;
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle, Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized()).toRotationMatrix();
+    const Pose turned{cube_only.truth.R * turn, cube_only.truth.t};
+    if (add(cube_only.model, turned, cube_only.truth) < 0.2 * kDiameter) continue;
+    cube_failures += add(cube_only.model, cube_only.search.search(turned).pose, cube_only.truth) > 0.1 * kDiameter;
+    EXPECT_LT(add(uniform.model, uniform.search.search(turned).pose, uniform.truth), 0.02 * kDiameter) << k;
+  }
+  EXPECT_GE(cube_failures, 1);
+  RecordProperty("cube_failures", cube_failures);
+}
+
+// The grid's answers against the kd-tree's: exact near the surface, and never farther than
+// the exact nearest plus a cell's diagonal elsewhere; far queries fall back to the tree.
+TEST(DenseSearchStarts, GridNearestPointsMatchTheKdTree) {
+  Fixture f;
+  std::vector<float> xyz;
+  for (const auto& p : f.model) xyz.insert(xyz.end(), p.data(), p.data() + 3);
+  const ModelPointIndex index(xyz);
+  std::mt19937 rng(9);
+  std::normal_distribution<float> near(0.f, 0.003f);
+  std::uniform_real_distribution<float> anywhere(-0.4f, 0.4f);
+  std::vector<float> surface, space;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Vector3f& p = f.model[rng() % f.model.size()];
+    for (int c = 0; c < 3; ++c) surface.push_back(p[c] + near(rng));
+    for (int c = 0; c < 3; ++c) space.push_back(anywhere(rng));
+  }
+  std::vector<int> fast_i, exact_i;
+  std::vector<float> fast_d2, exact_d2;
+  index.nearestFast(surface, fast_i, fast_d2);
+  index.nearest(surface, exact_i, exact_d2);
+  int same = 0;
+  for (size_t q = 0; q < fast_i.size(); ++q) same += std::abs(fast_d2[q] - exact_d2[q]) <= 1e-12f;
+  EXPECT_GT(same, 1960) << "of 2000 queries within 3 mm of the surface";
+
+  index.nearestFast(space, fast_i, fast_d2);
+  index.nearest(space, exact_i, exact_d2);
+  const float box_diagonal = 0.26f;  // the model's box diagonal is below this
+  for (size_t q = 0; q < fast_i.size(); ++q) {
+    ASSERT_GE(fast_d2[q], exact_d2[q] - 1e-9f);
+    const Eigen::Vector3f m = f.model[fast_i[q]];
+    ASSERT_NEAR((m - Eigen::Vector3f(space[3 * q], space[3 * q + 1], space[3 * q + 2])).squaredNorm(), fast_d2[q], 1e-6f);
+    // Inside the grid: at most one cell diagonal farther. Outside: the tree's eps = 0.5.
+    ASSERT_LE(std::sqrt(fast_d2[q]), std::max(std::sqrt(exact_d2[q]) + 1.74f * box_diagonal / 32.f,
+                                              1.5f * std::sqrt(exact_d2[q]) + 1e-6f))
+        << q;
+  }
+}
+
+TEST(DenseSearchStarts, GridCorrespondencesGiveTheKdTreesPose) {
+  Fixture f;
+  const Pose start = test::perturb(f.truth, 15.0 * M_PI / 180.0, 0.01, f.rng);
+  const DensePoseSearchResult fast = f.search.search(start);
+  DensePoseSearchConfig exact_config = f.search.config();
+  exact_config.fast_correspondences = false;
+  f.search.setConfig(exact_config);
+  const DensePoseSearchResult exact = f.search.search(start);
+  EXPECT_LT(add(f.model, fast.pose, f.truth), 0.01 * kDiameter);
+  EXPECT_LT(add(f.model, fast.pose, exact.pose), 0.005 * kDiameter);
+  EXPECT_NEAR(fast.score, exact.score, 0.01);
+}
