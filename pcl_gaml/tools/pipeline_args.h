@@ -21,8 +21,8 @@ inline void declarePipelineArgs(Args& args) {
       .flag("no-refine", "skip the Ceres refinement (report the SVD pose)")
       .flag("dense", "add the dense Ceres stage (model points against the segmented scene)")
       .option("search", "cube", "multi-start ICP of the model against the scene: none|flips|cube|off")
-      .option("uniform-rotations", "0", "the search also starts from this many rotations spread over SO(3)")
-      .option("refined-starts", "", "refine only this many of each position's rotated starts, the best after a short ICP (default: 23)")
+      .option("uniform-rotations", "144", "the search also starts from this many rotations spread over SO(3)")
+      .option("refined-starts", "", "refine only this many of each position's rotated starts, the best after a short ICP (default: all)")
       .option("icp-iterations", "30", "rounds of each of the search's ICP refinements")
       .option("icp-points", "256", "scene points each of the search's ICP refinements uses at most")
       .flag("exact-correspondences", "the search's ICP uses the kd-tree, not the voxel grid (slower)")
@@ -32,6 +32,10 @@ inline void declarePipelineArgs(Args& args) {
       .option("colour-gate", "0.05", "drop segmented seeds whose colour is this far from all the object showed (0: off)")
       .option("resegment-below", "0.8", "search again on the seeds near the first pose when it scored below this (0: off)")
       .option("resegment-search", "cube", "rotation starts of the second pass's search: none|flips|cube")
+      .option("resegment-uniform-rotations", "144", "the second pass's search also starts from this many rotations spread over SO(3)")
+      .option("switch-margin", "0.03", "another start must beat the refined start pose by this much score to replace it")
+      .option("abandon-margin", "0.35", "the search stops a start whose inliers trail the best's by this much after 10 ICP rounds (0: off)")
+      .flag("uniform-at-clusters", "the uniform rotations also start at each scene cluster's position")
       .option("line-of-sight", "-0.2,-0.1,0.1,0.2",
               "second pass: also ICP from its pose moved by these x diameter along the line of sight (comma list; none: off)")
       .option("threads", "2", "LibTorch threads")
@@ -61,7 +65,12 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.pose.search.hypotheses = hypotheses(search == "off" ? "none" : search);
   c.resegment_hypotheses = hypotheses(args.str("resegment-search"));
   c.pose.search.uniform_rotations = args.integer("uniform-rotations");
-  if (c.pose.search.uniform_rotations < 0) throw UsageError("--uniform-rotations must be >= 0");
+  c.resegment_uniform_rotations = args.integer("resegment-uniform-rotations");
+  if (c.pose.search.uniform_rotations < 0 || c.resegment_uniform_rotations < 0)
+    throw UsageError("--uniform-rotations and --resegment-uniform-rotations must be >= 0");
+  c.pose.search.uniform_rotations_at_clusters = args.on("uniform-at-clusters");
+  c.pose.search.abandon_margin = args.real("abandon-margin");
+  c.pose.search.switch_margin = args.real("switch-margin");
   c.pose.search.fast_correspondences = !args.on("exact-correspondences");
 
   c.pose.search.iterations = args.integer("icp-iterations");

@@ -206,7 +206,11 @@ std::vector<Pose> DensePoseSearch::starts(const Pose& start) const {
   return out;
 }
 
-Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations) const {
+Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations, double abandon_below,
+                          bool* abandoned) const {
+  if (abandoned) *abandoned = false;
+  const double inlier_distance = config_.relative_inlier_distance * diameter_;
+  const int check_round = config_.abandon_check_round;
   Pose pose = start;
   const int n = std::max(1, iterations);
   const double huber = config_.relative_huber * diameter_;
@@ -224,11 +228,19 @@ Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations)
     else
       model_index_->nearest(queries, nn, d2, static_cast<float>(config_.icp_search_eps));
     PairSums sums;
+    int inliers = 0;
     for (size_t j = 0; j < scene.size(); ++j) {
       const double d = std::sqrt(d2[j]);
+      inliers += d <= inlier_distance;
       if (d > gate) continue;
       sums.add((*model_)[nn[j]].getVector3fMap().cast<double>(), scene[j].getVector3fMap().cast<double>(),
                d <= huber ? 1.0 : huber / d);
+    }
+    // A start that explains far less of the scene than the best so far, this far into its
+    // rounds, will not catch up: most turned starts are hopeless, and this stops them.
+    if (it == check_round && abandoned && inliers < abandon_below * static_cast<double>(scene.size())) {
+      *abandoned = true;
+      return pose;
     }
     if (!sums.fit(pose)) break;  // too few or collinear correspondences: keep the last pose
   }
@@ -331,7 +343,14 @@ void DensePoseSearch::searchPosition(const std::vector<Pose>& turned, const Eige
   for (size_t j : refine) {
     if (best.score >= stop_at) return;
     const size_t i = first + j;
-    const Pose refined = icp(poses[j], fine, config_.iterations);
+    bool abandoned = false;
+    const double abandon_below = i == 0 || config_.abandon_margin <= 0.0 ? -1.0
+                                                                        : best.terms.inlier_ratio - config_.abandon_margin;
+    const Pose refined = icp(poses[j], fine, config_.iterations, abandon_below, &abandoned);
+    if (abandoned) {
+      ++best.abandoned;
+      continue;
+    }
     // The see-through term only lowers the score, so it is only worth computing for a start
     // that wins without it (most of the cost of a score on a 240 x 240 frame).
     auto wins = [&](double value) {
@@ -379,8 +398,11 @@ DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
   if (best.score < config_.cluster_search_below) {
     const std::vector<Eigen::Vector3d> shifts = clusterShifts(start);
     best.clusters = static_cast<int>(shifts.size());
+    std::vector<Pose> at_clusters = turned;
+    if (!config_.uniform_rotations_at_clusters)
+      at_clusters.resize(turned.size() - std::min<size_t>(turned.size() - 1, std::max(0, config_.uniform_rotations)));
     for (size_t p = 1; p < shifts.size(); ++p)
-      searchPosition(turned, shifts[p], p * turned.size(), fine, coarse, config_.cluster_search_below, best);
+      searchPosition(at_clusters, shifts[p], p * turned.size(), fine, coarse, config_.cluster_search_below, best);
   }
   return best;
 }

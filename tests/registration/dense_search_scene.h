@@ -83,6 +83,7 @@ struct Fixture {
   Fixture(RotationHypotheses h = RotationHypotheses::kCube) {
     DensePoseSearchConfig c;
     c.hypotheses = h;
+    c.uniform_rotations = 0;  // the turns of the principal frame alone (see withUniformRotations)
     search.setConfig(c);
     search.setModelPoints(model);
     search.setScene(visibleScene(object, truth));

@@ -32,6 +32,7 @@ TEST(DensePoseSearch, StartSetsAreDistinctProperRotationsAboutTheCentre) {
   for (const Pose& p : cube) EXPECT_LT((p * centroid - start * centroid).norm(), 1e-9);
   DensePoseSearchConfig flips;
   flips.hypotheses = RotationHypotheses::kFlips;
+  flips.uniform_rotations = 0;
   f.search.setConfig(flips);
   EXPECT_EQ(f.search.starts(start).size(), 4u);
   flips.hypotheses = RotationHypotheses::kNone;

@@ -42,6 +42,10 @@ TEST(DenseSearchStarts, UniformRotationsCoverAllOfSO3) {
     worst = std::max(worst, nearest);
   }
   EXPECT_LT(worst, 50.0 * M_PI / 180.0);
+  // The default search has them too.
+  DensePoseSearch by_default;
+  by_default.setModelPoints(f.model);
+  EXPECT_EQ(by_default.starts(f.truth).size(), 24u + 144u);
   // Not with kNone: that refines the start alone.
   DensePoseSearchConfig none = f.search.config();
   none.hypotheses = RotationHypotheses::kNone;

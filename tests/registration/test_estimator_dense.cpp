@@ -80,7 +80,7 @@ TEST(KeypointPoseEstimatorDense, SearchRunsAfterRefinementAndSetsConfidence) {
   c.est.setScene(sceneOf(c.rest, c.truth));
   const KeypointPoseResult r = c.est.estimate();
   ASSERT_TRUE(r.found) << r.reason;
-  EXPECT_EQ(r.search.starts, 24);
+  EXPECT_EQ(r.search.starts, 24 + DensePoseSearchConfig().uniform_rotations);
   double mean_support = 0.0;
   for (const auto& k : r.clustering.keypoints) mean_support += k.support / kNumKeypoints;
   EXPECT_NEAR(r.confidence, mean_support * r.search.terms.inlier_ratio, 1e-12);

@@ -277,6 +277,7 @@ GamlPoseResult GamlPoseEstimation::estimate() {
       registration::DensePoseSearch search = model_search_;
       registration::DensePoseSearchConfig search_config = config_.pose.search;
       search_config.hypotheses = config_.resegment_hypotheses;
+      search_config.uniform_rotations = config_.resegment_uniform_rotations;
       search.setConfig(search_config);
       search.setCenter(embedding_.keypoints[kCenterKeypoint].cast<double>());
       search.setDiameter(embedding_.diameter);

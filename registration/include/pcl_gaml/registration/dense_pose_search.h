@@ -29,8 +29,20 @@ struct DensePoseSearchConfig {
   RotationHypotheses hypotheses = RotationHypotheses::kCube;
   /// Besides `hypotheses` (unless kNone): this many more starts, turned by rotations spread
   /// evenly over all of SO(3) (a super-Fibonacci spiral, deterministic). The turns of the
-  /// principal frame only help when the start's rotation is close to one of them.
-  int uniform_rotations = 0;
+  /// principal frame only help when the start's rotation is close to one of them. With the
+  /// cube turns alone, the ground truth (after the same ICP) outscored the search's answer
+  /// in 94 of the 120 PBR validation failures. 0 / 24 / 48 / 96 / 144 (all refined) gave
+  /// ADD-0.1d 57.5 / 57.9 / 60.1 / 62.3 / 65.8 % intra there (DESIGN.md).
+  int uniform_rotations = 144;
+  /// The uniform rotations also at the cluster positions (see relative_cluster_tolerance),
+  /// not only at the start's own: each position then costs as much as the first.
+  bool uniform_rotations_at_clusters = false;
+  /// A rotated start whose inlier ratio (on the ICP's scene points) after
+  /// `abandon_check_round` rounds is more than `abandon_margin` below the best start's so
+  /// far is abandoned: it halves the cost of 168 starts, within noise of refining them all
+  /// (0.2 lost accuracy). 0 turns this off.
+  double abandon_margin = 0.35;
+  int abandon_check_round = 10;
   /// ICP rounds of a full refinement (each: correspondences, Huber weights, weighted SVD).
   int iterations = 30;
   /// ICP correspondences from a voxel grid around the model (ModelPointIndex: a few
@@ -41,15 +53,15 @@ struct DensePoseSearchConfig {
   double icp_search_eps = 0.5;
   /// Optional coarse pass over the rotated starts: this many rounds on this many scene
   /// points, then only the `refined_starts` best are refined fully (the first start of each
-  /// position always is). The default refines all 23 (no coarse pass): during development,
-  /// before the cluster starts, that gave ADD-0.1d 43.9 / 38.3 % (intra / cross) on the PBR
-  /// validation objects against 41.2 / 36.7 with 4, for +24 ms per frame.
+  /// position always is). The default refines all (no coarse pass; abandon_margin stops the
+  /// hopeless ones instead): with 48 uniform rotations, refining the best 23 gave ADD-0.1d
+  /// 61.0 / 56.7 % (intra / cross) on the PBR validation objects, against 61.0 / 61.7 for all.
   int coarse_iterations = 20;
   /// Full refinements use at most this many scene points (an even subsample); the final
   /// score uses them all.
   int max_scene_points = 256;
   int coarse_scene_points = 48;
-  int refined_starts = 23;
+  int refined_starts = 1 << 30;
   /// Correspondence gate: scene points farther than this from the model are ignored. It
   /// shrinks geometrically from `initial` to `final` so a rotated start can still move.
   double relative_initial_gate = 0.3;
@@ -114,6 +126,7 @@ struct DensePoseSearchResult {
   int chosen = 0;   ///< index of the winning start (0 = the given pose)
   int clusters = 1; ///< scene positions found (1: the given one only, or clusters not needed)
   int starts = 0;   ///< starts of the positions searched (coarse pass included)
+  int abandoned = 0;  ///< starts stopped early (abandon_margin)
 };
 
 /// Usage:
@@ -177,7 +190,10 @@ class DensePoseSearch {
   DensePoseScore score(const Pose& pose) const { return score(pose, *scene_, true, true); }
 
  private:
-  Pose icp(const Pose& start, const Cloud& scene, int iterations) const;
+  /// With `abandoned`: stops at round config().abandon_check_round when fewer than
+  /// `abandon_below` of the scene points are inliers, and says so.
+  Pose icp(const Pose& start, const Cloud& scene, int iterations, double abandon_below = -1.0,
+           bool* abandoned = nullptr) const;
   /// Refines the turned starts moved by `shift` (start indices from `first`) into `best`,
   /// stopping once best.score reaches `stop_at`.
   void searchPosition(const std::vector<Pose>& turned, const Eigen::Vector3d& shift, size_t first, const Cloud& fine,

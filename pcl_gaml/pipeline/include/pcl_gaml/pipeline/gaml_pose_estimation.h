@@ -44,6 +44,10 @@ struct GamlPoseEstimationConfig {
   double resegment_below = 0.8;
   double relative_resegment_distance = 0.05;
   registration::RotationHypotheses resegment_hypotheses = registration::RotationHypotheses::kCube;
+  /// The second pass's uniform rotation starts (pose.search.uniform_rotations is the first's).
+  /// Under occlusion they matter most here: without them, occlusion validation fell from
+  /// 46.5 / 60.0 % to 43.0 / 48.3.
+  int resegment_uniform_rotations = 144;
   /// Second pass: then also ICP from its pose moved by these x diameter along the line of
   /// sight (DensePoseSearch::searchAlongLineOfSight). Empty: off.
   std::vector<double> line_of_sight_shifts = {-0.2, -0.1, 0.1, 0.2};
