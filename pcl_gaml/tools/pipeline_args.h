@@ -30,7 +30,8 @@ inline void declarePipelineArgs(Args& args) {
       .option("colour-tolerance", "0.12", "chromaticity difference (L1) counted as a colour mismatch")
       .option("see-through", "1", "weight of the see-through check (model over farther depth) in the search's score (0: off)")
       .option("colour-gate", "0.05", "drop segmented seeds whose colour is this far from all the object showed (0: off)")
-      .option("resegment-below", "0.8", "search again on the seeds near the first pose when it scored below this (0: off)")
+      .option("resegment-below", "1", "search again on the seeds near the first pose when it scored below this (0: off; 1: all but perfect scores)")
+      .option("resegment-distance", "0.05", "second pass: seeds within this x diameter of the posed model become the segmentation")
       .option("resegment-search", "cube", "rotation starts of the second pass's search: none|flips|cube")
       .option("resegment-uniform-rotations", "144", "the second pass's search also starts from this many rotations spread over SO(3)")
       .option("switch-margin", "0.03", "another start must beat the refined start pose by this much score to replace it")
@@ -96,6 +97,8 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.colour_gate_tolerance = args.real("colour-gate");
   if (!(c.colour_gate_tolerance >= 0)) throw UsageError("--colour-gate must be >= 0");
   c.resegment_below = args.real("resegment-below");
+  c.relative_resegment_distance = args.real("resegment-distance");
+  if (!(c.relative_resegment_distance > 0)) throw UsageError("--resegment-distance must be > 0");
   c.colour_check = c.pose.search.colour_weight > 0 || c.colour_gate_tolerance > 0;
   c.seed = static_cast<unsigned>(args.integer("seed"));
   return std::make_shared<pcl_gaml::GamlPoseEstimation>(model, c);

@@ -40,8 +40,11 @@ struct GamlPoseEstimationConfig {
   /// Second pass when the dense search's score is below this: the seeds within
   /// relative_resegment_distance x diameter of the posed model (and of the object's colours)
   /// become the segmentation, and the search runs again on them from the first pose,
-  /// with `resegment_hypotheses` rotation starts. 0 turns it off.
-  double resegment_below = 0.8;
+  /// with `resegment_hypotheses` rotation starts. 0 turns it off. The default 1 runs it
+  /// for every search short of a perfect score: on validation 0.8 / 0.9 / always gave
+  /// ADD-0.1d 64.9 / 65.4 / 66.2 % (PBR intra) and 44.7 / 45.2 / 45.6 (occlusion intra),
+  /// for 99 / 105 / 114 ms per frame.
+  double resegment_below = 1.0;
   double relative_resegment_distance = 0.05;
   registration::RotationHypotheses resegment_hypotheses = registration::RotationHypotheses::kCube;
   /// The second pass's uniform rotation starts (pose.search.uniform_rotations is the first's).
