@@ -21,7 +21,7 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
   const auto& e = report.evaluation;
   std::ostringstream md;
   md << e.summary.markdown() << "\n";
-  char timing[256];
+  char timing[512];
   std::snprintf(timing, sizeof(timing),
                 "Per target frame: %.1f ms (cloud + seeds %.1f, network %.1f, voting + pose %.1f); "
                 "registration %.0f ms per object (%d views).\n",
@@ -32,6 +32,15 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
                 "Segmentation against the visible mask: precision %.1f %%, recall %.1f %% (seeds, mean per frame).\n",
                 100.0 * e.mean_segmentation_precision, 100.0 * e.mean_segmentation_recall);
   md << timing;
+  if (req.config.score_ground_truth) {
+    const pcl_gaml::FailureAnalysis f = pcl_gaml::analyseFailures(e.frames);
+    std::snprintf(timing, sizeof(timing),
+                  "Failures (found, ADD >= 0.1 d): %d. Scoring the ground truth on each one's segmentation: it scored "
+                  "higher in %d (the search never reached it), lower or equal in %d (the score preferred the "
+                  "answer), and its ICP drifted off it in %d (frames.csv, gt_* columns).\n",
+                  f.failures, f.search_misses, f.score_faults, f.truth_drifts);
+    md << timing;
+  }
   report.markdown = md.str();
   pcl_gaml::io::writeFileAtomically((out / "results.md").string(), report.markdown);
   e.summary.writeCsv((out / "results.csv").string());

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -115,4 +116,37 @@ TEST(Cli, RegisterThenEstimateOverASplitWritesBopResults) {
   }
   std::fclose(f);
   EXPECT_GT(rows, 0);
+}
+
+// gaml eval with --score-truth: frames.csv has the ground truth's score on every found
+// target's row, and results.md sorts the failures by it.
+TEST(Cli, EvalScoresTheTruthWhenAsked) {
+  const std::string dir = tempDir("truth");
+  ASSERT_EQ(gaml("synth --preset pbr --categories mug --objects-per-category 1 --images-per-object 6 --out " + dir +
+                 " --split test --seed 5").code, 0);
+  const CliRun run = gaml("eval --data " + dir + " --out " + dir + "/eval --context-views 4 --threads 1 --score-truth");
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find("Failures (found, ADD >= 0.1 d)"), std::string::npos) << run.output;
+  std::FILE* f = std::fopen((dir + "/eval/frames.csv").c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  char line[4096];
+  ASSERT_NE(std::fgets(line, sizeof(line), f), nullptr);
+  const std::string header(line);
+  EXPECT_NE(header.find(",gt_score,"), std::string::npos) << header;
+  EXPECT_NE(header.find(",gt_icp_add_d"), std::string::npos) << header;
+  int rows = 0, scored = 0;
+  while (std::fgets(line, sizeof(line), f)) {
+    ++rows;
+    const std::string row(line);
+    EXPECT_EQ(std::count(row.begin(), row.end(), ','), std::count(header.begin(), header.end(), ',')) << row;
+    int scene = 0, im = 0, obj = 0, found = 0;
+    ASSERT_EQ(std::sscanf(line, "%d,%d,%d,%d", &scene, &im, &obj, &found), 4) << line;
+    // A found row ends in six numbers, an unfound one in six empty fields.
+    const bool has_score = row.find(",,,,,,") == std::string::npos;
+    EXPECT_EQ(has_score, found == 1) << row;
+    scored += has_score;
+  }
+  std::fclose(f);
+  EXPECT_EQ(rows, 2);
+  EXPECT_GT(scored, 0);
 }

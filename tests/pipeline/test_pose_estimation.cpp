@@ -272,6 +272,34 @@ TEST(SegmentationQuality, CountsSeedsInsideTheMask) {
   EXPECT_EQ(recall, 0.0);
 }
 
+TEST(FailureAnalysis, SortsFailuresByWhatTheTruthScored) {
+  auto frame = [](bool found, double add, bool scored, double answer, double truth, double truth_icp_add) {
+    FrameRecord f;
+    f.found = found;
+    f.add = add;
+    f.search.score = answer;
+    f.has_ground_truth_score = scored;
+    f.ground_truth_search.score = truth;
+    f.ground_truth_icp_add = truth_icp_add;
+    return f;
+  };
+  const std::vector<FrameRecord> frames = {
+      frame(true, 0.05, true, 0.9, 0.95, 0.01),  // a success: not counted
+      frame(false, 0.0, false, 0, 0, 0),         // not found: not a failure here
+      frame(true, 0.4, true, 0.7, 0.9, 0.02),    // the truth scores higher: search miss
+      frame(true, 0.3, true, 0.9, 0.8, 0.01),    // lower: score fault
+      frame(true, 0.3, true, 0.9, 0.9, 0.01),    // equal: score fault
+      frame(true, 0.5, true, 0.6, 0.9, 0.2),     // the truth's ICP drifted
+      frame(true, 0.5, false, 0.6, 0, 0),        // no ground-truth score
+  };
+  const FailureAnalysis a = analyseFailures(frames);
+  EXPECT_EQ(a.failures, 5);
+  EXPECT_EQ(a.scored, 4);
+  EXPECT_EQ(a.search_misses, 1);
+  EXPECT_EQ(a.score_faults, 2);
+  EXPECT_EQ(a.truth_drifts, 1);
+}
+
 TEST(ModelColours, PaletteMatchingAndTransfer) {
   const Eigen::Vector3f red(0.7f, 0.2f, 0.1f), blue(0.1f, 0.2f, 0.7f), nan = Eigen::Vector3f::Constant(NAN);
   const std::vector<bool> m = matchesPalette({red, blue, nan}, {red + Eigen::Vector3f(0.02f, -0.02f, 0.f),

@@ -73,6 +73,23 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
   io::writeFileAtomically(path, csv.str());
 }
 
+FailureAnalysis analyseFailures(const std::vector<FrameRecord>& frames) {
+  FailureAnalysis a;
+  for (const FrameRecord& f : frames) {
+    if (!f.found || f.add < 0.1) continue;
+    ++a.failures;
+    if (!f.has_ground_truth_score) continue;
+    ++a.scored;
+    if (f.ground_truth_icp_add >= 0.1)
+      ++a.truth_drifts;
+    else if (f.ground_truth_search.score > f.search.score)
+      ++a.search_misses;
+    else
+      ++a.score_faults;
+  }
+  return a;
+}
+
 void segmentationQuality(const GamlPoseResult& result, const cv::Mat& visible_mask, double& precision,
                          double& recall) {
   auto inside = [&](int index) { return visible_mask.at<uchar>(index / visible_mask.cols, index % visible_mask.cols) != 0; };

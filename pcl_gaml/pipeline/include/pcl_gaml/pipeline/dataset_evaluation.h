@@ -79,6 +79,17 @@ eval::ImageResult scoreEstimate(const ObjectModel& model, const eval::AddsEvalua
 /// Writes `frames` as CSV (one row per target), atomically.
 void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& frames);
 
+/// What the failures of an evaluation run with score_ground_truth were. A failure is a found
+/// target with ADD >= 0.1 diameter; among those with a ground-truth score:
+struct FailureAnalysis {
+  int failures = 0;       ///< found, ADD >= 0.1 d
+  int scored = 0;         ///< of those, with a ground-truth score
+  int search_misses = 0;  ///< the truth (after ICP) scored higher: the search never reached it
+  int score_faults = 0;   ///< the truth scored lower or equal: the score preferred the answer
+  int truth_drifts = 0;   ///< the ICP from the truth ended 0.1 d or more away from it
+};
+FailureAnalysis analyseFailures(const std::vector<FrameRecord>& frames);
+
 void segmentationQuality(const GamlPoseResult& result, const cv::Mat& visible_mask, double& precision,
                          double& recall);
 
