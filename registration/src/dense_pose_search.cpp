@@ -182,7 +182,9 @@ void DensePoseSearch::setScene(Cloud::ConstPtr scene) {
   scene_ = scene;
 }
 
-std::vector<Pose> DensePoseSearch::starts(const Pose& start) const {
+std::vector<Pose> DensePoseSearch::starts(const Pose& start) const { return starts(start, true); }
+
+std::vector<Pose> DensePoseSearch::starts(const Pose& start, bool with_uniform) const {
   std::vector<Eigen::Matrix3d> turns;
   if (config_.hypotheses == RotationHypotheses::kNone) {
     turns.push_back(Eigen::Matrix3d::Identity());
@@ -193,7 +195,7 @@ std::vector<Pose> DensePoseSearch::starts(const Pose& start) const {
   } else {
     turns = cubeRotations();
   }
-  if (config_.hypotheses != RotationHypotheses::kNone && config_.uniform_rotations > 0) {
+  if (with_uniform && config_.hypotheses != RotationHypotheses::kNone && config_.uniform_rotations > 0) {
     const std::vector<Eigen::Matrix3d> more = uniformRotations(config_.uniform_rotations);
     turns.insert(turns.end(), more.begin(), more.end());
   }
@@ -398,9 +400,7 @@ DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
   if (best.score < config_.cluster_search_below) {
     const std::vector<Eigen::Vector3d> shifts = clusterShifts(start);
     best.clusters = static_cast<int>(shifts.size());
-    std::vector<Pose> at_clusters = turned;
-    if (!config_.uniform_rotations_at_clusters)
-      at_clusters.resize(turned.size() - std::min<size_t>(turned.size() - 1, std::max(0, config_.uniform_rotations)));
+    const std::vector<Pose> at_clusters = config_.uniform_rotations_at_clusters ? turned : starts(start, false);
     for (size_t p = 1; p < shifts.size(); ++p)
       searchPosition(at_clusters, shifts[p], p * turned.size(), fine, coarse, config_.cluster_search_below, best);
   }

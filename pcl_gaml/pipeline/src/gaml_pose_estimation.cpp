@@ -154,6 +154,15 @@ void GamlPoseEstimation::gateByColour(const learn::SeedInput& input, std::vector
   object_indices = std::move(gated);
 }
 
+registration::DensePoseSearch GamlPoseEstimation::preparedSearch(
+    const registration::DensePoseSearchConfig& config) const {
+  registration::DensePoseSearch search = model_search_;
+  search.setConfig(config);
+  search.setCenter(embedding_.keypoints[kCenterKeypoint].cast<double>());
+  search.setDiameter(embedding_.diameter);
+  return search;
+}
+
 registration::DensePoseSearch::Cloud::Ptr GamlPoseEstimation::setSearchEvidence(
     const pcl::Indices& scene_indices, registration::DensePoseSearch& search) const {
   registration::DensePoseSearch::Cloud::Ptr scene(new registration::DensePoseSearch::Cloud);
@@ -209,10 +218,7 @@ registration::DensePoseSearchResult GamlPoseEstimation::scorePose(const GamlPose
                                                                    const Pose& pose) const {
   if (model_points_.empty()) throw InvalidInput("scorePose: no object model (the dense stage is off)");
   if (!cloud_ || result.object_indices.empty()) throw InvalidInput("scorePose: no target or no segmentation");
-  registration::DensePoseSearch search = model_search_;
-  search.setConfig(config_.pose.search);
-  search.setCenter(embedding_.keypoints[kCenterKeypoint].cast<double>());
-  search.setDiameter(embedding_.diameter);
+  registration::DensePoseSearch search = preparedSearch(config_.pose.search);
   search.setScene(setSearchEvidence(result.object_indices, search));
   registration::DensePoseSearchResult out;
   out.pose = search.icp(pose);
@@ -274,13 +280,10 @@ GamlPoseResult GamlPoseEstimation::estimate() {
                                                  config_.relative_resegment_distance * embedding_.diameter);
     if (!model_chroma_.empty() && config_.colour_gate_tolerance > 0) gateByColour(input, near);
     if (static_cast<int>(near.size()) >= config_.min_object_points) {
-      registration::DensePoseSearch search = model_search_;
       registration::DensePoseSearchConfig search_config = config_.pose.search;
       search_config.hypotheses = config_.resegment_hypotheses;
       search_config.uniform_rotations = config_.resegment_uniform_rotations;
-      search.setConfig(search_config);
-      search.setCenter(embedding_.keypoints[kCenterKeypoint].cast<double>());
-      search.setDiameter(embedding_.diameter);
+      registration::DensePoseSearch search = preparedSearch(search_config);
       pcl::Indices scene_indices;
       for (int i : near) scene_indices.push_back(seeds[i]);
       search.setScene(setSearchEvidence(scene_indices, search));

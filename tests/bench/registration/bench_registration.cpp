@@ -130,7 +130,6 @@ void BM_DensePoseSearch(benchmark::State& state) {
   config.hypotheses = static_cast<RotationHypotheses>(state.range(0));
   config.fast_correspondences = state.range(1) != 0;
   config.uniform_rotations = static_cast<int>(state.range(2));
-  config.refined_starts = 1 << 20;
   DensePoseSearch search;
   search.setConfig(config);
   search.setModelPoints(model);

@@ -185,11 +185,12 @@ class DensePoseSearch {
   std::vector<Pose> starts(const Pose& start) const;
   /// Robust ICP of the whole scene from `start` (config().iterations rounds).
   Pose icp(const Pose& start) const { return icp(start, *scene_, config_.iterations); }
-  /// Inlier and free-space violation ratios of the model posed by `pose` (camera at the origin).
   /// The score's terms for the model posed by `pose` against the whole scene (camera at the origin).
   DensePoseScore score(const Pose& pose) const { return score(pose, *scene_, true, true); }
 
  private:
+  /// starts() with or without the uniform rotations.
+  std::vector<Pose> starts(const Pose& start, bool with_uniform) const;
   /// With `abandoned`: stops at round config().abandon_check_round when fewer than
   /// `abandon_below` of the scene points are inliers, and says so.
   Pose icp(const Pose& start, const Cloud& scene, int iterations, double abandon_below = -1.0,

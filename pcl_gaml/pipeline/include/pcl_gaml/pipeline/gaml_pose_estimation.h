@@ -135,6 +135,9 @@ class GamlPoseEstimation {
   void gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;
   /// Votes -> keypoint pose -> dense search for the object points of `p` (r.object_indices
   /// set); false with r.reason on degenerate votes.
+  /// A copy of model_search_ with `config`, the object's centre and diameter (the scene and
+  /// its evidence still to set).
+  registration::DensePoseSearch preparedSearch(const registration::DensePoseSearchConfig& config) const;
   /// The scene cloud of `scene_indices` (into the target cloud); sets the search's colours
   /// and depth evidence.
   registration::DensePoseSearch::Cloud::Ptr setSearchEvidence(const pcl::Indices& scene_indices,
