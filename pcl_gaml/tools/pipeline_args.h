@@ -34,6 +34,7 @@ inline void declarePipelineArgs(Args& args) {
       .option("resegment-distance", "0.05", "second pass: seeds within this x diameter of the posed model become the segmentation")
       .option("resegment-search", "cube", "rotation starts of the second pass's search: none|flips|cube")
       .option("resegment-uniform-rotations", "144", "the second pass's search also starts from this many rotations spread over SO(3)")
+      .option("keypoint-weight", "0", "weight of the voted keypoints' disagreement with a pose (in diameters) in the search's score (0: off)")
       .option("switch-margin", "0.03", "another start must beat the refined start pose by this much score to replace it")
       .option("abandon-margin", "0.35", "the search stops a start whose inliers trail the best's by this much after 10 ICP rounds (0: off)")
       .flag("uniform-at-clusters", "the uniform rotations also start at each scene cluster's position")
@@ -93,6 +94,8 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   if (!(c.pose.search.colour_weight >= 0) || !(c.pose.search.colour_tolerance > 0))
     throw UsageError("--colour-weight must be >= 0 and --colour-tolerance > 0");
   c.pose.search.see_through_weight = args.real("see-through");
+  c.pose.search.keypoint_weight = args.real("keypoint-weight");
+  if (!(c.pose.search.keypoint_weight >= 0)) throw UsageError("--keypoint-weight must be >= 0");
   if (!(c.pose.search.see_through_weight >= 0)) throw UsageError("--see-through must be >= 0");
   c.colour_gate_tolerance = args.real("colour-gate");
   if (!(c.colour_gate_tolerance >= 0)) throw UsageError("--colour-gate must be >= 0");

@@ -318,7 +318,33 @@ DensePoseScore DensePoseSearch::score(const Pose& pose, const Cloud& scene, bool
   terms.violation_ratio = static_cast<double>(violations) / static_cast<double>(scene.size());
   terms.colour_mismatch_ratio = static_cast<double>(mismatches) / static_cast<double>(scene.size());
   if (full && see_through && !depth_.empty()) terms.see_through_ratio = seeThrough(pose);
+  if (full) terms.keypoint_error = keypointError(pose);
   return terms;
+}
+
+void DensePoseSearch::setKeypointPrior(std::vector<Eigen::Vector3d> canonical, std::vector<Eigen::Vector3d> voted,
+                                       std::vector<double> weights) {
+  if (canonical.size() != voted.size() || canonical.size() != weights.size())
+    throw InvalidInput("DensePoseSearch: field 'keypoint prior': " + std::to_string(canonical.size()) +
+                       " canonical, " + std::to_string(voted.size()) + " voted keypoints and " +
+                       std::to_string(weights.size()) + " weights");
+  for (size_t k = 0; k < weights.size(); ++k)
+    if (!(weights[k] >= 0.0) || !std::isfinite(weights[k]) || !canonical[k].allFinite() || !voted[k].allFinite())
+      throw InvalidInput("DensePoseSearch: field 'keypoint prior': keypoint " + std::to_string(k) +
+                         " has a NaN position or a negative weight");
+  prior_canonical_ = std::move(canonical);
+  prior_voted_ = std::move(voted);
+  prior_weights_ = std::move(weights);
+}
+
+double DensePoseSearch::keypointError(const Pose& pose) const {
+  double sum = 0.0, weight = 0.0;
+  for (size_t k = 0; k < prior_canonical_.size(); ++k) {
+    const double d = (pose * prior_canonical_[k] - prior_voted_[k]).norm() / std::max(diameter_, 1e-9);
+    sum += prior_weights_[k] * std::min(d, config_.relative_keypoint_cap);
+    weight += prior_weights_[k];
+  }
+  return weight > 0.0 ? sum / weight : 0.0;
 }
 
 void DensePoseSearch::searchPosition(const std::vector<Pose>& turned, const Eigen::Vector3d& shift, size_t first,

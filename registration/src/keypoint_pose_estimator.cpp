@@ -86,6 +86,7 @@ KeypointPoseResult KeypointPoseEstimator::estimate() const {
     search.setCenter(canonical_[kCenterKeypoint].cast<double>());
     search.setScene(scene_);
     search.setDiameter(diameter_);
+    search.setKeypointPrior(canonical, voted, weights);
     result.search = search.search(result.pose);
     result.pose = result.search.pose;
     dense_ratio = result.search.terms.inlier_ratio;

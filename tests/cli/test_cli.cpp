@@ -133,7 +133,7 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
   ASSERT_NE(std::fgets(line, sizeof(line), f), nullptr);
   const std::string header(line);
   EXPECT_NE(header.find(",gt_score,"), std::string::npos) << header;
-  EXPECT_NE(header.find(",gt_icp_add_d"), std::string::npos) << header;
+  EXPECT_NE(header.find(",gt_keypoint_error,gt_icp_add_d"), std::string::npos) << header;
   int rows = 0, scored = 0;
   while (std::fgets(line, sizeof(line), f)) {
     ++rows;
@@ -141,8 +141,8 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
     EXPECT_EQ(std::count(row.begin(), row.end(), ','), std::count(header.begin(), header.end(), ',')) << row;
     int scene = 0, im = 0, obj = 0, found = 0;
     ASSERT_EQ(std::sscanf(line, "%d,%d,%d,%d", &scene, &im, &obj, &found), 4) << line;
-    // A found row ends in six numbers, an unfound one in six empty fields.
-    const bool has_score = row.find(",,,,,,") == std::string::npos;
+    // A found row ends in seven numbers, an unfound one in seven empty fields.
+    const bool has_score = row.find(",,,,,,,") == std::string::npos;
     EXPECT_EQ(has_score, found == 1) << row;
     scored += has_score;
   }

@@ -8,4 +8,5 @@ gaml_add_test(test_registration
     test_estimator_dense.cpp
     test_dense_pose_search.cpp
     test_dense_search_starts.cpp
+    test_dense_search_prior.cpp
   LIBS pcl_gaml_registration pcl_features)

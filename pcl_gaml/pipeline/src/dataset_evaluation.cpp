@@ -51,23 +51,25 @@ eval::ImageResult scoreEstimate(const ObjectModel& model, const eval::AddsEvalua
 void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& frames) {
   std::ostringstream csv;
   csv << "scene_id,im_id,obj_id,found,add_d,adds_d,t_err_d,seg_precision,seg_recall,search_starts,search_chosen,"
-         "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,see_through_ratio,ms,"
-         "gt_score,gt_inlier_ratio,gt_violation_ratio,gt_colour_mismatch_ratio,gt_see_through_ratio,gt_icp_add_d\n";
+         "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,see_through_ratio,"
+         "keypoint_error,ms,gt_score,gt_inlier_ratio,gt_violation_ratio,gt_colour_mismatch_ratio,gt_see_through_ratio,"
+         "gt_keypoint_error,gt_icp_add_d\n";
   for (const FrameRecord& f : frames) {
     char row[512];
-    std::snprintf(row, sizeof(row), "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f",
+    std::snprintf(row, sizeof(row), "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f",
                   f.key.scene_id, f.key.im_id, f.obj_id, f.found ? 1 : 0, f.add, f.adds, f.translation_error,
                   f.segmentation_precision, f.segmentation_recall, f.search.starts, f.search.chosen, f.search.clusters,
                   f.search.score, f.search.terms.inlier_ratio, f.search.terms.violation_ratio,
-                  f.search.terms.colour_mismatch_ratio, f.search.terms.see_through_ratio, f.ms);
+                  f.search.terms.colour_mismatch_ratio, f.search.terms.see_through_ratio, f.search.terms.keypoint_error, f.ms);
     csv << row;
     if (f.has_ground_truth_score) {
       const registration::DensePoseScore& g = f.ground_truth_search.terms;
-      std::snprintf(row, sizeof(row), ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", f.ground_truth_search.score, g.inlier_ratio,
-                    g.violation_ratio, g.colour_mismatch_ratio, g.see_through_ratio, f.ground_truth_icp_add);
+      std::snprintf(row, sizeof(row), ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", f.ground_truth_search.score, g.inlier_ratio,
+                    g.violation_ratio, g.colour_mismatch_ratio, g.see_through_ratio, g.keypoint_error,
+                    f.ground_truth_icp_add);
       csv << row << '\n';
     } else {
-      csv << ",,,,,,\n";
+      csv << ",,,,,,,\n";
     }
   }
   io::writeFileAtomically(path, csv.str());

@@ -154,12 +154,21 @@ void GamlPoseEstimation::gateByColour(const learn::SeedInput& input, std::vector
   object_indices = std::move(gated);
 }
 
-registration::DensePoseSearch GamlPoseEstimation::preparedSearch(
-    const registration::DensePoseSearchConfig& config) const {
+registration::DensePoseSearch GamlPoseEstimation::preparedSearch(const registration::DensePoseSearchConfig& config,
+                                                                 const GamlPoseResult& result) const {
   registration::DensePoseSearch search = model_search_;
   search.setConfig(config);
   search.setCenter(embedding_.keypoints[kCenterKeypoint].cast<double>());
   search.setDiameter(embedding_.diameter);
+  // Without votes (no estimate yet) every support is 0, and so is the term.
+  std::vector<Eigen::Vector3d> canonical, voted;
+  std::vector<double> weights;
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    canonical.push_back(embedding_.keypoints[k].cast<double>());
+    voted.push_back(result.details.clustering.keypoints[k].position.cast<double>());
+    weights.push_back(result.details.clustering.keypoints[k].support);
+  }
+  search.setKeypointPrior(std::move(canonical), std::move(voted), std::move(weights));
   return search;
 }
 
@@ -218,7 +227,7 @@ registration::DensePoseSearchResult GamlPoseEstimation::scorePose(const GamlPose
                                                                    const Pose& pose) const {
   if (model_points_.empty()) throw InvalidInput("scorePose: no object model (the dense stage is off)");
   if (!cloud_ || result.object_indices.empty()) throw InvalidInput("scorePose: no target or no segmentation");
-  registration::DensePoseSearch search = preparedSearch(config_.pose.search);
+  registration::DensePoseSearch search = preparedSearch(config_.pose.search, result);
   search.setScene(setSearchEvidence(result.object_indices, search));
   registration::DensePoseSearchResult out;
   out.pose = search.icp(pose);
@@ -283,7 +292,7 @@ GamlPoseResult GamlPoseEstimation::estimate() {
       registration::DensePoseSearchConfig search_config = config_.pose.search;
       search_config.hypotheses = config_.resegment_hypotheses;
       search_config.uniform_rotations = config_.resegment_uniform_rotations;
-      registration::DensePoseSearch search = preparedSearch(search_config);
+      registration::DensePoseSearch search = preparedSearch(search_config, r);
       pcl::Indices scene_indices;
       for (int i : near) scene_indices.push_back(seeds[i]);
       search.setScene(setSearchEvidence(scene_indices, search));

@@ -103,6 +103,13 @@ struct DensePoseSearchConfig {
   /// overhangs the segment, leaves such points over the background. The score loses
   /// `see_through_weight` x their fraction of the model points projecting onto depth.
   double see_through_weight = 1.0;
+  /// Keypoint agreement (when a keypoint prior is set): the score loses `keypoint_weight` x
+  /// the support-weighted mean distance between the posed canonical keypoints and the voted
+  /// ones, in diameters, each capped at `relative_keypoint_cap`. The turns of a near-symmetric
+  /// shape explain the scene almost equally well; the network's votes still say which end is
+  /// which more often than not. 0 turns it off (the term is still reported).
+  double keypoint_weight = 0.0;
+  double relative_keypoint_cap = 0.5;
 };
 
 /// The terms of a pose's score; value() combines them with the config's weights.
@@ -111,8 +118,10 @@ struct DensePoseScore {
   double violation_ratio = 0.0;        ///< scene points with the posed model in front of them
   double colour_mismatch_ratio = 0.0;  ///< scene inliers whose colour disagrees (0 without colours)
   double see_through_ratio = 0.0;      ///< model points over farther depth (0 without depth)
+  double keypoint_error = 0.0;         ///< posed vs voted keypoints, in diameters (0 without a prior)
   double value(const DensePoseSearchConfig& c) const {
-    return inlier_ratio - violation_ratio - c.colour_weight * colour_mismatch_ratio - c.see_through_weight * see_through_ratio;
+    return inlier_ratio - violation_ratio - c.colour_weight * colour_mismatch_ratio -
+           c.see_through_weight * see_through_ratio - c.keypoint_weight * keypoint_error;
   }
 };
 
@@ -164,6 +173,16 @@ class DensePoseSearch {
     camera_ = camera;
     depth_ = std::move(depth);
   }
+  /// Optional: the object's keypoints (object coordinates), where the votes put them (camera
+  /// coordinates) and a weight each (the votes' support), for the keypoint agreement term.
+  /// Empty vectors turn it off; throws InvalidInput when the sizes differ or a weight is
+  /// negative or not finite.
+  ///
+  ///   search.setKeypointPrior(canonical_keypoints, voted_keypoints, supports);
+  void setKeypointPrior(std::vector<Eigen::Vector3d> canonical, std::vector<Eigen::Vector3d> voted,
+                        std::vector<double> weights);
+  /// The keypoint agreement term of `pose` (0 without a prior).
+  double keypointError(const Pose& pose) const;
   /// rgb / (r + g + b), which removes the shading's brightness; NaN when r + g + b is under
   /// 0.1 (in [0, 1] units per channel): too dark for the hue to mean anything.
   static Eigen::Vector3f chromaticity(float r, float g, float b);
@@ -219,6 +238,8 @@ class DensePoseSearch {
   Cloud::ConstPtr scene_;
   double diameter_ = 0.0;
   std::vector<Eigen::Vector3f> model_chroma_, scene_chroma_;
+  std::vector<Eigen::Vector3d> prior_canonical_, prior_voted_;
+  std::vector<double> prior_weights_;
   CameraIntrinsics camera_;
   std::vector<float> depth_;
 };

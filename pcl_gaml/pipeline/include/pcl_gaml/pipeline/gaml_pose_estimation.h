@@ -133,15 +133,16 @@ class GamlPoseEstimation {
  private:
   /// Drops segmented seeds whose colour the object never showed (config colour_gate_*).
   void gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;
-  /// Votes -> keypoint pose -> dense search for the object points of `p` (r.object_indices
-  /// set); false with r.reason on degenerate votes.
-  /// A copy of model_search_ with `config`, the object's centre and diameter (the scene and
-  /// its evidence still to set).
-  registration::DensePoseSearch preparedSearch(const registration::DensePoseSearchConfig& config) const;
+  /// A copy of model_search_ with `config`, the object's centre and diameter, and the keypoint
+  /// prior of `result`'s voted keypoints (the scene and its evidence still to set).
+  registration::DensePoseSearch preparedSearch(const registration::DensePoseSearchConfig& config,
+                                               const GamlPoseResult& result) const;
   /// The scene cloud of `scene_indices` (into the target cloud); sets the search's colours
   /// and depth evidence.
   registration::DensePoseSearch::Cloud::Ptr setSearchEvidence(const pcl::Indices& scene_indices,
                                                               registration::DensePoseSearch& search) const;
+  /// Votes -> keypoint pose -> dense search for the object points of `p` (r.object_indices
+  /// set); false with r.reason on degenerate votes.
   bool poseFromPrediction(const learn::SeedInput& input, const learn::Prediction& p, GamlPoseResult& r) const;
 
   std::shared_ptr<const learn::GamlModel> model_;
