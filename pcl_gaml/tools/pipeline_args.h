@@ -34,7 +34,7 @@ inline void declarePipelineArgs(Args& args) {
       .option("resegment-distance", "0.05", "second pass: seeds within this x diameter of the posed model become the segmentation")
       .option("resegment-search", "cube", "rotation starts of the second pass's search: none|flips|cube")
       .option("resegment-uniform-rotations", "144", "the second pass's search also starts from this many rotations spread over SO(3)")
-      .option("keypoint-weight", "0", "weight of the voted keypoints' disagreement with a pose (in diameters) in the search's score (0: off)")
+      .option("keypoint-weight", "0.8", "weight of the voted keypoints' disagreement with a pose (in diameters) in the search's score (0: off)")
       .option("switch-margin", "0.03", "another start must beat the refined start pose by this much score to replace it")
       .option("abandon-margin", "0.35", "the search stops a start whose inliers trail the best's by this much after 10 ICP rounds (0: off)")
       .flag("uniform-at-clusters", "the uniform rotations also start at each scene cluster's position")

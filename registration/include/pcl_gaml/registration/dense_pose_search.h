@@ -107,8 +107,10 @@ struct DensePoseSearchConfig {
   /// the support-weighted mean distance between the posed canonical keypoints and the voted
   /// ones, in diameters, each capped at `relative_keypoint_cap`. The turns of a near-symmetric
   /// shape explain the scene almost equally well; the network's votes still say which end is
-  /// which more often than not. 0 turns it off (the term is still reported).
-  double keypoint_weight = 0.0;
+  /// which more often than not. 0 turns it off (the term is still reported). On the PBR
+  /// validation objects (shipped model, 1000 iterations) 0 / 0.3 / 0.5 / 0.8 / 1.2 / 2 gave
+  /// ADD-0.1d 70.2 / 72.8 / 73.7 / 76.3 / 74.6 / 72.8 % intra; occlusion 48.2 ... 52.2 at 0.8.
+  double keypoint_weight = 0.8;
   double relative_keypoint_cap = 0.5;
 };
 
