@@ -2,6 +2,8 @@
 
 #include "pcl_gaml/error.h"
 
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 
@@ -120,6 +122,41 @@ std::vector<int> Args::integers(const std::string& name) const {
     out.push_back(x);
   }
   return out;
+}
+
+std::vector<double> Args::reals(const std::string& name) const {
+  std::vector<double> out;
+  for (const auto& item : list(name)) {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(x))
+      throw UsageError(who() + ": --" + name + " expects comma-separated numbers, got '" + item + "'");
+    out.push_back(x);
+  }
+  return out;
+}
+
+pcl_gaml::CameraIntrinsics cameraFromSpec(const std::string& spec, const std::string& flag) {
+  if (spec == "crop") return pcl_gaml::CameraIntrinsics::mcmsDefault();
+  if (spec == "linemod") return pcl_gaml::CameraIntrinsics::linemod();
+  std::vector<double> v;
+  std::string item;
+  for (size_t i = 0; i <= spec.size(); ++i) {
+    if (i < spec.size() && spec[i] != ',') {
+      item += spec[i];
+      continue;
+    }
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(x)) v.clear(), i = spec.size();
+    else v.push_back(x);
+    item.clear();
+  }
+  if (v.size() != 6 || !(v[0] > 0) || !(v[1] > 0) || v[4] < 1 || v[5] < 1 || v[4] != std::floor(v[4]) ||
+      v[5] != std::floor(v[5]) || v[4] > 8192 || v[5] > 8192)
+    throw UsageError("--" + flag + " must be crop, linemod or fx,fy,cx,cy,width,height (focal lengths > 0, a size of "
+                     "1..8192 pixels), got '" + spec + "'");
+  return pcl_gaml::CameraIntrinsics::fromFocal(v[0], v[1], v[2], v[3], static_cast<int>(v[4]), static_cast<int>(v[5]));
 }
 
 int runGuarded(const std::string& program, const std::function<int()>& body) {

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "pcl_gaml/camera.h"
+
 namespace gaml_cli {
 
 constexpr int kExitOk = 0;
@@ -45,6 +47,8 @@ class Args {
   std::vector<std::string> list(const std::string& name) const;
   /// Comma-separated integers ("13,14,15"); UsageError on anything else.
   std::vector<int> integers(const std::string& name) const;
+  /// Comma-separated finite numbers ("0.1,-2"); UsageError on anything else.
+  std::vector<double> reals(const std::string& name) const;
   std::string help() const;
 
  private:
@@ -69,6 +73,11 @@ struct Command {
 /// Runs `body` and maps the project's exceptions to the exit codes above, printing the
 /// message prefixed by `program` on stderr. Used by gaml's main() and the examples.
 int runGuarded(const std::string& program, const std::function<int()>& body);
+
+/// A camera by name, for `--camera` flags: "crop" (the training crops: 240x240, fx = fy = 375,
+/// centred), "linemod" (LineMOD's Kinect: 640x480, fx 572.41, fy 573.57, cx 325.26, cy 242.05)
+/// or "fx,fy,cx,cy,width,height". UsageError naming `flag` otherwise.
+pcl_gaml::CameraIntrinsics cameraFromSpec(const std::string& spec, const std::string& flag);
 
 /// Every subcommand, in the order `gaml --help` lists them.
 const std::vector<Command>& commands();

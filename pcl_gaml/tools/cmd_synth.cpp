@@ -53,6 +53,14 @@ int runSynth(const std::vector<std::string>& argv) {
       .option("mesh-unit", "m", "unit of the --mesh-dir meshes: m | mm")
       .option("near-distractors", "0", "pbr/occlusion: distractors (of 4) standing right beside the object, "
                                        "scaled to its size (training data for segmentation among look-alikes)")
+      .option("camera", "crop", "crop (240x240, fx = fy = 375: the training crops) | linemod (640x480, LineMOD's "
+                                "Kinect) | fx,fy,cx,cy,width,height")
+      .option("object-size", "", "MIN,MAX: the object's diameter in the image, pixels (f x diameter / z); the "
+                                 "object lands anywhere in the frame (default: 60,200 for a camera other than "
+                                 "crop; none for crop: 1.5-2.8 diameters away, centred)")
+      .option("distractors", "4", "pbr/occlusion: other objects in the room")
+      .option("depth-model", "auto", "simple (noise ~ z^2, edge holes) | sensor (also holes on dark and shiny "
+                                     "parts, disparity quantisation) | auto (simple for crop, sensor otherwise)")
       .flag("no-noise", "disable the depth sensor noise")
       .flag("preview", "also write a contact sheet (one image per category) to OUT/preview.png; "
                        "with an --out ending in .png write only that sheet")
@@ -65,6 +73,25 @@ int runSynth(const std::vector<std::string>& argv) {
     throw UsageError("gaml synth: --preset must be toy, pbr or occlusion, got '" + preset + "'");
   config.scene.preset = parsePreset(preset);
   config.scene.noise.enabled = !args.on("no-noise");
+  config.scene.camera = cameraFromSpec(args.str("camera"), "camera");
+  const bool crop = args.str("camera") == "crop";
+  std::vector<double> size = args.reals("object-size");
+  if (size.empty() && !crop) size = {60, 200};
+  if (!size.empty()) {
+    if (size.size() != 2) throw UsageError("gaml synth: --object-size must be MIN,MAX pixels");
+    config.scene.min_object_pixels = static_cast<float>(size[0]);
+    config.scene.max_object_pixels = static_cast<float>(size[1]);
+    if (!(config.scene.min_object_pixels >= 8 && config.scene.min_object_pixels <= config.scene.max_object_pixels))
+      throw UsageError("gaml synth: --object-size must be MIN,MAX pixels with 8 <= MIN <= MAX");
+  }
+  const std::string depth_model = args.str("depth-model");
+  if (depth_model != "auto" && depth_model != "simple" && depth_model != "sensor")
+    throw UsageError("gaml synth: --depth-model must be simple, sensor or auto, got '" + depth_model + "'");
+  config.scene.noise.sensor = depth_model == "sensor" || (depth_model == "auto" && !crop);
+  // Camera frames reach farther than crops: depth in mm, as LineMOD's (crops keep 0.1 mm).
+  if (!crop) config.depth_scale_mm = 1.0;
+  config.scene.distractors = args.integer("distractors");
+  if (config.scene.distractors < 0) throw UsageError("gaml synth: --distractors must be >= 0");
   config.scene.near_distractors = args.integer("near-distractors");
   if (config.scene.near_distractors < 0 || config.scene.near_distractors > config.scene.distractors)
     throw UsageError("gaml synth: --near-distractors must be in [0, " + std::to_string(config.scene.distractors) + "]");

@@ -3,6 +3,10 @@
 
 #include <algorithm>
 
+#include <opencv2/imgproc.hpp>
+
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/synth/depth_noise.h"
 #include "pcl_gaml/synth/renderer.h"
 #include "pcl_gaml/synth/scene.h"
 
@@ -110,6 +114,78 @@ TEST(Scene, SameSeedSameBytes) {
   EXPECT_EQ(cv::norm(a.frame.depth, b.frame.depth, cv::NORM_INF), 0.0);
   EXPECT_EQ(cv::norm(a.visible_mask, b.visible_mask, cv::NORM_INF), 0.0);
   EXPECT_GT(cv::norm(a.frame.rgb, c.frame.rgb, cv::NORM_L1), 0.0);
+}
+
+// A real camera's frame: the object's diameter projects to the asked size, it lies wholly in
+// the frame, and not always in its middle; sensor depth is quantised and has holes.
+TEST(Scene, CameraFramesPutTheObjectAtTheAskedSizeAnywhere) {
+  const SynthObject obj = generateObject("mug", 4, 1, false);
+  SceneConfig config;
+  config.camera = CameraIntrinsics::linemod();
+  config.min_object_pixels = 60;
+  config.max_object_pixels = 120;
+  config.noise.sensor = true;
+  const SceneGenerator gen(config);
+  const double f = 0.5 * (config.camera.fx() + config.camera.fy());
+  double farthest_from_middle = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const SynthView v = gen.render(obj, pool(), seed);
+    ASSERT_EQ(v.frame.rgb.cols, 640);
+    ASSERT_EQ(v.frame.depth.rows, 480);
+    const Eigen::Vector3d centre = v.object_to_camera * obj.model.bbox.center().cast<double>();
+    const double projected = f * obj.model.diameter / centre.z();
+    // The camera distance is drawn to the box centre's neighbourhood (it looks at the centre
+    // of the resting object, ~8% of a diameter off): within a few percent of the range.
+    EXPECT_GT(projected, 0.9 * config.min_object_pixels) << seed;
+    EXPECT_LT(projected, 1.1 * config.max_object_pixels) << seed;
+    EXPECT_EQ(v.visible_pixels, v.full_pixels);  // pbr: unoccluded, not truncated
+    const cv::Rect box = cv::boundingRect(v.full_mask);
+    EXPECT_GT(box.x, 0);
+    EXPECT_LT(box.x + box.width, 640);
+    const Eigen::Vector2d uv = config.camera.project(centre);
+    farthest_from_middle = std::max(farthest_from_middle, (uv - Eigen::Vector2d(320, 240)).norm());
+    EXPECT_GT(cv::countNonZero(v.frame.depth), 640 * 480 / 2);
+  }
+  EXPECT_GT(farthest_from_middle, 80.0);
+}
+
+TEST(DepthNoise, SensorHolesOnDarkAndShinyPartsOnly) {
+  cv::Mat depth(64, 64, CV_32FC1, cv::Scalar(1.0f));
+  cv::Mat bgr(64, 64, CV_8UC3, cv::Scalar(128, 128, 128));
+  bgr(cv::Rect(0, 0, 16, 64)).setTo(cv::Scalar(0, 0, 0));        // black
+  bgr(cv::Rect(48, 0, 16, 64)).setTo(cv::Scalar(255, 255, 255)); // a highlight
+  DepthNoiseConfig simple;
+  cv::Mat a = depth.clone();
+  Rng r1(3);
+  applyDepthNoise(a, simple, r1);
+  EXPECT_EQ(cv::countNonZero(a == 0.f), 0);  // the simple model ignores colour
+  DepthNoiseConfig sensor;
+  sensor.sensor = true;
+  cv::Mat b = depth.clone();
+  Rng r2(3);
+  applyDepthNoise(b, sensor, r2, bgr);
+  const int dark = cv::countNonZero(b(cv::Rect(0, 0, 16, 64)) == 0.f);
+  const int grey = cv::countNonZero(b(cv::Rect(16, 0, 32, 64)) == 0.f);
+  const int shiny = cv::countNonZero(b(cv::Rect(48, 0, 16, 64)) == 0.f);
+  EXPECT_NEAR(dark, 0.8 * 16 * 64, 0.1 * 16 * 64);
+  EXPECT_NEAR(shiny, 0.7 * 16 * 64, 0.1 * 16 * 64);
+  EXPECT_LT(grey, 32 * 64 / 50);  // only along the stripes' (colour, not depth) borders: none
+  EXPECT_THROW(applyDepthNoise(b, sensor, r2), InvalidInput);  // the sensor model needs colour
+  // Quantised in disparity: a flat wall at 1 m reads a few levels ~2.9 mm apart, and one at
+  // 2 m levels four times farther apart.
+  for (const float wall : {1.0f, 2.0f}) {
+    cv::Mat q(64, 64, CV_32FC1, cv::Scalar(wall));
+    Rng r3(5);
+    applyDepthNoise(q, sensor, r3, cv::Mat(64, 64, CV_8UC3, cv::Scalar(128, 128, 128)));
+    std::vector<float> levels(q.begin<float>(), q.end<float>());
+    levels.erase(std::remove(levels.begin(), levels.end(), 0.f), levels.end());
+    std::sort(levels.begin(), levels.end());
+    levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+    ASSERT_GE(levels.size(), 2u);
+    EXPECT_LT(levels.size(), 12u);
+    for (size_t i = 1; i < levels.size(); ++i)
+      EXPECT_NEAR(levels[i] - levels[i - 1], sensor.quantisation_at_1m * wall * wall, 0.15 * sensor.quantisation_at_1m * wall * wall);
+  }
 }
 
 }  // namespace

@@ -123,7 +123,7 @@ DatasetReport DatasetGenerator::run() {
         rec.full_masks.push_back(view.full_mask);
         records.push_back(std::move(rec));
       }
-      writer.writeScene(c.split, scene_id, records);
+      writer.writeScene(c.split, scene_id, records, c.depth_scale_mm);
     }
     std::lock_guard<std::mutex> lock(report_mutex);
     (skipped ? report.scenes_skipped : report.scenes_written)++;

@@ -40,6 +40,20 @@ TexturedMesh::ConstPtr scaledCopy(const TexturedMesh& mesh, float s) {
   return copy;
 }
 
+/// Turns the camera (about its centre, by the smallest rotation) so that `centre` (world)
+/// projects to a random pixel at least `radius_px` + 2 from every border; unchanged when the
+/// frame is too small for that.
+Pose aimedAway(const Pose& cam_from_world, const Eigen::Vector3d& centre, double radius_px, const CameraIntrinsics& cam,
+               Rng& rng) {
+  const double margin = radius_px + 2.0;
+  if (2 * margin >= cam.width || 2 * margin >= cam.height) return cam_from_world;
+  const double u = rng.uniform(margin, cam.width - margin), v = rng.uniform(margin, cam.height - margin);
+  const Eigen::Vector3d now = (cam_from_world * centre).normalized();
+  const Eigen::Vector3d wanted = cam.backproject(u, v, 1.0).normalized();
+  const Eigen::Matrix3d turn = Eigen::Quaterniond::FromTwoVectors(now, wanted).toRotationMatrix();
+  return Pose(turn, Eigen::Vector3d::Zero()) * cam_from_world;
+}
+
 std::vector<RenderItem> toCamera(const std::vector<Placed>& placed, const Pose& cam_from_world) {
   std::vector<RenderItem> items;
   for (const auto& p : placed) items.push_back({p.mesh, cam_from_world * p.world});
@@ -68,8 +82,15 @@ SynthView SceneGenerator::render(const SynthObject& query, const std::vector<Tex
   const double qd = query.model.diameter;
   const bool room = config_.preset != Preset::Toy;
   std::vector<Placed> scene;  // room slabs first, then the query, then distractors
+  const bool sized = config_.max_object_pixels > 0;
+  const double focal = 0.5 * (cam.fx() + cam.fy());
+  if (sized && !(config_.min_object_pixels > 0 && config_.min_object_pixels <= config_.max_object_pixels))
+    throw InvalidInput("SceneGenerator: the object size range must be 0 < min <= max pixels");
   if (room) {
-    const float half = 2.2f, h = 1.6f;
+    // Sized scenes put the camera up to f * diameter / min_pixels away: the room must hold it.
+    const double farthest = sized ? focal * qd / config_.min_object_pixels : 0.0;
+    const float half = std::max(2.2f, static_cast<float>(farthest + 0.6));
+    const float h = std::max(1.6f, static_cast<float>(farthest + 0.4));
     scene.push_back({detail::makeSlab({2 * half, 2 * half, 0.02f}, detail::randomSurface(rng)), Pose(Eigen::Matrix3d::Identity(), {0, 0, -0.01})});
     for (int k = 0; k < 4; ++k) {
       const Eigen::Matrix3d R = Eigen::AngleAxisd(k * M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -112,9 +133,12 @@ SynthView SceneGenerator::render(const SynthObject& query, const std::vector<Tex
         if (free) { scene.push_back(p); ++k; }
       }
       const double el = rng.uniform(config_.min_elevation_deg, config_.max_elevation_deg) * M_PI / 180.0;
-      const double az = rng.uniform(0.0, 2 * M_PI), d = std::max(0.25, qd * rng.uniform(config_.min_distance, config_.max_distance));
+      const double az = rng.uniform(0.0, 2 * M_PI);
+      const double d = sized ? focal * qd / rng.uniform(config_.min_object_pixels, config_.max_object_pixels)
+                             : std::max(0.25, qd * rng.uniform(config_.min_distance, config_.max_distance));
       const Eigen::Vector3d target = centre + 0.08 * qd * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
       cam_from_world = lookAt(centre + d * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)), target);
+      if (sized) cam_from_world = aimedAway(cam_from_world, centre, 0.5 * focal * qd / d, cam, rng);
     }
     const Pose query_pose = cam_from_world * scene[qi].world;
     const RenderOutput alone = renderer.render({{query.render_mesh, query_pose}}, false);
@@ -165,7 +189,7 @@ SynthView SceneGenerator::render(const SynthObject& query, const std::vector<Tex
     view.frame.rgb = out.rgb;
     view.frame.depth = out.depth;
     view.frame.camera = cam;
-    applyDepthNoise(view.frame.depth, config_.noise, rng);
+    applyDepthNoise(view.frame.depth, config_.noise, rng, view.frame.rgb);
     return view;
   }
   throw NotFound("SceneGenerator: no valid " + presetName(config_.preset) + " view of '" + query.model.name +

@@ -26,6 +26,8 @@ struct DatasetConfig {
   std::string split = "train";          ///< BOP split folder; also part of the object seeds
   std::uint64_t seed = 0;
   int threads = 0;                      ///< 0 = all cores
+  /// Unit of the 16-bit depth PNGs, mm (0.1: up to 6.55 m; 1: up to 65 m, as LineMOD's).
+  double depth_scale_mm = 0.1;
 };
 
 struct DatasetReport {

@@ -36,6 +36,15 @@ struct SceneConfig {
   int near_distractors = 0;
   float min_distance = 1.5f;    ///< camera distance range, in object diameters
   float max_distance = 2.8f;
+  /// pbr/occlusion: the object's size in the image instead of its distance. When
+  /// max_object_pixels > 0 the camera distance is drawn so that the object's diameter
+  /// projects to [min_object_pixels, max_object_pixels] pixels (f * diameter / z, f the mean
+  /// focal length), and the camera is turned so that the object's centre lands on a random
+  /// pixel at least half its projection from every border: a real camera that is not aimed
+  /// at the object (LineMOD: 640x480, objects of 60-200 px among clutter). The room grows
+  /// with the distance. 0: the distance range above and the object near the image centre.
+  float min_object_pixels = 0.f;
+  float max_object_pixels = 0.f;
   float min_elevation_deg = 15.f;
   float max_elevation_deg = 70.f;
   float min_visib = 0.80f;      ///< occlusion preset's visib_fract range
