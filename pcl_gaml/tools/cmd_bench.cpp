@@ -1,6 +1,8 @@
 // gaml bench: end-to-end speed per target frame by stage, and registration from 8 views, on
 // a generated set; with the RGB-D -> cloud conversion of the same frames as the baseline
 // measured in the same run (the machine is noisy; ratios travel better than milliseconds).
+// With --camera, the same is measured on frames of that camera too, in the same run, and
+// their end-to-end time is reported against the crops'.
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -13,20 +15,24 @@
 
 namespace gaml_cli {
 
-int runBench(const std::vector<std::string>& argv) {
-  Args args("bench", "Prints the speed of the pipeline by stage at the default settings.");
-  args.option("out", "out/bench", "scratch folder for the generated frames")
-      .option("frames", "20", "target frames to time")
-      .option("views", "8", "context views for the registration timing");
-  declarePipelineArgs(args);
-  if (!args.parse(argv)) return kExitOk;
-  using Clock = std::chrono::steady_clock;
-  auto ms = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
+namespace {
+using Clock = std::chrono::steady_clock;
+double ms(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
-  auto est = makeEstimator(args);
-  const int views = args.integer("views"), frames = args.integer("frames");
+struct BenchSet {
+  std::string name;
+  int width = 0, height = 0;
+  double register_ms = 0, baseline_ms = 0;
+  pcl_gaml::StageTimes sum;
+  int timed = 0, found = 0, registrations = 0, zoomed = 0;
+};
+
+/// Generates a small set (a mug and a laptop) with `scene`'s camera and times it.
+BenchSet timeSet(pcl_gaml::GamlPoseEstimation& est, const std::string& out, const pcl_gaml::synth::SceneConfig& scene,
+                 int views, int frames) {
   pcl_gaml::synth::DatasetConfig dc;
-  dc.out = args.str("out");
+  dc.out = out;
+  dc.scene = scene;
   dc.categories = {"mug", "laptop"};
   dc.objects_per_category = 1;
   dc.images_per_object = views + (frames + 1) / 2;
@@ -34,51 +40,89 @@ int runBench(const std::vector<std::string>& argv) {
   dc.seed = 7;
   pcl_gaml::synth::DatasetGenerator(dc).run();
   const auto data = pcl_gaml::io::openDataset(dc.out, dc.split);
-
-  double register_ms = 0, baseline_ms = 0;
-  pcl_gaml::StageTimes sum;
-  int timed = 0, found = 0, registrations = 0;
+  BenchSet b;
+  b.width = scene.camera.width;
+  b.height = scene.camera.height;
   for (int obj : data->objectIds()) {
     const auto keys = data->imagesOf(obj);
     const auto model = data->loadModel(obj);
     std::vector<pcl_gaml::AnnotatedView> context;
     for (int i = 0; i < views; ++i) context.push_back(data->loadView(keys[i], obj));
     const auto t0 = Clock::now();
-    est->setContext(context, model);
-    register_ms += ms(t0);
-    ++registrations;
-    for (size_t i = views; i < keys.size() && timed < frames; ++i, ++timed) {
+    est.setContext(context, model);
+    b.register_ms += ms(t0);
+    ++b.registrations;
+    for (size_t i = views; i < keys.size() && b.timed < frames; ++i, ++b.timed) {
       const pcl_gaml::RgbdFrame frame = data->loadFrame(keys[i]);
       const auto t1 = Clock::now();
       pcl_gaml::filters::SeedCloud cloud;
       pcl_gaml::filters::RgbdToCloud to_cloud;
       to_cloud.setInputFrame(frame);
       to_cloud.compute(cloud);
-      baseline_ms += ms(t1);
+      b.baseline_ms += ms(t1);
       const auto t2 = Clock::now();
-      est->setInputFrame(frame);
+      est.setInputFrame(frame);
       const double convert = ms(t2);
-      pcl_gaml::GamlPoseResult r = est->estimate();
+      pcl_gaml::GamlPoseResult r = est.estimate();
       r.times.cloud_and_seeds += convert;
       r.times.total += convert;
-      found += r.found;
-      sum.cloud_and_seeds += r.times.cloud_and_seeds;
-      sum.network += r.times.network;
-      sum.voting_and_pose += r.times.voting_and_pose;
-      sum.total += r.times.total;
+      b.found += r.found;
+      b.zoomed += r.zoomed;
+      b.sum.cloud_and_seeds += r.times.cloud_and_seeds;
+      b.sum.network += r.times.network;
+      b.sum.voting_and_pose += r.times.voting_and_pose;
+      b.sum.total += r.times.total;
     }
   }
-  const double n = std::max(1, timed), base = baseline_ms / n;
-  std::printf("gaml bench: %d target frames (240x240, %d seeds), %d found; %d threads\n", timed,
-              args.integer("seeds"), found, args.integer("threads"));
+  return b;
+}
+
+void print(const BenchSet& b, int seeds) {
+  const double n = std::max(1, b.timed), base = b.baseline_ms / n;
+  std::printf("%s: %d target frames (%dx%d, %d seeds), %d found, %d zoomed to the training scale\n", b.name.c_str(),
+              b.timed, b.width, b.height, seeds, b.found, b.zoomed);
   std::printf("%-34s %10s %10s\n", "stage", "ms/frame", "x baseline");
   auto row = [&](const char* name, double v) { std::printf("%-34s %10.1f %10.1f\n", name, v, v / base); };
   row("baseline: RGB-D -> cloud + normals", base);
-  row("cloud + normals + seeds + kNN", sum.cloud_and_seeds / n);
-  row("network (backbone + seg + decoder)", sum.network / n);
-  row("voting + SVD + Ceres + search", sum.voting_and_pose / n);
-  row("end to end", sum.total / n);
-  std::printf("%-34s %10.1f ms per object (%d views)\n", "registration", register_ms / std::max(1, registrations), views);
+  row("cloud + normals + seeds + kNN", b.sum.cloud_and_seeds / n);
+  row("network (backbone + seg + decoder)", b.sum.network / n);
+  row("voting + SVD + Ceres + search", b.sum.voting_and_pose / n);
+  row("end to end", b.sum.total / n);
+}
+}  // namespace
+
+int runBench(const std::vector<std::string>& argv) {
+  Args args("bench", "Prints the speed of the pipeline by stage at the default settings.");
+  args.option("out", "out/bench", "scratch folder for the generated frames")
+      .option("frames", "20", "target frames to time")
+      .option("views", "8", "context views for the registration timing")
+      .option("camera", "crop", "also time frames of this camera (linemod | fx,fy,cx,cy,width,height; objects of "
+                                "60-200 px anywhere in the frame) against the crops, in the same run");
+  declarePipelineArgs(args);
+  if (!args.parse(argv)) return kExitOk;
+  auto est = makeEstimator(args);
+  const int views = args.integer("views"), frames = args.integer("frames"), seeds = args.integer("seeds");
+
+  std::printf("gaml bench: %d threads\n", args.integer("threads"));
+  BenchSet crop = timeSet(*est, args.str("out"), {}, views, frames);
+  crop.name = "crops";
+  print(crop, seeds);
+  std::printf("%-34s %10.1f ms per object (%d views)\n", "registration", crop.register_ms / std::max(1, crop.registrations),
+              views);
+  if (args.str("camera") == "crop") return kExitOk;
+  pcl_gaml::synth::SceneConfig scene;
+  scene.camera = cameraFromSpec(args.str("camera"), "camera");
+  scene.min_object_pixels = 60;
+  scene.max_object_pixels = 200;
+  scene.noise.sensor = true;
+  BenchSet cam = timeSet(*est, args.str("out") + "_" + std::to_string(scene.camera.width) + "x" +
+                                   std::to_string(scene.camera.height), scene, views, frames);
+  cam.name = "camera " + args.str("camera");
+  print(cam, seeds);
+  std::printf("%-34s %10.1f ms per object (%d views)\n", "registration", cam.register_ms / std::max(1, cam.registrations),
+              views);
+  const double crop_ms = crop.sum.total / std::max(1, crop.timed), cam_ms = cam.sum.total / std::max(1, cam.timed);
+  std::printf("end to end, camera frames over crops: %.2f (%.1f ms against %.1f)\n", cam_ms / crop_ms, cam_ms, crop_ms);
   return kExitOk;
 }
 

@@ -43,6 +43,8 @@ int runEstimate(const std::vector<std::string>& argv) {
       .option("depth", "", "single frame: 16-bit depth PNG")
       .option("K", "", "single frame: fx,fy,cx,cy")
       .option("depth-scale", "1", "single frame: depth unit in mm")
+      .option("roi", "", "single frame: x,y,w,h, the region (pixels) that holds the object, e.g. a detector's box")
+      .option("mask", "", "single frame: PNG, non-zero on the object (a given segmentation, e.g. an instance mask)")
       .option("data", "", "batch: BOP dataset root")
       .option("split", "test", "batch: split folder")
       .option("out", "results_bop.csv", "batch: BOP results CSV")
@@ -63,7 +65,25 @@ int runEstimate(const std::vector<std::string>& argv) {
     frame.camera = parseCamera(args, frame.rgb);
     frame.depth = pcl_gaml::io::readDepth(args.str("depth"), frame.camera.depth_scale);
     frame.source = args.str("depth");
+    if (frame.depth.size() != frame.rgb.size())
+      throw pcl_gaml::InvalidInput(args.str("depth") + ": depth is " + std::to_string(frame.depth.cols) + "x" +
+                                   std::to_string(frame.depth.rows) + " but " + args.str("rgb") + " is " +
+                                   std::to_string(frame.rgb.cols) + "x" + std::to_string(frame.rgb.rows));
     est->setInputFrame(frame);
+    if (!args.str("roi").empty()) {
+      const std::vector<int> roi = args.integers("roi");
+      if (roi.size() != 4 || roi[2] <= 0 || roi[3] <= 0)
+        throw UsageError("gaml estimate: --roi must be x,y,w,h with w and h > 0");
+      est->setRegionOfInterest(cv::Rect(roi[0], roi[1], roi[2], roi[3]));
+    }
+    if (!args.str("mask").empty()) {
+      const cv::Mat mask = pcl_gaml::io::readMask(args.str("mask"));
+      if (mask.size() != frame.rgb.size())
+        throw pcl_gaml::InvalidInput(args.str("mask") + ": the mask is " + std::to_string(mask.cols) + "x" +
+                                     std::to_string(mask.rows) + " but the frame is " + std::to_string(frame.rgb.cols) +
+                                     "x" + std::to_string(frame.rgb.rows));
+      est->setSegmentationMask(mask);
+    }
     const pcl_gaml::GamlPoseResult r = est->estimate();
     if (!r.found) throw pcl_gaml::NotFound("object " + std::to_string(obj) + " in " + args.str("rgb") + ": " + r.reason);
     printPose(r);

@@ -26,6 +26,7 @@ int runEval(const std::vector<std::string>& argv) {
       .option("novel-categories", "", "categories unseen in training (default: the pbr novel split)")
       .option("overlays", "1", "overlay PNGs per object")
       .flag("gt-seg", "use the ground-truth mask as segmentation (LineMOD protocol)")
+      .flag("gt-roi", "give the estimator the ground-truth mask's bounding box as its region (a perfect detector)")
       .flag("score-truth", "also score the ground-truth pose on each segmentation (frames.csv gt_* columns)");
   declarePipelineArgs(args);
   if (!args.parse(argv)) return kExitOk;
@@ -34,6 +35,7 @@ int runEval(const std::vector<std::string>& argv) {
   req.config.context_views = args.integer("context-views");
   req.config.max_targets_per_object = args.integer("max-targets");
   req.config.gt_segmentation = args.on("gt-seg");
+  req.config.gt_region = args.on("gt-roi");
   req.config.seed = static_cast<unsigned>(args.integer("seed"));
   req.config.overlays_per_object = args.integer("overlays");
   req.config.score_ground_truth = args.on("score-truth");

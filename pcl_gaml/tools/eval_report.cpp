@@ -32,6 +32,11 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
                 "Segmentation against the visible mask: precision %.1f %%, recall %.1f %% (seeds, mean per frame).\n",
                 100.0 * e.mean_segmentation_precision, 100.0 * e.mean_segmentation_recall);
   md << timing;
+  std::snprintf(timing, sizeof(timing),
+                "Located (found, centre within one diameter of the truth): %d of %d targets; %d estimated in a frame "
+                "zoomed to the training scale.\n",
+                e.located_targets, e.targets, e.zoomed_targets);
+  md << timing;
   if (req.config.score_ground_truth) {
     const pcl_gaml::FailureAnalysis f = pcl_gaml::analyseFailures(e.frames);
     std::snprintf(timing, sizeof(timing),

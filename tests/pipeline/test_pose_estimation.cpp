@@ -5,6 +5,8 @@
 
 #include <filesystem>
 
+#include <opencv2/imgproc.hpp>
+
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/io/bop.h"
 #include "pcl_gaml/learn/learned_feature.h"
@@ -384,4 +386,74 @@ TEST_F(PoseEstimation, ScorePoseExplainsAResultAgainstTheTruth) {
   no_model.setObjectEmbedding(est_->objectEmbedding());  // no ObjectModel: no dense stage
   no_model.setInputFrame(target.frame);
   EXPECT_THROW(no_model.scorePose(r, target.object_to_camera), InvalidInput);
+}
+
+// A VGA camera frame: the context views and the target are zoomed to the training scale,
+// and what comes back is in the input's pixels. With a given mask the region is the mask's:
+// every segmented seed is a pixel of it. With a region of interest, every segmented seed is
+// inside it. Bad regions and masks are refused.
+TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
+  synth::SceneConfig sc;
+  sc.camera = CameraIntrinsics::linemod();
+  sc.min_object_pixels = 70;
+  sc.max_object_pixels = 110;
+  const synth::SceneGenerator gen(sc);
+  const synth::SynthObject mug = synth::generateObject("mug", 11, 1);
+  std::vector<AnnotatedView> views;
+  for (int i = 0; i < 4; ++i) {
+    synth::SynthView v = gen.render(mug, {}, 100 + i);
+    AnnotatedView a;
+    a.frame = v.frame;
+    a.frame.source = "vga " + std::to_string(i);
+    a.object_to_camera = v.object_to_camera;
+    a.visible_mask = v.visible_mask;
+    views.push_back(a);
+  }
+  est_->setContext({views[0], views[1], views[2]}, mug.model);
+  const AnnotatedView& target = views[3];
+  est_->setInputFrame(target.frame);
+  est_->setSegmentationMask(target.visible_mask);
+  const GamlPoseResult r = est_->estimate();
+  EXPECT_TRUE(r.zoomed);
+  EXPECT_EQ(r.regions_tried, 1);
+  // The object's ~90 px diameter is shown at 0.76 x 240 = 182 px.
+  const double projected = 0.5 * (sc.camera.fx() + sc.camera.fy()) * mug.model.diameter /
+                           (target.object_to_camera * mug.model.keypoints[kCenterKeypoint].cast<double>()).z();
+  EXPECT_NEAR(r.zoom, 0.76 * 240 / projected, 0.25 * r.zoom);
+  ASSERT_GE(r.object_indices.size(), 20u) << r.reason;
+  for (auto i : r.object_indices) ASSERT_NE(target.visible_mask.at<uchar>(i / 640, i % 640), 0) << i;
+  const cv::Rect box = cv::boundingRect(target.visible_mask);
+  EXPECT_TRUE((r.window & cv::Rect2d(box)).area() > 0.99 * box.area());
+
+  // A region of interest: segmented seeds only inside it.
+  est_->setSegmentationMask(cv::Mat());
+  GamlPoseEstimationConfig c = est_->config();
+  c.predict.object_threshold = -1.f;  // the untrained network: every seed is "object"
+  c.colour_gate_tolerance = 0.0;
+  est_->setConfig(c);
+  est_->setContext({views[0], views[1], views[2]}, mug.model);
+  const cv::Rect roi(box.x + box.width / 4, box.y, box.width / 2, box.height);
+  est_->setRegionOfInterest(roi);
+  const GamlPoseResult in_roi = est_->estimate();
+  EXPECT_TRUE(in_roi.zoomed);
+  ASSERT_FALSE(in_roi.object_indices.empty());
+  for (auto i : in_roi.object_indices) ASSERT_TRUE(roi.contains(cv::Point(i % 640, i / 640))) << i;
+  // Without one, the coarse pass finds candidate regions over the whole frame.
+  est_->setRegionOfInterest(cv::Rect());
+  const GamlPoseResult coarse = est_->estimate();
+  EXPECT_GE(coarse.regions_found, 1);
+  EXPECT_GE(coarse.regions_tried, 1);
+
+  est_->setRegionOfInterest(cv::Rect(600, 400, 100, 100));  // beyond the frame
+  EXPECT_THROW(est_->estimate(), InvalidInput);
+  est_->setRegionOfInterest(cv::Rect(10, 10, -5, 10));
+  EXPECT_THROW(est_->estimate(), InvalidInput);
+  est_->setRegionOfInterest(cv::Rect());
+  est_->setSegmentationMask(cv::Mat(240, 240, CV_8UC1, cv::Scalar(255)));  // the wrong size
+  try {
+    est_->estimate();
+    FAIL() << "a mask of the wrong size was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("640x480"), std::string::npos) << e.what();
+  }
 }

@@ -6,6 +6,8 @@
 #include <random>
 #include <sstream>
 
+#include <opencv2/imgproc.hpp>
+
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/eval/metrics.h"
 #include "pcl_gaml/io/atomic_file.h"
@@ -53,7 +55,7 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
   csv << "scene_id,im_id,obj_id,found,add_d,adds_d,t_err_d,seg_precision,seg_recall,search_starts,search_chosen,"
          "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,see_through_ratio,"
          "keypoint_error,ms,gt_score,gt_inlier_ratio,gt_violation_ratio,gt_colour_mismatch_ratio,gt_see_through_ratio,"
-         "gt_keypoint_error,gt_icp_add_d\n";
+         "gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried\n";
   for (const FrameRecord& f : frames) {
     char row[512];
     std::snprintf(row, sizeof(row), "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f",
@@ -67,10 +69,12 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
       std::snprintf(row, sizeof(row), ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", f.ground_truth_search.score, g.inlier_ratio,
                     g.violation_ratio, g.colour_mismatch_ratio, g.see_through_ratio, g.keypoint_error,
                     f.ground_truth_icp_add);
-      csv << row << '\n';
+      csv << row;
     } else {
-      csv << ",,,,,,,\n";
+      csv << ",,,,,,,";
     }
+    std::snprintf(row, sizeof(row), ",%d,%.3f,%d,%d\n", f.zoomed ? 1 : 0, f.zoom, f.regions_found, f.regions_tried);
+    csv << row;
   }
   io::writeFileAtomically(path, csv.str());
 }
@@ -141,6 +145,7 @@ DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstima
       const AnnotatedView target = dataset.loadView(keys[i], id);
       estimator.setInputFrame(target.frame);
       estimator.setSegmentationMask(config.gt_segmentation ? target.visible_mask : cv::Mat());
+      estimator.setRegionOfInterest(config.gt_region ? cv::boundingRect(target.visible_mask) : cv::Rect());
       const GamlPoseResult r = estimator.estimate();
       accumulate(sum, r.times);
       double precision = 0, recall = 0;
@@ -160,6 +165,12 @@ DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstima
         rec.adds = scored.adds / model.diameter;
         rec.translation_error = (r.pose.t - target.object_to_camera.t).norm() / model.diameter;
       }
+      rec.zoomed = r.zoomed;
+      rec.zoom = r.zoom;
+      rec.regions_found = r.regions_found;
+      rec.regions_tried = r.regions_tried;
+      out.zoomed_targets += r.zoomed;
+      out.located_targets += r.found && rec.translation_error < 1.0;
       rec.segmentation_precision = precision;
       rec.segmentation_recall = recall;
       rec.search = r.details.search;

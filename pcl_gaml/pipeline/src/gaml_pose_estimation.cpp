@@ -1,8 +1,11 @@
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+
+#include <opencv2/imgproc.hpp>
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/keypoints.h"
@@ -67,11 +70,15 @@ void GamlPoseEstimation::setContext(const std::vector<AnnotatedView>& views, con
   if (!(object.diameter > 0)) throw InvalidInput("setContext: object " + std::to_string(object.id) + " has no diameter");
   const learn::FrameSeeds seeder(config_.seeds);
   std::vector<learn::LabeledFrame> context;
+  std::vector<AnnotatedView> scaled;
   for (size_t i = 0; i < views.size(); ++i) {
     const std::string which = "setContext: view " + std::to_string(i) + " (" + views[i].frame.source + ")";
     if (views[i].visible_mask.empty() || cv::countNonZero(views[i].visible_mask) == 0)
       throw InvalidInput(which + " has an empty visible mask");
-    learn::LabeledFrame f = seeder.computeLabeled(views[i], object.keypoints, config_.seed + static_cast<unsigned>(i));
+    if (views[i].visible_mask.type() != CV_8UC1 || views[i].visible_mask.size() != views[i].frame.depth.size())
+      throw InvalidInput(which + ": the visible mask is not a CV_8UC1 image of the frame's size");
+    scaled.push_back(contextViewAtScale(views[i], object));
+    learn::LabeledFrame f = seeder.computeLabeled(scaled.back(), object.keypoints, config_.seed + static_cast<unsigned>(i));
     int on = 0, far = 0;
     for (int j = 0; j < f.input.size(); ++j) {
       if (!f.targets.is_object[j]) continue;
@@ -91,7 +98,7 @@ void GamlPoseEstimation::setContext(const std::vector<AnnotatedView>& views, con
   if (model_points_.empty()) return;
   // The appearance goes into the embedding too, so a saved one checks colours as well.
   const std::vector<Eigen::Vector3f> chroma =
-      modelChromaticity(model_points_, views, config_.relative_colour_distance * object.diameter);
+      modelChromaticity(model_points_, scaled, config_.relative_colour_distance * object.diameter);
   for (size_t i = 0; i < chroma.size(); ++i) {
     if (!chroma[i].allFinite()) continue;
     embedding_.appearance_points.push_back(model_points_[i]);
@@ -120,25 +127,77 @@ void GamlPoseEstimation::setObjectEmbedding(const std::string& path, const Objec
   setObjectEmbedding(learn::ObjectEmbedding::load(path), object);
 }
 
+AnnotatedView GamlPoseEstimation::contextViewAtScale(const AnnotatedView& view, const ObjectModel& object) const {
+  view.frame.validate();
+  const Eigen::Vector3d centre = view.object_to_camera * object.keypoints[kCenterKeypoint].cast<double>();
+  if (atTrainingScale(view.frame.rgb.cols, view.frame.rgb.rows, config_.view_scale) || !(centre.z() > 0)) return view;
+  ObjectRegion region;
+  region.centre = centre;
+  const Eigen::Vector2d uv = view.frame.camera.project(centre);
+  region.u = uv.x();
+  region.v = uv.y();
+  region.projected_diameter = 0.5 * (view.frame.camera.fx() + view.frame.camera.fy()) * object.diameter / centre.z();
+  return zoomView(view, region.u, region.v, zoomWindow(region, config_.view_scale), config_.view_scale.size);
+}
+
 void GamlPoseEstimation::setInputFrame(const RgbdFrame& frame) {
   frame.validate();
-  filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
-  filters::RgbdToCloud to_cloud;
-  to_cloud.setInputFrame(frame);
-  to_cloud.compute(*cloud);
-  cloud_ = cloud;
-  image_ = frame.rgb;
-  camera_ = frame.camera;
-  depth_ = depthOf(*cloud);
+  frame_ = frame;
+  has_input_ = true;
+  input_ = Target();
+  input_.image = frame.rgb;
+  input_.camera = frame.camera;
 }
 
 void GamlPoseEstimation::setInputCloud(const filters::SeedCloud::ConstPtr& cloud) {
   if (!cloud || cloud->empty()) throw InvalidInput("setInputCloud: empty cloud");
   if (!cloud->isOrganized()) throw InvalidInput("setInputCloud: the cloud must be organized (one point per pixel)");
-  cloud_ = cloud;
-  image_ = learn::FrameSeeds::imageOf(*cloud);
-  camera_ = fitIntrinsics(*cloud);
-  depth_ = depthOf(*cloud);
+  input_ = Target();
+  input_.cloud = cloud;
+  input_.image = learn::FrameSeeds::imageOf(*cloud);
+  input_.camera = fitIntrinsics(*cloud);
+  input_.depth = depthOf(*cloud);
+  // The same input as a frame, so that it can be zoomed (when its camera could be fitted).
+  frame_ = RgbdFrame();
+  frame_.rgb = input_.image;
+  frame_.depth = cv::Mat(static_cast<int>(cloud->height), static_cast<int>(cloud->width), CV_32FC1, input_.depth.data()).clone();
+  frame_.camera = input_.camera;
+  frame_.source = "input cloud";
+  has_input_ = true;
+}
+
+const GamlPoseEstimation::Target& GamlPoseEstimation::inputTarget() const {
+  if (!input_.cloud) {
+    filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
+    filters::RgbdToCloud to_cloud;
+    to_cloud.setInputFrame(frame_);
+    to_cloud.compute(*cloud);
+    input_.cloud = cloud;
+    input_.depth = depthOf(*cloud);
+  }
+  input_.mask = gt_mask_;
+  input_.roi = roi_.empty() ? cv::Rect2d() : cv::Rect2d(roi_.x - 0.5, roi_.y - 0.5, roi_.width, roi_.height);
+  return input_;
+}
+
+GamlPoseEstimation::Target GamlPoseEstimation::zoomedTarget(const ObjectRegion& region, ZoomedFrame& zoom) const {
+  zoom = zoomFrame(frame_, region.u, region.v, zoomWindow(region, config_.view_scale), config_.view_scale.size);
+  Target t;
+  filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
+  filters::RgbdToCloud to_cloud;
+  to_cloud.setInputFrame(zoom.frame);
+  to_cloud.compute(*cloud);
+  t.cloud = cloud;
+  t.image = zoom.frame.rgb;
+  t.camera = zoom.frame.camera;
+  t.depth = depthOf(*cloud);
+  if (!gt_mask_.empty()) t.mask = zoomMask(gt_mask_, zoom);
+  if (!roi_.empty()) {
+    // The region's corners (pixel edges) in virtual pixel coordinates.
+    const double u0 = (roi_.x - 0.5 - zoom.origin_u) * zoom.scale, v0 = (roi_.y - 0.5 - zoom.origin_v) * zoom.scale;
+    t.roi = cv::Rect2d(u0, v0, roi_.width * zoom.scale, roi_.height * zoom.scale);
+  }
+  return t;
 }
 
 void GamlPoseEstimation::gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const {
@@ -173,14 +232,14 @@ registration::DensePoseSearch GamlPoseEstimation::preparedSearch(const registrat
 }
 
 registration::DensePoseSearch::Cloud::Ptr GamlPoseEstimation::setSearchEvidence(
-    const pcl::Indices& scene_indices, registration::DensePoseSearch& search) const {
+    const Target& t, const pcl::Indices& scene_indices, registration::DensePoseSearch& search) const {
   registration::DensePoseSearch::Cloud::Ptr scene(new registration::DensePoseSearch::Cloud);
-  for (int i : scene_indices) scene->push_back(pcl::PointXYZ((*cloud_)[i].x, (*cloud_)[i].y, (*cloud_)[i].z));
-  if (camera_.width > 0) search.setDepthImage(camera_, depth_);
+  for (int i : scene_indices) scene->push_back(pcl::PointXYZ((*t.cloud)[i].x, (*t.cloud)[i].y, (*t.cloud)[i].z));
+  if (t.camera.width > 0) search.setDepthImage(t.camera, t.depth);
   if (!model_chroma_.empty()) {
     std::vector<Eigen::Vector3f> scene_chroma;
     for (int i : scene_indices) {
-      const auto& q = (*cloud_)[i];
+      const auto& q = (*t.cloud)[i];
       scene_chroma.push_back(registration::DensePoseSearch::chromaticity(q.r / 255.f, q.g / 255.f, q.b / 255.f));
     }
     search.setColours(model_chroma_, std::move(scene_chroma));
@@ -188,8 +247,8 @@ registration::DensePoseSearch::Cloud::Ptr GamlPoseEstimation::setSearchEvidence(
   return scene;
 }
 
-bool GamlPoseEstimation::poseFromPrediction(const learn::SeedInput& input, const learn::Prediction& p,
-                                            GamlPoseResult& r) const {
+bool GamlPoseEstimation::poseFromPrediction(const Target& t, const learn::SeedInput& input,
+                                            const learn::Prediction& p, GamlPoseResult& r) const {
   const registration::KeypointPoseEstimatorConfig& config = config_.pose;
   registration::KeypointVotes votes;
   votes.resize(static_cast<int>(p.object_indices.size()));
@@ -205,7 +264,7 @@ bool GamlPoseEstimation::poseFromPrediction(const learn::SeedInput& input, const
   if ((config.refinement.dense || config.dense_search) && !model_points_.empty()) {
     pose.setModelPoints(model_points_);
     pose.denseSearch() = model_search_;
-    pose.setScene(setSearchEvidence(r.object_indices, pose.denseSearch()));
+    pose.setScene(setSearchEvidence(t, r.object_indices, pose.denseSearch()));
   }
   try {
     r.details = pose.estimate();
@@ -226,9 +285,9 @@ bool GamlPoseEstimation::poseFromPrediction(const learn::SeedInput& input, const
 registration::DensePoseSearchResult GamlPoseEstimation::scorePose(const GamlPoseResult& result,
                                                                    const Pose& pose) const {
   if (model_points_.empty()) throw InvalidInput("scorePose: no object model (the dense stage is off)");
-  if (!cloud_ || result.object_indices.empty()) throw InvalidInput("scorePose: no target or no segmentation");
+  if (!has_input_ || result.object_indices.empty()) throw InvalidInput("scorePose: no target or no segmentation");
   registration::DensePoseSearch search = preparedSearch(config_.pose.search, result);
-  search.setScene(setSearchEvidence(result.object_indices, search));
+  search.setScene(setSearchEvidence(inputTarget(), result.object_indices, search));
   registration::DensePoseSearchResult out;
   out.pose = search.icp(pose);
   out.terms = search.score(out.pose);
@@ -236,34 +295,50 @@ registration::DensePoseSearchResult GamlPoseEstimation::scorePose(const GamlPose
   return out;
 }
 
-GamlPoseResult GamlPoseEstimation::estimate() {
-  if (!has_embedding_) throw InvalidInput("estimate: no object (call setContext or setObjectEmbedding)");
-  if (!cloud_) throw InvalidInput("estimate: no target (call setInputFrame or setInputCloud)");
+GamlPoseResult GamlPoseEstimation::runPass(const Target& t, std::vector<ObjectRegion>* zoom_regions) const {
   const auto start = Clock::now();
   GamlPoseResult r;
 
   const learn::FrameSeeds seeder(config_.seeds);
-  const pcl::Indices seeds = seeder.sampleSeeds(cloud_, config_.seed);
+  const pcl::Indices seeds = seeder.sampleSeeds(t.cloud, config_.seed);
   r.seed_indices = seeds;
-  const learn::SeedInput input = seeder.fromCloud(*cloud_, seeds, image_);
+  const learn::SeedInput input = seeder.fromCloud(*t.cloud, seeds, t.image);
   r.times.cloud_and_seeds = msSince(start);
 
   const auto net = Clock::now();
   learn::PredictOptions opt = config_.predict;
   opt.seed = config_.seed;
-  if (!gt_mask_.empty()) {
-    if (gt_mask_.cols != static_cast<int>(cloud_->width) || gt_mask_.rows != static_cast<int>(cloud_->height))
-      throw InvalidInput("segmentation mask size differs from the target");
+  if (!t.mask.empty()) {
     for (int i = 0; i < input.size(); ++i)
-      if (gt_mask_.at<uchar>(input.pixels(i, 1), input.pixels(i, 0)) != 0) opt.given_object_indices.push_back(i);
+      if (t.mask.at<uchar>(input.pixels(i, 1), input.pixels(i, 0)) != 0) opt.given_object_indices.push_back(i);
     if (opt.given_object_indices.empty()) opt.given_object_indices.push_back(-1);  // -> "not found" below
   }
-  learn::ObjectIndicesRefiner gate;
-  if (gt_mask_.empty() && !model_chroma_.empty() && config_.colour_gate_tolerance > 0)
-    gate = [&](std::vector<int>& indices) { gateByColour(input, indices); };
+  const bool gate_colours = t.mask.empty() && !model_chroma_.empty() && config_.colour_gate_tolerance > 0;
+  const bool restrict = !t.roi.empty() && t.mask.empty();
+  // Between the segmentation and the decoder: the region of interest, the colour gate, and
+  // (with zoom_regions) whether this frame is at the training scale at all.
+  learn::ObjectIndicesRefiner refine;
+  if (gate_colours || restrict || zoom_regions != nullptr)
+    refine = [&](std::vector<int>& indices) {
+      if (restrict)
+        indices.erase(std::remove_if(indices.begin(), indices.end(),
+                                     [&](int i) { return !t.roi.contains(cv::Point2d(input.pixels(i, 0), input.pixels(i, 1))); }),
+                      indices.end());
+      if (gate_colours) gateByColour(input, indices);
+      if (zoom_regions == nullptr) return;
+      std::vector<Eigen::Vector3f> xyz;
+      for (int i : indices) xyz.push_back(input.xyz.row(i).transpose());
+      *zoom_regions = findObjectRegions(xyz, t.camera, embedding_.diameter, config_.regions);
+      indices.clear();  // no decoding here: the regions are estimated at the training scale
+    };
   learn::Prediction p;
-  if (opt.given_object_indices != std::vector<int>{-1}) p = model_->predict(input, embedding_, opt, gate);
+  if (opt.given_object_indices != std::vector<int>{-1}) p = model_->predict(input, embedding_, opt, refine);
   r.times.network = msSince(net);
+  if (zoom_regions != nullptr) {
+    r.reason = "coarse pass";  // estimate() goes on with *zoom_regions
+    r.times.total = msSince(start);
+    return r;
+  }
   for (int i : p.object_indices) r.object_indices.push_back(seeds[i]);
   if (static_cast<int>(p.object_indices.size()) < config_.min_object_points) {
     r.reason = "segmentation found " + std::to_string(p.object_indices.size()) + " object seeds (need " +
@@ -273,7 +348,7 @@ GamlPoseResult GamlPoseEstimation::estimate() {
   }
 
   const auto pose_start = Clock::now();
-  if (!poseFromPrediction(input, p, r)) {
+  if (!poseFromPrediction(t, input, p, r)) {
     r.times.total = msSince(start);
     return r;
   }
@@ -281,7 +356,7 @@ GamlPoseResult GamlPoseEstimation::estimate() {
   // (an occluder or a neighbour it took pulls the fit), so the search runs again from the
   // first pose on them. Decoding again from them and searching from those keypoints was
   // tried: slower, and no better (DESIGN.md).
-  if (r.found && gt_mask_.empty() && config_.resegment_below > 0 && r.details.search.starts > 0 &&
+  if (r.found && t.mask.empty() && config_.resegment_below > 0 && r.details.search.starts > 0 &&
       r.details.search.score < config_.resegment_below) {
     std::vector<Eigen::Vector3f> xyz;
     for (int i = 0; i < input.size(); ++i) xyz.push_back(input.xyz.row(i).transpose());
@@ -295,7 +370,7 @@ GamlPoseResult GamlPoseEstimation::estimate() {
       registration::DensePoseSearch search = preparedSearch(search_config, r);
       pcl::Indices scene_indices;
       for (int i : near) scene_indices.push_back(seeds[i]);
-      search.setScene(setSearchEvidence(scene_indices, search));
+      search.setScene(setSearchEvidence(t, scene_indices, search));
       const registration::DensePoseSearchResult second =
           search.searchAlongLineOfSight(search.search(r.pose), config_.line_of_sight_shifts);
       r.confidence *= second.terms.inlier_ratio / std::max(1e-9, r.details.search.terms.inlier_ratio);
@@ -308,6 +383,105 @@ GamlPoseResult GamlPoseEstimation::estimate() {
   r.times.voting_and_pose = msSince(pose_start);
   r.times.total = msSince(start);
   return r;
+}
+
+namespace {
+void addTimes(StageTimes& sum, const StageTimes& t) {
+  sum.cloud_and_seeds += t.cloud_and_seeds;
+  sum.network += t.network;
+  sum.voting_and_pose += t.voting_and_pose;
+  sum.total += t.total;
+}
+
+/// Input pixels of a zoomed pass's seeds (none lies beyond the input: those pixels have no depth).
+void toInputPixels(const ZoomedFrame& zoom, pcl::Indices& indices) {
+  pcl::Indices out;
+  for (int i : indices) {
+    const int s = zoom.toSource(i);
+    if (s >= 0) out.push_back(s);
+  }
+  indices = std::move(out);
+}
+
+/// Better answer of two region passes: found beats not found, then the dense search's score.
+bool better(const GamlPoseResult& a, const GamlPoseResult& b) {
+  if (a.found != b.found) return a.found;
+  return a.found && a.details.search.score > b.details.search.score;
+}
+}  // namespace
+
+GamlPoseResult GamlPoseEstimation::estimate() {
+  if (!has_embedding_) throw InvalidInput("estimate: no object (call setContext or setObjectEmbedding)");
+  if (!has_input_) throw InvalidInput("estimate: no target (call setInputFrame or setInputCloud)");
+  const auto start = Clock::now();
+  const int width = frame_.rgb.cols, height = frame_.rgb.rows;
+  if (!gt_mask_.empty() && (gt_mask_.cols != width || gt_mask_.rows != height || gt_mask_.type() != CV_8UC1))
+    throw InvalidInput("segmentation mask: " + std::to_string(gt_mask_.cols) + "x" + std::to_string(gt_mask_.rows) +
+                       " (type " + std::to_string(gt_mask_.type()) + ") but the target is a " + std::to_string(width) +
+                       "x" + std::to_string(height) + " frame; the mask must be CV_8UC1 of the target's size");
+  if (!roi_.empty() && (roi_.x < 0 || roi_.y < 0 || roi_.x + roi_.width > width || roi_.y + roi_.height > height))
+    throw InvalidInput("region of interest " + std::to_string(roi_.x) + "," + std::to_string(roi_.y) + "," +
+                       std::to_string(roi_.width) + "," + std::to_string(roi_.height) + " is not inside the " +
+                       std::to_string(width) + "x" + std::to_string(height) + " target");
+  if (roi_.width < 0 || roi_.height < 0 || (roi_.empty() && (roi_.width != 0 || roi_.height != 0)))
+    throw InvalidInput("region of interest: its width and height must both be positive");
+  // A camera frame (larger than the training crops) is searched at the training scale.
+  const bool can_zoom = !atTrainingScale(width, height, config_.view_scale) && frame_.camera.valid();
+  // An empty given mask runs the plain pass, which reports "segmentation found 0".
+  const bool mask_region = !gt_mask_.empty() && cv::countNonZero(gt_mask_) > 0;
+
+  // A given region or mask says where to look; otherwise the coarse pass over the whole frame.
+  std::vector<ObjectRegion> regions;
+  StageTimes coarse;
+  if (can_zoom && (!roi_.empty() || mask_region)) {
+    const cv::Rect box = roi_.empty() ? cv::boundingRect(gt_mask_) : roi_;
+    cv::Mat depth = frame_.depth;
+    if (!gt_mask_.empty() && roi_.empty()) {  // the mask's own depth, not its box's background
+      depth = cv::Mat(frame_.depth.size(), CV_32FC1, cv::Scalar(0.f));
+      frame_.depth.copyTo(depth, gt_mask_);
+    }
+    regions.push_back(regionOfBox(box, depth, frame_.camera, embedding_.diameter, config_.regions));
+  } else if (can_zoom) {
+    GamlPoseResult r = runPass(inputTarget(), &regions);  // the coarse pass
+    if (regions.empty()) {
+      r.reason = "the coarse pass over the whole frame found no region of the object";
+      r.times.total = msSince(start);
+      return r;
+    }
+    coarse = r.times;
+  } else {
+    GamlPoseResult r = runPass(inputTarget(), nullptr);
+    r.times.total = msSince(start);
+    return r;
+  }
+
+  GamlPoseResult best;
+  best.regions_found = static_cast<int>(regions.size());
+  best.reason = "no candidate region held the object";
+  int tried = 0;
+  StageTimes sum = coarse;
+  for (const ObjectRegion& region : regions) {
+    const auto t0 = Clock::now();
+    ZoomedFrame zoom;
+    const Target t = zoomedTarget(region, zoom);
+    const double zoom_ms = msSince(t0);
+    GamlPoseResult r = runPass(t, nullptr);
+    r.times.cloud_and_seeds += zoom_ms;
+    addTimes(sum, r.times);
+    ++tried;
+    toInputPixels(zoom, r.object_indices);
+    toInputPixels(zoom, r.seed_indices);
+    r.zoomed = true;
+    r.window = zoom.window();
+    r.zoom = zoom.scale;
+    if (tried == 1 || better(r, best)) best = std::move(r);
+    if (best.found && best.details.search.score >= config_.region_accept_score) break;
+  }
+  best.regions_found = static_cast<int>(regions.size());
+  best.regions_tried = tried;
+  best.times = sum;
+  best.times.total = msSince(start);
+  return best;
 }
 
 }  // namespace pcl_gaml

@@ -24,6 +24,9 @@ struct DatasetEvaluationConfig {
   std::set<std::string> novel_categories;
   /// Use the ground-truth visible mask as segmentation (the paper's LineMOD protocol).
   bool gt_segmentation = false;
+  /// Give the estimator the ground-truth visible mask's bounding box as its region of
+  /// interest (a perfect detector's box), but not the mask.
+  bool gt_region = false;
   /// Objects to evaluate (empty = all with enough images).
   std::vector<int> object_ids;
   unsigned seed = 0;
@@ -43,6 +46,9 @@ struct FrameRecord {
   double add = 0, adds = 0;  ///< in object diameters (0 when not found)
   double segmentation_precision = 0, segmentation_recall = 0;
   double translation_error = 0;  ///< in object diameters (0 when not found)
+  bool zoomed = false;           ///< estimated in a frame zoomed to the training scale
+  double zoom = 1.0;             ///< its virtual pixels per input pixel
+  int regions_found = 0, regions_tried = 0;  ///< the coarse pass's candidate regions
   registration::DensePoseSearchResult search;  ///< search.starts == 0: no search ran
   /// With score_ground_truth, when found: the search's ICP from the ground truth and its
   /// score, and that pose's ADD in diameters (its distance from the truth after ICP).
@@ -63,6 +69,10 @@ struct DatasetEvaluation {
   /// segmented seeds inside the mask (precision) and of seeds inside it segmented (recall).
   double mean_segmentation_precision = 0, mean_segmentation_recall = 0;
   int targets = 0;
+  int zoomed_targets = 0;  ///< estimated in a zoomed frame
+  /// Found targets whose estimated centre is within one diameter of the truth (the object
+  /// was found, whatever its rotation).
+  int located_targets = 0;
 };
 
 /// The model points ADD and ADD-S average over: the mesh vertices (BOP's definition),

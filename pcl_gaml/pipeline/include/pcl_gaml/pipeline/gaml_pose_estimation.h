@@ -10,6 +10,8 @@
 #include "pcl_gaml/filters/rgbd_to_cloud.h"
 #include "pcl_gaml/learn/frame_seeds.h"
 #include "pcl_gaml/learn/model.h"
+#include "pcl_gaml/pipeline/frame_zoom.h"
+#include "pcl_gaml/pipeline/object_regions.h"
 #include "pcl_gaml/registration/keypoint_pose_estimator.h"
 
 namespace pcl_gaml {
@@ -60,6 +62,15 @@ struct GamlPoseEstimationConfig {
   int min_context_views = 2;
   /// Seed of seed sampling (and of the object-point subsample): same seed, same answer.
   unsigned seed = 0;
+  /// Any camera, any resolution: the training scale, and when a frame (target or context
+  /// view) is zoomed to it. A frame already at it (the training crops) is used as it is.
+  ViewScaleConfig view_scale;
+  /// The coarse pass over a frame not at the training scale: its object seeds become up to
+  /// regions.max_regions candidate regions, each estimated in a frame zoomed to the training
+  /// scale, best first, until one's dense-search score reaches region_accept_score (the
+  /// best found one is the answer; none found: "not found").
+  ObjectRegionConfig regions;
+  double region_accept_score = 0.6;
 };
 
 /// Where one estimate's time went, milliseconds.
@@ -80,6 +91,15 @@ struct GamlPoseResult {
   /// The second pass (segmentation from the first pose, search again) gave the answer;
   /// object_indices are then its segmentation.
   bool resegmented = false;
+  /// The estimate came from a frame zoomed to the training scale (object_indices and
+  /// seed_indices are still pixels of the input); `window` is what it showed (input pixels,
+  /// may extend beyond the frame), `zoom` its virtual pixels per input pixel.
+  bool zoomed = false;
+  cv::Rect2d window;
+  double zoom = 1.0;
+  /// Candidate regions of the coarse pass, and how many were estimated (0: none zoomed).
+  int regions_found = 0;
+  int regions_tried = 0;
 };
 
 /// Usage:
@@ -114,10 +134,20 @@ class GamlPoseEstimation {
   /// ...or as an organized cloud (e.g. from filters::RgbdToCloud); its colours are the image.
   /// Its pinhole intrinsics are fitted to the points (for the see-through check).
   void setInputCloud(const filters::SeedCloud::ConstPtr& cloud);
-  /// Ground-truth segmentation (LineMOD protocol): object seeds are those inside `mask`.
+  /// A given segmentation (LineMOD protocol, or a detector's instance mask): object seeds
+  /// are those inside `mask` (CV_8UC1, the target's size, non-zero on the object), and the
+  /// object is looked for around it. An empty mat clears it. Checked by estimate().
   void setSegmentationMask(const cv::Mat& mask) { gt_mask_ = mask; }
+  /// A given region (a detector's box, LineMOD's ROI), target pixels: the object is looked
+  /// for there, at the training scale, and only seeds inside it can be the object. An empty
+  /// rect clears it. estimate() throws InvalidInput when it is not inside the target.
+  void setRegionOfInterest(const cv::Rect& roi) { roi_ = roi; }
 
   /// Runs the pipeline. "Not found" is an answer (found == false, reason set); bad input throws.
+  /// A target not at the training scale (a VGA camera frame, a close-up) is searched in two
+  /// steps: a coarse pass over the whole frame finds candidate regions (object seeds of the
+  /// context's colours, grouped at the object's size), then each is estimated in a frame
+  /// zoomed to the training scale (frame_zoom.h), best first.
   GamlPoseResult estimate();
 
   /// Explains an estimate of the current target: the dense search's robust ICP from `pose`
@@ -131,6 +161,25 @@ class GamlPoseEstimation {
   registration::DensePoseSearchResult scorePose(const GamlPoseResult& result, const Pose& pose) const;
 
  private:
+  /// One frame the pipeline runs on: the input, or a zoomed view of it.
+  struct Target {
+    filters::SeedCloud::ConstPtr cloud;
+    cv::Mat image;
+    CameraIntrinsics camera;    ///< (fitted to the cloud when given one; width 0: unknown)
+    std::vector<float> depth;   ///< z per pixel, row-major (0: none)
+    cv::Mat mask;               ///< given segmentation, or empty
+    cv::Rect2d roi;             ///< only seeds inside can be the object; empty: anywhere
+  };
+  /// The input as a Target (its cloud computed on first use).
+  const Target& inputTarget() const;
+  /// One pass of the pipeline on `t`. With `zoom_regions`, a frame found not at the training
+  /// scale stops after the segmentation: the candidate regions are returned there instead
+  /// (the result then says "zoom").
+  GamlPoseResult runPass(const Target& t, std::vector<ObjectRegion>* zoom_regions) const;
+  /// `region` of the input at the training scale; `zoom` gets the map back.
+  Target zoomedTarget(const ObjectRegion& region, ZoomedFrame& zoom) const;
+  /// The context view as the network should see it (zoomed when not at the training scale).
+  AnnotatedView contextViewAtScale(const AnnotatedView& view, const ObjectModel& object) const;
   /// Drops segmented seeds whose colour the object never showed (config colour_gate_*).
   void gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;
   /// A copy of model_search_ with `config`, the object's centre and diameter, and the keypoint
@@ -139,11 +188,12 @@ class GamlPoseEstimation {
                                                const GamlPoseResult& result) const;
   /// The scene cloud of `scene_indices` (into the target cloud); sets the search's colours
   /// and depth evidence.
-  registration::DensePoseSearch::Cloud::Ptr setSearchEvidence(const pcl::Indices& scene_indices,
+  registration::DensePoseSearch::Cloud::Ptr setSearchEvidence(const Target& t, const pcl::Indices& scene_indices,
                                                               registration::DensePoseSearch& search) const;
   /// Votes -> keypoint pose -> dense search for the object points of `p` (r.object_indices
   /// set); false with r.reason on degenerate votes.
-  bool poseFromPrediction(const learn::SeedInput& input, const learn::Prediction& p, GamlPoseResult& r) const;
+  bool poseFromPrediction(const Target& t, const learn::SeedInput& input, const learn::Prediction& p,
+                          GamlPoseResult& r) const;
 
   std::shared_ptr<const learn::GamlModel> model_;
   GamlPoseEstimationConfig config_;
@@ -154,11 +204,11 @@ class GamlPoseEstimation {
   /// per object rather than once per frame.
   registration::DensePoseSearch model_search_;
   std::vector<Eigen::Vector3f> model_chroma_;  ///< per model point (NaN: unseen); empty: no check
-  filters::SeedCloud::ConstPtr cloud_;
-  cv::Mat image_;
-  CameraIntrinsics camera_;   ///< of the target (fitted to the cloud when given one)
-  std::vector<float> depth_;  ///< the target's z per pixel, row-major (NaN: none)
+  RgbdFrame frame_;           ///< the input as a frame (rebuilt from a cloud input), for zooming
+  bool has_input_ = false;
+  mutable Target input_;      ///< input_.cloud is null until first needed (inputTarget)
   cv::Mat gt_mask_;
+  cv::Rect roi_;
 };
 
 }  // namespace pcl_gaml
