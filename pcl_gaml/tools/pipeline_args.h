@@ -40,6 +40,11 @@ inline void declarePipelineArgs(Args& args) {
       .flag("uniform-at-clusters", "the uniform rotations also start at each scene cluster's position")
       .option("line-of-sight", "-0.2,-0.1,0.1,0.2",
               "second pass: also ICP from its pose moved by these x diameter along the line of sight (comma list; none: off)")
+      .option("coarse-seeds", "4096", "camera frames: seeds of the coarse pass over the whole frame (0: --seeds)")
+      .option("coarse-threshold", "0.3", "camera frames: object probability for a coarse seed to count towards a region")
+      .option("regions", "3", "camera frames: candidate regions estimated at most")
+      .option("region-accept", "0.6", "camera frames: a region whose dense-search score reaches this ends the search")
+      .option("region-radius", "0.5", "camera frames: coarse object seeds within this x diameter form a region")
       .option("threads", "2", "LibTorch threads")
       .option("seed", "0", "seed of seed sampling");
 }
@@ -103,6 +108,13 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.relative_resegment_distance = args.real("resegment-distance");
   if (!(c.relative_resegment_distance > 0)) throw UsageError("--resegment-distance must be > 0");
   c.colour_check = c.pose.search.colour_weight > 0 || c.colour_gate_tolerance > 0;
+  c.coarse_seeds = args.integer("coarse-seeds");
+  c.coarse_object_threshold = static_cast<float>(args.real("coarse-threshold"));
+  c.regions.max_regions = args.integer("regions");
+  c.region_accept_score = args.real("region-accept");
+  c.regions.radius = args.real("region-radius");
+  if (c.coarse_seeds < 0 || c.regions.max_regions < 1 || !(c.regions.radius > 0))
+    throw UsageError("--coarse-seeds must be >= 0, --regions >= 1 and --region-radius > 0");
   c.seed = static_cast<unsigned>(args.integer("seed"));
   return std::make_shared<pcl_gaml::GamlPoseEstimation>(model, c);
 }

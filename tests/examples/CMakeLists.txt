@@ -5,8 +5,8 @@ if(NOT TARGET linemod_fewshot OR NOT TARGET batch_clouds OR NOT TARGET pcl_pipel
 endif()
 
 gaml_add_test(test_examples
-  SOURCES test_linemod_fewshot.cpp test_batch_clouds.cpp test_icp_refinement.cpp
-  LIBS gaml_example_linemod gaml_example_batch gaml_example_icp pcl_gaml_synth pcl_gaml_learn pcl_io)
+  SOURCES test_linemod_fewshot.cpp test_linemod_vga.cpp test_batch_clouds.cpp test_icp_refinement.cpp
+  LIBS gaml_example_linemod gaml_example_batch gaml_example_icp pcl_gaml_synth pcl_gaml_learn pcl_gaml_io pcl_io opencv_imgproc)
 
 add_executable(make_untrained_model make_untrained_model.cpp)
 target_link_libraries(make_untrained_model PRIVATE pcl_gaml_learn)

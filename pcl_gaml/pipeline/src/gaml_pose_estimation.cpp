@@ -248,8 +248,9 @@ registration::DensePoseSearch::Cloud::Ptr GamlPoseEstimation::setSearchEvidence(
 }
 
 bool GamlPoseEstimation::poseFromPrediction(const Target& t, const learn::SeedInput& input,
-                                            const learn::Prediction& p, GamlPoseResult& r) const {
-  const registration::KeypointPoseEstimatorConfig& config = config_.pose;
+                                            const learn::Prediction& p,
+                                            const registration::KeypointPoseEstimatorConfig& config,
+                                            GamlPoseResult& r) const {
   registration::KeypointVotes votes;
   votes.resize(static_cast<int>(p.object_indices.size()));
   for (size_t j = 0; j < p.object_indices.size(); ++j) {
@@ -295,19 +296,23 @@ registration::DensePoseSearchResult GamlPoseEstimation::scorePose(const GamlPose
   return out;
 }
 
-GamlPoseResult GamlPoseEstimation::runPass(const Target& t, std::vector<ObjectRegion>* zoom_regions) const {
+GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t,
+                                                                std::vector<ObjectRegion>* zoom_regions) const {
   const auto start = Clock::now();
-  GamlPoseResult r;
+  Segmentation seg;
 
-  const learn::FrameSeeds seeder(config_.seeds);
-  const pcl::Indices seeds = seeder.sampleSeeds(t.cloud, config_.seed);
-  r.seed_indices = seeds;
-  const learn::SeedInput input = seeder.fromCloud(*t.cloud, seeds, t.image);
-  r.times.cloud_and_seeds = msSince(start);
+  learn::FrameSeedsConfig seeds_config = config_.seeds;
+  if (zoom_regions != nullptr && config_.coarse_seeds > 0) seeds_config.num_seeds = config_.coarse_seeds;
+  const learn::FrameSeeds seeder(seeds_config);
+  seg.seeds = seeder.sampleSeeds(t.cloud, config_.seed);
+  seg.input = seeder.fromCloud(*t.cloud, seg.seeds, t.image);
+  const learn::SeedInput& input = seg.input;
+  seg.times.cloud_and_seeds = msSince(start);
 
   const auto net = Clock::now();
   learn::PredictOptions opt = config_.predict;
   opt.seed = config_.seed;
+  if (zoom_regions != nullptr) opt.object_threshold = config_.coarse_object_threshold;
   if (!t.mask.empty()) {
     for (int i = 0; i < input.size(); ++i)
       if (t.mask.at<uchar>(input.pixels(i, 1), input.pixels(i, 0)) != 0) opt.given_object_indices.push_back(i);
@@ -331,32 +336,45 @@ GamlPoseResult GamlPoseEstimation::runPass(const Target& t, std::vector<ObjectRe
       *zoom_regions = findObjectRegions(xyz, t.camera, embedding_.diameter, config_.regions);
       indices.clear();  // no decoding here: the regions are estimated at the training scale
     };
-  learn::Prediction p;
-  if (opt.given_object_indices != std::vector<int>{-1}) p = model_->predict(input, embedding_, opt, refine);
-  r.times.network = msSince(net);
-  if (zoom_regions != nullptr) {
-    r.reason = "coarse pass";  // estimate() goes on with *zoom_regions
-    r.times.total = msSince(start);
-    return r;
+  if (opt.given_object_indices != std::vector<int>{-1}) seg.prediction = model_->predict(input, embedding_, opt, refine);
+  seg.times.network = msSince(net);
+  seg.times.total = msSince(start);
+  return seg;
+}
+
+GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation& seg, bool quick) const {
+  const auto start = Clock::now();
+  GamlPoseResult r;
+  r.times = seg.times;
+  r.seed_indices = seg.seeds;
+  const pcl::Indices& seeds = seg.seeds;
+  const learn::SeedInput& input = seg.input;
+  const learn::Prediction& p = seg.prediction;
+  auto finish = [&] { r.times.total = seg.times.total + msSince(start); };
+  for (int i : p.object_indices) {
+    r.object_indices.push_back(seeds[i]);
+    r.mean_object_probability += p.object_probability[i] / p.object_indices.size();
   }
-  for (int i : p.object_indices) r.object_indices.push_back(seeds[i]);
   if (static_cast<int>(p.object_indices.size()) < config_.min_object_points) {
     r.reason = "segmentation found " + std::to_string(p.object_indices.size()) + " object seeds (need " +
                std::to_string(config_.min_object_points) + ")";
-    r.times.total = msSince(start);
+    finish();
     return r;
   }
 
-  const auto pose_start = Clock::now();
-  if (!poseFromPrediction(t, input, p, r)) {
-    r.times.total = msSince(start);
+  // The quick pass that compares candidate regions: the search without its uniform starts
+  // and without the second pass.
+  registration::KeypointPoseEstimatorConfig pose_config = config_.pose;
+  if (quick) pose_config.search.uniform_rotations = 0;
+  if (!poseFromPrediction(t, input, p, pose_config, r)) {
+    finish();
     return r;
   }
   // Second pass: the seeds on the posed model are a cleaner segmentation than the network's
   // (an occluder or a neighbour it took pulls the fit), so the search runs again from the
   // first pose on them. Decoding again from them and searching from those keypoints was
   // tried: slower, and no better (DESIGN.md).
-  if (r.found && t.mask.empty() && config_.resegment_below > 0 && r.details.search.starts > 0 &&
+  if (!quick && r.found && t.mask.empty() && config_.resegment_below > 0 && r.details.search.starts > 0 &&
       r.details.search.score < config_.resegment_below) {
     std::vector<Eigen::Vector3f> xyz;
     for (int i = 0; i < input.size(); ++i) xyz.push_back(input.xyz.row(i).transpose());
@@ -380,8 +398,8 @@ GamlPoseResult GamlPoseEstimation::runPass(const Target& t, std::vector<ObjectRe
       r.resegmented = true;
     }
   }
-  r.times.voting_and_pose = msSince(pose_start);
-  r.times.total = msSince(start);
+  r.times.voting_and_pose = msSince(start);
+  finish();
   return r;
 }
 
@@ -442,46 +460,77 @@ GamlPoseResult GamlPoseEstimation::estimate() {
     }
     regions.push_back(regionOfBox(box, depth, frame_.camera, embedding_.diameter, config_.regions));
   } else if (can_zoom) {
-    GamlPoseResult r = runPass(inputTarget(), &regions);  // the coarse pass
+    const auto t0 = Clock::now();
+    const Target& input = inputTarget();
+    const double cloud_ms = msSince(t0);
+    const Segmentation seg = segmentPass(input, &regions);  // the coarse pass
+    coarse = seg.times;
+    coarse.cloud_and_seeds += cloud_ms;
     if (regions.empty()) {
+      GamlPoseResult r;
       r.reason = "the coarse pass over the whole frame found no region of the object";
+      r.seed_indices = seg.seeds;
+      r.times = coarse;
       r.times.total = msSince(start);
       return r;
     }
-    coarse = r.times;
   } else {
-    GamlPoseResult r = runPass(inputTarget(), nullptr);
+    const auto t0 = Clock::now();
+    const Target& input = inputTarget();
+    const double cloud_ms = msSince(t0);
+    GamlPoseResult r = posePass(input, segmentPass(input, nullptr), false);
+    r.times.cloud_and_seeds += cloud_ms;
     r.times.total = msSince(start);
     return r;
   }
 
-  GamlPoseResult best;
-  best.regions_found = static_cast<int>(regions.size());
-  best.reason = "no candidate region held the object";
-  int tried = 0;
+  // Each region at the training scale: its network pass, and (with several regions) a quick
+  // search to rank them; the full search runs on the best one only.
+  struct Candidate {
+    ZoomedFrame zoom;
+    Target target;
+    Segmentation segmentation;
+    GamlPoseResult quick;
+  };
+  std::vector<Candidate> candidates;
   StageTimes sum = coarse;
+  std::vector<GamlPoseResult::RegionAttempt> attempts;
+  int best = -1;
   for (const ObjectRegion& region : regions) {
     const auto t0 = Clock::now();
-    ZoomedFrame zoom;
-    const Target t = zoomedTarget(region, zoom);
+    Candidate c;
+    c.target = zoomedTarget(region, c.zoom);
     const double zoom_ms = msSince(t0);
-    GamlPoseResult r = runPass(t, nullptr);
-    r.times.cloud_and_seeds += zoom_ms;
-    addTimes(sum, r.times);
-    ++tried;
-    toInputPixels(zoom, r.object_indices);
-    toInputPixels(zoom, r.seed_indices);
-    r.zoomed = true;
-    r.window = zoom.window();
-    r.zoom = zoom.scale;
-    if (tried == 1 || better(r, best)) best = std::move(r);
-    if (best.found && best.details.search.score >= config_.region_accept_score) break;
+    c.segmentation = segmentPass(c.target, nullptr);
+    c.segmentation.times.cloud_and_seeds += zoom_ms;
+    c.segmentation.times.total += zoom_ms;
+    addTimes(sum, c.segmentation.times);
+    if (regions.size() > 1) {
+      c.quick = posePass(c.target, c.segmentation, true);
+      sum.voting_and_pose += c.quick.times.voting_and_pose;
+    }
+    const GamlPoseResult& q = c.quick;
+    attempts.push_back({region, q.found, q.found ? q.details.search.score : 0.0, static_cast<int>(q.object_indices.size()),
+                        q.mean_object_probability});
+    candidates.push_back(std::move(c));
+    const int i = static_cast<int>(candidates.size()) - 1;
+    if (best < 0 || better(candidates[i].quick, candidates[best].quick)) best = i;
+    if (candidates[best].quick.found && candidates[best].quick.details.search.score >= config_.region_accept_score) break;
   }
-  best.regions_found = static_cast<int>(regions.size());
-  best.regions_tried = tried;
-  best.times = sum;
-  best.times.total = msSince(start);
-  return best;
+  Candidate& chosen = candidates[best];
+  GamlPoseResult r = posePass(chosen.target, chosen.segmentation, false);
+  sum.voting_and_pose += r.times.voting_and_pose;
+  toInputPixels(chosen.zoom, r.object_indices);
+  toInputPixels(chosen.zoom, r.seed_indices);
+  r.zoomed = true;
+  r.window = chosen.zoom.window();
+  r.zoom = chosen.zoom.scale;
+  r.regions_found = static_cast<int>(regions.size());
+  r.regions_tried = static_cast<int>(candidates.size());
+  r.region_attempts = std::move(attempts);
+  r.times = sum;
+  r.times.total = msSince(start);
+  return r;
 }
 
 }  // namespace pcl_gaml

@@ -71,6 +71,14 @@ struct GamlPoseEstimationConfig {
   /// best found one is the answer; none found: "not found").
   ObjectRegionConfig regions;
   double region_accept_score = 0.6;
+  /// The coarse pass's seeds over the whole frame (0: seeds.num_seeds) and the object
+  /// probability above which a seed counts for a region (the network sees the object there
+  /// at a scale it was not trained on, so it is less sure of it). On the VGA validation
+  /// objects (DESIGN.md) 1024 / 2048 / 4096 seeds at 0.5 / 0.2 / 0.3 put a region on the
+  /// object in 45 / 63 / 76% of the targets (4096 seeds over 640 x 480 is about the training
+  /// crops' seed density).
+  int coarse_seeds = 4096;
+  float coarse_object_threshold = 0.3f;
 };
 
 /// Where one estimate's time went, milliseconds.
@@ -100,6 +108,17 @@ struct GamlPoseResult {
   /// Candidate regions of the coarse pass, and how many were estimated (0: none zoomed).
   int regions_found = 0;
   int regions_tried = 0;
+  /// What each estimated region gave, in the order tried.
+  struct RegionAttempt {
+    ObjectRegion region;
+    bool found = false;
+    double score = 0;       ///< the dense search's (0 when not found)
+    int object_seeds = 0;   ///< segmented in the zoomed frame
+    double mean_probability = 0;  ///< the network's object probability over those seeds
+  };
+  std::vector<RegionAttempt> region_attempts;
+  /// The network's mean object probability over the segmented seeds (0: none).
+  double mean_object_probability = 0;
 };
 
 /// Usage:
@@ -172,10 +191,19 @@ class GamlPoseEstimation {
   };
   /// The input as a Target (its cloud computed on first use).
   const Target& inputTarget() const;
-  /// One pass of the pipeline on `t`. With `zoom_regions`, a frame found not at the training
-  /// scale stops after the segmentation: the candidate regions are returned there instead
-  /// (the result then says "zoom").
-  GamlPoseResult runPass(const Target& t, std::vector<ObjectRegion>* zoom_regions) const;
+  /// The network's part of a pass: seeds, backbone input and prediction.
+  struct Segmentation {
+    pcl::Indices seeds;  ///< into the target's cloud
+    learn::SeedInput input;
+    learn::Prediction prediction;
+    StageTimes times;
+  };
+  /// Seeds and segmentation (and decoding) of `t`. With `zoom_regions` this is the coarse
+  /// pass: it stops after the segmentation and returns the candidate regions there.
+  Segmentation segmentPass(const Target& t, std::vector<ObjectRegion>* zoom_regions) const;
+  /// Votes, pose and dense search (and the second pass) on a segmentation of `t`. `quick`:
+  /// the search without its uniform starts and without the second pass (to rank regions).
+  GamlPoseResult posePass(const Target& t, const Segmentation& segmentation, bool quick) const;
   /// `region` of the input at the training scale; `zoom` gets the map back.
   Target zoomedTarget(const ObjectRegion& region, ZoomedFrame& zoom) const;
   /// The context view as the network should see it (zoomed when not at the training scale).
@@ -193,7 +221,7 @@ class GamlPoseEstimation {
   /// Votes -> keypoint pose -> dense search for the object points of `p` (r.object_indices
   /// set); false with r.reason on degenerate votes.
   bool poseFromPrediction(const Target& t, const learn::SeedInput& input, const learn::Prediction& p,
-                          GamlPoseResult& r) const;
+                          const registration::KeypointPoseEstimatorConfig& config, GamlPoseResult& r) const;
 
   std::shared_ptr<const learn::GamlModel> model_;
   GamlPoseEstimationConfig config_;
