@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "pcl_gaml/error.h"
+#include "pcl_gaml/object_model.h"
 #include "pcl_gaml/symmetry.h"
 #include "test_meshes.h"
 
@@ -235,4 +236,23 @@ TEST(SymmetryDetection, TakesWellUnderFiftyMillisecondsOnACube) {
   EXPECT_EQ(s.discrete.size(), 23u);
   std::printf("detectSymmetries(cube): %.1f ms\n", ms);
   EXPECT_LT(ms, 250.0);  // generous for a loaded 2-core machine; typically a few ms
+}
+
+TEST(ObjectModelSymmetry, DetectAndSetKeepTheFlagConsistent) {
+  ObjectModel m;
+  m.mesh = makeBox({-0.09f, -0.03f, 0.01f}, {0.11f, 0.07f, 0.06f});
+  m.updateFromMesh(false);
+  m.detectSymmetry();
+  EXPECT_TRUE(m.symmetric);
+  EXPECT_EQ(m.symmetry.discrete.size(), 3u);
+  m.setSymmetry({});
+  EXPECT_FALSE(m.symmetric);
+  m.mesh = makeAsymmetric();
+  m.updateFromMesh(false);
+  m.symmetric = true;  // a flag set by hand...
+  m.detectSymmetry();  // ...is replaced by what the mesh has
+  EXPECT_FALSE(m.symmetric);
+  ObjectModel unset;
+  unset.mesh = m.mesh;  // diameter not set
+  EXPECT_THROW(unset.detectSymmetry(), InvalidInput);
 }

@@ -11,4 +11,8 @@ void ObjectModel::updateFromMesh(bool compute_keypoints, unsigned seed) {
   if (compute_keypoints) keypoints = computeKeypoints(mesh, seed);
 }
 
+void ObjectModel::detectSymmetry(const SymmetryDetectionConfig& config) {
+  setSymmetry(detectSymmetries(mesh, diameter, config));
+}
+
 }  // namespace pcl_gaml
