@@ -374,7 +374,12 @@ ObjectSymmetry detectSymmetries(const TriangleMesh& mesh, double diameter, const
   auto turn = [&](const Eigen::Vector3d& axis, double angle) {
     return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
   };
-  auto passes = [&](const Eigen::Matrix3d& r) { return tester.accepts(aboutPoint(r, centre)); };
+  // A discrete symmetry turns by at least 2 pi / max_order; a smaller turn that passes (a
+  // product of two half turns about axes a few degrees apart) is the tolerances' slack.
+  const double min_turn = 0.75 * 2.0 * kPi / config.max_order;
+  auto passes = [&](const Eigen::Matrix3d& r) {
+    return rotationAngle(r) >= min_turn && tester.accepts(aboutPoint(r, centre));
+  };
 
   // Candidate axes: principal axes, plus box axes and flat parts' normals when the principal
   // axes are not well defined (a cube's, a cylinder's in its cross-section).
@@ -404,17 +409,18 @@ ObjectSymmetry detectSymmetries(const TriangleMesh& mesh, double diameter, const
     if (found.hasContinuousAbout(axis)) continue;
     bool continuous = true;
     for (int k = 0; k < config.continuous_angles && continuous; ++k)
-      continuous = passes(turn(axis, 2.0 * kPi * continuous_fractions[k]));
+      continuous = tester.accepts(aboutPoint(turn(axis, 2.0 * kPi * continuous_fractions[k]), centre));
     int order = 1;
     if (continuous) {
       found.continuous.push_back({axis, centre});
     } else {
-      for (int n = config.max_order; n >= 2; --n) {
-        if (order % n == 0) continue;  // a power of an order already found
-        if (!passes(turn(axis, 2.0 * kPi / n))) continue;
-        const int combined = order == 1 ? n : std::lcm(order, n);
-        // Two orders together make their lcm; take it only when that turn passes too.
-        if (combined == n || passes(turn(axis, 2.0 * kPi / combined))) order = combined;
+      // The highest order all of whose turns pass: a near-symmetric shape can pass 1/8 of a
+      // turn and fail 1/4 (tolerances do not make a group), and then has neither.
+      for (int n = config.max_order; n >= 2 && order == 1; --n) {
+        bool all = true;
+        for (int k = 1; k <= n / 2 && all; ++k)  // turn -k is the mirror image of turn k
+          all = passes(turn(axis, 2.0 * kPi * k / n)) && (2 * k == n || passes(turn(axis, -2.0 * kPi * k / n)));
+        if (all) order = n;
       }
       for (int k = 1; k < order; ++k) {
         const Eigen::Matrix3d r = turn(axis, 2.0 * kPi * k / order);

@@ -81,18 +81,21 @@ struct SymmetryDetectionConfig {
   bool close_group = true;
   int max_group_size = 60;
   /// Two transforms whose rotations differ by less than this (degrees) are the same
-  /// symmetry (all found ones fix the centroid). Must exceed the turn the tolerances let
-  /// through (about 2 degrees at the defaults: two half turns about axes 1.5 degrees apart
-  /// both pass, and differ by 3) and stay under the 11.25 degrees between the half-turn axes
-  /// tried about an 8-fold axis.
-  double duplicate_angle_deg = 6.0;
+  /// symmetry (all found ones fix the centroid). Two half turns about axes a apart differ by
+  /// 2a: it must exceed twice the axis error the tolerances let through (a few degrees on a
+  /// near-symmetric part) and stay under the 22.5 degrees between the half turns tried about
+  /// an 8-fold axis. Turns smaller than 0.75 x 360 / max_order are never taken as discrete
+  /// symmetries (such a turn passing is the tolerances' slack).
+  double duplicate_angle_deg = 10.0;
 };
 
 /// Finds the symmetries of a closed or open triangle mesh (metres) whose largest extent is
 /// `diameter`. Candidate axes pass through the area-weighted centroid: the principal axes of
 /// the surface (and, for near-degenerate eigenvalues, the bounding-box axes and dominant face
-/// normals). About each it tests a continuous symmetry, else discrete orders 2..max_order,
-/// then half turns about axes perpendicular to it. Deterministic for a config. Throws
+/// normals). About each it tests a continuous symmetry, else the highest order n <= max_order
+/// all of whose turns pass, then half turns about axes perpendicular to it (2 n directions
+/// per in-plane reference: other candidate axes, the farthest vertex). With close_group,
+/// products of what was found are checked and added. Deterministic for a config. Throws
 /// InvalidInput on a mesh without faces or area, a non-positive diameter or a bad config.
 ///
 ///   SymmetryDetectionConfig cfg;            // defaults: 1% mean, 3% at the 95th percentile
