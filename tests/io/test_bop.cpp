@@ -26,8 +26,8 @@ ObjectModel boxModel(int id, const Eigen::Vector3f& lo, const Eigen::Vector3f& h
   ObjectModel m;
   m.id = id;
   m.mesh = makeBox(lo, hi);
-  m.symmetric = symmetric;
   m.updateFromMesh(true, 5);  // seed 5: stored keypoints differ from the reader's seed-0 fallback
+  if (symmetric) m.detectSymmetry();  // the square prism of obj 2: 4-fold + 4 half turns
   return m;
 }
 
@@ -115,6 +115,12 @@ TEST(Bop, WriteThenReadRoundTripsEveryField) {
     EXPECT_EQ(m.id, expected.id);
     EXPECT_EQ(m.category, data.categories.at(expected.id));
     EXPECT_EQ(m.symmetric, expected.symmetric);
+    ASSERT_EQ(m.symmetry.discrete.size(), expected.symmetry.discrete.size());
+    for (size_t i = 0; i < m.symmetry.discrete.size(); ++i)  // rotations to 1e-9, mm to 1e-5
+      EXPECT_LT((m.symmetry.discrete[i].matrix() - expected.symmetry.discrete[i].matrix()).cwiseAbs().maxCoeff(),
+                1e-8)
+          << "symmetry " << i;
+    EXPECT_TRUE(m.symmetry.continuous.empty());
     EXPECT_NEAR(m.diameter, expected.diameter, 1e-8);  // stored in mm to 1e-5 mm
     EXPECT_LT((m.bbox.min() - expected.bbox.min()).norm(), 1e-7f);
     EXPECT_LT((m.bbox.max() - expected.bbox.max()).norm(), 1e-7f);
@@ -205,10 +211,20 @@ TEST(Bop, SceneFilesFollowBop) {
   EXPECT_NEAR(info["1"]["min_x"].get<double>(), -50.0, 1e-4);
   EXPECT_NEAR(info["1"]["size_z"].get<double>(), 40.0, 1e-4);
   EXPECT_EQ(info["1"]["keypoints"].size(), 9u);
+  // Object 1 was given no symmetry; object 2 (a square prism standing on z = 0) has the 7
+  // turns of its square: BOP's 16 numbers, translation in mm.
+  EXPECT_FALSE(info["1"].contains("symmetries_discrete"));
   EXPECT_FALSE(info["1"].contains("symmetries_continuous"));
-  ASSERT_TRUE(info["2"].contains("symmetries_continuous"));
-  EXPECT_EQ(info["2"]["symmetries_continuous"][0]["axis"], json::array({0, 0, 1}));
-  EXPECT_EQ(info["2"]["symmetries_continuous"][0]["offset"], json::array({0, 0, 0}));
+  ASSERT_EQ(info["2"]["symmetries_discrete"].size(), 7u);
+  int flips_through_centre = 0;
+  for (const json& t : info["2"]["symmetries_discrete"]) {
+    ASSERT_EQ(t.size(), 16u);
+    EXPECT_EQ(t[12], 0);
+    EXPECT_EQ(t[15], 1);
+    // A half turn about a horizontal axis through the centre (0, 0, 40 mm) lifts z by 80 mm.
+    flips_through_centre += t[10] == -1 && std::abs(t[11].get<double>() - 80.0) < 1e-5;
+  }
+  EXPECT_EQ(flips_through_centre, 4);
 
   const json gt = readJson(scene0 + "scene_gt.json");
   EXPECT_EQ(gt["2"].size(), 2u);
@@ -280,6 +296,15 @@ TEST(Bop, WriterRejectsInconsistentInput) {
   bare.id = 4;
   bare.mesh = makeBox({0, 0, 0}, {1, 1, 1});  // updateFromMesh never called
   EXPECT_THROW(w.writeModelsInfo({bare}), InvalidInput);
+  // "Symmetric" without the transforms has no BOP form.
+  ObjectModel flagged = data.models[0];
+  flagged.setSymmetry({});
+  flagged.symmetric = true;
+  EXPECT_PRED2(contains, messageOf<InvalidInput>([&] { w.writeModelsInfo({flagged}); }), "object 1");
+  ObjectModel mirrored = data.models[1];
+  mirrored.symmetry.discrete[0].linear() = Eigen::Vector3d(-1, 1, 1).asDiagonal();  // a reflection
+  EXPECT_PRED2(contains, messageOf<InvalidInput>([&] { w.writeModelsInfo({mirrored}); }), "symmetries_discrete/0");
+  EXPECT_PRED2(contains, messageOf<InvalidInput>([&] { w.writeModelsInfo({mirrored}); }), "object 2");
 }
 
 TEST(Bop, ModelWithoutStoredKeypointsGetsSeedZeroKeypoints) {
@@ -382,6 +407,29 @@ TEST(Bop, ErrorsNameTheFileAndTheField) {
     ASSERT_TRUE(e);
     EXPECT_EQ(e->field(), "1/keypoints/4");
   });
+  // Symmetries: a matrix of 12 numbers, a reflection, a bad last row, a continuous entry
+  // without offset, a zero axis, a string list.
+  const std::vector<std::pair<json, std::string>> bad_symmetries = {
+      {{{"symmetries_discrete", {{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0}}}}, "2/symmetries_discrete/0"},
+      {{{"symmetries_discrete", {{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1},
+                                 {-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}}}},
+       "2/symmetries_discrete/1"},
+      {{{"symmetries_discrete", {{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 1, 1}}}}, "2/symmetries_discrete/0"},
+      {{{"symmetries_continuous", {{{"axis", {0, 0, 1}}}}}}, "2/symmetries_continuous/0/offset"},
+      {{{"symmetries_continuous", {{{"axis", {0, 0, 0}}, {"offset", {0, 0, 0}}}}}}, "2/symmetries_continuous/0/axis"},
+      {{{"symmetries_continuous", "z"}}, "2/symmetries_continuous"},
+  };
+  for (const auto& [entry, field] : bad_symmetries) {
+    info = readJson(dir("models/models_info.json"));
+    info["2"].erase("symmetries_discrete");
+    info["2"].update(entry);
+    damaged(dir("models/models_info.json"), info.dump(), [&, f = field] {
+      auto e = formatErrorOf(construct);
+      ASSERT_TRUE(e) << f;
+      EXPECT_EQ(e->path(), dir("models/models_info.json"));
+      EXPECT_EQ(e->field(), f);
+    });
+  }
   // categories.json with a non-string name.
   damaged(dir("categories.json"), "{\"1\": 5}", [&] {
     auto e = formatErrorOf(construct);
@@ -516,7 +564,11 @@ TEST(Bop, LoadsLinemodInBopFormAsItIs) {
   EXPECT_EQ(ape.mesh.faces.size(), 12u);
   const Keypoints kp = computeKeypoints(ape.mesh, 0);
   for (int k = 0; k < kNumKeypoints; ++k) EXPECT_EQ(ape.keypoints[k], kp[k]);
-  EXPECT_TRUE(ds.loadModel(10).symmetric);
+  const ObjectModel eggbox = ds.loadModel(10);
+  EXPECT_TRUE(eggbox.symmetric);
+  ASSERT_EQ(eggbox.symmetry.discrete.size(), 1u);
+  EXPECT_TRUE(eggbox.symmetry.discrete[0].linear().isApprox(Eigen::Vector3d(-1, -1, 1).asDiagonal().toDenseMatrix()));
+  EXPECT_TRUE(eggbox.symmetry.continuous.empty());
 
   EXPECT_EQ(ds.images(), (std::vector<io::ImageKey>{{1, 0}, {1, 1}}));
   const auto gt = ds.groundTruth({1, 0});
@@ -571,4 +623,42 @@ TEST(Bop, JpegRgbAndSensorSpecificCameraFile) {
   EXPECT_EQ(f.rgb.cols, kW);
   EXPECT_LT(cv::norm(f.rgb, data.scenes[0][0].frame.rgb, cv::NORM_L1) / (kW * kH * 3), 8.0);  // lossy
   EXPECT_NO_THROW(ds.loadFrame({0, 7}));
+}
+
+TEST(Bop, ContinuousSymmetriesRoundTripInMillimetres) {
+  TempDir dir;
+  ObjectModel can;
+  can.id = 3;
+  can.mesh = makeCylinder(0.03f, 0.01f, 0.09f, 48);  // capped both ends: axis + one flip
+  can.updateFromMesh(true);
+  can.detectSymmetry();
+  ASSERT_EQ(can.symmetry.continuous.size(), 1u);
+  ASSERT_EQ(can.symmetry.discrete.size(), 1u);
+  io::BopWriter w(dir());
+  w.writeModel(can);
+  w.writeModelsInfo({can});
+  const json info = readJson(dir("models/models_info.json"));
+  const json& c = info["3"]["symmetries_continuous"][0];
+  EXPECT_EQ(c["axis"].size(), 3u);
+  EXPECT_NEAR(std::abs(c["axis"][2].get<double>()), 1.0, 1e-9);
+  EXPECT_NEAR(c["offset"][2].get<double>(), 50.0, 1e-4);  // the centroid, 5 cm up, in mm
+
+  // Written by hand the way BOP ships it, too.
+  json edited = info;
+  edited["3"]["symmetries_continuous"] = json::array({{{"axis", {0, 0, 2}}, {"offset", {0, 0, 50}}}});
+  edited["3"].erase("symmetries_discrete");
+  writeJson(dir("models/models_info.json"), edited);
+  fs::create_directories(dir("train"));
+  const ObjectModel back = io::BopDataset(dir(), "train").loadModel(3);
+  EXPECT_TRUE(back.symmetric);
+  ASSERT_EQ(back.symmetry.continuous.size(), 1u);
+  EXPECT_TRUE(back.symmetry.continuous[0].axis.isApprox(Eigen::Vector3d::UnitZ()));  // normalised
+  EXPECT_TRUE(back.symmetry.continuous[0].offset.isApprox(Eigen::Vector3d(0, 0, 0.05)));
+  EXPECT_TRUE(back.symmetry.discrete.empty());
+
+  writeJson(dir("models/models_info.json"), info);
+  const ObjectModel same = io::BopDataset(dir(), "train").loadModel(3);
+  ASSERT_EQ(same.symmetry.discrete.size(), 1u);
+  EXPECT_LT((same.symmetry.discrete[0].matrix() - can.symmetry.discrete[0].matrix()).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT((same.symmetry.continuous[0].axis - can.symmetry.continuous[0].axis).norm(), 1e-8);
 }

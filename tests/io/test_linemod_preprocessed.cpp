@@ -172,6 +172,27 @@ TEST(LinemodPreprocessed, ModelsInMetres) {
   EXPECT_THROW(ds.loadModel(7), IoError);  // no obj_07.ply
 }
 
+TEST(LinemodPreprocessed, EggboxAndGlueAreSymmetricByIdWithTheirMeshsTransforms) {
+  TempDir dir;
+  const LinemodTree tree(dir("lm"));
+  // An eggbox-like box (3 half turns) and a "glue" whose mesh shows no symmetry.
+  io::writePly(tree.root + "/models/obj_10.ply", makeBox({-50, -90, -40}, {50, 90, 30}));
+  TriangleMesh l = makeBox({0, 0, 0}, {120, 40, 30});
+  l.append(makeBox({0, 40, 0}, {30, 90, 30}));
+  io::writePly(tree.root + "/models/obj_11.ply", l);
+  const io::LinemodPreprocessedDataset ds(tree.root, "train");
+  const ObjectModel eggbox = ds.loadModel(10);
+  EXPECT_TRUE(eggbox.symmetric);
+  EXPECT_EQ(eggbox.symmetry.discrete.size(), 3u) << eggbox.symmetry.describe();
+  const ObjectModel glue = ds.loadModel(11);
+  EXPECT_TRUE(glue.symmetric);  // the protocol's flag stays
+  EXPECT_TRUE(glue.symmetry.empty());
+  // The protocol's other objects are not searched for symmetries (obj_02 is a box too).
+  const ObjectModel vise = ds.loadModel(2);
+  EXPECT_FALSE(vise.symmetric);
+  EXPECT_TRUE(vise.symmetry.empty());
+}
+
 TEST(LinemodPreprocessed, ErrorsNameTheFileAndTheField) {
   TempDir dir;
   const LinemodTree tree(dir("lm"));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <Eigen/SVD>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
@@ -94,8 +95,53 @@ struct ModelInfo {
   Eigen::AlignedBox3f bbox;
   bool has_keypoints = false;
   Keypoints keypoints{};
-  bool symmetric = false;
+  ObjectSymmetry symmetry;
 };
+
+/// The nearest rotation matrix (SVD projection): BOP files give rotations to about 6 digits.
+Eigen::Matrix3d orthonormalised(const Eigen::Matrix3d& r) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return svd.matrixU() * svd.matrixV().transpose();
+}
+
+/// BOP's symmetries: "symmetries_discrete", a list of 4x4 row-major matrices (16 numbers,
+/// translation in mm), and "symmetries_continuous", a list of {"axis": [3], "offset": [3 mm]}.
+ObjectSymmetry parseSymmetries(const json& m, const std::string& path, const std::string& id_field) {
+  ObjectSymmetry out;
+  for (const char* key : {"symmetries_discrete", "symmetries_continuous"}) {
+    const auto s = m.find(key);
+    if (s == m.end()) continue;
+    const std::string list_field = id_field + "/" + key;
+    if (!s->is_array()) throw FormatError(path, list_field, std::string("expected a list, got ") + s->type_name());
+    for (size_t i = 0; i < s->size(); ++i) {
+      const std::string field = list_field + "/" + std::to_string(i);
+      if (std::string(key) == "symmetries_discrete") {
+        const std::vector<double> v = numbers((*s)[i], 16, path, field);
+        Eigen::Matrix4d t;
+        for (int k = 0; k < 16; ++k) t(k / 4, k % 4) = v[k];
+        if ((t.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6)
+          throw FormatError(path, field, "the last row of a 4x4 rigid transform must be 0 0 0 1");
+        if (!detail::isRotation(t.topLeftCorner<3, 3>()))
+          throw FormatError(path, field, "not a rigid transform (row-major 4x4, rotation with det +1)");
+        Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
+        iso.linear() = orthonormalised(t.topLeftCorner<3, 3>());
+        iso.translation() = t.topRightCorner<3, 1>() / 1000.0;
+        out.discrete.push_back(iso);
+      } else {
+        const std::vector<double> axis = numbers(member((*s)[i], "axis", path, field), 3, path, field + "/axis");
+        const std::vector<double> offset =
+            numbers(member((*s)[i], "offset", path, field), 3, path, field + "/offset");
+        ContinuousSymmetry c;
+        c.axis = Eigen::Vector3d(axis[0], axis[1], axis[2]);
+        if (!(c.axis.norm() > 1e-9)) throw FormatError(path, field + "/axis", "axis must not be zero");
+        c.axis.normalize();
+        c.offset = Eigen::Vector3d(offset[0], offset[1], offset[2]) / 1000.0;
+        out.continuous.push_back(c);
+      }
+    }
+  }
+  return out;
+}
 
 std::map<int, ModelInfo> parseModelsInfo(const std::string& path) {
   const json j = parseJsonFile(path);
@@ -120,13 +166,7 @@ std::map<int, ModelInfo> parseModelsInfo(const std::string& path) {
       if (size[k] < 0.f) throw FormatError(path, id_field + "/" + size_key, "size must not be negative");
     }
     info.bbox = Eigen::AlignedBox3f(lo, lo + size);
-    for (const char* key : {"symmetries_discrete", "symmetries_continuous"}) {
-      const auto s = m.find(key);
-      if (s == m.end()) continue;
-      if (!s->is_array())
-        throw FormatError(path, id_field + "/" + key, std::string("expected a list, got ") + s->type_name());
-      info.symmetric = info.symmetric || !s->empty();
-    }
+    info.symmetry = parseSymmetries(m, path, id_field);
     const auto kp = m.find("keypoints");
     if (kp != m.end()) {
       const std::string field = id_field + "/keypoints";
@@ -208,6 +248,8 @@ std::string dumpByLine(const ordered_json& j) {
 /// Metres to millimetres, rounded to 1e-5 mm (10 nm, about float precision at object scale) so
 /// that float-derived values print short: 50.0, not 50.00000074505806.
 double toMm(double metres) { return std::round(metres * 1e8) / 1e5; }
+/// Rotation entries and axes to 1e-9 (so 6e-17 is written 0); + 0.0 turns -0 into 0.
+double unitless(double v) { return std::round(v * 1e9) / 1e9 + 0.0; }
 
 ordered_json bboxJson(const cv::Mat& mask) {
   std::vector<cv::Point> points;
@@ -379,7 +421,7 @@ ObjectModel BopDataset::loadModel(int obj_id) const {
   if (model.mesh.faces.empty()) throw FormatError(ply, "face", "the model has no faces");
   model.diameter = info.diameter_m;
   model.bbox = info.bbox;
-  model.symmetric = info.symmetric;
+  model.setSymmetry(info.symmetry);
   model.keypoints = info.has_keypoints ? info.keypoints : computeKeypoints(model.mesh, 0);
   return model;
 }
@@ -456,10 +498,31 @@ void BopWriter::writeModelsInfo(const std::vector<ObjectModel>& models) const {
     const char* axes[] = {"x", "y", "z"};
     for (int k = 0; k < 3; ++k) e[std::string("min_") + axes[k]] = toMm(m.bbox.min()[k]);
     for (int k = 0; k < 3; ++k) e[std::string("size_") + axes[k]] = toMm(m.bbox.max()[k] - m.bbox.min()[k]);
-    // ObjectModel has a symmetric flag but no axis; a continuous symmetry about the model's
-    // z axis is the BOP-valid encoding of "symmetric" (readers only test non-emptiness).
-    if (m.symmetric)
-      e["symmetries_continuous"] = ordered_json::array({{{"axis", {0, 0, 1}}, {"offset", {0, 0, 0}}}});
+    if (m.symmetric && m.symmetry.empty())
+      throw InvalidInput(what + ": symmetric but its symmetry is empty; BOP stores the transforms "
+                         "(set ObjectModel::symmetry, e.g. with detectSymmetry())");
+    m.symmetry.validate(what);
+    if (!m.symmetry.discrete.empty()) {
+      ordered_json list = ordered_json::array();
+      for (const Eigen::Isometry3d& t : m.symmetry.discrete) {
+        ordered_json v = ordered_json::array();
+        for (int r = 0; r < 4; ++r)
+          for (int c = 0; c < 4; ++c)
+            v.push_back(r < 3 && c == 3 ? toMm(t.matrix()(r, c)) : unitless(t.matrix()(r, c)));
+        list.push_back(v);
+      }
+      e["symmetries_discrete"] = list;
+    }
+    if (!m.symmetry.continuous.empty()) {
+      ordered_json list = ordered_json::array();
+      for (const ContinuousSymmetry& c : m.symmetry.continuous) {
+        ordered_json entry;
+        entry["axis"] = {unitless(c.axis.x()), unitless(c.axis.y()), unitless(c.axis.z())};
+        entry["offset"] = {toMm(c.offset.x()), toMm(c.offset.y()), toMm(c.offset.z())};
+        list.push_back(entry);
+      }
+      e["symmetries_continuous"] = list;
+    }
     ordered_json kp = ordered_json::array();
     for (const auto& p : m.keypoints) kp.push_back({toMm(p.x()), toMm(p.y()), toMm(p.z())});
     e["keypoints"] = kp;

@@ -13,6 +13,7 @@
 #include "pcl_gaml/io/image.h"
 #include "pcl_gaml/io/ply.h"
 #include "pcl_gaml/keypoints.h"
+#include "pcl_gaml/symmetry.h"
 
 namespace fs = std::filesystem;
 
@@ -287,6 +288,15 @@ ObjectModel LinemodPreprocessedDataset::loadModel(int obj_id) const {
     model.bbox = model.mesh.boundingBox();
   }
   model.keypoints = computeKeypoints(model.mesh, 0);
+  if (model.symmetric) {
+    // The protocol names eggbox and glue symmetric; their transforms come from the scanned
+    // mesh, with the looser tolerances a scan needs. Should the scan show none, the object
+    // stays symmetric by the protocol, without transforms.
+    SymmetryDetectionConfig scanned;
+    scanned.tolerance = 0.02;
+    scanned.percentile_tolerance = 0.06;
+    model.symmetry = detectSymmetries(model.mesh, model.diameter, scanned);
+  }
   return model;
 }
 

@@ -99,6 +99,9 @@ SynthObject makeSynthObject(TexturedMesh mesh, int obj_id, const std::string& na
   baked.bakeVertexColors();
   obj.model.mesh.colors = baked.mesh.colors;
   obj.model.updateFromMesh(keypoints, static_cast<unsigned>(obj_id));
+  // Geometry's symmetries, so datasets written from these objects carry them (6 ms per
+  // procedural object on average, 25 ms at most: DESIGN.md).
+  obj.model.detectSymmetry();
   obj.render_mesh = std::make_shared<const TexturedMesh>(std::move(mesh));
   return obj;
 }

@@ -11,7 +11,10 @@
 ///  - scene_camera.json entries may hold "width" and "height" (BopWriter writes them).
 ///
 /// Reading:
-///  - an object is symmetric when symmetries_discrete or symmetries_continuous is non-empty;
+///  - symmetries_discrete (4x4 row-major, translation in mm) and symmetries_continuous ("axis",
+///    "offset" in mm) fill ObjectModel::symmetry (metres); the object is symmetric when either
+///    is non-empty. A rotation off by more than 1e-3 or a last row other than 0 0 0 1 is a
+///    FormatError naming the entry ("7/symmetries_discrete/1"); rotations are re-orthonormalised;
 ///  - the image size is the scene_camera.json "width"/"height", else root/camera_<sensor>.json
 ///    for a split "<type>_<sensor>" (T-LESS), else root/camera.json, else the rgb image's own;
 ///  - rgb/XXXXXX.png, else rgb/XXXXXX.jpg (train_pbr);
@@ -19,8 +22,9 @@
 ///    optional (visible_fraction is then -1);
 ///  - every error names the file and the field, e.g. "scene_gt.json: field '3/0/cam_R_m2c'".
 /// Writing:
-///  - a symmetric ObjectModel (which has no axis) is written as
-///    "symmetries_continuous": [{"axis": [0, 0, 1], "offset": [0, 0, 0]}];
+///  - ObjectModel::symmetry is written as BOP's symmetries_discrete / symmetries_continuous
+///    (rotation entries and axes rounded to 1e-9); a model with `symmetric` set but no
+///    symmetry is refused (InvalidInput): BOP has no "symmetric, but unknown how";
 ///  - model quantities in mm are rounded to 1e-5 mm; poses are written at full double precision;
 ///  - visib_fract is GtInstance::visible_fraction, else px_count_visib / px_count_all from the
 ///    full mask, else -1 (unknown); bbox_obj and px_count_all only when full masks are given;

@@ -5,6 +5,9 @@
 ///   root/models/obj_NN.ply (mm), models_info.yml
 /// Each object folder NN is one "scene" (scene_id = NN); im_id is the frame number.
 /// Depth is in mm; the camera is LineMOD's unless info.yml gives cam_K.
+/// Symmetry follows the LineMOD protocol: eggbox (10) and glue (11) are `symmetric` by id, and
+/// get ObjectModel::symmetry from their mesh (detectSymmetries with tolerance 0.02 and
+/// percentile_tolerance 0.06, for a scan); the flag stays even when the scan shows none.
 #include "pcl_gaml/io/dataset.h"
 
 namespace pcl_gaml::io {

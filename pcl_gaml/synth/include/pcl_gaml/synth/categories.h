@@ -37,12 +37,13 @@ struct SynthObject {
 /// Throws InvalidInput naming an unknown category.
 TexturedMesh generateMesh(const std::string& category, std::uint64_t seed);
 
-/// generateMesh + an ObjectModel with id, name, category, diameter, box and (when
-/// `keypoints`) the 9 keypoints.
+/// generateMesh + an ObjectModel with id, name, category, diameter, box, symmetry
+/// (detectSymmetries at its defaults) and (when `keypoints`) the 9 keypoints.
 ///   SynthObject mug = generateObject("mug", 42, /*obj_id=*/1);
 SynthObject generateObject(const std::string& category, std::uint64_t seed, int obj_id, bool keypoints = true);
 
 /// Wraps an existing object (e.g. a user mesh) for rendering; `mesh` keeps its materials.
+/// The model's symmetry is detected as in generateObject.
 SynthObject makeSynthObject(TexturedMesh mesh, int obj_id, const std::string& name,
                             const std::string& category, bool keypoints = true);
 
