@@ -139,3 +139,88 @@ TEST(AccuracyAuc, KnownDistributions) {
   EXPECT_EQ(accuracyAuc({}), 0.0);
   EXPECT_THROW(accuracyAuc({0.1}, 0.0), InvalidInput);
 }
+
+namespace {
+/// The 8 corners of a 0.2 x 0.1 x 0.06 m box about the origin: each at 0.1118 m from z.
+std::vector<Eigen::Vector3f> boxCorners() {
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 8; ++i) pts.emplace_back(i & 1 ? 0.1f : -0.1f, i & 2 ? 0.05f : -0.05f, i & 4 ? 0.03f : -0.03f);
+  return pts;
+}
+Eigen::Isometry3d halfTurn(const Eigen::Vector3d& axis) {
+  Eigen::Isometry3d s = Eigen::Isometry3d::Identity();
+  s.linear() = Eigen::AngleAxisd(EIGEN_PI, axis).toRotationMatrix();
+  return s;
+}
+}  // namespace
+
+TEST(Mssd, SymmetricEquivalentIsZeroWhileAddIsNot) {
+  const auto pts = boxCorners();
+  const std::vector<Eigen::Isometry3d> syms = {halfTurn(Eigen::Vector3d::UnitZ())};
+  std::mt19937 rng(7);
+  const Pose gt = randomPose(rng);
+  const Pose turned = gt * Pose(syms[0]);  // the same box, turned by its symmetry
+  EXPECT_NEAR(mssd(pts, turned, gt, syms), 0.0, 1e-12);
+  EXPECT_NEAR(addSymmetric(pts, turned, gt, syms), 0.0, 1e-12);
+  // Every corner moves by 2 sqrt(0.1^2 + 0.05^2) under the half turn about z.
+  EXPECT_NEAR(add(pts, turned, gt), 2 * std::sqrt(0.0125), 1e-6);
+  // Without the symmetry MSSD is the largest point error, here the same for all corners.
+  EXPECT_NEAR(mssd(pts, turned, gt, {}), 2 * std::sqrt(0.0125), 1e-6);
+}
+
+TEST(Mssd, ExactValuesOnHandMadePoses) {
+  const auto pts = boxCorners();
+  const std::vector<Eigen::Isometry3d> syms = {halfTurn(Eigen::Vector3d::UnitZ())};
+  const Pose gt = rotZ(0.3);
+  // A shift: MSSD = ADD = the shift, whichever symmetry.
+  Pose shifted = gt;
+  shifted.t += Eigen::Vector3d(0.0, 0.006, -0.008);
+  EXPECT_NEAR(mssd(pts, shifted, gt, syms), 0.01, 1e-9);
+  EXPECT_NEAR(addSymmetric(pts, shifted, gt, syms), 0.01, 1e-9);
+  // The symmetric equivalent, shifted: still the shift.
+  Pose turned_shifted = gt * Pose(syms[0]);
+  turned_shifted.t += Eigen::Vector3d(0.0, 0.006, -0.008);
+  EXPECT_NEAR(mssd(pts, turned_shifted, gt, syms), 0.01, 1e-9);
+  EXPECT_NEAR(addSymmetric(pts, turned_shifted, gt, syms), 0.01, 1e-9);
+  // A small turn about z: the farthest corner's chord, 2 r sin(a / 2) at r = sqrt(0.0125).
+  EXPECT_NEAR(mssd(pts, rotZ(0.3 + 0.1), gt, syms), 2 * std::sqrt(0.0125) * std::sin(0.05), 1e-7);
+  // Near the symmetric turn (pi + 0.1): the same, measured from the equivalent.
+  EXPECT_NEAR(mssd(pts, rotZ(0.3 + EIGEN_PI + 0.1), gt, syms), 2 * std::sqrt(0.0125) * std::sin(0.05), 1e-7);
+}
+
+TEST(Mssd, IsTheMinOverSymmetriesOfTheMaxNotThePointwiseMin) {
+  // p1 stays under the identity, p2 under the half turn about z; the estimate (a half turn
+  // about x) matches p1 by the identity and p2 by the symmetry, but no single S matches both.
+  const std::vector<Eigen::Vector3f> pts = {{0.1f, 0.f, 0.f}, {0.f, 0.05f, 0.f}};
+  const std::vector<Eigen::Isometry3d> syms = {halfTurn(Eigen::Vector3d::UnitZ())};
+  const Pose gt = rotZ(0.0);
+  const Pose est = gt * Pose(halfTurn(Eigen::Vector3d::UnitX()));
+  // S = I: p2 is off by 0.1; S = half turn: p1 is off by 0.2. BOP takes the better S: 0.1.
+  EXPECT_NEAR(mssd(pts, est, gt, syms), 0.1, 1e-7);
+  EXPECT_NEAR(addSymmetric(pts, est, gt, syms), 0.05, 1e-7);  // S = I: (0 + 0.1) / 2
+}
+
+TEST(Mssd, ContinuousSymmetrySampledTheBopWay) {
+  ObjectSymmetry sym;
+  sym.continuous.push_back({Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero()});
+  sym.discrete.push_back(halfTurn(Eigen::Vector3d::UnitX()));
+  const auto transforms = symmetryTransforms(sym);
+  ASSERT_EQ(transforms.size(), 630u);  // ceil(pi / 0.01) = 315 turns x {identity, flip}
+  EXPECT_TRUE(transforms[0].isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_EQ(symmetryTransforms(sym, 0.1).size(), 64u);  // ceil(31.4) = 32 turns
+  EXPECT_THROW(symmetryTransforms(sym, 0.0), InvalidInput);
+
+  const auto pts = cylinder(36, 5, 0.05f, 0.1f);
+  const Pose gt = rotZ(0.2);
+  const Pose est = rotZ(0.2 + 0.37);  // any turn about the axis
+  // The nearest sample is within half a step (pi / 315) of 0.37 rad: a chord of at most
+  // 2 r sin(pi / 630) at r = 5 cm.
+  EXPECT_LT(mssd(pts, est, gt, transforms), 2 * 0.05 * std::sin(EIGEN_PI / 630) + 1e-9);
+  EXPECT_GT(add(pts, est, gt), 0.015);
+  // Upside down (the flip) is a symmetry too; a 10 degree tilt is not.
+  const Pose flipped = gt * Pose(sym.discrete[0]);
+  EXPECT_LT(mssd(pts, flipped, gt, transforms), 1e-9);
+  const Pose tilted(gt.R * Eigen::AngleAxisd(0.1745, Eigen::Vector3d::UnitX()).toRotationMatrix(), gt.t);
+  EXPECT_GT(mssd(pts, tilted, gt, transforms), 0.008);
+  EXPECT_THROW(mssd({}, est, gt, transforms), InvalidInput);
+}

@@ -15,13 +15,14 @@ namespace {
 
 // obj 1 (mug, intra, not symmetric, d = 0.1 -> limit 1 cm): pass/pass, fail/pass, not found.
 // obj 2 (cap, cross, symmetric, d = 0.2 -> limit 2 cm): fail/pass, pass/pass.
+// MSSD: obj 1 pass / fail, obj 2 (its symmetric turn: ADD fails, MSSD passes) pass / pass.
 ResultSummary handMade() {
   ResultSummary s;
-  s.add({1, "mug", false, 0.005, 0.004, 0.1, false, true});
-  s.add({1, "mug", false, 0.020, 0.008, 0.1, false, true});
+  s.add({1, "mug", false, 0.005, 0.004, 0.1, false, true, 0.009});
+  s.add({1, "mug", false, 0.020, 0.008, 0.1, false, true, 0.030});
   s.add({1, "mug", false, 0.0, 0.0, 0.1, false, false});
-  s.add({2, "cap", true, 0.050, 0.010, 0.2, true, true});
-  s.add({2, "cap", true, 0.010, 0.005, 0.2, true, true});
+  s.add({2, "cap", true, 0.050, 0.010, 0.2, true, true, 0.012});
+  s.add({2, "cap", true, 0.010, 0.005, 0.2, true, true, 0.019});
   return s;
 }
 
@@ -70,15 +71,19 @@ TEST(ResultSummary, MarkdownAndCsvCarryTheNumbers) {
   const ResultSummary s = handMade();
   const std::string md = s.markdown();
   EXPECT_NE(md.find("## Intra vs cross"), std::string::npos);
-  EXPECT_NE(md.find("| all | 5 | 4 | 40.00 | 80.00 | 60.00 | 63.00 | 74.60 |"), std::string::npos)
+  EXPECT_NE(md.find("| group | images | found | ADD-0.1d % | ADD-S-0.1d % | ADD(-S)-0.1d % | AUC ADD % | "
+                    "AUC ADD-S % | MSSD-0.1d % |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| all | 5 | 4 | 40.00 | 80.00 | 60.00 | 63.00 | 74.60 | 60.00 |"), std::string::npos)
       << md;
   const std::string csv = s.csv();
-  EXPECT_EQ(csv.rfind("group_kind,name,images,found,add_01d,adds_01d,add_s_01d,auc_add,auc_adds\n",
+  EXPECT_EQ(csv.rfind("group_kind,name,images,found,add_01d,adds_01d,add_s_01d,auc_add,auc_adds,mssd_01d\n",
                       0),
             0u);
-  EXPECT_NE(csv.find("split,cross,2,2,50.00,100.00,100.00,70.00,92.50\n"), std::string::npos)
+  EXPECT_NE(csv.find("split,cross,2,2,50.00,100.00,100.00,70.00,92.50,100.00\n"), std::string::npos)
       << csv;
-  EXPECT_NE(csv.find("object,obj_1,3,2,33.33,66.67,33.33,58.33,62.67\n"), std::string::npos)
+  EXPECT_NE(csv.find("object,obj_1,3,2,33.33,66.67,33.33,58.33,62.67,33.33\n"), std::string::npos)
       << csv;
 
   const auto dir = std::filesystem::temp_directory_path() /
@@ -89,6 +94,26 @@ TEST(ResultSummary, MarkdownAndCsvCarryTheNumbers) {
   EXPECT_EQ(io::readFile((dir / "summary.csv").string()), csv);
   EXPECT_EQ(io::readFile((dir / "summary.md").string()), md);
   std::filesystem::remove_all(dir);
+}
+
+TEST(ResultSummary, MssdPerGroupAndNotMeasured) {
+  const ResultSummary s = handMade();
+  EXPECT_NEAR(s.perObject()[0].mssd_01d, 100.0 / 3, 1e-9);  // 1 of 3 (one not found)
+  EXPECT_NEAR(s.perObject()[1].mssd_01d, 100.0, 1e-9);       // ADD passes only one of these
+  EXPECT_NEAR(s.perObject()[1].add_01d, 50.0, 1e-9);
+  EXPECT_NEAR(s.overall().mssd_01d, 60.0, 1e-9);
+  // A found result without MSSD (older callers) makes its groups "n/a", not a failure.
+  ResultSummary partial = handMade();
+  partial.add({3, "bowl", false, 0.001, 0.001, 0.1, false, true});
+  EXPECT_TRUE(std::isnan(partial.overall().mssd_01d));
+  EXPECT_TRUE(std::isnan(partial.perObject()[2].mssd_01d));
+  EXPECT_NEAR(partial.perObject()[0].mssd_01d, 100.0 / 3, 1e-9);
+  EXPECT_NE(partial.markdown().find("| obj_3 | 1 | 1 | 100.00 | 100.00 | 100.00 | 99.00 | 99.00 | n/a |"),
+            std::string::npos)
+      << partial.markdown();
+  EXPECT_NE(partial.csv().find("object,obj_3,1,1,100.00,100.00,100.00,99.00,99.00,nan\n"), std::string::npos);
+  ResultSummary bad;
+  EXPECT_THROW(bad.add({1, "mug", false, 0.01, 0.01, 0.1, false, true, -0.1}), InvalidInput);
 }
 
 TEST(ResultSummary, RejectsBadResults) {

@@ -1,6 +1,7 @@
 #include "pcl_gaml/eval/metrics.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <pcl/kdtree/kdtree_flann.h>
@@ -55,6 +56,7 @@ AddsEvaluator::AddsEvaluator(AddsEvaluator&&) noexcept = default;
 AddsEvaluator& AddsEvaluator::operator=(AddsEvaluator&&) noexcept = default;
 
 std::size_t AddsEvaluator::size() const { return impl_->points.size(); }
+const std::vector<Eigen::Vector3f>& AddsEvaluator::points() const { return impl_->points; }
 
 double AddsEvaluator::compute(const Pose& pose_est, const Pose& pose_gt) const {
   const Pose gt_in_est = pose_est.inverse() * pose_gt;
@@ -79,6 +81,47 @@ double AddsEvaluator::computeAdd(const Pose& pose_est, const Pose& pose_gt) cons
 double adds(const std::vector<Eigen::Vector3f>& model_points, const Pose& pose_est,
             const Pose& pose_gt) {
   return AddsEvaluator(model_points).compute(pose_est, pose_gt);
+}
+
+std::vector<Eigen::Isometry3d> symmetryTransforms(const ObjectSymmetry& symmetry, double max_step) {
+  if (!(max_step > 0.0)) throw InvalidInput("symmetryTransforms: field 'max_step': must be > 0");
+  constexpr double kPi = 3.14159265358979323846;
+  const int steps = static_cast<int>(std::ceil(kPi / max_step));
+  return symmetry.expand(steps, /*with_identity=*/true);
+}
+
+namespace {
+/// The ground truth composed with each symmetry, the identity first.
+std::vector<Pose> symmetricTruths(const Pose& pose_gt, const std::vector<Eigen::Isometry3d>& symmetries) {
+  std::vector<Pose> out = {pose_gt};
+  for (const Eigen::Isometry3d& s : symmetries) out.push_back(pose_gt * Pose(s));
+  return out;
+}
+}  // namespace
+
+double mssd(const std::vector<Eigen::Vector3f>& model_points, const Pose& pose_est, const Pose& pose_gt,
+            const std::vector<Eigen::Isometry3d>& symmetries) {
+  requireModel(model_points, "mssd");
+  double best = std::numeric_limits<double>::infinity();
+  for (const Pose& gt : symmetricTruths(pose_gt, symmetries)) {
+    const Eigen::Matrix3d dR = pose_est.R - gt.R;
+    const Eigen::Vector3d dt = pose_est.t - gt.t;
+    double worst = 0.0;
+    for (const auto& x : model_points) {
+      worst = std::max(worst, (dR * x.cast<double>() + dt).squaredNorm());
+      if (worst >= best * best) break;  // this S cannot win any more
+    }
+    best = std::min(best, std::sqrt(worst));
+  }
+  return best;
+}
+
+double addSymmetric(const std::vector<Eigen::Vector3f>& model_points, const Pose& pose_est, const Pose& pose_gt,
+                    const std::vector<Eigen::Isometry3d>& symmetries) {
+  requireModel(model_points, "addSymmetric");
+  double best = std::numeric_limits<double>::infinity();
+  for (const Pose& gt : symmetricTruths(pose_gt, symmetries)) best = std::min(best, add(model_points, pose_est, gt));
+  return best;
 }
 
 double l1OffsetError(const Eigen::Ref<const Eigen::MatrixXf>& pred,

@@ -44,6 +44,8 @@ eval::ImageResult scoreEstimate(const ObjectModel& model, const eval::AddsEvalua
   if (r.found) {
     ir.add = metric.computeAdd(r.pose, ground_truth);
     ir.adds = metric.compute(r.pose, ground_truth);
+    // Over the same points; a model flagged symmetric without transforms counts as asymmetric.
+    ir.mssd = eval::mssd(metric.points(), r.pose, ground_truth, eval::symmetryTransforms(model.symmetry));
   }
   return ir;
 }
@@ -53,7 +55,7 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
   csv << "scene_id,im_id,obj_id,found,add_d,adds_d,t_err_d,seg_precision,seg_recall,search_starts,search_chosen,"
          "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,see_through_ratio,"
          "keypoint_error,ms,gt_score,gt_inlier_ratio,gt_violation_ratio,gt_colour_mismatch_ratio,gt_see_through_ratio,"
-         "gt_keypoint_error,gt_icp_add_d\n";
+         "gt_keypoint_error,gt_icp_add_d,mssd_d\n";
   for (const FrameRecord& f : frames) {
     char row[512];
     std::snprintf(row, sizeof(row), "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f",
@@ -67,10 +69,12 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
       std::snprintf(row, sizeof(row), ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", f.ground_truth_search.score, g.inlier_ratio,
                     g.violation_ratio, g.colour_mismatch_ratio, g.see_through_ratio, g.keypoint_error,
                     f.ground_truth_icp_add);
-      csv << row << '\n';
+      csv << row;
     } else {
-      csv << ",,,,,,,\n";
+      csv << ",,,,,,,";
     }
+    std::snprintf(row, sizeof(row), ",%.4f\n", f.mssd);
+    csv << row;
   }
   io::writeFileAtomically(path, csv.str());
 }
@@ -158,6 +162,7 @@ DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstima
       if (r.found) {
         rec.add = scored.add / model.diameter;
         rec.adds = scored.adds / model.diameter;
+        rec.mssd = scored.mssd / model.diameter;
         rec.translation_error = (r.pose.t - target.object_to_camera.t).norm() / model.diameter;
       }
       rec.segmentation_precision = precision;

@@ -1,13 +1,16 @@
 #pragma once
 /// \file metrics.h
-/// Pose metrics: ADD, ADD-S (kd-tree), L1 offset error and the AUC of accuracy curves.
+/// Pose metrics: ADD, ADD-S (kd-tree), the symmetry-aware ADD and BOP's MSSD, L1 offset
+/// error and the AUC of accuracy curves.
 #include <cstdint>
 #include <memory>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "pcl_gaml/pose.h"
+#include "pcl_gaml/symmetry.h"
 
 namespace pcl_gaml::eval {
 
@@ -44,6 +47,8 @@ class AddsEvaluator {
   /// ADD of one estimate over the same points (metres).
   double computeAdd(const Pose& pose_est, const Pose& pose_gt) const;
   std::size_t size() const;
+  /// The model points it was built on.
+  const std::vector<Eigen::Vector3f>& points() const;
 
  private:
   struct Impl;
@@ -53,6 +58,29 @@ class AddsEvaluator {
 /// One-off ADD-S (builds a tree; use AddsEvaluator for many poses of one model).
 double adds(const std::vector<Eigen::Vector3f>& model_points, const Pose& pose_est,
             const Pose& pose_gt);
+
+/// The finite set of symmetries BOP's toolkit scores with (misc.get_symmetry_transformations):
+/// the identity first, then the discrete ones, every continuous one sampled at
+/// ceil(pi / max_step) angles, so that no surface point moves more than about max_step x
+/// diameter between samples (BOP's max_sym_disc_step, 0.01: 315 steps).
+///
+///   const auto syms = eval::symmetryTransforms(model.symmetry);   // once per object
+///   double e = eval::mssd(points, estimate, ground_truth, syms);
+std::vector<Eigen::Isometry3d> symmetryTransforms(const ObjectSymmetry& symmetry, double max_step = 0.01);
+
+/// MSSD (BOP 2019, Hodan et al. 2020): min over symmetries S of the max over model points x
+/// of ||P_est x - P_gt S x|| (metres). The identity is always among the S, whether or not
+/// `symmetries` holds it; symmetries are transforms of object coordinates (metres). With no
+/// symmetry it is the largest point error. Throws InvalidInput on an empty model.
+double mssd(const std::vector<Eigen::Vector3f>& model_points, const Pose& pose_est, const Pose& pose_gt,
+            const std::vector<Eigen::Isometry3d>& symmetries);
+
+/// ADD up to symmetry: min over S (the identity included) of ADD(P_est, P_gt S), the mean
+/// error against the nearest symmetric equivalent of the ground truth. Unlike ADD-S it does
+/// not let every point pick its own nearest neighbour, so a wrong pose of a symmetric object
+/// is not forgiven. Throws InvalidInput on an empty model.
+double addSymmetric(const std::vector<Eigen::Vector3f>& model_points, const Pose& pose_est, const Pose& pose_gt,
+                    const std::vector<Eigen::Isometry3d>& symmetries);
 
 /// L1 offset error (metres), as the offset loss of PVN3D/FFB6D/GAML: the matrices hold one
 /// row per point and 3 columns per keypoint; the result is the mean over (point, keypoint)

@@ -1,6 +1,7 @@
 #pragma once
 /// \file summary.h
 /// Aggregates per-image pose results into the tables of the GAML paper.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,9 @@ struct ImageResult {
   bool symmetric = false;
   /// False when the pipeline gave no pose; the image then counts as a failure everywhere.
   bool found = true;
+  /// BOP's MSSD in metres (eval::mssd over the object's symmetries); NaN when not measured,
+  /// which leaves its group's mssd_01d NaN ("n/a") rather than counting it a failure.
+  double mssd = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Statistics of one group of images. Percentages are in [0, 100].
@@ -31,13 +35,16 @@ struct GroupStats {
   double add_s_01d = 0.0;
   double auc_add = 0.0;   ///< AUC of ADD up to 0.1 m, in %
   double auc_adds = 0.0;  ///< AUC of ADD-S up to 0.1 m, in %
+  /// % with MSSD < 0.1 diameter (BOP's symmetry-aware maximum distance, at one threshold);
+  /// NaN when a found result of the group has no MSSD.
+  double mssd_01d = 0.0;
 };
 
 /// Collects ImageResults and reports them per object, per category, intra vs cross and
 /// overall, as Markdown or CSV.
 ///
 ///   ResultSummary summary;
-///   summary.add({5, "mug", false, add_m, adds_m, diameter_m, false, true});
+///   summary.add({5, "mug", false, add_m, adds_m, diameter_m, false, true, mssd_m});
 ///   std::cout << summary.markdown();
 class ResultSummary {
  public:
@@ -54,9 +61,12 @@ class ResultSummary {
   /// All images.
   GroupStats overall() const;
 
-  /// Sections "Per object", "Per category", "Intra vs cross" and "All" as Markdown tables.
+  /// Sections "Per object", "Per category", "Intra vs cross" and "All" as Markdown tables
+  /// (columns: ADD, ADD-S, ADD(-S) the LineMOD way, the two AUCs, MSSD; "n/a" where NaN),
+  /// after a line saying what the columns are.
   std::string markdown() const;
-  /// One CSV table: group_kind,name,images,found,add_01d,adds_01d,add_s_01d,auc_add,auc_adds.
+  /// One CSV table: group_kind,name,images,found,add_01d,adds_01d,add_s_01d,auc_add,auc_adds,
+  /// mssd_01d ("nan" where not measured).
   std::string csv() const;
   /// Atomic writes (pcl_gaml::io::writeFileAtomically) of markdown() / csv().
   void writeMarkdown(const std::string& path) const;

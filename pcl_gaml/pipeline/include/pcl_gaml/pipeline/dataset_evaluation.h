@@ -50,6 +50,7 @@ struct FrameRecord {
   registration::DensePoseSearchResult ground_truth_search;
   double ground_truth_icp_add = 0;
   double ms = 0;
+  double mssd = 0;  ///< BOP's MSSD over the object's symmetries, in diameters (0 when not found)
 };
 
 struct DatasetEvaluation {
@@ -69,7 +70,8 @@ struct DatasetEvaluation {
 /// thinned by a fixed stride to at most about 2000.
 std::vector<Eigen::Vector3f> evaluationPoints(const TriangleMesh& mesh);
 
-/// The ImageResult of one estimate against the ground truth (ADD and ADD-S when found).
+/// The ImageResult of one estimate against the ground truth (ADD, ADD-S and MSSD over
+/// model.symmetry, eval::symmetryTransforms, when found).
 eval::ImageResult scoreEstimate(const ObjectModel& model, const eval::AddsEvaluator& metric, const GamlPoseResult& result,
                                 const Pose& ground_truth, const std::string& category, bool novel_category);
 
