@@ -13,6 +13,7 @@
 
 #include "pcl_gaml/error.h"
 #include "model_point_index.h"
+#include "pcl_gaml/registration/pose_symmetry.h"
 
 namespace pcl_gaml {
 namespace registration {
@@ -184,7 +185,7 @@ void DensePoseSearch::setScene(Cloud::ConstPtr scene) {
 
 std::vector<Pose> DensePoseSearch::starts(const Pose& start) const { return starts(start, true); }
 
-std::vector<Pose> DensePoseSearch::starts(const Pose& start, bool with_uniform) const {
+std::vector<Pose> DensePoseSearch::starts(const Pose& start, bool with_uniform, int* merged) const {
   std::vector<Eigen::Matrix3d> turns;
   if (config_.hypotheses == RotationHypotheses::kNone) {
     turns.push_back(Eigen::Matrix3d::Identity());
@@ -200,12 +201,18 @@ std::vector<Pose> DensePoseSearch::starts(const Pose& start, bool with_uniform) 
     turns.insert(turns.end(), more.begin(), more.end());
   }
   std::vector<Pose> out;
+  const Eigen::Matrix3d axes = symmetryAlignedAxes(axes_, symmetries_);  // axes_ without symmetries
   for (const Eigen::Matrix3d& turn : turns) {
     // Turn about the object centre, in the principal frame: x -> c + Q (x - c).
-    const Eigen::Matrix3d q = axes_ * turn * axes_.transpose();
+    const Eigen::Matrix3d q = axes * turn * axes.transpose();
     out.push_back({start.R * q, start.R * (center_ - q * center_) + start.t});
   }
-  return out;
+  const std::vector<size_t> keep = distinctUpToSymmetry(out, symmetries_, center_, config_.symmetry_merge_angle_deg,
+                                                        config_.relative_symmetry_merge_distance * diameter_);
+  if (merged) *merged = static_cast<int>(out.size() - keep.size());
+  std::vector<Pose> distinct;
+  for (size_t i : keep) distinct.push_back(out[i]);
+  return distinct;
 }
 
 Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations, double abandon_below,
@@ -322,31 +329,6 @@ DensePoseScore DensePoseSearch::score(const Pose& pose, const Cloud& scene, bool
   return terms;
 }
 
-void DensePoseSearch::setKeypointPrior(std::vector<Eigen::Vector3d> canonical, std::vector<Eigen::Vector3d> voted,
-                                       std::vector<double> weights) {
-  if (canonical.size() != voted.size() || canonical.size() != weights.size())
-    throw InvalidInput("DensePoseSearch: field 'keypoint prior': " + std::to_string(canonical.size()) +
-                       " canonical, " + std::to_string(voted.size()) + " voted keypoints and " +
-                       std::to_string(weights.size()) + " weights");
-  for (size_t k = 0; k < weights.size(); ++k)
-    if (!(weights[k] >= 0.0) || !std::isfinite(weights[k]) || !canonical[k].allFinite() || !voted[k].allFinite())
-      throw InvalidInput("DensePoseSearch: field 'keypoint prior': keypoint " + std::to_string(k) +
-                         " has a NaN position or a negative weight");
-  prior_canonical_ = std::move(canonical);
-  prior_voted_ = std::move(voted);
-  prior_weights_ = std::move(weights);
-}
-
-double DensePoseSearch::keypointError(const Pose& pose) const {
-  double sum = 0.0, weight = 0.0;
-  for (size_t k = 0; k < prior_canonical_.size(); ++k) {
-    const double d = (pose * prior_canonical_[k] - prior_voted_[k]).norm() / std::max(diameter_, 1e-9);
-    sum += prior_weights_[k] * std::min(d, config_.relative_keypoint_cap);
-    weight += prior_weights_[k];
-  }
-  return weight > 0.0 ? sum / weight : 0.0;
-}
-
 void DensePoseSearch::searchPosition(const std::vector<Pose>& turned, const Eigen::Vector3d& shift, size_t first,
                                      const Cloud& fine, const Cloud& coarse, double stop_at,
                                      DensePoseSearchResult& best) const {
@@ -414,10 +396,10 @@ DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
   if (!scene_chroma_.empty() && scene_chroma_.size() != scene_->size())
     throw InvalidInput("DensePoseSearch: field 'scene colours': " + std::to_string(scene_chroma_.size()) +
                        " for " + std::to_string(scene_->size()) + " scene points");
-  const std::vector<Pose> turned = starts(start);
+  DensePoseSearchResult best;
+  const std::vector<Pose> turned = starts(start, true, &best.merged);
   const Cloud fine = subsample(*scene_, config_.max_scene_points);
   const Cloud coarse = subsample(*scene_, config_.coarse_scene_points);
-  DensePoseSearchResult best;
   // The start's own position first; start index 0 is the given pose.
   searchPosition(turned, Eigen::Vector3d::Zero(), 0, fine, coarse, std::numeric_limits<double>::infinity(), best);
   // The other positions are only worth their cost while the best explains too little of the
@@ -430,6 +412,7 @@ DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
     for (size_t p = 1; p < shifts.size(); ++p)
       searchPosition(at_clusters, shifts[p], p * turned.size(), fine, coarse, config_.cluster_search_below, best);
   }
+  describeSymmetry(start, best);
   return best;
 }
 

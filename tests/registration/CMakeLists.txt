@@ -9,4 +9,5 @@ gaml_add_test(test_registration
     test_dense_pose_search.cpp
     test_dense_search_starts.cpp
     test_dense_search_prior.cpp
+    test_pose_symmetry.cpp
   LIBS pcl_gaml_registration pcl_features)

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -112,6 +113,11 @@ struct DensePoseSearchConfig {
   /// ADD-0.1d 70.2 / 72.8 / 73.7 / 76.3 / 74.6 / 72.8 % intra; occlusion 48.2 ... 52.2 at 0.8.
   double keypoint_weight = 0.8;
   double relative_keypoint_cap = 0.5;
+  /// With symmetries set (setSymmetries): a start whose pose equals an earlier start's
+  /// composed with a symmetry, to this rotation (degrees) and this x diameter in the object
+  /// centre's position, is dropped before any ICP runs (pose_symmetry.h).
+  double symmetry_merge_angle_deg = 5.0;
+  double relative_symmetry_merge_distance = 0.05;
 };
 
 /// The terms of a pose's score; value() combines them with the config's weights.
@@ -138,6 +144,15 @@ struct DensePoseSearchResult {
   int clusters = 1; ///< scene positions found (1: the given one only, or clusters not needed)
   int starts = 0;   ///< starts of the positions searched (coarse pass included)
   int abandoned = 0;  ///< starts stopped early (abandon_margin)
+  /// With setSymmetries(): starts dropped at the start's own position as equal to an
+  /// earlier one up to a symmetry (the cluster positions drop the same turns);
+  int merged = 0;
+  /// the symmetry (index into setSymmetries(); -1 = the identity) for which `pose * S` is
+  /// the answer's equivalent nearest the start pose in rotation: the turn of the object that
+  /// cannot be told from the answer and agrees best with where the search began;
+  int start_symmetry = -1;
+  /// and the one the keypoint term matched at the answer (-1: the identity, or no prior).
+  int keypoint_symmetry = -1;
 };
 
 /// Usage:
@@ -183,8 +198,20 @@ class DensePoseSearch {
   ///   search.setKeypointPrior(canonical_keypoints, voted_keypoints, supports);
   void setKeypointPrior(std::vector<Eigen::Vector3d> canonical, std::vector<Eigen::Vector3d> voted,
                         std::vector<double> weights);
-  /// The keypoint agreement term of `pose` (0 without a prior).
-  double keypointError(const Pose& pose) const;
+  /// The keypoint agreement term of `pose` (0 without a prior): with symmetries, the least
+  /// over `pose * S` (S the identity or one of them), so a symmetric equivalent of the votes
+  /// is not charged; `symmetry` (optional) gets the S used (-1 = the identity).
+  double keypointError(const Pose& pose, int* symmetry = nullptr) const;
+  /// Optional: the object's symmetries as transforms of object coordinates (metres), e.g.
+  /// ObjectModel::symmetry.expand(36) (continuous ones at 10 degree steps). The identity may
+  /// be included or not. Poses equal up to them count as one: equal starts are merged, the
+  /// keypoint term takes the best equivalent, and the result names the symmetry relating the
+  /// answer to the start. Empty turns this off; throws InvalidInput on a transform that is
+  /// not rigid.
+  ///
+  ///   search.setSymmetries(object.symmetry.expand(36));
+  void setSymmetries(std::vector<Eigen::Isometry3d> symmetries);
+  const std::vector<Eigen::Isometry3d>& symmetries() const { return symmetries_; }
   /// rgb / (r + g + b), which removes the shading's brightness; NaN when r + g + b is under
   /// 0.1 (in [0, 1] units per channel): too dark for the hue to mean anything.
   static Eigen::Vector3f chromaticity(float r, float g, float b);
@@ -210,8 +237,11 @@ class DensePoseSearch {
   DensePoseScore score(const Pose& pose) const { return score(pose, *scene_, true, true); }
 
  private:
-  /// starts() with or without the uniform rotations.
-  std::vector<Pose> starts(const Pose& start, bool with_uniform) const;
+  /// starts() with or without the uniform rotations; `merged` (optional) gets the number
+  /// dropped as symmetric duplicates.
+  std::vector<Pose> starts(const Pose& start, bool with_uniform, int* merged = nullptr) const;
+  /// Fills result.start_symmetry and keypoint_symmetry (pose_symmetry.cpp).
+  void describeSymmetry(const Pose& start, DensePoseSearchResult& result) const;
   /// With `abandoned`: stops at round config().abandon_check_round when fewer than
   /// `abandon_below` of the scene points are inliers, and says so.
   Pose icp(const Pose& start, const Cloud& scene, int iterations, double abandon_below = -1.0,
@@ -242,6 +272,7 @@ class DensePoseSearch {
   std::vector<Eigen::Vector3f> model_chroma_, scene_chroma_;
   std::vector<Eigen::Vector3d> prior_canonical_, prior_voted_;
   std::vector<double> prior_weights_;
+  std::vector<Eigen::Isometry3d> symmetries_;  ///< object coordinates, identity excluded
   CameraIntrinsics camera_;
   std::vector<float> depth_;
 };

@@ -71,10 +71,12 @@ class KeypointPoseEstimator {
     scene_ = scene;
     normals_ = normals;
   }
-  /// The dense search's optional evidence (DensePoseSearch::setColours, setDepthImage) is set
-  /// here; model points, scene, centre, diameter and config are the estimator's.
+  /// The dense search's optional evidence (DensePoseSearch::setColours, setDepthImage,
+  /// setSymmetries) is set here; model points, scene, centre, diameter and config are the
+  /// estimator's.
   ///
   ///   est.denseSearch().setDepthImage(frame.camera, depth);
+  ///   est.denseSearch().setSymmetries(object.symmetry.expand(36));
   DensePoseSearch& denseSearch() { return search_; }
 
   /// Runs the stage. Throws InvalidInput on empty/NaN votes, a non-positive diameter,
