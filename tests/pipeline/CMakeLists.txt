@@ -1,1 +1,1 @@
-gaml_add_test(test_pipeline SOURCES test_pose_estimation.cpp LIBS pcl_gaml_pipeline pcl_gaml_synth)
+gaml_add_test(test_pipeline SOURCES test_pose_estimation.cpp test_scoring.cpp LIBS pcl_gaml_pipeline pcl_gaml_synth)

@@ -1,9 +1,13 @@
 // Procedural categories: valid meshes, diameters in range, instances and categories differ.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "pcl_gaml/error.h"
+#include "pcl_gaml/symmetry.h"
 #include "pcl_gaml/synth/categories.h"
 
 namespace pcl_gaml::synth {
@@ -62,6 +66,35 @@ TEST(Categories, SameSeedSameMeshOtherSeedOtherMesh) {
   for (size_t i = 0; i < a.mesh.vertices.size(); ++i) ASSERT_EQ(a.mesh.vertices[i], b.mesh.vertices[i]);
   EXPECT_TRUE(a.mesh.vertices.size() != c.mesh.vertices.size() ||
               (a.mesh.vertices[0] - c.mesh.vertices[0]).norm() > 1e-6);
+}
+
+TEST(Categories, ObjectsCarryTheirDetectedSymmetry) {
+  // A round table: turns about its vertical axis; a mug: its handle breaks every symmetry.
+  const SynthObject table = generateObject("table", 2, 1, false);
+  EXPECT_TRUE(table.model.symmetric);
+  ASSERT_EQ(table.model.symmetry.continuous.size(), 1u) << table.model.symmetry.describe();
+  EXPECT_GT(std::abs(table.model.symmetry.continuous[0].axis.z()), 0.999);
+  const SynthObject mug = generateObject("mug", 1, 1, false);
+  EXPECT_FALSE(mug.model.symmetric);
+  EXPECT_TRUE(mug.model.symmetry.empty()) << mug.model.symmetry.describe();
+}
+
+TEST(Categories, SymmetryDetectionCost) {
+  // The cost generateObject pays for detectSymmetries: 3 instances of every category.
+  double total = 0.0, worst = 0.0;
+  int n = 0, symmetric = 0;
+  for (const CategoryInfo& c : proceduralCategories())
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const SynthObject obj = generateObject(c.name, seed, 1, false);
+      const auto t0 = std::chrono::steady_clock::now();
+      const ObjectSymmetry s = detectSymmetries(obj.model.mesh, obj.model.diameter);
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      total += ms, worst = std::max(worst, ms), ++n, symmetric += !s.empty();
+      EXPECT_EQ(s.empty(), obj.model.symmetry.empty()) << c.name;
+    }
+  std::printf("detectSymmetries over %d procedural objects: mean %.1f ms, worst %.1f ms; %d symmetric\n", n,
+              total / n, worst, symmetric);
+  EXPECT_LT(total / n, 50.0);  // typically 6-7 ms on a 2-core VM
 }
 
 }  // namespace

@@ -1,0 +1,74 @@
+// scoreEstimate and frames.csv: the symmetry-aware columns.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <unistd.h>
+
+#include "../core/test_meshes.h"
+#include "pcl_gaml/io/atomic_file.h"
+#include "pcl_gaml/pipeline/dataset_evaluation.h"
+
+namespace pcl_gaml {
+namespace {
+
+ObjectModel symmetricBox() {
+  ObjectModel m;
+  m.id = 4;
+  m.mesh = gaml_test::makeBox({-0.1f, -0.05f, -0.03f}, {0.1f, 0.05f, 0.03f});
+  m.updateFromMesh(false);
+  m.detectSymmetry();  // the three half turns
+  return m;
+}
+
+TEST(ScoreEstimate, SymmetricTurnPassesMssdAndFailsAdd) {
+  const ObjectModel box = symmetricBox();
+  ASSERT_EQ(box.symmetry.discrete.size(), 3u);
+  const eval::AddsEvaluator metric(evaluationPoints(box.mesh));
+  const Pose gt(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix(),
+                Eigen::Vector3d(0.02, -0.01, 0.7));
+  GamlPoseResult r;
+  r.found = true;
+  r.pose = gt * Pose(box.symmetry.discrete[0]);
+  const eval::ImageResult ir = scoreEstimate(box, metric, r, gt, "box", false);
+  EXPECT_TRUE(ir.symmetric);
+  EXPECT_LT(ir.mssd, 1e-6);
+  EXPECT_GT(ir.add, 0.05);
+  EXPECT_LT(ir.adds, 1e-6);
+  // Without the symmetry, MSSD is the largest corner error: the whole box is turned.
+  ObjectModel plain = box;
+  plain.setSymmetry({});
+  EXPECT_GT(scoreEstimate(plain, metric, r, gt, "box", false).mssd, 0.1);
+  r.found = false;
+  EXPECT_TRUE(std::isnan(scoreEstimate(box, metric, r, gt, "box", false).mssd));
+}
+
+TEST(FrameRecords, MssdIsTheLastColumn) {
+  FrameRecord a, b;
+  a.found = true;
+  a.add = 0.5;
+  a.mssd = 0.0123;
+  b.found = true;
+  b.has_ground_truth_score = true;
+  b.mssd = 0.25;
+  const auto path = std::filesystem::temp_directory_path() / ("gaml_frames_" + std::to_string(::getpid()) + ".csv");
+  writeFrameRecords(path.string(), {a, b});
+  const std::string text = io::readFile(path.string());
+  std::filesystem::remove(path);
+  const std::string header = text.substr(0, text.find('\n'));
+  EXPECT_EQ(header.rfind(",gt_icp_add_d,mssd_d"), header.size() - std::string(",gt_icp_add_d,mssd_d").size());
+  const size_t second = text.find('\n') + 1, third = text.find('\n', second) + 1;
+  const std::string row_a = text.substr(second, third - second - 1), row_b = text.substr(third);
+  auto ends = [](const std::string& s, const std::string& end) {
+    return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+  };
+  EXPECT_TRUE(ends(row_a, ",,,,,,,,0.0123")) << row_a;  // no ground-truth score, then MSSD
+  EXPECT_TRUE(ends(row_b, ",0.2500\n")) << row_b;
+  auto commas = [](const std::string& s) { return std::count(s.begin(), s.end(), ','); };
+  EXPECT_EQ(commas(row_a), commas(header));
+  EXPECT_EQ(commas(row_b), commas(header));
+}
+
+}  // namespace
+}  // namespace pcl_gaml
