@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "pcl_gaml/io/bop.h"
 #include "pcl_gaml/io/ply.h"
@@ -88,6 +90,43 @@ TEST(Cli, KeypointsAreWrittenIntoModelsInfoAndReloaded) {
   }
 }
 
+TEST(Cli, KeypointsWriteDetectedSymmetriesWhereTheEntryHasNone) {
+  const std::string dir = tempDir("sym");
+  fs::create_directories(dir + "/models");
+  pcl_gaml::TriangleMesh box;  // 100 x 60 x 40 mm, centred at (0, 0, 20): 3 half turns
+  for (int i = 0; i < 8; ++i)
+    box.vertices.emplace_back(i & 1 ? 50.f : -50.f, i & 2 ? 30.f : -30.f, i & 4 ? 40.f : 0.f);
+  const int faces[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                            {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  for (const auto& f : faces) box.faces.emplace_back(f[0], f[1], f[2]);
+  pcl_gaml::io::writePly(dir + "/models/obj_000001.ply", box);
+  pcl_gaml::io::writePly(dir + "/models/obj_000002.ply", box);
+  const std::string own = R"([[-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]])";
+  std::FILE* f = std::fopen((dir + "/models/models_info.json").c_str(), "w");
+  std::fputs(("{\"1\": {\"diameter\": 123.3}, \"2\": {\"diameter\": 123.3, \"symmetries_discrete\": " + own + "}}").c_str(), f);
+  std::fclose(f);
+  const CliRun r = gaml("keypoints --models " + dir + "/models");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("object 1: keypoints from 8 vertices, symmetries: 3 discrete"), std::string::npos) << r.output;
+  auto read = [&] {
+    std::FILE* in = std::fopen((dir + "/models/models_info.json").c_str(), "r");
+    std::string text;
+    char buf[4096];
+    while (size_t n = std::fread(buf, 1, sizeof(buf), in)) text.append(buf, n);
+    std::fclose(in);
+    return nlohmann::json::parse(text);
+  };
+  nlohmann::json info = read();
+  ASSERT_EQ(info["1"]["symmetries_discrete"].size(), 3u);
+  int lifted = 0;  // the half turns about x and y through (0, 0, 20 mm) move z by 40 mm
+  for (const auto& t : info["1"]["symmetries_discrete"]) lifted += std::abs(t[11].get<double>() - 40.0) < 1e-4;
+  EXPECT_EQ(lifted, 2);
+  EXPECT_EQ(info["2"]["symmetries_discrete"], nlohmann::json::parse(own));  // the file's own are kept
+  ASSERT_EQ(gaml("keypoints --models " + dir + "/models --symmetries redetect").code, 0);
+  EXPECT_EQ(read()["2"]["symmetries_discrete"].size(), 3u);
+  EXPECT_EQ(gaml("keypoints --models " + dir + "/models --symmetries sometimes").code, 2);
+}
+
 // register then estimate over a split, as a user batch-processes a folder: the shipped model,
 // a BOP results CSV with a row per image the object was found in, and its scene's rows
 // carry the object's id. (This path once crashed on a dangling iterator.)
@@ -133,7 +172,7 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
   ASSERT_NE(std::fgets(line, sizeof(line), f), nullptr);
   const std::string header(line);
   EXPECT_NE(header.find(",gt_score,"), std::string::npos) << header;
-  EXPECT_NE(header.find(",gt_keypoint_error,gt_icp_add_d"), std::string::npos) << header;
+  EXPECT_NE(header.find(",gt_keypoint_error,gt_icp_add_d,mssd_d\n"), std::string::npos) << header;  // appended last
   int rows = 0, scored = 0;
   while (std::fgets(line, sizeof(line), f)) {
     ++rows;
@@ -149,4 +188,13 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
   std::fclose(f);
   EXPECT_EQ(rows, 2);
   EXPECT_GT(scored, 0);
+  std::FILE* md = std::fopen((dir + "/eval/results.md").c_str(), "r");
+  ASSERT_NE(md, nullptr);
+  std::string text;
+  while (std::fgets(line, sizeof(line), md)) text += line;
+  std::fclose(md);
+  EXPECT_NE(text.find("| ADD-0.1d % | ADD-S-0.1d % | ADD(-S)-0.1d % | AUC ADD % | AUC ADD-S % | MSSD-0.1d % |"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("n/a"), std::string::npos) << text;  // every found target has its MSSD
 }
