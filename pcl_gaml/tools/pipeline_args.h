@@ -40,11 +40,15 @@ inline void declarePipelineArgs(Args& args) {
       .flag("uniform-at-clusters", "the uniform rotations also start at each scene cluster's position")
       .option("line-of-sight", "-0.2,-0.1,0.1,0.2",
               "second pass: also ICP from its pose moved by these x diameter along the line of sight (comma list; none: off)")
+      .option("zoom", "on", "on: frames larger than the training crops are searched at the training scale (coarse pass, "
+                            "candidate regions, zoomed frames); off: every frame as it is")
       .option("coarse-seeds", "4096", "camera frames: seeds of the coarse pass over the whole frame (0: --seeds)")
-      .option("coarse-threshold", "0.3", "camera frames: object probability for a coarse seed to count towards a region")
+      .option("coarse-threshold", "0.5", "camera frames: object probability for a coarse seed to count towards a region")
       .option("regions", "3", "camera frames: candidate regions estimated at most")
       .option("region-accept", "0.6", "camera frames: a region whose dense-search score reaches this ends the search")
       .option("region-radius", "0.5", "camera frames: coarse object seeds within this x diameter form a region")
+      .option("symmetries", "off", "on: the dense search treats poses equal up to the object's symmetries as one "
+                                   "(better MSSD, worse plain ADD on textured objects); off")
       .option("threads", "2", "LibTorch threads")
       .option("seed", "0", "seed of seed sampling");
 }
@@ -108,6 +112,12 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.relative_resegment_distance = args.real("resegment-distance");
   if (!(c.relative_resegment_distance > 0)) throw UsageError("--resegment-distance must be > 0");
   c.colour_check = c.pose.search.colour_weight > 0 || c.colour_gate_tolerance > 0;
+  if (args.str("symmetries") != "on" && args.str("symmetries") != "off")
+    throw UsageError("--symmetries must be on or off, got '" + args.str("symmetries") + "'");
+  c.use_symmetries = args.str("symmetries") == "on";
+  if (args.str("zoom") != "on" && args.str("zoom") != "off")
+    throw UsageError("--zoom must be on or off, got '" + args.str("zoom") + "'");
+  c.view_scale.enabled = args.str("zoom") == "on";
   c.coarse_seeds = args.integer("coarse-seeds");
   c.coarse_object_threshold = static_cast<float>(args.real("coarse-threshold"));
   c.regions.max_regions = args.integer("regions");

@@ -57,13 +57,15 @@ TEST(FrameRecords, MssdIsTheLastColumn) {
   const std::string text = io::readFile(path.string());
   std::filesystem::remove(path);
   const std::string header = text.substr(0, text.find('\n'));
-  EXPECT_EQ(header.rfind(",gt_icp_add_d,mssd_d"), header.size() - std::string(",gt_icp_add_d,mssd_d").size());
+  const std::string tail = ",gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,mssd_d";
+  EXPECT_EQ(header.rfind(tail), header.size() - tail.size()) << header;
   const size_t second = text.find('\n') + 1, third = text.find('\n', second) + 1;
   const std::string row_a = text.substr(second, third - second - 1), row_b = text.substr(third);
   auto ends = [](const std::string& s, const std::string& end) {
     return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
   };
-  EXPECT_TRUE(ends(row_a, ",,,,,,,,0.0123")) << row_a;  // no ground-truth score, then MSSD
+  // No ground-truth score, not zoomed (zoom 1, no regions), then MSSD.
+  EXPECT_TRUE(ends(row_a, ",,,,,,,,0,1.000,0,0,0.0123")) << row_a;
   EXPECT_TRUE(ends(row_b, ",0.2500\n")) << row_b;
   auto commas = [](const std::string& s) { return std::count(s.begin(), s.end(), ','); };
   EXPECT_EQ(commas(row_a), commas(header));

@@ -117,6 +117,7 @@ void GamlPoseEstimation::setObjectEmbedding(const learn::ObjectEmbedding& embedd
   if (object != nullptr && !object->mesh.faces.empty()) {
     model_points_ = sampleSurface(object->mesh, config_.dense_model_points, config_.seed);
     model_search_.setModelPoints(model_points_);
+    if (config_.use_symmetries && !object->symmetry.empty()) model_search_.setSymmetries(object->symmetry.expand(36));
   }
   if (config_.colour_check && !model_points_.empty() && !embedding.appearance_points.empty())
     model_chroma_ = transferChromaticity(embedding.appearance_points, embedding.appearance_chroma, model_points_,

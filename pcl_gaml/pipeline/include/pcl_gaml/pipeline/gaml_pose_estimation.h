@@ -62,6 +62,16 @@ struct GamlPoseEstimationConfig {
   int min_context_views = 2;
   /// Seed of seed sampling (and of the object-point subsample): same seed, same answer.
   unsigned seed = 0;
+  /// The object's symmetries (ObjectModel::symmetry: detected from its mesh, or BOP's
+  /// models_info) make the dense search treat poses equal up to a symmetry as one: starts
+  /// that differ by a symmetry are merged, and the keypoint prior takes the nearest
+  /// symmetric equivalent of the votes (DensePoseSearch::setSymmetries). Off by default:
+  /// detected symmetries are geometric, and on textured objects the colours and the votes
+  /// still tell the turns apart, which plain ADD rewards. On the PBR validation objects it
+  /// gave ADD-0.1d 68.0 / 83.3 against 76.3 / 83.3 without, but MSSD-0.1d 85.1 / 88.3
+  /// against 82.9 / 88.3: turn it on where only the shape counts (plain industrial parts,
+  /// BOP's MSSD).
+  bool use_symmetries = false;
   /// Any camera, any resolution: the training scale, and when a frame (target or context
   /// view) is zoomed to it. A frame already at it (the training crops) is used as it is.
   ViewScaleConfig view_scale;
@@ -72,13 +82,12 @@ struct GamlPoseEstimationConfig {
   ObjectRegionConfig regions;
   double region_accept_score = 0.6;
   /// The coarse pass's seeds over the whole frame (0: seeds.num_seeds) and the object
-  /// probability above which a seed counts for a region (the network sees the object there
-  /// at a scale it was not trained on, so it is less sure of it). On the VGA validation
-  /// objects (DESIGN.md) 1024 / 2048 / 4096 seeds at 0.5 / 0.2 / 0.3 put a region on the
-  /// object in 45 / 63 / 76% of the targets (4096 seeds over 640 x 480 is about the training
-  /// crops' seed density).
+  /// probability above which a seed counts for a region. 4096 seeds over 640 x 480 is about
+  /// the training crops' seed density. On the VGA validation objects (DESIGN.md) the answer
+  /// lay within a diameter of the object in 18% of the targets with 1024 seeds, in 67% with
+  /// 4096 (both at 0.5); 0.3 found more targets but placed fewer of them right.
   int coarse_seeds = 4096;
-  float coarse_object_threshold = 0.3f;
+  float coarse_object_threshold = 0.5f;
 };
 
 /// Where one estimate's time went, milliseconds.
