@@ -1,4 +1,5 @@
 // gaml estimate: poses of a registered object in one RGB-D frame or in every image of a split.
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -25,6 +26,15 @@ pcl_gaml::CameraIntrinsics parseCamera(const Args& args, const cv::Mat& rgb) {
     }
   }
   if (k.size() != 4) throw UsageError("gaml estimate: --K needs fx,fy,cx,cy");
+  // Intrinsics of another resolution (a 640x480 calibration on a 320x240 image or the
+  // reverse) put the principal point far from the image centre: every point would be wrong.
+  // Real cameras have it within a few percent of the centre.
+  if (!(k[0] > 0 && k[1] > 0) || std::abs(k[2] - 0.5 * rgb.cols) > 0.2 * rgb.cols ||
+      std::abs(k[3] - 0.5 * rgb.rows) > 0.2 * rgb.rows)
+    throw pcl_gaml::InvalidInput("--K " + args.str("K") + ": focal lengths must be positive and the principal point "
+                                 "within 20% of the centre of the " + std::to_string(rgb.cols) + "x" +
+                                 std::to_string(rgb.rows) + " image " + args.str("rgb") +
+                                 " (intrinsics of another resolution?)");
   return pcl_gaml::CameraIntrinsics::fromFocal(k[0], k[1], k[2], k[3], rgb.cols, rgb.rows, args.real("depth-scale"));
 }
 

@@ -10,7 +10,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include <opencv2/imgproc.hpp>
+
 #include "pcl_gaml/io/bop.h"
+#include "pcl_gaml/io/image.h"
 #include "pcl_gaml/io/ply.h"
 #include "pcl_gaml/keypoints.h"
 
@@ -155,6 +158,38 @@ TEST(Cli, RegisterThenEstimateOverASplitWritesBopResults) {
   }
   std::fclose(f);
   EXPECT_GT(rows, 0);
+}
+
+// One VGA frame from the command line: a region or mask that does not fit the frame, or
+// intrinsics of another resolution, are refused naming the flag; a good region runs.
+TEST(Cli, SingleCameraFrameChecksItsRegionMaskAndIntrinsics) {
+  const std::string dir = tempDir("vga");
+  ASSERT_EQ(gaml("synth --preset pbr --camera linemod --categories mug --objects-per-category 1 --images-per-object 5 "
+                 "--out " + dir + " --split test --seed 5 --threads 1").code, 0);
+  const CliRun reg = gaml("register --data " + dir + " --split test --object 1 --views 4 --threads 1 --out " + dir +
+                          "/mug.emb");
+  ASSERT_EQ(reg.code, 0) << reg.output;
+  const std::string frame = " --embedding " + dir + "/mug.emb --rgb " + dir + "/test/000001/rgb/000004.png --depth " + dir +
+                            "/test/000001/depth/000004.png --depth-scale 1 --threads 1";
+  const std::string k = " --K 572.4114,573.57043,325.2611,242.04899";
+  const CliRun outside = gaml("estimate" + frame + k + " --roi 600,400,100,100");
+  EXPECT_EQ(outside.code, 1) << outside.output;
+  EXPECT_NE(outside.output.find("not inside the 640x480"), std::string::npos) << outside.output;
+  const CliRun empty = gaml("estimate" + frame + k + " --roi 10,10,0,5");
+  EXPECT_EQ(empty.code, 2) << empty.output;
+  const CliRun small = gaml("estimate" + frame + " --K 286,286,160,120");
+  EXPECT_EQ(small.code, 1) << small.output;  // the principal point of a 320x240 calibration
+  EXPECT_NE(small.output.find("--K"), std::string::npos) << small.output;
+  pcl_gaml::io::writeImage(dir + "/small_mask.png", cv::Mat(240, 320, CV_8UC1, cv::Scalar(255)));
+  const CliRun mask = gaml("estimate" + frame + k + " --mask " + dir + "/small_mask.png");
+  EXPECT_EQ(mask.code, 1) << mask.output;
+  EXPECT_NE(mask.output.find("small_mask.png: the mask is 320x240 but the frame is 640x480"), std::string::npos)
+      << mask.output;
+  const cv::Mat visible = pcl_gaml::io::readMask(dir + "/test/000001/mask_visib/000004_000000.png");
+  const cv::Rect box = cv::boundingRect(visible);
+  const CliRun roi = gaml("estimate" + frame + k + " --roi " + std::to_string(box.x) + "," + std::to_string(box.y) + "," +
+                          std::to_string(box.width) + "," + std::to_string(box.height));
+  EXPECT_TRUE(roi.code == 0 || roi.code == 3) << roi.output;  // found, or "not found": both answers
 }
 
 // gaml eval with --score-truth: frames.csv has the ground truth's score on every found
