@@ -17,6 +17,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
+filters::SeedCloud::Ptr cloudOf(const RgbdFrame& frame) {
+  filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
+  filters::RgbdToCloud to_cloud;
+  to_cloud.setInputFrame(frame);
+  to_cloud.compute(*cloud);
+  return cloud;
+}
+
 std::vector<float> depthOf(const filters::SeedCloud& cloud) {
   std::vector<float> depth(cloud.size());
   for (size_t i = 0; i < cloud.size(); ++i) depth[i] = std::isfinite(cloud[i].z) ? cloud[i].z : 0.f;
@@ -169,12 +177,8 @@ void GamlPoseEstimation::setInputCloud(const filters::SeedCloud::ConstPtr& cloud
 
 const GamlPoseEstimation::Target& GamlPoseEstimation::inputTarget() const {
   if (!input_.cloud) {
-    filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
-    filters::RgbdToCloud to_cloud;
-    to_cloud.setInputFrame(frame_);
-    to_cloud.compute(*cloud);
-    input_.cloud = cloud;
-    input_.depth = depthOf(*cloud);
+    input_.cloud = cloudOf(frame_);
+    input_.depth = depthOf(*input_.cloud);
   }
   input_.mask = gt_mask_;
   input_.roi = roi_.empty() ? cv::Rect2d() : cv::Rect2d(roi_.x - 0.5, roi_.y - 0.5, roi_.width, roi_.height);
@@ -184,14 +188,10 @@ const GamlPoseEstimation::Target& GamlPoseEstimation::inputTarget() const {
 GamlPoseEstimation::Target GamlPoseEstimation::zoomedTarget(const ObjectRegion& region, ZoomedFrame& zoom) const {
   zoom = zoomFrame(frame_, region.u, region.v, zoomWindow(region, config_.view_scale), config_.view_scale.size);
   Target t;
-  filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
-  filters::RgbdToCloud to_cloud;
-  to_cloud.setInputFrame(zoom.frame);
-  to_cloud.compute(*cloud);
-  t.cloud = cloud;
+  t.cloud = cloudOf(zoom.frame);
   t.image = zoom.frame.rgb;
   t.camera = zoom.frame.camera;
-  t.depth = depthOf(*cloud);
+  t.depth = depthOf(*t.cloud);
   if (!gt_mask_.empty()) t.mask = zoomMask(gt_mask_, zoom);
   if (!roi_.empty()) {
     // The region's corners (pixel edges) in virtual pixel coordinates.
@@ -322,7 +322,7 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
   const bool gate_colours = t.mask.empty() && !model_chroma_.empty() && config_.colour_gate_tolerance > 0;
   const bool restrict = !t.roi.empty() && t.mask.empty();
   // Between the segmentation and the decoder: the region of interest, the colour gate, and
-  // (with zoom_regions) whether this frame is at the training scale at all.
+  // (in the coarse pass, with zoom_regions) the candidate regions instead of decoding.
   learn::ObjectIndicesRefiner refine;
   if (gate_colours || restrict || zoom_regions != nullptr)
     refine = [&](std::vector<int>& indices) {
