@@ -27,6 +27,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+find_package(assimp 5 REQUIRED)  # Debian's config exports assimp::assimp
 if(GAML_WITH_TORCH)
   find_package(Torch REQUIRED)
 endif()

@@ -1,80 +1,254 @@
 #include "pcl_gaml/synth/user_meshes.h"
 
-#include <pcl/PolygonMesh.h>
-#include <pcl/conversions.h>
-#include <pcl/io/vtk_lib_io.h>
-#include <pcl/point_types.h>
+#include <assimp/Importer.hpp>
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <map>
+#include <optional>
+#include <sstream>
 
 #include "generators.h"
 #include "pcl_gaml/error.h"
 
 namespace pcl_gaml::synth {
 
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+Eigen::Vector3f clamp01(float r, float g, float b) {
+  return Eigen::Vector3f(r, g, b).cwiseMax(0.f).cwiseMin(1.f);
+}
+
+/// Mean colour (RGB in [0, 1]) of a BGR(A) or grey OpenCV image; nullopt when empty.
+std::optional<Eigen::Vector3f> meanColor(const cv::Mat& img) {
+  if (img.empty()) return std::nullopt;
+  cv::Mat m = img;
+  if (m.depth() != CV_8U) m.convertTo(m, CV_8U, m.depth() == CV_16U ? 1.0 / 257.0 : 255.0);
+  const cv::Scalar s = cv::mean(m);
+  if (m.channels() < 3) return clamp01(float(s[0] / 255.0), float(s[0] / 255.0), float(s[0] / 255.0));
+  return clamp01(float(s[2] / 255.0), float(s[1] / 255.0), float(s[0] / 255.0));
+}
+
+/// The mean colour of the material's diffuse or base-colour texture: an embedded one
+/// ("*0" or by name) or a file next to the mesh, read by OpenCV. nullopt when there is
+/// none or OpenCV cannot read it. Results per texture path are cached in `cache`.
+std::optional<Eigen::Vector3f> textureColor(const aiScene& scene, const aiMaterial& mat, const std::vector<fs::path>& mesh_dirs,
+                                            std::map<std::string, std::optional<Eigen::Vector3f>>& cache) {
+  for (const aiTextureType type : {aiTextureType_DIFFUSE, aiTextureType_BASE_COLOR}) {
+    if (mat.GetTextureCount(type) == 0) continue;
+    aiString tex_path;
+    if (mat.GetTexture(type, 0, &tex_path) != AI_SUCCESS || tex_path.length == 0) continue;
+    const std::string key = tex_path.C_Str();
+    if (auto it = cache.find(key); it != cache.end()) {
+      if (it->second) return it->second;
+      continue;
+    }
+    std::optional<Eigen::Vector3f> color;
+    if (const aiTexture* emb = scene.GetEmbeddedTexture(key.c_str())) {
+      if (emb->mHeight == 0) {  // compressed (png, jpg, ...): mWidth bytes
+        const cv::Mat bytes(1, static_cast<int>(emb->mWidth), CV_8U, const_cast<aiTexel*>(emb->pcData));
+        color = meanColor(cv::imdecode(bytes, cv::IMREAD_COLOR));
+      } else {  // raw BGRA texels
+        const cv::Mat texels(static_cast<int>(emb->mHeight), static_cast<int>(emb->mWidth), CV_8UC4,
+                             const_cast<aiTexel*>(emb->pcData));
+        color = meanColor(texels);
+      }
+    } else {
+      std::string rel = key;
+      std::replace(rel.begin(), rel.end(), '\\', '/');
+      // Next to the mesh as named, else next to the file a symbolic link points to.
+      for (const fs::path& base : mesh_dirs) {
+        const fs::path file = fs::path(rel).is_absolute() ? fs::path(rel) : base / rel;
+        std::error_code ec;
+        if (!fs::is_regular_file(file, ec)) continue;
+        color = meanColor(cv::imread(file.string(), cv::IMREAD_COLOR));
+        break;
+      }
+    }
+    cache[key] = color;
+    if (color) return color;
+  }
+  return std::nullopt;
+}
+
+/// The colour a material gives its faces, nullopt for Assimp's default material (the file
+/// named none) without a texture.
+std::optional<Eigen::Vector3f> materialColor(const aiScene& scene, const aiMaterial& mat, const std::vector<fs::path>& mesh_dirs,
+                                             std::map<std::string, std::optional<Eigen::Vector3f>>& cache) {
+  if (auto t = textureColor(scene, mat, mesh_dirs, cache)) return t;
+  // Loaders give files without materials (STL, PLY, OFF) one named AI_DEFAULT_MATERIAL_NAME
+  // or one without a name, with a made-up grey or white: not a colour of the file.
+  aiString name;
+  if (mat.Get(AI_MATKEY_NAME, name) != AI_SUCCESS || name.length == 0 ||
+      std::string(name.C_Str()) == AI_DEFAULT_MATERIAL_NAME)
+    return std::nullopt;
+  aiColor4D c;
+  if (mat.Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) return clamp01(c.r, c.g, c.b);
+  if (mat.Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS) return clamp01(c.r, c.g, c.b);
+  return std::nullopt;
+}
+
+std::string formatMetres(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << v << " m";
+  return s.str();
+}
+
+}  // namespace
+
+bool isMeshFile(const std::string& path) {
+  // Formats that hold surface meshes; the intersection with what this Assimp build imports.
+  static const char* const kMeshExtensions[] = {".obj", ".ply", ".stl", ".off", ".dae", ".3ds", ".glb",
+                                                ".gltf", ".fbx", ".ac", ".ac3d", ".x", ".3mf", ".lwo",
+                                                ".ase", ".ms3d", ".blend", ".dxf", ".ifc", ".nff"};
+  const std::string ext = lowerExtension(path);
+  if (std::find(std::begin(kMeshExtensions), std::end(kMeshExtensions), ext) == std::end(kMeshExtensions)) return false;
+  static const Assimp::Importer importer;
+  return importer.IsExtensionSupported(ext.c_str());
+}
+
 TriangleMesh loadUserMesh(const std::string& path, float scale) {
-  if (!std::filesystem::is_regular_file(path)) throw IoError(path, "no such mesh file");
-  pcl::PolygonMesh poly;
-  if (pcl::io::loadPolygonFile(path, poly) == 0 || poly.polygons.empty())
-    throw IoError(path, "PCL could not read any polygon from it");
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw IoError(path, "no such mesh file");
+  if (!(scale > 0.f) || !std::isfinite(scale)) throw InvalidInput(path + ": mesh scale must be > 0");
+  Assimp::Importer importer;
+  // Read as it is first: the vertices are checked before JoinIdenticalVertices, which
+  // merges a NaN vertex into another one.
+  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+  if (scene == nullptr) throw IoError(path, std::string("Assimp could not read it: ") + importer.GetErrorString());
+  for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
+    const aiMesh* am = scene->mMeshes[i];
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+      const aiVector3D& p = am->mVertices[v];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        throw FormatError(path, "vertices",
+                          "vertex " + std::to_string(v) + " of mesh " + std::to_string(i) + " is not finite");
+    }
+  }
+  // SortByPType leaves each mesh one primitive type; points, lines and the degenerate
+  // triangles FindDegenerates turns into them are skipped below.
+  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |
+                         aiProcess_SortByPType | aiProcess_FindDegenerates;
+  scene = importer.ApplyPostProcessing(flags);
+  if (scene == nullptr) throw IoError(path, std::string("Assimp could not process it: ") + importer.GetErrorString());
+
+  // First pass: which meshes carry a colour, and is there any at all?
+  std::vector<fs::path> mesh_dirs{fs::path(path).parent_path()};
+  if (fs::is_symlink(path, ec)) mesh_dirs.push_back(fs::canonical(path, ec).parent_path());
+  std::map<std::string, std::optional<Eigen::Vector3f>> texture_cache;
+  std::vector<std::optional<Eigen::Vector3f>> mat_colors(scene->mNumMaterials);
+  for (unsigned m = 0; m < scene->mNumMaterials; ++m)
+    mat_colors[m] = materialColor(*scene, *scene->mMaterials[m], mesh_dirs, texture_cache);
+  bool any_color = false;
+  for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
+    const aiMesh* am = scene->mMeshes[i];
+    if (am->HasFaces() && (am->HasVertexColors(0) || (am->mMaterialIndex < mat_colors.size() && mat_colors[am->mMaterialIndex])))
+      any_color = true;
+  }
+  const Eigen::Vector3f neutral(0.6f, 0.6f, 0.6f);  // meshes without colour in a coloured scene
+
   TriangleMesh mesh;
-  const bool has_rgb = std::any_of(poly.cloud.fields.begin(), poly.cloud.fields.end(),
-                                   [](const pcl::PCLPointField& f) { return f.name == "rgb" || f.name == "rgba"; });
-  if (has_rgb) {
-    pcl::PointCloud<pcl::PointXYZRGB> cloud;
-    pcl::fromPCLPointCloud2(poly.cloud, cloud);
-    for (const auto& p : cloud) {
+  for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
+    const aiMesh* am = scene->mMeshes[i];
+    if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) || am->mNumFaces == 0) continue;
+    const int offset = static_cast<int>(mesh.vertices.size());
+    std::optional<Eigen::Vector3f> flat;
+    if (am->mMaterialIndex < mat_colors.size()) flat = mat_colors[am->mMaterialIndex];
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+      const aiVector3D& p = am->mVertices[v];
       mesh.vertices.emplace_back(p.x * scale, p.y * scale, p.z * scale);
-      mesh.colors.emplace_back(p.r / 255.f, p.g / 255.f, p.b / 255.f);
+      if (!any_color) continue;
+      if (am->HasVertexColors(0)) {
+        const aiColor4D& c = am->mColors[0][v];
+        mesh.colors.push_back(clamp01(c.r, c.g, c.b));
+      } else {
+        mesh.colors.push_back(flat ? *flat : neutral);
+      }
     }
-  } else {
-    pcl::PointCloud<pcl::PointXYZ> cloud;
-    pcl::fromPCLPointCloud2(poly.cloud, cloud);
-    for (const auto& p : cloud) mesh.vertices.emplace_back(p.x * scale, p.y * scale, p.z * scale);
-  }
-  const int n = static_cast<int>(mesh.vertices.size());
-  for (size_t i = 0; i < poly.polygons.size(); ++i) {
-    const auto& idx = poly.polygons[i].vertices;
-    for (size_t k = 0; k + 2 < idx.size(); ++k) {
-      const Eigen::Vector3i f(static_cast<int>(idx[0]), static_cast<int>(idx[k + 1]), static_cast<int>(idx[k + 2]));
-      if ((f.array() < 0).any() || (f.array() >= n).any())
-        throw FormatError(path, "polygons/" + std::to_string(i), "vertex index out of range");
-      mesh.faces.push_back(f);
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      const aiFace& face = am->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      mesh.faces.emplace_back(offset + static_cast<int>(face.mIndices[0]), offset + static_cast<int>(face.mIndices[1]),
+                              offset + static_cast<int>(face.mIndices[2]));
     }
   }
-  if (mesh.faces.empty()) throw FormatError(path, "polygons", "no triangles");
+  if (mesh.faces.empty()) throw IoError(path, "the file holds no triangles");
+
+  // Unit sanity check on the bounding-box diagonal (O(N), unlike the exact diameter).
+  const double size = mesh.boundingBox().diagonal().norm();
+  if (size > kMaxUserMeshSize)
+    throw InvalidInput(path + ": size (bounding-box diagonal) " + formatMetres(size) + " after scaling is above " +
+                       formatMetres(kMaxUserMeshSize) + "; if the file is in millimetres, give --mesh-unit mm");
+  if (size < kMinUserMeshSize)
+    throw InvalidInput(path + ": size (bounding-box diagonal) " + formatMetres(size) + " after scaling is below " +
+                       formatMetres(kMinUserMeshSize) + "; if the file is in metres, give --mesh-unit m");
   mesh.computeVertexNormals();
   mesh.validate(path);
   return mesh;
 }
 
-std::vector<SynthObject> loadUserCategory(const std::string& dir, float scale, int first_id, std::uint64_t seed) {
-  namespace fs = std::filesystem;
-  if (!fs::is_directory(dir)) throw IoError(dir, "mesh folder does not exist");
+namespace {
+
+/// Loads one user mesh as a SynthObject (centred on its box; a random material from `rng_seed`
+/// unless it has colours).
+SynthObject makeUserObject(const std::string& file, float scale, int id, std::uint64_t rng_seed,
+                           const std::string& category) {
+  TexturedMesh tm;
+  tm.mesh = loadUserMesh(file, scale);
+  Rng rng(rng_seed);
+  Material m = detail::randomMaterial(rng);
+  if (!tm.mesh.colors.empty()) m.pattern = Pattern::Vertex;
+  tm.materials.push_back(m);
+  tm.face_material.assign(tm.mesh.faces.size(), 0);
+  tm.centerAndScale(1.f);
+  return makeSynthObject(std::move(tm), id, fs::path(file).stem().string(), category);
+}
+
+std::vector<std::string> meshFilesIn(const fs::path& dir, bool recursive) {
   std::vector<std::string> files;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    std::string ext = entry.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (entry.is_regular_file() && (ext == ".ply" || ext == ".obj" || ext == ".stl")) files.push_back(entry.path().string());
+  if (recursive) {
+    for (const auto& e : fs::recursive_directory_iterator(dir, fs::directory_options::follow_directory_symlink))
+      if (e.is_regular_file() && isMeshFile(e.path().string())) files.push_back(e.path().string());
+  } else {
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.is_regular_file() && isMeshFile(e.path().string())) files.push_back(e.path().string());
   }
   std::sort(files.begin(), files.end());
-  if (files.empty()) throw IoError(dir, "no .ply/.obj/.stl meshes in the folder");
-  std::string category = fs::path(dir).lexically_normal().filename().string();
-  if (category.empty()) category = fs::path(dir).lexically_normal().parent_path().filename().string();
+  return files;
+}
+
+std::string folderName(const std::string& dir) {
+  std::string name = fs::path(dir).lexically_normal().filename().string();
+  if (name.empty()) name = fs::path(dir).lexically_normal().parent_path().filename().string();
+  return name;
+}
+
+}  // namespace
+
+std::vector<SynthObject> loadUserCategory(const std::string& dir, float scale, int first_id, std::uint64_t seed) {
+  if (!fs::is_directory(dir)) throw IoError(dir, "mesh folder does not exist");
+  const std::vector<std::string> files = meshFilesIn(dir, false);
+  if (files.empty()) throw IoError(dir, "no mesh files (.obj, .ply, .stl, .off, .dae, .glb, ...) in the folder");
+  const std::string category = folderName(dir);
   std::vector<SynthObject> out;
-  for (size_t i = 0; i < files.size(); ++i) {
-    TexturedMesh tm;
-    tm.mesh = loadUserMesh(files[i], scale);
-    Rng rng(hashSeed({seed, i}));
-    Material m = detail::randomMaterial(rng);
-    if (!tm.mesh.colors.empty()) m.pattern = Pattern::Vertex;
-    tm.materials.push_back(m);
-    tm.face_material.assign(tm.mesh.faces.size(), 0);
-    tm.centerAndScale(1.f);
-    const int id = first_id + static_cast<int>(i);
-    out.push_back(makeSynthObject(std::move(tm), id, fs::path(files[i]).stem().string(), category));
-  }
+  for (size_t i = 0; i < files.size(); ++i)
+    out.push_back(makeUserObject(files[i], scale, first_id + static_cast<int>(i), hashSeed({seed, i}), category));
   return out;
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 /// \file user_meshes.h
-/// A category from the user's own meshes: every .ply / .obj / .stl in a folder, loaded with
-/// PCL's VTK-based polygon loader, triangulated and scaled to metres.
+/// A category from the user's own meshes: every mesh file Assimp reads (.obj with .mtl, .ply,
+/// .stl, .off, .dae, .3ds, .glb/.gltf, .ac, ...) in a folder, loaded through the Open Asset
+/// Import Library (Assimp), triangulated and scaled to metres.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -9,10 +11,24 @@
 
 namespace pcl_gaml::synth {
 
-/// Loads one mesh file into a TriangleMesh (polygons split into fans, colours kept when the
-/// file has rgb). `scale` converts its unit to metres (0.001 for millimetres).
-/// Throws IoError naming the file when it cannot be read or has no triangles.
+/// The unit sanity check of loadUserMesh: after scaling, a bounding-box diagonal outside
+/// [kMinUserMeshSize, kMaxUserMeshSize] metres is refused as a probable unit mistake.
+constexpr double kMinUserMeshSize = 0.005;
+constexpr double kMaxUserMeshSize = 5.0;
+
+/// Loads one mesh file into a TriangleMesh: every mesh of the scene graph with its node
+/// transform applied, polygons triangulated, points and lines dropped. `scale` converts its
+/// unit to metres (0.001 for millimetres). Colours, per vertex: the file's vertex colours;
+/// else the mean colour of the material's diffuse (or base-colour) texture when OpenCV can
+/// read it; else the material's diffuse colour. A scene whose every material is Assimp's
+/// default one (e.g. plain STL) has no colours (mesh.colors empty).
+/// Throws IoError naming the file when Assimp cannot read it (with Assimp's message) or it has
+/// no triangles; FormatError on a non-finite vertex; InvalidInput (naming the file and
+/// suggesting --mesh-unit) when the scaled size fails the unit sanity check.
 TriangleMesh loadUserMesh(const std::string& path, float scale = 1.f);
+
+/// True when the file's extension is one Assimp can import (case-insensitive).
+bool isMeshFile(const std::string& path);
 
 /// One SynthObject per mesh file in `dir` (sorted by name), category = the folder name,
 /// ids starting at `first_id`. Meshes without colours get a random material from `seed`.
