@@ -49,7 +49,10 @@ int runSynth(const std::vector<std::string>& argv) {
       .option("split", "train", "BOP split folder (train | test); test objects differ from train objects")
       .option("seed", "0", "dataset seed; same seed -> identical files")
       .option("threads", "0", "worker threads (0 = all cores)")
-      .option("mesh-dir", "", "folder of .ply/.obj/.stl meshes added as one more category")
+      .option("mesh-dir", "", "folder of your meshes (any format Assimp reads: .obj+.mtl, .ply, .stl, .off, .dae, "
+                              ".glb, ...): a flat folder is one more category named after it; a folder with "
+                              "sub-folders gives one category per sub-folder (its meshes found recursively). "
+                              "Meshes only: --categories ''")
       .option("mesh-unit", "m", "unit of the --mesh-dir meshes: m | mm")
       .option("near-distractors", "0", "pbr/occlusion: distractors (of 4) standing right beside the object, "
                                        "scaled to its size (training data for segmentation among look-alikes)")

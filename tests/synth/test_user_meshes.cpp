@@ -1,5 +1,5 @@
 // User meshes through Assimp: OBJ + MTL (materials, texture), PLY with vertex colours, binary
-// STL, OFF, COLLADA with node transforms; bad files; the unit sanity check.
+// STL, OFF, COLLADA with node transforms; bad files; the unit sanity check; folder trees.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -277,6 +277,72 @@ TEST_F(UserMeshTest, FolderKeepsEveryAssimpFormatAndSkipsOthers) {
   EXPECT_TRUE(isMeshFile("X.GLB"));
   EXPECT_FALSE(isMeshFile("a.mtl"));
   EXPECT_FALSE(isMeshFile("model.xml"));
+}
+
+TEST_F(UserMeshTest, SubFoldersAreCategories) {
+  // tree/chair/{b.obj, nested/a.off}, tree/lamp/z.ply, tree/empty/, tree/stray.obj (ignored).
+  const std::string tri = "OFF\n3 1 0\n0 0 0\n0.1 0 0\n0 0.1 0\n3 0 1 2\n";
+  write("tree/chair/b.obj", cubeObj(0.1));
+  write("tree/chair/nested/a.off", tri);
+  write("tree/lamp/z.off", tri);
+  write("tree/stray.obj", cubeObj(0.2));
+  fs::create_directories(dir_ / "tree/empty");
+  const std::string tree = (dir_ / "tree").string();
+  const auto cats = listUserMeshes(tree);
+  ASSERT_EQ(cats.size(), 2u);
+  EXPECT_EQ(cats[0].category, "chair");
+  ASSERT_EQ(cats[0].files.size(), 2u);
+  EXPECT_EQ(cats[0].files[0], (dir_ / "tree/chair/b.obj").string());  // sorted by path
+  EXPECT_EQ(cats[0].files[1], (dir_ / "tree/chair/nested/a.off").string());
+  EXPECT_EQ(cats[1].category, "lamp");
+  const auto objs = loadUserCategories(tree, 1.f, 10, 4);
+  ASSERT_EQ(objs.size(), 3u);
+  EXPECT_EQ(objs[0].model.id, 10);
+  EXPECT_EQ(objs[0].model.category, "chair");
+  EXPECT_EQ(objs[0].model.name, "b");
+  EXPECT_EQ(objs[1].model.name, "a");
+  EXPECT_EQ(objs[2].model.id, 12);
+  EXPECT_EQ(objs[2].model.category, "lamp");
+  EXPECT_NEAR(objs[0].model.diameter, 0.1 * std::sqrt(3.0), 1e-6);
+  // Deterministic: the same objects and materials again.
+  const auto again = loadUserCategories(tree, 1.f, 10, 4);
+  for (size_t i = 0; i < objs.size(); ++i) {
+    EXPECT_EQ(again[i].model.name, objs[i].model.name);
+    EXPECT_EQ(again[i].render_mesh->materials[0].color_a, objs[i].render_mesh->materials[0].color_a);
+  }
+  // A symbolic link to a folder is followed.
+  fs::create_directories(dir_ / "linked");
+  fs::create_directory_symlink(dir_ / "tree/lamp", dir_ / "linked/lamps");
+  const auto linked = listUserMeshes((dir_ / "linked").string());
+  ASSERT_EQ(linked.size(), 1u);
+  EXPECT_EQ(linked[0].category, "lamps");
+  EXPECT_EQ(linked[0].files.size(), 1u);
+  // Sub-folders without meshes: an error naming the folder.
+  fs::create_directories(dir_ / "hollow/a/b");
+  try {
+    listUserMeshes((dir_ / "hollow").string());
+    ADD_FAILURE() << "empty tree listed";
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.path(), (dir_ / "hollow").string());
+  }
+}
+
+TEST_F(UserMeshTest, FlatFolderIsOneCategoryAsBefore) {
+  write("flat/b.off", "OFF\n3 1 0\n0 0 0\n0.1 0 0\n0 0.1 0\n3 0 1 2\n");
+  write("flat/a.obj", cubeObj(0.1));
+  const std::string flat = (dir_ / "flat").string();
+  const auto cats = listUserMeshes(flat);
+  ASSERT_EQ(cats.size(), 1u);
+  EXPECT_EQ(cats[0].category, "flat");
+  const auto a = loadUserCategories(flat, 1.f, 1, 9);
+  const auto b = loadUserCategory(flat, 1.f, 1, 9);
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(b.size(), 2u);
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].model.name, b[i].model.name);
+    EXPECT_EQ(a[i].model.category, "flat");
+    EXPECT_EQ(a[i].render_mesh->materials[0].color_a, b[i].render_mesh->materials[0].color_a);
+  }
 }
 
 }  // namespace

@@ -252,4 +252,38 @@ std::vector<SynthObject> loadUserCategory(const std::string& dir, float scale, i
   return out;
 }
 
+std::vector<UserCategoryFiles> listUserMeshes(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw IoError(dir, "mesh folder does not exist");
+  std::vector<std::string> subdirs;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_directory()) subdirs.push_back(e.path().string());
+  std::sort(subdirs.begin(), subdirs.end());
+  std::vector<UserCategoryFiles> out;
+  if (subdirs.empty()) {
+    out.push_back({folderName(dir), meshFilesIn(dir, false)});
+    if (out[0].files.empty()) throw IoError(dir, "no mesh files (.obj, .ply, .stl, .off, .dae, .glb, ...) in the folder");
+    return out;
+  }
+  for (const auto& sub : subdirs) {
+    UserCategoryFiles c{fs::path(sub).filename().string(), meshFilesIn(sub, true)};
+    if (!c.files.empty()) out.push_back(std::move(c));
+  }
+  if (out.empty()) throw IoError(dir, "no mesh files (.obj, .ply, .stl, .off, .dae, .glb, ...) in its sub-folders");
+  return out;
+}
+
+std::vector<SynthObject> loadUserCategories(const std::string& dir, float scale, int first_id, std::uint64_t seed) {
+  const std::vector<UserCategoryFiles> cats = listUserMeshes(dir);
+  // The flat case is loadUserCategory, materials drawn as before (the same datasets).
+  bool flat = true;
+  for (const auto& e : fs::directory_iterator(dir)) flat = flat && !e.is_directory();
+  if (flat) return loadUserCategory(dir, scale, first_id, seed);
+  std::vector<SynthObject> out;
+  for (const auto& c : cats)
+    for (size_t i = 0; i < c.files.size(); ++i)
+      out.push_back(makeUserObject(c.files[i], scale, first_id + static_cast<int>(out.size()),
+                                   hashSeed({seed, hashString(c.category), i}), c.category));
+  return out;
+}
+
 }  // namespace pcl_gaml::synth

@@ -19,7 +19,7 @@ struct DatasetConfig {
   std::string out;                      ///< dataset root
   SceneConfig scene;                    ///< preset, camera, depth noise
   std::vector<std::string> categories;  ///< procedural category names
-  std::string mesh_dir;                 ///< optional folder of user meshes (one more category)
+  std::string mesh_dir;                 ///< optional folder of user meshes: one more category, or one per sub-folder
   float mesh_scale = 1.f;               ///< user mesh unit to metres (0.001 for mm)
   int objects_per_category = 30;
   int images_per_object = 50;

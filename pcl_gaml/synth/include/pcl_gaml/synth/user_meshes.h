@@ -1,8 +1,9 @@
 #pragma once
 /// \file user_meshes.h
-/// A category from the user's own meshes: every mesh file Assimp reads (.obj with .mtl, .ply,
-/// .stl, .off, .dae, .3ds, .glb/.gltf, .ac, ...) in a folder, loaded through the Open Asset
-/// Import Library (Assimp), triangulated and scaled to metres.
+/// Categories from the user's own meshes: every mesh file Assimp reads (.obj with .mtl, .ply,
+/// .stl, .off, .dae, .3ds, .glb/.gltf, .ac, ...) in a folder (or a folder tree, one category
+/// per sub-folder), loaded through the Open Asset Import Library (Assimp), triangulated and
+/// scaled to metres.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -34,5 +35,23 @@ bool isMeshFile(const std::string& path);
 /// ids starting at `first_id`. Meshes without colours get a random material from `seed`.
 ///   auto objs = loadUserCategory("my_parts/", 0.001f, 101, 7);
 std::vector<SynthObject> loadUserCategory(const std::string& dir, float scale, int first_id, std::uint64_t seed);
+
+/// The mesh files of a folder grouped into categories. A folder with sub-folders: one
+/// category per sub-folder (name = sub-folder name, sorted), of every mesh file found
+/// recursively inside it (sorted by path); mesh files lying directly in `dir` are then
+/// ignored; sub-folders without meshes give no category; symbolic links to folders are
+/// followed. A folder without sub-folders: one category named after it, of its mesh files.
+/// Throws IoError when `dir` is not a folder or no mesh file is found.
+struct UserCategoryFiles {
+  std::string category;
+  std::vector<std::string> files;
+};
+std::vector<UserCategoryFiles> listUserMeshes(const std::string& dir);
+
+/// listUserMeshes + loadUserMesh for each, ids first_id, first_id + 1, ... in that order
+/// (categories sorted, files sorted within each). A flat folder is loadUserCategory. A mesh
+/// that fails to load throws (as loadUserMesh).
+///   auto objs = loadUserCategories("meshes/train", 1.f, 1, 7);  // meshes/train/<category>/...
+std::vector<SynthObject> loadUserCategories(const std::string& dir, float scale, int first_id, std::uint64_t seed);
 
 }  // namespace pcl_gaml::synth
