@@ -184,6 +184,15 @@ TEST_F(UserMeshTest, ColladaNodeTransformsAreApplied) {
   EXPECT_NEAR(m.diameter(), std::sqrt(1.05), 1e-6);
 }
 
+TEST_F(UserMeshTest, LinesAmongFacesAreDropped) {
+  // A cube with a line to a far vertex in the same group: the line and its vertex go.
+  const std::string obj = write("wire.obj", cubeObj(0.1) + "v 3 3 3\nl 1 9\nl 2 7\n");
+  const TriangleMesh m = loadUserMesh(obj);
+  EXPECT_EQ(m.faces.size(), 12u);
+  EXPECT_EQ(m.vertices.size(), 8u);
+  EXPECT_NEAR(m.diameter(), 0.1 * std::sqrt(3.0), 1e-6);
+}
+
 TEST_F(UserMeshTest, BadFilesGiveIoErrorNamingTheFile) {
   std::string junk;
   for (int i = 0; i < 4096; ++i) junk.push_back(static_cast<char>((i * 2654435761u) >> 13));

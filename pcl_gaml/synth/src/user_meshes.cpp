@@ -129,8 +129,10 @@ TriangleMesh loadUserMesh(const std::string& path, float scale) {
   if (!(scale > 0.f) || !std::isfinite(scale)) throw InvalidInput(path + ": mesh scale must be > 0");
   Assimp::Importer importer;
   // Read as it is first: the vertices are checked before JoinIdenticalVertices, which
-  // merges a NaN vertex into another one.
-  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+  // merges a NaN vertex into another one, and the face indices before any step uses them.
+  // (Not aiProcess_ValidateDataStructure: Assimp 5.2's OBJ loader makes meshes with lines
+  // among the faces that it then refuses; the lines are dropped below.)
+  const aiScene* scene = importer.ReadFile(path, 0);
   if (scene == nullptr) throw IoError(path, std::string("Assimp could not read it: ") + importer.GetErrorString());
   for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
     const aiMesh* am = scene->mMeshes[i];
@@ -140,6 +142,11 @@ TriangleMesh loadUserMesh(const std::string& path, float scale) {
         throw FormatError(path, "vertices",
                           "vertex " + std::to_string(v) + " of mesh " + std::to_string(i) + " is not finite");
     }
+    for (unsigned f = 0; f < am->mNumFaces; ++f)
+      for (unsigned k = 0; k < am->mFaces[f].mNumIndices; ++k)
+        if (am->mFaces[f].mIndices[k] >= am->mNumVertices)
+          throw FormatError(path, "faces",
+                            "face " + std::to_string(f) + " of mesh " + std::to_string(i) + " indexes a missing vertex");
   }
   // SortByPType leaves each mesh one primitive type; points, lines and the degenerate
   // triangles FindDegenerates turns into them are skipped below.
@@ -166,7 +173,10 @@ TriangleMesh loadUserMesh(const std::string& path, float scale) {
   TriangleMesh mesh;
   for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
     const aiMesh* am = scene->mMeshes[i];
-    if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) || am->mNumFaces == 0) continue;
+    // Only meshes of triangles (SortByPType split off points and lines, whose vertices
+    // must not count in the size).
+    if (std::none_of(am->mFaces, am->mFaces + am->mNumFaces, [](const aiFace& f) { return f.mNumIndices == 3; }))
+      continue;
     const int offset = static_cast<int>(mesh.vertices.size());
     std::optional<Eigen::Vector3f> flat;
     if (am->mMaterialIndex < mat_colors.size()) flat = mat_colors[am->mMaterialIndex];
