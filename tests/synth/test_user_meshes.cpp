@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "pcl_gaml/error.h"
+#include "pcl_gaml/synth/dataset_generator.h"
 #include "pcl_gaml/synth/user_meshes.h"
 
 namespace fs = std::filesystem;
@@ -352,6 +353,29 @@ TEST_F(UserMeshTest, FlatFolderIsOneCategoryAsBefore) {
     EXPECT_EQ(a[i].model.category, "flat");
     EXPECT_EQ(a[i].render_mesh->materials[0].color_a, b[i].render_mesh->materials[0].color_a);
   }
+}
+
+TEST_F(UserMeshTest, DatasetFromAMeshTreeOnly) {
+  write("tree/box/a.obj", cubeObj(0.1));
+  write("tree/plate/p.off", "OFF\n4 1 0\n0 0 0\n0.2 0 0\n0.2 0.1 0\n0 0.1 0\n4 0 1 2 3\n");
+  DatasetConfig c;
+  c.out = (dir_ / "out").string();
+  c.mesh_dir = (dir_ / "tree").string();  // no procedural categories: meshes only
+  c.images_per_object = 1;
+  c.threads = 1;
+  const auto objs = DatasetGenerator(c).buildObjects();
+  ASSERT_EQ(objs.size(), 2u);
+  EXPECT_EQ(objs[0].model.id, 1);
+  EXPECT_EQ(objs[0].model.category, "box");
+  EXPECT_EQ(objs[1].model.id, 2);
+  EXPECT_EQ(objs[1].model.category, "plate");
+  const DatasetReport r = DatasetGenerator(c).run();
+  EXPECT_EQ(r.objects, 2);
+  EXPECT_EQ(r.images, 2);
+  std::ifstream cats(dir_ / "out/categories.json");
+  std::stringstream ss;
+  ss << cats.rdbuf();
+  EXPECT_NE(ss.str().find("plate"), std::string::npos) << ss.str();
 }
 
 }  // namespace
