@@ -194,6 +194,43 @@ TEST_F(UserMeshTest, LinesAmongFacesAreDropped) {
   EXPECT_NEAR(m.diameter(), 0.1 * std::sqrt(3.0), 1e-6);
 }
 
+std::string base64(const std::string& bytes) {
+  static const char* const kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    std::uint32_t v = static_cast<unsigned char>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    if (i + 2 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 2]);
+    for (int k = 0; k < 4; ++k)
+      out.push_back(i + k - 1 < bytes.size() || k < 2 ? kAlphabet[(v >> (18 - 6 * k)) & 63] : '=');
+  }
+  return out;
+}
+
+TEST_F(UserMeshTest, GltfBaseColourAndNodeScale) {
+  // One triangle (legs 0.1 m), an unnamed material of base colour (0.2, 0.4, 0.8), the node
+  // scaled by 3.
+  std::string buf;
+  const float pos[9] = {0, 0, 0, 0.1f, 0, 0, 0, 0.1f, 0};
+  const std::uint16_t idx[4] = {0, 1, 2, 0};  // 3 indices + padding
+  buf.append(reinterpret_cast<const char*>(pos), sizeof pos);
+  buf.append(reinterpret_cast<const char*>(idx), sizeof idx);
+  const std::string gltf = write("tri.gltf", R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+ "nodes": [{"mesh": 0, "scale": [3, 3, 3]}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 0}]}],
+ "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.4, 0.8, 1.0]}}],
+ "buffers": [{"byteLength": 44, "uri": "data:application/octet-stream;base64,)" + base64(buf) + R"("}],
+ "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 6}],
+ "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [0.1, 0.1, 0]},
+               {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}]})");
+  const TriangleMesh m = loadUserMesh(gltf);
+  EXPECT_EQ(m.vertices.size(), 3u);
+  EXPECT_EQ(m.faces.size(), 1u);
+  EXPECT_NEAR(m.surfaceArea(), 0.5 * 0.3 * 0.3, 1e-7);
+  ASSERT_EQ(m.colors.size(), 3u);
+  EXPECT_EQ(countColor(m, {0.2f, 0.4f, 0.8f}), 3);
+}
+
 TEST_F(UserMeshTest, BadFilesGiveIoErrorNamingTheFile) {
   std::string junk;
   for (int i = 0; i < 4096; ++i) junk.push_back(static_cast<char>((i * 2654435761u) >> 13));

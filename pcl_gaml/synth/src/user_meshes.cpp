@@ -89,13 +89,15 @@ std::optional<Eigen::Vector3f> textureColor(const aiScene& scene, const aiMateri
 /// The colour a material gives its faces, nullopt for Assimp's default material (the file
 /// named none) without a texture.
 std::optional<Eigen::Vector3f> materialColor(const aiScene& scene, const aiMaterial& mat, const std::vector<fs::path>& mesh_dirs,
+                                             bool materials_in_format,
                                              std::map<std::string, std::optional<Eigen::Vector3f>>& cache) {
   if (auto t = textureColor(scene, mat, mesh_dirs, cache)) return t;
-  // Loaders give files without materials (STL, PLY, OFF) one named AI_DEFAULT_MATERIAL_NAME
-  // or one without a name, with a made-up grey or white: not a colour of the file.
+  // Assimp gives a file without materials one named AI_DEFAULT_MATERIAL_NAME (STL, OBJ
+  // without .mtl) or, for PLY and OFF, which have no materials at all, an unnamed one, with
+  // a made-up grey or white: not a colour of the file. (glTF materials may be unnamed.)
   aiString name;
-  if (mat.Get(AI_MATKEY_NAME, name) != AI_SUCCESS || name.length == 0 ||
-      std::string(name.C_Str()) == AI_DEFAULT_MATERIAL_NAME)
+  const bool named = mat.Get(AI_MATKEY_NAME, name) == AI_SUCCESS && name.length > 0;
+  if ((named && std::string(name.C_Str()) == AI_DEFAULT_MATERIAL_NAME) || (!named && !materials_in_format))
     return std::nullopt;
   aiColor4D c;
   if (mat.Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) return clamp01(c.r, c.g, c.b);
@@ -159,9 +161,11 @@ TriangleMesh loadUserMesh(const std::string& path, float scale) {
   std::vector<fs::path> mesh_dirs{fs::path(path).parent_path()};
   if (fs::is_symlink(path, ec)) mesh_dirs.push_back(fs::canonical(path, ec).parent_path());
   std::map<std::string, std::optional<Eigen::Vector3f>> texture_cache;
+  const std::string ext = lowerExtension(path);
+  const bool materials_in_format = ext != ".ply" && ext != ".off" && ext != ".stl";
   std::vector<std::optional<Eigen::Vector3f>> mat_colors(scene->mNumMaterials);
   for (unsigned m = 0; m < scene->mNumMaterials; ++m)
-    mat_colors[m] = materialColor(*scene, *scene->mMaterials[m], mesh_dirs, texture_cache);
+    mat_colors[m] = materialColor(*scene, *scene->mMaterials[m], mesh_dirs, materials_in_format, texture_cache);
   bool any_color = false;
   for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
     const aiMesh* am = scene->mMeshes[i];

@@ -21,8 +21,9 @@ constexpr double kMaxUserMeshSize = 5.0;
 /// transform applied, polygons triangulated, points and lines dropped. `scale` converts its
 /// unit to metres (0.001 for millimetres). Colours, per vertex: the file's vertex colours;
 /// else the mean colour of the material's diffuse (or base-colour) texture when OpenCV can
-/// read it; else the material's diffuse colour. A scene whose every material is Assimp's
-/// default one (e.g. plain STL) has no colours (mesh.colors empty).
+/// read it; else the material's diffuse colour. Materials Assimp invents (named
+/// "DefaultMaterial", or any material of a .ply / .off / .stl) are no colour; a scene with
+/// no colour at all (e.g. plain STL) gives mesh.colors empty.
 /// Throws IoError naming the file when Assimp cannot read it (with Assimp's message) or it has
 /// no triangles; FormatError on a non-finite vertex; InvalidInput (naming the file and
 /// suggesting --mesh-unit) when the scaled size fails the unit sanity check.
