@@ -1,7 +1,10 @@
 #pragma once
 /// \file user_meshes.h
-/// A category from the user's own meshes: every .ply / .obj / .stl in a folder, loaded with
-/// PCL's VTK-based polygon loader, triangulated and scaled to metres.
+/// Categories from the user's own meshes: every mesh file Assimp reads (.obj with .mtl, .ply,
+/// .stl, .off, .dae, .3ds, .glb/.gltf, .ac, ...) in a folder (or a folder tree, one category
+/// per sub-folder), loaded through the Open Asset Import Library (Assimp), triangulated and
+/// scaled to metres.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -9,14 +12,47 @@
 
 namespace pcl_gaml::synth {
 
-/// Loads one mesh file into a TriangleMesh (polygons split into fans, colours kept when the
-/// file has rgb). `scale` converts its unit to metres (0.001 for millimetres).
-/// Throws IoError naming the file when it cannot be read or has no triangles.
+/// The unit sanity check of loadUserMesh: after scaling, a bounding-box diagonal outside
+/// [kMinUserMeshSize, kMaxUserMeshSize] metres is refused as a probable unit mistake.
+constexpr double kMinUserMeshSize = 0.005;
+constexpr double kMaxUserMeshSize = 5.0;
+
+/// Loads one mesh file into a TriangleMesh: every mesh of the scene graph with its node
+/// transform applied, polygons triangulated, points and lines dropped. `scale` converts its
+/// unit to metres (0.001 for millimetres). Colours, per vertex: the file's vertex colours;
+/// else the mean colour of the material's diffuse (or base-colour) texture when OpenCV can
+/// read it; else the material's diffuse colour. Materials Assimp invents (named
+/// "DefaultMaterial", or any material of a .ply / .off / .stl) are no colour; a scene with
+/// no colour at all (e.g. plain STL) gives mesh.colors empty.
+/// Throws IoError naming the file when Assimp cannot read it (with Assimp's message) or it has
+/// no triangles; FormatError on a non-finite vertex; InvalidInput (naming the file and
+/// suggesting --mesh-unit) when the scaled size fails the unit sanity check.
 TriangleMesh loadUserMesh(const std::string& path, float scale = 1.f);
+
+/// True when the file's extension is one Assimp can import (case-insensitive).
+bool isMeshFile(const std::string& path);
 
 /// One SynthObject per mesh file in `dir` (sorted by name), category = the folder name,
 /// ids starting at `first_id`. Meshes without colours get a random material from `seed`.
 ///   auto objs = loadUserCategory("my_parts/", 0.001f, 101, 7);
 std::vector<SynthObject> loadUserCategory(const std::string& dir, float scale, int first_id, std::uint64_t seed);
+
+/// The mesh files of a folder grouped into categories. A folder with sub-folders: one
+/// category per sub-folder (name = sub-folder name, sorted), of every mesh file found
+/// recursively inside it (sorted by path); mesh files lying directly in `dir` are then
+/// ignored; sub-folders without meshes give no category; symbolic links to folders are
+/// followed. A folder without sub-folders: one category named after it, of its mesh files.
+/// Throws IoError when `dir` is not a folder or no mesh file is found.
+struct UserCategoryFiles {
+  std::string category;
+  std::vector<std::string> files;
+};
+std::vector<UserCategoryFiles> listUserMeshes(const std::string& dir);
+
+/// listUserMeshes + loadUserMesh for each, ids first_id, first_id + 1, ... in that order
+/// (categories sorted, files sorted within each). A flat folder is loadUserCategory. A mesh
+/// that fails to load throws (as loadUserMesh).
+///   auto objs = loadUserCategories("meshes/train", 1.f, 1, 7);  // meshes/train/<category>/...
+std::vector<SynthObject> loadUserCategories(const std::string& dir, float scale, int first_id, std::uint64_t seed);
 
 }  // namespace pcl_gaml::synth
