@@ -444,6 +444,16 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
   EXPECT_GE(coarse.regions_found, 1);
   EXPECT_GE(coarse.regions_tried, 1);
 
+  // A region without depth holds nothing: "not found", not an error.
+  RgbdFrame holed = target.frame;
+  holed.depth = holed.depth.clone();
+  holed.depth(cv::Rect(0, 0, 50, 50)).setTo(0.f);
+  est_->setInputFrame(holed);
+  est_->setRegionOfInterest(cv::Rect(0, 0, 50, 50));
+  const GamlPoseResult nothing = est_->estimate();
+  EXPECT_FALSE(nothing.found);
+  EXPECT_NE(nothing.reason.find("holds no depth"), std::string::npos) << nothing.reason;
+  est_->setInputFrame(target.frame);
   est_->setRegionOfInterest(cv::Rect(600, 400, 100, 100));  // beyond the frame
   EXPECT_THROW(est_->estimate(), InvalidInput);
   est_->setRegionOfInterest(cv::Rect(10, 10, -5, 10));

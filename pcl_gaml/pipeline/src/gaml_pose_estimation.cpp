@@ -459,6 +459,17 @@ GamlPoseResult GamlPoseEstimation::estimate() {
       depth = cv::Mat(frame_.depth.size(), CV_32FC1, cv::Scalar(0.f));
       frame_.depth.copyTo(depth, gt_mask_);
     }
+    // The box is inside the frame (checked above); without depth in it there is nothing to
+    // find there: an answer, not an error.
+    bool has_depth = false;
+    for (int v = box.y; v < box.y + box.height && !has_depth; ++v)
+      for (int u = box.x; u < box.x + box.width && !has_depth; ++u) has_depth = depth.at<float>(v, u) > 0.f;
+    if (!has_depth) {
+      GamlPoseResult r;
+      r.reason = "the given region holds no depth";
+      r.times.total = msSince(start);
+      return r;
+    }
     regions.push_back(regionOfBox(box, depth, frame_.camera, embedding_.diameter, config_.regions));
   } else if (can_zoom) {
     const auto t0 = Clock::now();

@@ -76,9 +76,10 @@ struct GamlPoseEstimationConfig {
   /// view) is zoomed to it. A frame already at it (the training crops) is used as it is.
   ViewScaleConfig view_scale;
   /// The coarse pass over a frame not at the training scale: its object seeds become up to
-  /// regions.max_regions candidate regions, each estimated in a frame zoomed to the training
-  /// scale, best first, until one's dense-search score reaches region_accept_score (the
-  /// best found one is the answer; none found: "not found").
+  /// regions.max_regions candidate regions, best first. Each gets a frame zoomed to the
+  /// training scale and its own network pass; with several, a quick search (no uniform
+  /// starts, no second pass) ranks them, stopping at the first that scores
+  /// region_accept_score; the full search then runs on the best. None found: "not found".
   ObjectRegionConfig regions;
   double region_accept_score = 0.6;
   /// The coarse pass's seeds over the whole frame (0: seeds.num_seeds) and the object
