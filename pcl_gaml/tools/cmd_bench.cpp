@@ -77,7 +77,7 @@ BenchSet timeSet(pcl_gaml::GamlPoseEstimation& est, const std::string& out, cons
   return b;
 }
 
-void print(const BenchSet& b, int seeds) {
+void print(const BenchSet& b, int seeds, int views) {
   const double n = std::max(1, b.timed), base = b.baseline_ms / n;
   std::printf("%s: %d target frames (%dx%d, %d seeds), %d found, %d zoomed to the training scale\n", b.name.c_str(),
               b.timed, b.width, b.height, seeds, b.found, b.zoomed);
@@ -88,6 +88,8 @@ void print(const BenchSet& b, int seeds) {
   row("network (backbone + seg + decoder)", b.sum.network / n);
   row("voting + SVD + Ceres + search", b.sum.voting_and_pose / n);
   row("end to end", b.sum.total / n);
+  std::printf("%-34s %10.1f ms per object (%d views)\n", "registration", b.register_ms / std::max(1, b.registrations),
+              views);
 }
 }  // namespace
 
@@ -106,9 +108,7 @@ int runBench(const std::vector<std::string>& argv) {
   std::printf("gaml bench: %d threads\n", args.integer("threads"));
   BenchSet crop = timeSet(*est, args.str("out"), {}, views, frames);
   crop.name = "crops";
-  print(crop, seeds);
-  std::printf("%-34s %10.1f ms per object (%d views)\n", "registration", crop.register_ms / std::max(1, crop.registrations),
-              views);
+  print(crop, seeds, views);
   if (args.str("camera") == "crop") return kExitOk;
   pcl_gaml::synth::SceneConfig scene;
   scene.camera = cameraFromSpec(args.str("camera"), "camera");
@@ -118,9 +118,7 @@ int runBench(const std::vector<std::string>& argv) {
   BenchSet cam = timeSet(*est, args.str("out") + "_" + std::to_string(scene.camera.width) + "x" +
                                    std::to_string(scene.camera.height), scene, views, frames);
   cam.name = "camera " + args.str("camera");
-  print(cam, seeds);
-  std::printf("%-34s %10.1f ms per object (%d views)\n", "registration", cam.register_ms / std::max(1, cam.registrations),
-              views);
+  print(cam, seeds, views);
   const double crop_ms = crop.sum.total / std::max(1, crop.timed), cam_ms = cam.sum.total / std::max(1, cam.timed);
   std::printf("end to end, camera frames over crops: %.2f (%.1f ms against %.1f)\n", cam_ms / crop_ms, cam_ms, crop_ms);
   return kExitOk;

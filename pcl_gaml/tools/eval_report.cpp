@@ -37,6 +37,12 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
                 "zoomed to the training scale.\n",
                 e.located_targets, e.targets, e.zoomed_targets);
   md << timing;
+  if (e.zoomed_targets > 0) {
+    std::snprintf(timing, sizeof(timing),
+                  "Regions: one of those tried lay on the object in %d targets, the chosen one in %d.\n",
+                  e.region_on_object, e.chosen_region_on_object);
+    md << timing;
+  }
   if (req.config.score_ground_truth) {
     const pcl_gaml::FailureAnalysis f = pcl_gaml::analyseFailures(e.frames);
     std::snprintf(timing, sizeof(timing),

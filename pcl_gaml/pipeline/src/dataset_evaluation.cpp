@@ -175,6 +175,15 @@ DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstima
       rec.regions_tried = r.regions_tried;
       out.zoomed_targets += r.zoomed;
       out.located_targets += r.found && rec.translation_error < 1.0;
+      if (!r.region_attempts.empty()) {
+        const Eigen::Vector2d truth =
+            target.frame.camera.project(target.object_to_camera * model.keypoints[kCenterKeypoint].cast<double>());
+        auto on = [&](const GamlPoseResult::RegionAttempt& a) {
+          return (Eigen::Vector2d(a.region.u, a.region.v) - truth).norm() < 0.5 * a.region.projected_diameter;
+        };
+        out.region_on_object += std::any_of(r.region_attempts.begin(), r.region_attempts.end(), on);
+        out.chosen_region_on_object += r.chosen_region >= 0 && on(r.region_attempts[r.chosen_region]);
+      }
       rec.segmentation_precision = precision;
       rec.segmentation_recall = recall;
       rec.search = r.details.search;

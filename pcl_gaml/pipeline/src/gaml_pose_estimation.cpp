@@ -137,7 +137,6 @@ void GamlPoseEstimation::setObjectEmbedding(const std::string& path, const Objec
 }
 
 AnnotatedView GamlPoseEstimation::contextViewAtScale(const AnnotatedView& view, const ObjectModel& object) const {
-  view.frame.validate();
   const Eigen::Vector3d centre = view.object_to_camera * object.keypoints[kCenterKeypoint].cast<double>();
   if (atTrainingScale(view.frame.rgb.cols, view.frame.rgb.rows, config_.view_scale) || !(centre.z() > 0)) return view;
   ObjectRegion region;
@@ -461,10 +460,7 @@ GamlPoseResult GamlPoseEstimation::estimate() {
     }
     // The box is inside the frame (checked above); without depth in it there is nothing to
     // find there: an answer, not an error.
-    bool has_depth = false;
-    for (int v = box.y; v < box.y + box.height && !has_depth; ++v)
-      for (int u = box.x; u < box.x + box.width && !has_depth; ++u) has_depth = depth.at<float>(v, u) > 0.f;
-    if (!has_depth) {
+    if (cv::countNonZero(depth(box) > 0.f) == 0) {
       GamlPoseResult r;
       r.reason = "the given region holds no depth";
       r.times.total = msSince(start);
@@ -540,6 +536,7 @@ GamlPoseResult GamlPoseEstimation::estimate() {
   r.regions_found = static_cast<int>(regions.size());
   r.regions_tried = static_cast<int>(candidates.size());
   r.region_attempts = std::move(attempts);
+  r.chosen_region = best;
   r.times = sum;
   r.times.total = msSince(start);
   return r;

@@ -74,6 +74,10 @@ struct DatasetEvaluation {
   /// Found targets whose estimated centre is within one diameter of the truth (the object
   /// was found, whatever its rotation).
   int located_targets = 0;
+  /// Zoomed targets of the coarse pass where one of the regions tried lay on the object (its
+  /// centre pixel within half its projected diameter of the true centre's), and where the
+  /// chosen region did: what the coarse pass found, and what the ranking picked.
+  int region_on_object = 0, chosen_region_on_object = 0;
 };
 
 /// The model points ADD and ADD-S average over: the mesh vertices (BOP's definition),

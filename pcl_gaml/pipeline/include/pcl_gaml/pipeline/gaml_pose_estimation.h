@@ -127,6 +127,7 @@ struct GamlPoseResult {
     double mean_probability = 0;  ///< the network's object probability over those seeds
   };
   std::vector<RegionAttempt> region_attempts;
+  int chosen_region = -1;  ///< index into region_attempts of the answer's region (-1: none)
   /// The network's mean object probability over the segmented seeds (0: none).
   double mean_object_probability = 0;
 };
