@@ -30,6 +30,12 @@ void ObjectEmbedding::save(const std::string& path) const {
     j["appearance_points_m"] = pts;
     j["appearance_chroma"] = chroma;
   }
+  if (!model_points.empty()) {
+    std::vector<float> pts;
+    pts.reserve(3 * model_points.size());
+    for (const auto& p : model_points) pts.insert(pts.end(), p.data(), p.data() + 3);
+    j["model_points_m"] = pts;
+  }
   detail::writeContainer(path, detail::FileKind::kEmbedding, {j.dump(), ""});
 }
 
@@ -70,6 +76,15 @@ ObjectEmbedding ObjectEmbedding::load(const std::string& path) {
       for (size_t i = 0; i < pts.size(); i += 3) {
         e.appearance_points.emplace_back(pts[i], pts[i + 1], pts[i + 2]);
         e.appearance_chroma.emplace_back(chroma[i], chroma[i + 1], chroma[i + 2]);
+      }
+    }
+    field = "model_points_m";
+    if (j.contains(field)) {
+      const auto pts = j.at(field).get<std::vector<float>>();
+      if (pts.size() % 3 != 0 || pts.size() < 9) throw FormatError(path, field, "expected 3 numbers per point, at least 3 points");
+      for (size_t i = 0; i < pts.size(); i += 3) {
+        e.model_points.emplace_back(pts[i], pts[i + 1], pts[i + 2]);
+        if (!e.model_points.back().allFinite()) throw FormatError(path, field, "a point is not finite");
       }
     }
   } catch (const json::exception& ex) {

@@ -77,6 +77,11 @@ TEST(ModelFile, EmbeddingRoundTrips) {
   const ObjectEmbedding coloured = ObjectEmbedding::load(path);
   EXPECT_EQ(coloured.appearance_points, e.appearance_points);
   EXPECT_EQ(coloured.appearance_chroma, e.appearance_chroma);
+  EXPECT_TRUE(coloured.model_points.empty());  // none given, none read
+  // The dense stage's model points travel with the embedding, bit for bit.
+  for (int i = 0; i < 50; ++i) e.model_points.emplace_back(0.001f * i, -0.0137f * i, 0.25f - 0.003f * i);
+  e.save(path);
+  EXPECT_EQ(ObjectEmbedding::load(path).model_points, e.model_points);
   e.appearance_chroma.pop_back();
   EXPECT_THROW(e.save(path), InvalidInput);
   // An embedding is not a model, and vice versa.

@@ -55,6 +55,10 @@ struct ObjectEmbedding {
   /// Optional appearance from the context views: object-frame surface points and their
   /// chromaticity (r, g, b summing to 1), for the dense search's colour check. Same size.
   std::vector<Eigen::Vector3f> appearance_points, appearance_chroma;
+  /// The object's surface points for the dense stages (object frame, metres): with them the
+  /// embedding alone gives the whole pipeline (dense search and refinement), no mesh needed.
+  /// Empty in files written before session 7 (the dense stage then needs the object's mesh).
+  std::vector<Eigen::Vector3f> model_points;
 
   /// Writes atomically; see load() for the checks on reading.
   void save(const std::string& path) const;
