@@ -54,6 +54,11 @@ Pose aimedAway(const Pose& cam_from_world, const Eigen::Vector3d& centre, double
   return Pose(turn, Eigen::Vector3d::Zero()) * cam_from_world;
 }
 
+/// Unit vector from the object towards a camera at elevation `el` and azimuth `az` (radians).
+Eigen::Vector3d viewVector(double el, double az) {
+  return {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
+}
+
 std::vector<RenderItem> toCamera(const std::vector<Placed>& placed, const Pose& cam_from_world) {
   std::vector<RenderItem> items;
   for (const auto& p : placed) items.push_back({p.mesh, cam_from_world * p.world});
@@ -74,7 +79,7 @@ std::string presetName(Preset preset) {
 }
 
 SynthView SceneGenerator::render(const SynthObject& query, const std::vector<TexturedMesh::ConstPtr>& distractors,
-                                 std::uint64_t seed) const {
+                                 std::uint64_t seed, const ViewDirection* direction) const {
   const CameraIntrinsics& cam = config_.camera;
   if (!cam.valid() || !query.render_mesh) throw InvalidInput("SceneGenerator: invalid camera or object");
   Rng rng(seed);
@@ -105,9 +110,19 @@ SynthView SceneGenerator::render(const SynthObject& query, const std::vector<Tex
     scene.resize(qi);
     Pose cam_from_world;
     if (!room) {
-      scene.push_back({query.render_mesh, Pose(detail::randomRotation(rng), Eigen::Vector3d::Zero())});
+      const Eigen::Matrix3d R = direction ? Eigen::Matrix3d::Identity() : detail::randomRotation(rng);
+      scene.push_back({query.render_mesh, Pose(R, Eigen::Vector3d::Zero())});
       const double d = qd * rng.uniform(config_.min_distance, config_.max_distance);
-      cam_from_world = Pose(Eigen::Matrix3d::Identity(), {rng.uniform(-0.08, 0.08) * d, rng.uniform(-0.08, 0.08) * d, d});
+      const double sx = rng.uniform(-0.08, 0.08) * d;
+      const double sy = rng.uniform(-0.08, 0.08) * d;
+      const Eigen::Vector3d shift(sx, sy, 0.0);
+      if (direction) {
+        const Eigen::Vector3d c = query.model.bbox.center().cast<double>();
+        cam_from_world = lookAt(c + d * viewVector(direction->elevation_deg * M_PI / 180.0, direction->azimuth_deg * M_PI / 180.0), c);
+        cam_from_world.t += shift;
+      } else {
+        cam_from_world = Pose(Eigen::Matrix3d::Identity(), shift + Eigen::Vector3d(0, 0, d));
+      }
     } else {
       scene.push_back(onFloor(&query, nullptr, rng, 0.0, 0.0));
       centre = scene[qi].world * query.model.bbox.center().cast<double>();
@@ -132,12 +147,19 @@ SynthView SceneGenerator::render(const SynthObject& query, const std::vector<Tex
           free = (p.world.t - scene[j].world.t).head<2>().norm() > p.radius + scene[j].radius + 0.02;
         if (free) { scene.push_back(p); ++k; }
       }
-      const double el = rng.uniform(config_.min_elevation_deg, config_.max_elevation_deg) * M_PI / 180.0;
-      const double az = rng.uniform(0.0, 2 * M_PI);
+      double el = rng.uniform(config_.min_elevation_deg, config_.max_elevation_deg) * M_PI / 180.0;
+      double az = rng.uniform(0.0, 2 * M_PI);
+      if (direction) {
+        // A requested direction is in the object's frame: add the yaw it was placed with.
+        const Eigen::Matrix3d& Rq = scene[qi].world.R;
+        el = direction->elevation_deg * M_PI / 180.0;
+        az = direction->azimuth_deg * M_PI / 180.0 + std::atan2(Rq(1, 0), Rq(0, 0));
+      }
+      const Eigen::Vector3d dir = viewVector(el, az);
       const double d = sized ? focal * qd / rng.uniform(config_.min_object_pixels, config_.max_object_pixels)
                              : std::max(0.25, qd * rng.uniform(config_.min_distance, config_.max_distance));
       const Eigen::Vector3d target = centre + 0.08 * qd * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
-      cam_from_world = lookAt(centre + d * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)), target);
+      cam_from_world = lookAt(centre + d * dir, target);
       if (sized) cam_from_world = aimedAway(cam_from_world, centre, 0.5 * focal * qd / d, cam, rng);
     }
     const Pose query_pose = cam_from_world * scene[qi].world;

@@ -63,6 +63,15 @@ struct SynthView {
   double visib_fract = 0.0;
 };
 
+/// A requested viewing direction, in the object's frame as it rests on the floor (its mesh's
+/// z axis up): the camera looks at the object from `elevation_deg` above its base plane and
+/// from `azimuth_deg` about its z axis, counted from its +x axis. Camera distance, aim,
+/// lighting and distractors are still drawn from the scene's seed.
+struct ViewDirection {
+  double elevation_deg = 30.0;
+  double azimuth_deg = 0.0;
+};
+
 class SceneGenerator {
  public:
   explicit SceneGenerator(SceneConfig config = {}) : config_(std::move(config)) {}
@@ -72,8 +81,10 @@ class SceneGenerator {
   /// `distractors` at their own size and get no ground truth. Deterministic in `seed`. Throws NotFound when no valid view
   /// was found within the attempt budget (e.g. a camera too small for the object).
   ///   SynthView view = SceneGenerator({Preset::Toy}).render(mug, {}, 17);
+  /// With `direction` (optional) the camera looks from there instead of a random elevation
+  /// and azimuth (toy: the object keeps its mesh's orientation, seen from that direction).
   SynthView render(const SynthObject& query, const std::vector<TexturedMesh::ConstPtr>& distractors,
-                   std::uint64_t seed) const;
+                   std::uint64_t seed, const ViewDirection* direction = nullptr) const;
 
  private:
   SceneConfig config_;
