@@ -136,17 +136,37 @@ ObjectEmbedding GamlModel::encode(const std::vector<LabeledFrame>& context, cons
 
 Prediction GamlModel::predict(const SeedInput& target, const ObjectEmbedding& object, const PredictOptions& options,
                               const ObjectIndicesRefiner& refine_object_indices) const {
+  torch::NoGradGuard no_grad;
+  checkEmbedding(object);
+  return impl_->predictFrom(impl_->features({&target}), target, object, options, refine_object_indices);
+}
+
+Prediction GamlModel::predict(const SeedInput& target, const FeatureMatrix& features, const ObjectEmbedding& object,
+                              const PredictOptions& options, const ObjectIndicesRefiner& refine_object_indices) const {
+  if (features.rows() != target.size() || features.cols() != impl_->config.backbone.feature_dim)
+    throw InvalidInput("predict: " + std::to_string(features.rows()) + " x " + std::to_string(features.cols()) +
+                       " features for " + std::to_string(target.size()) + " seeds (expected " +
+                       std::to_string(impl_->config.backbone.feature_dim) + " per seed: features() of this target)");
+  torch::NoGradGuard no_grad;
+  checkEmbedding(object);
+  return impl_->predictFrom(toTensor(features), target, object, options, refine_object_indices);
+}
+
+void GamlModel::checkEmbedding(const ObjectEmbedding& object) const {
   if (object.model_id != modelId())
     throw InvalidInput("predict: the object embedding was made by model " + object.model_id + ", this is model " +
                        modelId() + "; register the object again with this model");
   const int L = impl_->config.meta.latent_dim;
   if (object.z_kp.rows() != 9 || object.z_kp.cols() != L || object.z_seg.size() != L)
     throw InvalidInput("predict: embedding latents have the wrong size for this model");
-  torch::NoGradGuard no_grad;
-  const torch::Tensor x = impl_->features({&target});
+}
+
+Prediction GamlModel::Impl::predictFrom(const torch::Tensor& x, const SeedInput& target, const ObjectEmbedding& object,
+                                        const PredictOptions& options,
+                                        const ObjectIndicesRefiner& refine_object_indices) {
   const torch::Tensor z_kp = toTensor(object.z_kp);
   const torch::Tensor z_seg = std::get<0>(z_kp.max(0));
-  const torch::Tensor prob = torch::softmax(impl_->meta->segment(x, z_seg), 1).select(1, 1).contiguous();
+  const torch::Tensor prob = torch::softmax(meta->segment(x, z_seg), 1).select(1, 1).contiguous();
 
   Prediction p;
   p.object_probability.assign(prob.data_ptr<float>(), prob.data_ptr<float>() + prob.numel());
@@ -171,11 +191,11 @@ Prediction GamlModel::predict(const SeedInput& target, const ObjectEmbedding& ob
   }
   if (p.object_indices.empty()) return p;
   const torch::Tensor index = torch::tensor(std::vector<int64_t>(p.object_indices.begin(), p.object_indices.end()));
-  const torch::Tensor xyz = toTensor(target.xyz).index_select(0, index) * impl_->config.meta.geometry_scale;
+  const torch::Tensor xyz = toTensor(target.xyz).index_select(0, index) * config.meta.geometry_scale;
   const torch::Tensor relative = xyz - xyz.mean(0, true);
   const torch::Tensor offsets =
-      impl_->meta->decode(x.index_select(0, index), z_kp, impl_->keypointTensor(object.keypoints), relative);
-  p.offsets = toMatrix(offsets.reshape({offsets.size(0), 27}) / impl_->config.meta.geometry_scale);
+      meta->decode(x.index_select(0, index), z_kp, keypointTensor(object.keypoints), relative);
+  p.offsets = toMatrix(offsets.reshape({offsets.size(0), 27}) / config.meta.geometry_scale);
   return p;
 }
 

@@ -21,6 +21,9 @@ struct GamlModel::Impl {
   torch::Tensor features(const std::vector<const SeedInput*>& frames);
   /// Context -> z_kp (9 x L), with gradients when enabled.
   torch::Tensor encodeContext(const std::vector<LabeledFrame>& context);
+  /// GamlModel::predict on backbone features `x` (N x D) of `target`.
+  Prediction predictFrom(const torch::Tensor& x, const SeedInput& target, const ObjectEmbedding& object,
+                         const PredictOptions& options, const ObjectIndicesRefiner& refine_object_indices);
   /// Canonical keypoints, scaled, 9 x 3.
   torch::Tensor keypointTensor(const Keypoints& keypoints) const;
 

@@ -64,6 +64,15 @@ class GamlModel {
   Prediction predict(const SeedInput& target, const ObjectEmbedding& object, const PredictOptions& options = {},
                      const ObjectIndicesRefiner& refine_object_indices = nullptr) const;
 
+  /// The same on the target's backbone features computed beforehand (features(target)): several
+  /// objects in one frame share the backbone, the costly part. Bit-identical to predict().
+  /// Throws InvalidInput when `features` is not N x feature_dim for the target's N seeds.
+  ///
+  ///   const FeatureMatrix f = model.features(target_seeds);
+  ///   for (const auto& obj : objects) predictions.push_back(model.predict(target_seeds, f, obj));
+  Prediction predict(const SeedInput& target, const FeatureMatrix& features, const ObjectEmbedding& object,
+                     const PredictOptions& options = {}, const ObjectIndicesRefiner& refine_object_indices = nullptr) const;
+
   /// Changes k of the keypoint graph without touching weights (for the k ablation).
   void setGraphNeighbours(int k);
 
@@ -74,6 +83,8 @@ class GamlModel {
 
  private:
   explicit GamlModel(std::unique_ptr<Impl> impl);
+  /// Throws InvalidInput when `object` was made by another model or has latents of the wrong size.
+  void checkEmbedding(const ObjectEmbedding& object) const;
   std::unique_ptr<Impl> impl_;
 };
 
