@@ -15,6 +15,7 @@
 #include "pcl_gaml/pipeline/dataset_evaluation.h"
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
 #include "pcl_gaml/pipeline/model_colours.h"
+#include "pcl_gaml/pipeline/multi_object_estimation.h"
 #include "pcl_gaml/registration/dense_pose_search.h"
 #include "pcl_gaml/synth/dataset_generator.h"
 
@@ -108,6 +109,28 @@ TEST_F(PoseEstimation, SavedEmbeddingGivesTheSameAnswerAsTheContext) {
   EXPECT_EQ(direct.object_indices, loaded.object_indices);
   EXPECT_EQ(direct.found, loaded.found);
   for (int k = 0; k < kNumKeypoints; ++k) EXPECT_TRUE(direct.voted_keypoints[k].isApprox(loaded.voted_keypoints[k]));
+  // The file carries the model points, so the embedding alone runs the dense stage: the
+  // same pose as with the context and the mesh.
+  ASSERT_EQ(other.objectEmbedding().model_points.size(), static_cast<size_t>(est_->config().dense_model_points));
+  if (direct.found) {
+    EXPECT_TRUE(direct.dense_stage);
+    EXPECT_TRUE(loaded.dense_stage);
+    EXPECT_LT(Pose::rotationError(loaded.pose, direct.pose), 1e-9);
+    EXPECT_LT((loaded.pose.t - direct.pose.t).norm(), 1e-9);
+    EXPECT_DOUBLE_EQ(loaded.confidence, direct.confidence);
+  }
+  // An embedding without them (files written before session 7) and no mesh: the keypoint
+  // pose, flagged, at most half confidence.
+  learn::ObjectEmbedding old = learn::ObjectEmbedding::load(path);
+  old.model_points.clear();
+  other.setObjectEmbedding(old);
+  const GamlPoseResult coarse = other.estimate();
+  ASSERT_EQ(coarse.found, direct.found);
+  if (coarse.found) {
+    EXPECT_FALSE(coarse.dense_stage);
+    EXPECT_LE(coarse.confidence, kUnverifiedConfidence * coarse.details.confidence + 1e-12);
+    EXPECT_LE(coarse.confidence, kUnverifiedConfidence);
+  }
 
   // With the object's mesh the saved embedding runs the dense search with the context's
   // colours, as setContext did: the same pose, and the colours are in the file.
@@ -383,7 +406,9 @@ TEST_F(PoseEstimation, ScorePoseExplainsAResultAgainstTheTruth) {
   EXPECT_EQ(far.terms.inlier_ratio, 0.0);
 
   GamlPoseEstimation no_model(model_, est_->config());
-  no_model.setObjectEmbedding(est_->objectEmbedding());  // no ObjectModel: no dense stage
+  learn::ObjectEmbedding bare = est_->objectEmbedding();
+  bare.model_points.clear();  // as written before session 7, and no ObjectModel: no dense stage
+  no_model.setObjectEmbedding(bare);
   no_model.setInputFrame(target.frame);
   EXPECT_THROW(no_model.scorePose(r, target.object_to_camera), InvalidInput);
 }
@@ -466,4 +491,60 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("640x480"), std::string::npos) << e.what();
   }
+}
+
+// Several objects in one frame share the cloud, seeds and backbone, and each gets exactly the
+// answer it gets alone: in a training-scale crop and in a camera frame (coarse pass, zoom).
+TEST_F(PoseEstimation, SeveralObjectsShareTheFrameWorkAndGetTheirOwnAnswers) {
+  GamlPoseEstimationConfig c = est_->config();
+  c.predict.object_threshold = -1.f;  // the untrained network: every seed is "object", so poses are found
+  c.colour_gate_tolerance = 0.0;
+  c.pose.search.uniform_rotations = 8;  // small: plumbing, not accuracy
+  c.resegment_uniform_rotations = 8;
+  c.pose.min_center_support = 0.0;  // random votes still give a pose
+  c.pose.max_relative_spread = 10.0;
+  const learn::ObjectEmbedding a = [&] {
+    GamlPoseEstimation e(model_, c);
+    e.setContext({views_[0], views_[1], views_[2]}, object_);
+    return e.objectEmbedding();
+  }();
+  const learn::ObjectEmbedding b = [&] {
+    GamlPoseEstimation e(model_, c);
+    e.setContext({views_[1], views_[2]}, object_);
+    return e.objectEmbedding();
+  }();
+  synth::SceneConfig sc;
+  sc.camera = CameraIntrinsics::linemod();
+  sc.min_object_pixels = 70;
+  sc.max_object_pixels = 110;
+  const RgbdFrame vga = synth::SceneGenerator(sc).render(synth::generateObject("mug", 11, 1), {}, 103).frame;
+  for (const RgbdFrame& frame : {dataset_->loadView(keys_[4], 1).frame, vga}) {
+    MultiObjectPoseEstimation multi(model_, c);
+    EXPECT_EQ(multi.addObject(a), 0);
+    EXPECT_EQ(multi.addObject(b), 1);  // no mesh: the embeddings' model points
+    multi.setInputFrame(frame);
+    const std::vector<GamlPoseResult> together = multi.estimate();
+    ASSERT_EQ(together.size(), 2u);
+    for (int i = 0; i < 2; ++i) {
+      GamlPoseEstimation alone(model_, c);
+      alone.setObjectEmbedding(i == 0 ? a : b);
+      alone.setInputFrame(frame);
+      const GamlPoseResult r = alone.estimate();
+      const GamlPoseResult& t = together[static_cast<size_t>(i)];
+      ASSERT_EQ(r.found, t.found) << i << " " << r.reason << " / " << t.reason;
+      EXPECT_EQ(r.seed_indices, t.seed_indices) << i;
+      EXPECT_EQ(r.object_indices, t.object_indices) << i;
+      EXPECT_EQ(r.zoomed, t.zoomed);
+      EXPECT_EQ(r.regions_found, t.regions_found);
+      if (r.found) {
+        EXPECT_TRUE(t.dense_stage);
+        EXPECT_LT(Pose::rotationError(r.pose, t.pose), 1e-12) << i;
+        EXPECT_LT((r.pose.t - t.pose.t).norm(), 1e-12) << i;
+      }
+    }
+    EXPECT_TRUE(together[0].found || together[1].found) << together[0].reason << " / " << together[1].reason;
+  }
+  EXPECT_THROW(MultiObjectPoseEstimation(model_, c).estimate(), InvalidInput);  // no objects
+  learn::FeatureMatrix wrong(3, 4);
+  EXPECT_THROW(model_->predict(learn::SeedInput(), wrong, a), InvalidInput);
 }

@@ -137,8 +137,10 @@ DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstima
   for (const auto& [id, keys] : plan) {
     const ObjectModel model = dataset.loadModel(id);
     std::vector<AnnotatedView> context;
-    for (int i = 0; i < config.context_views; ++i) context.push_back(dataset.loadView(keys[i], id));
+    if (!config.context_from_model)
+      for (int i = 0; i < config.context_views; ++i) context.push_back(dataset.loadView(keys[i], id));
     const auto t0 = Clock::now();
+    if (config.context_from_model) context = config.context_from_model(model);
     estimator.setContext(context, model);
     register_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     ++registered;

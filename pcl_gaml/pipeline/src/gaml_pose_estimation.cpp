@@ -124,9 +124,13 @@ void GamlPoseEstimation::setObjectEmbedding(const learn::ObjectEmbedding& embedd
   model_search_ = registration::DensePoseSearch();
   if (object != nullptr && !object->mesh.faces.empty()) {
     model_points_ = sampleSurface(object->mesh, config_.dense_model_points, config_.seed);
-    model_search_.setModelPoints(model_points_);
     if (config_.use_symmetries && !object->symmetry.empty()) model_search_.setSymmetries(object->symmetry.expand(36));
+    // Carried by the embedding, so that a saved one gives the dense stage without the mesh.
+    embedding_.model_points = model_points_;
+  } else {
+    model_points_ = embedding.model_points;
   }
+  if (!model_points_.empty()) model_search_.setModelPoints(model_points_);
   if (config_.colour_check && !model_points_.empty() && !embedding.appearance_points.empty())
     model_chroma_ = transferChromaticity(embedding.appearance_points, embedding.appearance_chroma, model_points_,
                                          config_.relative_colour_distance * embedding.diameter);
@@ -176,7 +180,13 @@ void GamlPoseEstimation::setInputCloud(const filters::SeedCloud::ConstPtr& cloud
 
 const GamlPoseEstimation::Target& GamlPoseEstimation::inputTarget() const {
   if (!input_.cloud) {
-    input_.cloud = cloudOf(frame_);
+    const bool share = shared_ && shared_->frame_key == static_cast<const void*>(frame_.depth.data);
+    if (share && shared_->cloud) {
+      input_.cloud = shared_->cloud;
+    } else {
+      input_.cloud = cloudOf(frame_);
+      if (share) shared_->cloud = input_.cloud;
+    }
     input_.depth = depthOf(*input_.cloud);
   }
   input_.mask = gt_mask_;
@@ -262,7 +272,8 @@ bool GamlPoseEstimation::poseFromPrediction(const Target& t, const learn::SeedIn
   pose.setCanonicalKeypoints(embedding_.keypoints);
   pose.setDiameter(embedding_.diameter);
   pose.setVotes(votes);
-  if ((config.refinement.dense || config.dense_search) && !model_points_.empty()) {
+  const bool dense = (config.refinement.dense || config.dense_search) && !model_points_.empty() && !r.object_indices.empty();
+  if (dense) {
     pose.setModelPoints(model_points_);
     pose.denseSearch() = model_search_;
     pose.setScene(setSearchEvidence(t, r.object_indices, pose.denseSearch()));
@@ -278,6 +289,9 @@ bool GamlPoseEstimation::poseFromPrediction(const Target& t, const learn::SeedIn
   r.reason = r.details.reason;
   r.pose = r.details.pose;
   r.confidence = r.details.confidence;
+  r.dense_stage = dense;
+  // The keypoint pose alone was never checked against the object's surface.
+  if (!r.dense_stage) r.confidence *= kUnverifiedConfidence;
   for (int k = 0; k < kNumKeypoints && k < static_cast<int>(r.details.clustering.keypoints.size()); ++k)
     r.voted_keypoints[k] = r.details.clustering.keypoints[k].position;
   return true;
@@ -304,12 +318,29 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
   learn::FrameSeedsConfig seeds_config = config_.seeds;
   if (zoom_regions != nullptr && config_.coarse_seeds > 0) seeds_config.num_seeds = config_.coarse_seeds;
   const learn::FrameSeeds seeder(seeds_config);
-  seg.seeds = seeder.sampleSeeds(t.cloud, config_.seed);
-  seg.input = seeder.fromCloud(*t.cloud, seg.seeds, t.image);
+  // Another object's estimator may have done this pass on the same input already.
+  const bool share = shared_ && shared_->cloud && t.cloud == shared_->cloud;
+  const SharedFrameWork::Pass* done = nullptr;
+  if (share)
+    for (const auto& pass : shared_->passes)
+      if (pass.num_seeds == seeds_config.num_seeds && pass.seed == config_.seed) done = &pass;
+  if (done != nullptr) {
+    seg.seeds = done->seeds;
+    seg.input = done->input;
+  } else {
+    seg.seeds = seeder.sampleSeeds(t.cloud, config_.seed);
+    seg.input = seeder.fromCloud(*t.cloud, seg.seeds, t.image);
+  }
   const learn::SeedInput& input = seg.input;
   seg.times.cloud_and_seeds = msSince(start);
 
   const auto net = Clock::now();
+  if (done != nullptr) {
+    seg.features = done->features;
+  } else {
+    seg.features = model_->features(input);
+    if (share) shared_->passes.push_back({seeds_config.num_seeds, config_.seed, seg.seeds, seg.input, seg.features});
+  }
   learn::PredictOptions opt = config_.predict;
   opt.seed = config_.seed;
   if (zoom_regions != nullptr) opt.object_threshold = config_.coarse_object_threshold;
@@ -336,7 +367,8 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
       *zoom_regions = findObjectRegions(xyz, t.camera, embedding_.diameter, config_.regions);
       indices.clear();  // no decoding here: the regions are estimated at the training scale
     };
-  if (opt.given_object_indices != std::vector<int>{-1}) seg.prediction = model_->predict(input, embedding_, opt, refine);
+  if (opt.given_object_indices != std::vector<int>{-1})
+    seg.prediction = model_->predict(input, seg.features, embedding_, opt, refine);
   seg.times.network = msSince(net);
   seg.times.total = msSince(start);
   return seg;
@@ -428,7 +460,53 @@ bool better(const GamlPoseResult& a, const GamlPoseResult& b) {
 }
 }  // namespace
 
-GamlPoseResult GamlPoseEstimation::estimate() {
+bool GamlPoseEstimation::isNewInstance(const GamlPoseResult& r, const std::vector<GamlPoseResult>& found) const {
+  if (!r.found || r.details.search.starts == 0 || r.details.search.score < config_.instance_min_score) return false;
+  const Eigen::Vector3d c = embedding_.keypoints[kCenterKeypoint].cast<double>();
+  for (const auto& f : found)
+    if (f.found && ((r.pose * c) - (f.pose * c)).norm() < 0.5 * embedding_.diameter) return false;
+  return true;
+}
+
+void GamlPoseEstimation::moreInstances(const Target& t, const Segmentation& seg, int max_instances,
+                                       std::vector<GamlPoseResult>& found) const {
+  if (!t.mask.empty() || model_points_.empty()) return;  // a given mask is one instance
+  const learn::SeedInput& input = seg.input;
+  std::vector<Eigen::Vector3f> xyz;
+  for (int i = 0; i < input.size(); ++i) xyz.push_back(input.xyz.row(i).transpose());
+  std::vector<bool> taken(xyz.size(), false);
+  auto take = [&](const Pose& pose) {
+    for (int i : pointsNearPosedModel(xyz, model_points_, pose, config_.instance_exclusion * embedding_.diameter))
+      taken[static_cast<size_t>(i)] = true;
+  };
+  for (const auto& f : found)
+    if (f.found) take(f.pose);
+  while (static_cast<int>(found.size()) < max_instances) {
+    // The object seeds as the pass chose them (threshold, region, colours), less those taken.
+    std::vector<int> rest;
+    for (int i = 0; i < input.size(); ++i)
+      if (!taken[static_cast<size_t>(i)] && seg.prediction.object_probability[i] > config_.predict.object_threshold &&
+          (t.roi.empty() || t.roi.contains(cv::Point2d(input.pixels(i, 0), input.pixels(i, 1)))))
+        rest.push_back(i);
+    if (!model_chroma_.empty() && config_.colour_gate_tolerance > 0) gateByColour(input, rest);
+    if (static_cast<int>(rest.size()) < config_.min_object_points) return;
+    Segmentation next = seg;
+    learn::PredictOptions opt = config_.predict;
+    opt.seed = config_.seed;
+    opt.given_object_indices = rest;
+    next.prediction = model_->predict(input, seg.features, embedding_, opt);
+    next.prediction.object_probability = seg.prediction.object_probability;
+    GamlPoseResult r = posePass(t, next, false);
+    if (!isNewInstance(r, found)) return;
+    take(r.pose);
+    found.push_back(std::move(r));
+  }
+}
+
+GamlPoseResult GamlPoseEstimation::estimate() { return estimateInstances(1).front(); }
+
+std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instances) {
+  if (max_instances < 1) throw InvalidInput("estimateInstances: max_instances must be at least 1");
   if (!has_embedding_) throw InvalidInput("estimate: no object (call setContext or setObjectEmbedding)");
   if (!has_input_) throw InvalidInput("estimate: no target (call setInputFrame or setInputCloud)");
   const auto start = Clock::now();
@@ -464,7 +542,7 @@ GamlPoseResult GamlPoseEstimation::estimate() {
       GamlPoseResult r;
       r.reason = "the given region holds no depth";
       r.times.total = msSince(start);
-      return r;
+      return {r};
     }
     regions.push_back(regionOfBox(box, depth, frame_.camera, embedding_.diameter, config_.regions));
   } else if (can_zoom) {
@@ -480,16 +558,18 @@ GamlPoseResult GamlPoseEstimation::estimate() {
       r.seed_indices = seg.seeds;
       r.times = coarse;
       r.times.total = msSince(start);
-      return r;
+      return {r};
     }
   } else {
     const auto t0 = Clock::now();
     const Target& input = inputTarget();
     const double cloud_ms = msSince(t0);
-    GamlPoseResult r = posePass(input, segmentPass(input, nullptr), false);
-    r.times.cloud_and_seeds += cloud_ms;
-    r.times.total = msSince(start);
-    return r;
+    const Segmentation seg = segmentPass(input, nullptr);
+    std::vector<GamlPoseResult> found{posePass(input, seg, false)};
+    found[0].times.cloud_and_seeds += cloud_ms;
+    found[0].times.total = msSince(start);
+    if (found[0].found && max_instances > 1) moreInstances(input, seg, max_instances, found);
+    return found;
   }
 
   // Each region at the training scale: its network pass, and (with several regions) a quick
@@ -528,18 +608,47 @@ GamlPoseResult GamlPoseEstimation::estimate() {
   Candidate& chosen = candidates[best];
   GamlPoseResult r = posePass(chosen.target, chosen.segmentation, false);
   sum.voting_and_pose += r.times.voting_and_pose;
-  toInputPixels(chosen.zoom, r.object_indices);
-  toInputPixels(chosen.zoom, r.seed_indices);
-  r.zoomed = true;
-  r.window = chosen.zoom.window();
-  r.zoom = chosen.zoom.scale;
-  r.regions_found = static_cast<int>(regions.size());
+  auto inInput = [&](const Candidate& c, GamlPoseResult& x) {
+    toInputPixels(c.zoom, x.object_indices);
+    toInputPixels(c.zoom, x.seed_indices);
+    x.zoomed = true;
+    x.window = c.zoom.window();
+    x.zoom = c.zoom.scale;
+    x.regions_found = static_cast<int>(regions.size());
+  };
+  inInput(chosen, r);
   r.regions_tried = static_cast<int>(candidates.size());
   r.region_attempts = std::move(attempts);
   r.chosen_region = best;
   r.times = sum;
   r.times.total = msSince(start);
-  return r;
+  std::vector<GamlPoseResult> found{r};
+  if (!r.found || max_instances < 2) return found;
+  // Further instances: beside the first in its own window, then in the other regions.
+  std::vector<GamlPoseResult> in_window{found[0]};
+  moreInstances(chosen.target, chosen.segmentation, max_instances, in_window);
+  for (size_t k = 1; k < in_window.size(); ++k) {
+    inInput(chosen, in_window[k]);
+    found.push_back(std::move(in_window[k]));
+  }
+  for (size_t k = 0; k < regions.size() && static_cast<int>(found.size()) < max_instances; ++k) {
+    if (static_cast<int>(k) == best) continue;
+    bool seen = false;
+    for (const auto& f : found) seen = seen || (f.pose * embedding_.keypoints[kCenterKeypoint].cast<double>() -
+                                                regions[k].centre).norm() < embedding_.diameter;
+    if (seen) continue;
+    Candidate fresh;
+    if (k >= candidates.size()) {  // not tried by the ranking: its own network pass now
+      fresh.target = zoomedTarget(regions[k], fresh.zoom);
+      fresh.segmentation = segmentPass(fresh.target, nullptr);
+    }
+    const Candidate& c = k < candidates.size() ? candidates[k] : fresh;
+    GamlPoseResult x = posePass(c.target, c.segmentation, false);
+    if (!isNewInstance(x, found)) continue;
+    inInput(c, x);
+    found.push_back(std::move(x));
+  }
+  return found;
 }
 
 }  // namespace pcl_gaml

@@ -36,6 +36,11 @@ struct DatasetEvaluationConfig {
   /// Also score the ground-truth pose (GamlPoseEstimation::scorePose) into each FrameRecord:
   /// tells a search failure from a scoring one. Costs one ICP per target.
   bool score_ground_truth = false;
+  /// When set, each object's context views come from this instead of its images (e.g.
+  /// synth::renderMeshViews of its mesh: registration from the CAD model alone). The targets
+  /// stay the images the shuffle leaves after `context_views`, so that both protocols score
+  /// the same targets; the registration time then includes making the views.
+  std::function<std::vector<AnnotatedView>(const ObjectModel&)> context_from_model;
 };
 
 /// One target frame's outcome, for per-frame analysis (`gaml eval` writes frames.csv).

@@ -89,6 +89,16 @@ struct GamlPoseEstimationConfig {
   /// 4096 (both at 0.5); 0.3 found more targets but placed fewer of them right.
   int coarse_seeds = 4096;
   float coarse_object_threshold = 0.5f;
+  /// Several instances of the object (estimateInstances): after each instance the seeds
+  /// within instance_exclusion x diameter of its posed model are taken out, and the object is
+  /// looked for again among the remaining object seeds (in a camera frame also in the coarse
+  /// pass's other regions). A further instance counts when its dense search scores at least
+  /// instance_min_score and its centre lies half a diameter or more from every earlier one.
+  /// On the PBR validation objects (one instance each) the dense search scored 0.4 or more
+  /// for 95% of the right poses (ADD < 0.1 d), and 0.30 and 0.34 for the only two answers a
+  /// diameter or more from the object: so 0.4 (DESIGN.md, "Several objects and instances").
+  double instance_exclusion = 0.1;
+  double instance_min_score = 0.4;
 };
 
 /// Where one estimate's time went, milliseconds.
@@ -96,11 +106,20 @@ struct StageTimes {
   double cloud_and_seeds = 0, network = 0, voting_and_pose = 0, total = 0;
 };
 
+/// A pose the dense stage never checked against the object's surface (no model points: an
+/// embedding from before session 7 without its mesh, or the dense stages turned off) has its
+/// confidence scaled by this, so that it never reports full confidence.
+constexpr double kUnverifiedConfidence = 0.5;
+
 struct GamlPoseResult {
   bool found = false;
   std::string reason;  ///< why not found (empty when found)
   Pose pose;           ///< object -> camera
+  /// In [0, 1]: the voted keypoints' support times the dense stage's inlier ratio; at most
+  /// kUnverifiedConfidence x support without the dense stage.
   double confidence = 0.0;
+  /// The dense stage (search and/or dense refinement against the object's points) ran.
+  bool dense_stage = false;
   pcl::Indices object_indices;  ///< segmented seeds, indices into the organized cloud
   pcl::Indices seed_indices;    ///< all sampled seeds, indices into the organized cloud
   std::array<Eigen::Vector3f, kNumKeypoints> voted_keypoints{};  ///< camera frame
@@ -132,6 +151,23 @@ struct GamlPoseResult {
   double mean_object_probability = 0;
 };
 
+/// Work on one target that does not depend on the object: the input's cloud and, per pass
+/// over it, the seeds, backbone input and backbone features. Estimators of several objects
+/// given the same frame share it (MultiObjectPoseEstimation does), so that the cloud and the
+/// backbone are computed once per frame. Used only for the frame it was made for.
+struct SharedFrameWork {
+  const void* frame_key = nullptr;  ///< the input frame's depth data
+  filters::SeedCloud::ConstPtr cloud;
+  struct Pass {
+    int num_seeds = 0;
+    unsigned seed = 0;
+    pcl::Indices seeds;
+    learn::SeedInput input;
+    learn::FeatureMatrix features;
+  };
+  std::vector<Pass> passes;
+};
+
 /// Usage:
 ///
 ///   auto model = std::make_shared<learn::GamlModel>(learn::GamlModel::load("gaml.model"));
@@ -148,13 +184,16 @@ class GamlPoseEstimation {
   /// seeds.fpfh_features follows the model's backbone type whatever `config` says.
   void setConfig(const GamlPoseEstimationConfig& config);
   const GamlPoseEstimationConfig& config() const { return config_; }
+  const std::shared_ptr<const learn::GamlModel>& model() const { return model_; }
 
   /// Registers the object from annotated views (no fine-tuning): seeds, labels, CNP encoding.
   /// Throws InvalidInput naming the view when there are too few views, a mask is empty, or
   /// a pose does not fit its view (most object seeds farther than 0.75 diameter from the
   /// posed centre: a wrong pose, mask or object).
   void setContext(const std::vector<AnnotatedView>& views, const ObjectModel& object);
-  /// Uses a saved embedding; `object` (optional) enables the dense refinement stage.
+  /// Uses a saved embedding. The dense stages use `object`'s mesh when given, else the
+  /// embedding's model points (every embedding written since session 7 has them); with
+  /// neither, the answer is the keypoint pose (GamlPoseResult::dense_stage false).
   void setObjectEmbedding(const learn::ObjectEmbedding& embedding, const ObjectModel* object = nullptr);
   void setObjectEmbedding(const std::string& path, const ObjectModel* object = nullptr);
   const learn::ObjectEmbedding& objectEmbedding() const { return embedding_; }
@@ -173,12 +212,23 @@ class GamlPoseEstimation {
   /// rect clears it. estimate() throws InvalidInput when it is not inside the target.
   void setRegionOfInterest(const cv::Rect& roi) { roi_ = roi; }
 
+  /// Shares the object-independent work on the input (SharedFrameWork) with other estimators
+  /// of the same model and seed settings. Set it after setInputFrame, with a fresh one per
+  /// frame; null stops sharing.
+  void shareFrameWork(std::shared_ptr<SharedFrameWork> work) { shared_ = std::move(work); }
+
   /// Runs the pipeline. "Not found" is an answer (found == false, reason set); bad input throws.
   /// A target not at the training scale (a VGA camera frame, a close-up) is searched in two
   /// steps: a coarse pass over the whole frame finds candidate regions (object seeds of the
   /// context's colours, grouped at the object's size), then each is estimated in a frame
   /// zoomed to the training scale (frame_zoom.h), best first.
   GamlPoseResult estimate();
+  /// Up to `max_instances` instances of the object: the first is estimate()'s answer (found
+  /// or not), then every further one found (config instance_*), in the order found. A given
+  /// mask holds one instance. Throws InvalidInput when max_instances < 1.
+  ///
+  ///   for (const GamlPoseResult& r : est.estimateInstances(4)) if (r.found) use(r.pose);
+  std::vector<GamlPoseResult> estimateInstances(int max_instances);
 
   /// Explains an estimate of the current target: the dense search's robust ICP from `pose`
   /// (the ground truth, say) on `result`'s segmentation, and that pose's score. A failure
@@ -206,9 +256,17 @@ class GamlPoseEstimation {
   struct Segmentation {
     pcl::Indices seeds;  ///< into the target's cloud
     learn::SeedInput input;
+    learn::FeatureMatrix features;  ///< the backbone's, per seed
     learn::Prediction prediction;
     StageTimes times;
   };
+  /// Further instances in one segmentation of `t`: appends to `found` (which holds the first)
+  /// while they count (config instance_*), up to `max_instances` in all.
+  void moreInstances(const Target& t, const Segmentation& segmentation, int max_instances,
+                     std::vector<GamlPoseResult>& found) const;
+  /// True when `r` is a new instance: found, scoring instance_min_score, half a diameter from
+  /// every result of `found`.
+  bool isNewInstance(const GamlPoseResult& r, const std::vector<GamlPoseResult>& found) const;
   /// Seeds and segmentation (and decoding) of `t`. With `zoom_regions` this is the coarse
   /// pass: it stops after the segmentation and returns the candidate regions there.
   Segmentation segmentPass(const Target& t, std::vector<ObjectRegion>* zoom_regions) const;
@@ -248,6 +306,7 @@ class GamlPoseEstimation {
   mutable Target input_;      ///< input_.cloud is null until first needed (inputTarget)
   cv::Mat gt_mask_;
   cv::Rect roi_;
+  std::shared_ptr<SharedFrameWork> shared_;
 };
 
 }  // namespace pcl_gaml

@@ -1,0 +1,52 @@
+#pragma once
+/// \file multi_object_estimation.h
+/// Several registered objects in one frame: the frame's cloud, seeds and backbone features are
+/// computed once and each object's latent is decoded on them (GamlPoseEstimation with a
+/// SharedFrameWork per frame), then each object gets its own pose stage.
+#include <memory>
+#include <vector>
+
+#include "pcl_gaml/pipeline/gaml_pose_estimation.h"
+
+namespace pcl_gaml {
+
+/// Usage:
+///
+///   MultiObjectPoseEstimation est(model);
+///   est.addObject(learn::ObjectEmbedding::load("mug.emb"));
+///   est.addObject(learn::ObjectEmbedding::load("drill.emb"));
+///   est.setInputFrame(frame);
+///   std::vector<GamlPoseResult> r = est.estimate();  // r[i]: object i, found or not
+class MultiObjectPoseEstimation {
+ public:
+  using Ptr = std::shared_ptr<MultiObjectPoseEstimation>;
+  explicit MultiObjectPoseEstimation(std::shared_ptr<const learn::GamlModel> model,
+                                     const GamlPoseEstimationConfig& config = {});
+
+  /// Adds a registered object (see GamlPoseEstimation::setObjectEmbedding); returns its index.
+  int addObject(const learn::ObjectEmbedding& embedding, const ObjectModel* object = nullptr);
+  /// Registers an object from annotated views (GamlPoseEstimation::setContext); its index.
+  int addObject(const std::vector<AnnotatedView>& views, const ObjectModel& object);
+  int size() const { return static_cast<int>(objects_.size()); }
+  /// The estimator of object `i` (its embedding, config, scorePose).
+  GamlPoseEstimation& object(int i) { return *objects_.at(static_cast<size_t>(i)); }
+
+  void setInputFrame(const RgbdFrame& frame);
+  /// One result per object, in the order added ("not found" is an answer, as in
+  /// GamlPoseEstimation::estimate). Each result's times are its own share: the first object
+  /// to need the cloud and the backbone pays for them. Throws InvalidInput without objects
+  /// or input.
+  std::vector<GamlPoseResult> estimate();
+  /// Up to `max_instances` instances of each object (GamlPoseEstimation::estimateInstances):
+  /// result[i] holds object i's, the first found or not, the others found.
+  std::vector<std::vector<GamlPoseResult>> estimateInstances(int max_instances);
+
+ private:
+  std::shared_ptr<const learn::GamlModel> model_;
+  GamlPoseEstimationConfig config_;
+  std::vector<std::unique_ptr<GamlPoseEstimation>> objects_;
+  RgbdFrame frame_;
+  bool has_input_ = false;
+};
+
+}  // namespace pcl_gaml

@@ -1,0 +1,54 @@
+#include "pcl_gaml/pipeline/multi_object_estimation.h"
+
+#include "pcl_gaml/error.h"
+
+namespace pcl_gaml {
+
+MultiObjectPoseEstimation::MultiObjectPoseEstimation(std::shared_ptr<const learn::GamlModel> model,
+                                                     const GamlPoseEstimationConfig& config)
+    : model_(std::move(model)), config_(config) {
+  if (!model_) throw InvalidInput("MultiObjectPoseEstimation: no model");
+}
+
+int MultiObjectPoseEstimation::addObject(const learn::ObjectEmbedding& embedding, const ObjectModel* object) {
+  auto est = std::make_unique<GamlPoseEstimation>(model_, config_);
+  est->setObjectEmbedding(embedding, object);
+  objects_.push_back(std::move(est));
+  return size() - 1;
+}
+
+int MultiObjectPoseEstimation::addObject(const std::vector<AnnotatedView>& views, const ObjectModel& object) {
+  auto est = std::make_unique<GamlPoseEstimation>(model_, config_);
+  est->setContext(views, object);
+  objects_.push_back(std::move(est));
+  return size() - 1;
+}
+
+void MultiObjectPoseEstimation::setInputFrame(const RgbdFrame& frame) {
+  frame.validate();
+  frame_ = frame;
+  has_input_ = true;
+}
+
+std::vector<GamlPoseResult> MultiObjectPoseEstimation::estimate() {
+  std::vector<GamlPoseResult> results;
+  for (auto& instances : estimateInstances(1)) results.push_back(std::move(instances.front()));
+  return results;
+}
+
+std::vector<std::vector<GamlPoseResult>> MultiObjectPoseEstimation::estimateInstances(int max_instances) {
+  if (objects_.empty()) throw InvalidInput("MultiObjectPoseEstimation::estimate: no object (call addObject)");
+  if (!has_input_) throw InvalidInput("MultiObjectPoseEstimation::estimate: no target (call setInputFrame)");
+  auto work = std::make_shared<SharedFrameWork>();
+  work->frame_key = frame_.depth.data;
+  std::vector<std::vector<GamlPoseResult>> results;
+  for (auto& est : objects_) {
+    est->setInputFrame(frame_);
+    est->shareFrameWork(work);
+    results.push_back(est->estimateInstances(max_instances));
+    est->shareFrameWork(nullptr);
+  }
+  return results;
+}
+
+}  // namespace pcl_gaml
