@@ -10,7 +10,9 @@
 #include "cli.h"
 #include "commands.h"
 #include "pcl_gaml/io/dataset.h"
+#include "pcl_gaml/pipeline/multi_object_estimation.h"
 #include "pcl_gaml/synth/dataset_generator.h"
+#include "pcl_gaml/synth/mesh_views.h"
 #include "pipeline_args.h"
 
 namespace gaml_cli {
@@ -22,7 +24,7 @@ double ms(Clock::time_point t) { return std::chrono::duration<double, std::milli
 struct BenchSet {
   std::string name;
   int width = 0, height = 0;
-  double register_ms = 0, baseline_ms = 0;
+  double register_ms = 0, mesh_register_ms = 0, baseline_ms = 0;
   pcl_gaml::StageTimes sum;
   int timed = 0, found = 0, registrations = 0, zoomed = 0;
 };
@@ -48,6 +50,15 @@ BenchSet timeSet(pcl_gaml::GamlPoseEstimation& est, const std::string& out, cons
     const auto model = data->loadModel(obj);
     std::vector<pcl_gaml::AnnotatedView> context;
     for (int i = 0; i < views; ++i) context.push_back(data->loadView(keys[i], obj));
+    // From the mesh alone first (rendering included), then from the annotated views, which
+    // the targets below use.
+    pcl_gaml::synth::MeshViewsConfig mesh_views;
+    mesh_views.views = views;
+    mesh_views.camera = scene.camera;
+    mesh_views.noise = scene.noise;
+    const auto tm = Clock::now();
+    est.setContext(pcl_gaml::synth::renderMeshViews(model, mesh_views), model);
+    b.mesh_register_ms += ms(tm);
     const auto t0 = Clock::now();
     est.setContext(context, model);
     b.register_ms += ms(t0);
@@ -90,6 +101,56 @@ void print(const BenchSet& b, int seeds, int views) {
   row("end to end", b.sum.total / n);
   std::printf("%-34s %10.1f ms per object (%d views)\n", "registration", b.register_ms / std::max(1, b.registrations),
               views);
+  std::printf("%-34s %10.1f ms per object (%d views rendered)\n", "registration from the mesh",
+              b.mesh_register_ms / std::max(1, b.registrations), views);
+}
+
+/// Three objects registered, every target frame of a set estimated for all three at once
+/// against for its own object alone, in the same run.
+void benchSeveralObjects(const pcl_gaml::GamlPoseEstimation& prototype, const std::string& out, int views, int frames) {
+  pcl_gaml::synth::DatasetConfig dc;
+  dc.out = out;
+  dc.categories = {"mug", "laptop", "camera"};
+  dc.objects_per_category = 1;
+  dc.images_per_object = views + (frames + 2) / 3;
+  dc.split = "test";
+  dc.seed = 8;
+  pcl_gaml::synth::DatasetGenerator(dc).run();
+  const auto data = pcl_gaml::io::openDataset(dc.out, dc.split);
+  pcl_gaml::MultiObjectPoseEstimation multi(prototype.model(), prototype.config());
+  std::vector<std::unique_ptr<pcl_gaml::GamlPoseEstimation>> alone;
+  std::vector<pcl_gaml::ObjectModel> models;
+  const std::vector<int> ids = data->objectIds();
+  for (int obj : ids) models.push_back(data->loadModel(obj));
+  for (size_t k = 0; k < ids.size(); ++k) {
+    const auto keys = data->imagesOf(ids[k]);
+    std::vector<pcl_gaml::AnnotatedView> context;
+    for (int i = 0; i < views; ++i) context.push_back(data->loadView(keys[static_cast<size_t>(i)], ids[k]));
+    alone.push_back(std::make_unique<pcl_gaml::GamlPoseEstimation>(prototype.model(), prototype.config()));
+    alone.back()->setContext(context, models[k]);
+    multi.addObject(alone.back()->objectEmbedding(), &models[k]);
+  }
+  double one_ms = 0, three_ms = 0;
+  int timed = 0, found_one = 0, found_three = 0;
+  for (size_t k = 0; k < ids.size(); ++k) {
+    const auto keys = data->imagesOf(ids[k]);
+    for (size_t i = views; i < keys.size() && timed < frames; ++i, ++timed) {
+      const pcl_gaml::RgbdFrame frame = data->loadFrame(keys[i]);
+      const auto t1 = Clock::now();
+      alone[k]->setInputFrame(frame);
+      found_one += alone[k]->estimate().found;
+      one_ms += ms(t1);
+      const auto t3 = Clock::now();
+      multi.setInputFrame(frame);
+      found_three += multi.estimate()[k].found;
+      three_ms += ms(t3);
+    }
+  }
+  const double n = std::max(1, timed);
+  std::printf("three objects per frame: %d frames, the frame's object found %d times alone, %d among three\n", timed,
+              found_one, found_three);
+  std::printf("%-34s %10.1f\n%-34s %10.1f   %.2f x one\n", "one object, ms/frame", one_ms / n,
+              "three objects, ms/frame", three_ms / n, three_ms / std::max(1e-9, one_ms));
 }
 }  // namespace
 
@@ -109,6 +170,7 @@ int runBench(const std::vector<std::string>& argv) {
   BenchSet crop = timeSet(*est, args.str("out"), {}, views, frames);
   crop.name = "crops";
   print(crop, seeds, views);
+  benchSeveralObjects(*est, args.str("out") + "_three", views, frames);
   if (args.str("camera") == "crop") return kExitOk;
   pcl_gaml::synth::SceneConfig scene;
   scene.camera = cameraFromSpec(args.str("camera"), "camera");

@@ -8,6 +8,7 @@
 #include "pcl_gaml/eval/bop_results.h"
 #include "pcl_gaml/io/dataset.h"
 #include "pcl_gaml/io/image.h"
+#include "pcl_gaml/pipeline/multi_object_estimation.h"
 #include "pcl_gaml/pipeline/overlay.h"
 #include "pcl_gaml/error.h"
 #include "pipeline_args.h"
@@ -39,16 +40,24 @@ pcl_gaml::CameraIntrinsics parseCamera(const Args& args, const cv::Mat& rgb) {
 }
 
 void printPose(const pcl_gaml::GamlPoseResult& r) {
-  std::cout << "found, confidence " << r.confidence << "\nR =\n" << r.pose.R << "\nt (m) = " << r.pose.t.transpose()
-            << "\n";
+  std::cout << "found, confidence " << r.confidence
+            << (r.dense_stage ? "" : " (keypoint pose only: not checked against the object's surface)") << "\nR =\n"
+            << r.pose.R << "\nt (m) = " << r.pose.t.transpose() << "\n";
+}
+
+void warnWithoutModelPoints(const pcl_gaml::learn::ObjectEmbedding& e, const std::string& path) {
+  if (e.model_points.empty())
+    std::cerr << "estimate: " << path << " carries no model points (written before session 7) and no mesh is at hand: "
+              << "the dense stage is off and poses are coarse; register the object again\n";
 }
 }  // namespace
 
 int runEstimate(const std::vector<std::string>& argv) {
   Args args("estimate",
-            "Estimate the pose of a registered object (see gaml register) in one frame (--rgb --depth --K)\n"
-            "or in every image of a dataset split (--data), writing a BOP results CSV.");
-  args.required("embedding", "object embedding file")
+            "Estimate the poses of registered objects (see gaml register) in one frame (--rgb --depth --K)\n"
+            "or in every image of a dataset split (--data), writing a BOP results CSV. Several objects\n"
+            "(--embedding a.emb,b.emb) share the frame's cloud, seeds and backbone.");
+  args.required("embedding", "object embedding file, or a comma list of them (several objects per frame)")
       .option("rgb", "", "single frame: colour image")
       .option("depth", "", "single frame: 16-bit depth PNG")
       .option("K", "", "single frame: fx,fy,cx,cy")
@@ -58,18 +67,27 @@ int runEstimate(const std::vector<std::string>& argv) {
       .option("data", "", "batch: BOP dataset root")
       .option("split", "test", "batch: split folder")
       .option("out", "results_bop.csv", "batch: BOP results CSV")
-      .option("overlays", "", "folder for overlay PNGs (empty: none)");
+      .option("overlays", "", "folder for overlay PNGs (empty: none)")
+      .option("instances", "1", "up to this many instances of each object per frame (copies of one object)");
   declarePipelineArgs(args);
   if (!args.parse(argv)) return kExitOk;
   auto est = makeEstimator(args);
-  const pcl_gaml::learn::ObjectEmbedding embedding = pcl_gaml::learn::ObjectEmbedding::load(args.str("embedding"));
-  const int obj = embedding.object_id;
-  pcl_gaml::ObjectModel object;
-  object.keypoints = embedding.keypoints;
+  const std::vector<std::string> paths = args.list("embedding");
+  if (paths.empty()) throw UsageError("gaml estimate: --embedding names no file");
+  std::vector<pcl_gaml::learn::ObjectEmbedding> embeddings;
+  for (const auto& p : paths) embeddings.push_back(pcl_gaml::learn::ObjectEmbedding::load(p));
+  if ((!args.str("roi").empty() || !args.str("mask").empty()) && embeddings.size() > 1)
+    throw UsageError("gaml estimate: --roi and --mask hold one object: give one --embedding with them");
+  pcl_gaml::MultiObjectPoseEstimation multi(est->model(), est->config());
+  const int instances = args.integer("instances");
+  if (instances < 1) throw UsageError("gaml estimate: --instances must be at least 1");
 
   if (args.str("data").empty()) {
     if (args.str("rgb").empty() || args.str("depth").empty()) throw UsageError("gaml estimate: give --data, or --rgb and --depth");
-    est->setObjectEmbedding(embedding);
+    for (size_t i = 0; i < embeddings.size(); ++i) {
+      multi.addObject(embeddings[i]);
+      warnWithoutModelPoints(embeddings[i], paths[i]);
+    }
     pcl_gaml::RgbdFrame frame;
     frame.rgb = pcl_gaml::io::readColor(args.str("rgb"));
     frame.camera = parseCamera(args, frame.rgb);
@@ -79,12 +97,11 @@ int runEstimate(const std::vector<std::string>& argv) {
       throw pcl_gaml::InvalidInput(args.str("depth") + ": depth is " + std::to_string(frame.depth.cols) + "x" +
                                    std::to_string(frame.depth.rows) + " but " + args.str("rgb") + " is " +
                                    std::to_string(frame.rgb.cols) + "x" + std::to_string(frame.rgb.rows));
-    est->setInputFrame(frame);
     if (!args.str("roi").empty()) {
       const std::vector<int> roi = args.integers("roi");
       if (roi.size() != 4 || roi[2] <= 0 || roi[3] <= 0)
         throw UsageError("gaml estimate: --roi must be x,y,w,h with w and h > 0");
-      est->setRegionOfInterest(cv::Rect(roi[0], roi[1], roi[2], roi[3]));
+      multi.object(0).setRegionOfInterest(cv::Rect(roi[0], roi[1], roi[2], roi[3]));
     }
     if (!args.str("mask").empty()) {
       const cv::Mat mask = pcl_gaml::io::readMask(args.str("mask"));
@@ -92,43 +109,77 @@ int runEstimate(const std::vector<std::string>& argv) {
         throw pcl_gaml::InvalidInput(args.str("mask") + ": the mask is " + std::to_string(mask.cols) + "x" +
                                      std::to_string(mask.rows) + " but the frame is " + std::to_string(frame.rgb.cols) +
                                      "x" + std::to_string(frame.rgb.rows));
-      est->setSegmentationMask(mask);
+      multi.object(0).setSegmentationMask(mask);
     }
-    const pcl_gaml::GamlPoseResult r = est->estimate();
-    if (!r.found) throw pcl_gaml::NotFound("object " + std::to_string(obj) + " in " + args.str("rgb") + ": " + r.reason);
-    printPose(r);
+    multi.setInputFrame(frame);
+    const std::vector<std::vector<pcl_gaml::GamlPoseResult>> results = multi.estimateInstances(instances);
+    if (results.size() == 1 && results[0].size() == 1) {  // one object, one instance: the pose, or exit 3
+      const pcl_gaml::GamlPoseResult& r = results[0][0];
+      if (!r.found)
+        throw pcl_gaml::NotFound("object " + std::to_string(embeddings[0].object_id) + " in " + args.str("rgb") + ": " +
+                                 r.reason);
+      printPose(r);
+      return kExitOk;
+    }
+    int found = 0;
+    for (size_t i = 0; i < results.size(); ++i)
+      for (size_t k = 0; k < results[i].size(); ++k) {
+        std::cout << "object " << embeddings[i].object_id << " (" << paths[i] << ")";
+        if (results[i].size() > 1) std::cout << " instance " << k + 1;
+        std::cout << ": ";
+        if (results[i][k].found) {
+          ++found;
+          printPose(results[i][k]);
+        } else {
+          std::cout << "not found: " << results[i][k].reason << "\n";
+        }
+      }
+    if (found == 0) throw pcl_gaml::NotFound("none of the " + std::to_string(results.size()) + " objects in " + args.str("rgb"));
     return kExitOk;
   }
   const auto dataset = pcl_gaml::io::openDataset(args.str("data"), args.str("split"));
   const std::vector<int> ids = dataset->objectIds();  // by value: one copy for begin and end
-  const bool have_model = std::count(ids.begin(), ids.end(), obj) > 0;
-  if (have_model) object = dataset->loadModel(obj);
-  // The object's model enables the dense search (DensePoseSearch) after the keypoint pose.
-  est->setObjectEmbedding(embedding, have_model ? &object : nullptr);
+  // The dataset's model of an object (when it has it) gives the overlays and the dense stage.
+  std::vector<pcl_gaml::ObjectModel> models(embeddings.size());
+  std::vector<bool> have_model(embeddings.size(), false);
+  for (size_t i = 0; i < embeddings.size(); ++i) {
+    const int obj = embeddings[i].object_id;
+    have_model[i] = std::count(ids.begin(), ids.end(), obj) > 0;
+    if (have_model[i]) models[i] = dataset->loadModel(obj);
+    multi.addObject(embeddings[i], have_model[i] ? &models[i] : nullptr);
+    if (!have_model[i]) warnWithoutModelPoints(embeddings[i], paths[i]);
+  }
   std::vector<pcl_gaml::eval::BopResult> results;
   const auto images = dataset->images();
   ProgressPrinter progress("estimate", "images");
-  int found = 0, done = 0;
+  std::vector<int> found(embeddings.size(), 0);
+  int done = 0;
   for (const auto& key : images) {
     const pcl_gaml::RgbdFrame frame = dataset->loadFrame(key);
-    est->setInputFrame(frame);
-    const pcl_gaml::GamlPoseResult r = est->estimate();
-    if (r.found) {
-      ++found;
-      results.push_back({key.scene_id, key.im_id, obj, r.confidence, r.pose, r.times.total / 1000.0});
+    multi.setInputFrame(frame);
+    const std::vector<std::vector<pcl_gaml::GamlPoseResult>> rs = multi.estimateInstances(instances);
+    cv::Mat overlay = frame.rgb;
+    for (size_t i = 0; i < rs.size(); ++i) {
+      found[i] += rs[i][0].found;
+      for (const pcl_gaml::GamlPoseResult& r : rs[i]) {
+        if (r.found)
+          results.push_back({key.scene_id, key.im_id, embeddings[i].object_id, r.confidence, r.pose, r.times.total / 1000.0});
+        if (!args.str("overlays").empty() && have_model[i])
+          overlay = pcl_gaml::drawPoseOverlay(overlay, frame.camera, models[i], r.found ? &r.pose : nullptr,
+                                              r.found ? &r.voted_keypoints : nullptr, nullptr);
+      }
     }
-    if (!args.str("overlays").empty() && have_model) {
+    if (!args.str("overlays").empty()) {
       const auto path = std::filesystem::path(args.str("overlays")) /
                         ("scene_" + std::to_string(key.scene_id) + "_im_" + std::to_string(key.im_id) + ".png");
-      pcl_gaml::io::writeImage(path.string(), pcl_gaml::drawPoseOverlay(frame.rgb, frame.camera, object,
-                                                                       r.found ? &r.pose : nullptr,
-                                                                       r.found ? &r.voted_keypoints : nullptr, nullptr));
+      pcl_gaml::io::writeImage(path.string(), overlay);
     }
     progress(++done, static_cast<int>(images.size()));
   }
   pcl_gaml::eval::writeBopResults(args.str("out"), results);
-  std::cout << "object " << obj << " found in " << found << " of " << images.size() << " images -> " << args.str("out")
-            << "\n";
+  for (size_t i = 0; i < embeddings.size(); ++i)
+    std::cout << "object " << embeddings[i].object_id << " found in " << found[i] << " of " << images.size()
+              << " images" << (i + 1 == embeddings.size() ? " -> " + args.str("out") : "") << "\n";
   return kExitOk;
 }
 

@@ -5,6 +5,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "eval_report.h"
+#include "mesh_view_args.h"
 #include "pcl_gaml/io/dataset.h"
 #include "pcl_gaml/synth/categories.h"
 #include "pipeline_args.h"
@@ -27,7 +28,10 @@ int runEval(const std::vector<std::string>& argv) {
       .option("overlays", "1", "overlay PNGs per object")
       .flag("gt-seg", "use the ground-truth mask as segmentation (LineMOD protocol)")
       .flag("gt-roi", "give the estimator the ground-truth mask's bounding box as its region (a perfect detector)")
-      .flag("score-truth", "also score the ground-truth pose on each segmentation (frames.csv gt_* columns)");
+      .flag("score-truth", "also score the ground-truth pose on each segmentation (frames.csv gt_* columns)")
+      .flag("context-from-mesh", "register each object from --context-views views rendered from its mesh alone "
+                                 "(gaml register --mesh) instead of its images; the targets stay the same");
+  declareMeshViewArgs(args, "mesh-");
   declarePipelineArgs(args);
   if (!args.parse(argv)) return kExitOk;
 
@@ -50,6 +54,15 @@ int runEval(const std::vector<std::string>& argv) {
   if (novel.empty()) novel = pcl_gaml::synth::categorySplit("pbr", true);
   req.config.novel_categories = {novel.begin(), novel.end()};
   req.out_dir = args.str("out");
+  if (args.on("context-from-mesh")) {
+    pcl_gaml::synth::MeshViewsConfig views = meshViewsConfig(args, "mesh-");
+    views.views = req.config.context_views;
+    req.config.context_from_model = [views, seed = req.config.seed](const pcl_gaml::ObjectModel& model) {
+      pcl_gaml::synth::MeshViewsConfig c = views;
+      c.seed = seed * 1000003ull + static_cast<std::uint64_t>(model.id);
+      return pcl_gaml::synth::renderMeshViews(model, c);
+    };
+  }
 
   auto estimator = makeEstimator(args);
   const auto dataset = pcl_gaml::io::openDataset(args.str("data"), args.str("split"));

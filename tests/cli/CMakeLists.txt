@@ -1,3 +1,3 @@
-gaml_add_test(test_cli SOURCES test_cli.cpp LIBS pcl_gaml_io opencv_imgproc)
+gaml_add_test(test_cli SOURCES test_cli.cpp LIBS pcl_gaml_io pcl_gaml_eval opencv_imgproc)
 target_compile_definitions(test_cli PRIVATE GAML_BINARY="$<TARGET_FILE:gaml>")
 add_dependencies(test_cli gaml)

@@ -9,9 +9,11 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include <opencv2/imgproc.hpp>
 
+#include "pcl_gaml/eval/bop_results.h"
 #include "pcl_gaml/io/bop.h"
 #include "pcl_gaml/io/image.h"
 #include "pcl_gaml/io/ply.h"
@@ -233,4 +235,111 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
             std::string::npos)
       << text;
   EXPECT_EQ(text.find("n/a"), std::string::npos) << text;  // every found target has its MSSD
+}
+
+namespace {
+/// The pose `gaml estimate` prints for a single frame (R rows, then t in metres).
+bool parsePrintedPose(const std::string& out, pcl_gaml::Pose& pose) {
+  const size_t r = out.find("R =\n"), t = out.find("t (m) = ");
+  if (r == std::string::npos || t == std::string::npos) return false;
+  std::istringstream rs(out.substr(r + 4)), ts(out.substr(t + 8));
+  for (int i = 0; i < 9; ++i) rs >> pose.R(i / 3, i % 3);
+  ts >> pose.t.x() >> pose.t.y() >> pose.t.z();
+  return static_cast<bool>(rs) && static_cast<bool>(ts);
+}
+
+/// ADD (mean distance of the model's vertices) in object diameters.
+double addInDiameters(const pcl_gaml::ObjectModel& m, const pcl_gaml::Pose& a, const pcl_gaml::Pose& b) {
+  double sum = 0;
+  for (const auto& v : m.mesh.vertices) sum += (a * v.cast<double>() - b * v.cast<double>()).norm();
+  return sum / m.mesh.vertices.size() / m.diameter;
+}
+}  // namespace
+
+// A new user's path: register, then one frame with --rgb --depth --K and nothing else. The
+// embedding carries the model points, so this is the whole pipeline (the dense search): the
+// same pose as the batch path over the dataset, and the true pose in most targets (3 of the 4
+// images the context did not use; a camera, a category the shipped model does well on); so does
+// an object registered from its mesh alone (gaml register --mesh), in half of them at least. Several embeddings at once give each the pose it gets alone.
+TEST(Cli, OneFrameFromTheEmbeddingAloneRunsTheWholePipeline) {
+  const std::string dir = tempDir("oneframe");
+  ASSERT_EQ(gaml("synth --preset pbr --categories camera --objects-per-category 1 --images-per-object 12 --out " + dir +
+                 " --split test --seed 5 --threads 1").code, 0);
+  const CliRun reg = gaml("register --data " + dir + " --split test --object 1 --views 8 --threads 1 --out " + dir +
+                          "/obj.emb");
+  ASSERT_EQ(reg.code, 0) << reg.output;
+  const CliRun mesh = gaml("register --mesh " + dir + "/models/obj_000001.ply --unit mm --threads 1 --out " + dir +
+                           "/mesh.emb");  // BOP models are in millimetres
+  ASSERT_EQ(mesh.code, 0) << mesh.output;
+  EXPECT_NE(mesh.output.find("from 8 views (8 rendered from"), std::string::npos) << mesh.output;
+  ASSERT_EQ(gaml("estimate --embedding " + dir + "/obj.emb --data " + dir + " --split test --threads 1 --out " + dir +
+                 "/results.csv").code, 0);
+  const auto rows = pcl_gaml::eval::readBopResults(dir + "/results.csv");
+
+  const pcl_gaml::io::BopDataset dataset(dir, "test");
+  const pcl_gaml::ObjectModel model = dataset.loadModel(1);
+  int targets = 0, right = 0, right_from_mesh = 0;
+  for (const auto& k : dataset.imagesOf(1)) {
+    const std::string key = " " + std::to_string(k.scene_id) + "/" + std::to_string(k.im_id);
+    if (reg.output.find(key + " ") != std::string::npos || reg.output.find(key + "\n") != std::string::npos) continue;
+    ++targets;  // not a context view
+    const pcl_gaml::AnnotatedView truth = dataset.loadView(k, 1);
+    char name[128];
+    std::snprintf(name, sizeof(name), "/test/%06d/%%s/%06d.png", k.scene_id, k.im_id);
+    auto file = [&](const char* kind) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), name, kind);
+      return dir + buf;
+    };
+    const auto& cam = truth.frame.camera;
+    const std::string frame = " --rgb " + file("rgb") + " --depth " + file("depth") + " --depth-scale " +
+                              std::to_string(cam.depth_scale) + " --K " + std::to_string(cam.fx()) + "," +
+                              std::to_string(cam.fy()) + "," + std::to_string(cam.cx()) + "," +
+                              std::to_string(cam.cy()) + " --threads 1";
+    const CliRun one = gaml("estimate --embedding " + dir + "/obj.emb" + frame);
+    ASSERT_EQ(one.code, 0) << one.output;
+    EXPECT_EQ(one.output.find("keypoint pose only"), std::string::npos) << one.output;
+    pcl_gaml::Pose pose;
+    ASSERT_TRUE(parsePrintedPose(one.output, pose)) << one.output;
+    right += addInDiameters(model, pose, truth.object_to_camera) < 0.1;
+    // The batch path (which has the dataset's mesh) gave the same pose for that image.
+    int compared = 0;
+    for (const auto& row : rows)
+      if (row.scene_id == k.scene_id && row.im_id == k.im_id) {
+        EXPECT_LT(addInDiameters(model, row.object_to_camera, pose), 1e-4);
+        ++compared;
+      }
+    EXPECT_EQ(compared, 1);
+
+    const CliRun from_mesh = gaml("estimate --embedding " + dir + "/mesh.emb" + frame);
+    ASSERT_EQ(from_mesh.code, 0) << from_mesh.output;
+    pcl_gaml::Pose mesh_pose;
+    ASSERT_TRUE(parsePrintedPose(from_mesh.output, mesh_pose)) << from_mesh.output;
+    right_from_mesh += addInDiameters(model, mesh_pose, truth.object_to_camera) < 0.1;
+
+    if (targets == 1) {  // both embeddings at once: each object's pose as alone
+      const CliRun both = gaml("estimate --embedding " + dir + "/obj.emb," + dir + "/mesh.emb" + frame);
+      ASSERT_EQ(both.code, 0) << both.output;
+      const size_t a = both.output.find("object 1 (" + dir + "/obj.emb): found");
+      const size_t b = both.output.find("object 1 (" + dir + "/mesh.emb): found");
+      ASSERT_NE(a, std::string::npos) << both.output;
+      ASSERT_NE(b, std::string::npos) << both.output;
+      pcl_gaml::Pose first, second;
+      ASSERT_TRUE(parsePrintedPose(both.output.substr(a), first));
+      ASSERT_TRUE(parsePrintedPose(both.output.substr(b), second));
+      EXPECT_LT(addInDiameters(model, first, pose), 1e-5);
+      EXPECT_LT(addInDiameters(model, second, mesh_pose), 1e-5);
+    }
+  }
+  ASSERT_EQ(targets, 4);
+  EXPECT_GE(right, 3);
+  // From the mesh alone, at least half: on the whole PBR test set it is within a point of the
+  // annotated views (RESULTS.md), but one object's four targets are a noisy sample of that.
+  EXPECT_GE(right_from_mesh, 2);
+
+  // In metres the object would be over 100 m wide: refused, naming the file, nothing written.
+  const CliRun unit = gaml("register --mesh " + dir + "/models/obj_000001.ply --threads 1 --out " + dir + "/bad.emb");
+  EXPECT_EQ(unit.code, 1) << unit.output;
+  EXPECT_NE(unit.output.find("obj_000001.ply"), std::string::npos) << unit.output;
+  EXPECT_FALSE(fs::exists(dir + "/bad.emb"));
 }
