@@ -1,0 +1,490 @@
+// Model, Embedding, Estimator and Result for Python: GamlPoseEstimation with NumPy frames.
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <functional>
+#include <mutex>
+#include <optional>
+
+#include "bindings.h"
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/pipeline/gaml_pose_estimation.h"
+
+namespace pcl_gaml::python {
+
+namespace {
+
+/// A loaded model and the file it came from.
+struct Model {
+  std::shared_ptr<const learn::GamlModel> model;
+  std::string path;
+};
+
+registration::RotationHypotheses hypothesesFrom(const std::string& name, const std::string& key) {
+  using registration::RotationHypotheses;
+  if (name == "cube") return RotationHypotheses::kCube;
+  if (name == "flips") return RotationHypotheses::kFlips;
+  if (name == "none") return RotationHypotheses::kNone;
+  throw InvalidInput("Estimator: " + key + " must be 'cube', 'flips' or 'none', got '" + name + "'");
+}
+std::string hypothesesName(registration::RotationHypotheses h) {
+  using registration::RotationHypotheses;
+  return h == RotationHypotheses::kCube ? "cube" : h == RotationHypotheses::kFlips ? "flips" : "none";
+}
+
+// ---- Estimator(**config): one keyword per option of the gaml tool's pipeline flags ----
+
+struct Option {
+  const char* name;
+  const char* doc;
+  std::function<py::object(const GamlPoseEstimationConfig&)> get;
+  std::function<void(GamlPoseEstimationConfig&, py::handle)> set;
+};
+
+template <typename T>
+T valueOf(py::handle v, const char* key, const char* expected) {
+  // bool is an int in Python; refuse it where a number is meant, and numbers where a bool is.
+  const bool is_bool = py::isinstance<py::bool_>(v);
+  if constexpr (std::is_same_v<T, bool>) {
+    if (!is_bool) badArgument(std::string("Estimator: ") + key, expected, v);
+  } else if constexpr (std::is_arithmetic_v<T>) {
+    if (is_bool || !(py::isinstance<py::int_>(v) || (std::is_floating_point_v<T> && py::isinstance<py::float_>(v))))
+      badArgument(std::string("Estimator: ") + key, expected, v);
+  }
+  try {
+    return v.cast<T>();
+  } catch (const py::cast_error&) {
+    badArgument(std::string("Estimator: ") + key, expected, v);
+  }
+}
+
+template <typename T>
+void atLeast(T value, T min, const char* key) {
+  if (!(value >= min))
+    throw InvalidInput(std::string("Estimator: ") + key + " must be >= " + std::to_string(min) + ", got " +
+                       std::to_string(value));
+}
+
+#define GAML_INT_OPTION(key, field, min, doc)                                                         \
+  Option{key, doc, [](const GamlPoseEstimationConfig& c) { return py::object(py::int_(c.field)); }, \
+         [](GamlPoseEstimationConfig& c, py::handle v) {                                            \
+           const int x = valueOf<int>(v, key, "an int");                                            \
+           atLeast(x, min, key);                                                                    \
+           c.field = x;                                                                             \
+         }}
+#define GAML_REAL_OPTION(key, field, min, doc)                                                          \
+  Option{key, doc, [](const GamlPoseEstimationConfig& c) { return py::object(py::float_(c.field)); }, \
+         [](GamlPoseEstimationConfig& c, py::handle v) {                                              \
+           const double x = valueOf<double>(v, key, "a number");                                      \
+           atLeast(x, static_cast<double>(min), key);                                                 \
+           c.field = static_cast<decltype(c.field)>(x);                                               \
+         }}
+#define GAML_BOOL_OPTION(key, field, doc)                                                               \
+  Option{key, doc, [](const GamlPoseEstimationConfig& c) { return py::object(py::bool_(c.field)); }, \
+         [](GamlPoseEstimationConfig& c, py::handle v) { c.field = valueOf<bool>(v, key, "True or False"); }}
+
+const std::vector<Option>& options() {
+  static const std::vector<Option> list = {
+      GAML_INT_OPTION("seeds", seeds.num_seeds, 16, "seed points per frame (1024)"),
+      GAML_INT_OPTION("seed", seed, 0, "seed of seed sampling: same seed, same answer (0)"),
+      GAML_BOOL_OPTION("refine", pose.refine, "Ceres refinement after the SVD fit (True)"),
+      GAML_BOOL_OPTION("dense", pose.refinement.dense, "add the dense Ceres stage (False)"),
+      Option{"search", "dense multi-start ICP search: 'cube' | 'flips' | 'none' | 'off' (the keypoint pose) ('cube')",
+             [](const GamlPoseEstimationConfig& c) {
+               return py::object(py::str(c.pose.dense_search ? hypothesesName(c.pose.search.hypotheses) : "off"));
+             },
+             [](GamlPoseEstimationConfig& c, py::handle v) {
+               const std::string s = valueOf<std::string>(v, "search", "a str");
+               c.pose.dense_search = s != "off";
+               c.pose.search.hypotheses = hypothesesFrom(s == "off" ? "none" : s, "search");
+             }},
+      GAML_INT_OPTION("uniform_rotations", pose.search.uniform_rotations, 0,
+                      "the search's extra starts spread over SO(3) (144)"),
+      GAML_INT_OPTION("refined_starts", pose.search.refined_starts, 1,
+                      "refine only this many rotated starts per position (all)"),
+      GAML_INT_OPTION("icp_iterations", pose.search.iterations, 1, "rounds of each ICP refinement (30)"),
+      GAML_INT_OPTION("icp_points", pose.search.max_scene_points, 3, "scene points per ICP refinement (256)"),
+      Option{"exact_correspondences", "the search's ICP uses the kd-tree, not the voxel grid (False)",
+             [](const GamlPoseEstimationConfig& c) { return py::object(py::bool_(!c.pose.search.fast_correspondences)); },
+             [](GamlPoseEstimationConfig& c, py::handle v) {
+               c.pose.search.fast_correspondences = !valueOf<bool>(v, "exact_correspondences", "True or False");
+             }},
+      GAML_REAL_OPTION("colour_weight", pose.search.colour_weight, 0,
+                       "weight of the context colours in the search's score (1.0)"),
+      GAML_REAL_OPTION("colour_tolerance", pose.search.colour_tolerance, 1e-9,
+                       "chromaticity difference (L1) counted as a colour mismatch (0.12)"),
+      GAML_REAL_OPTION("see_through", pose.search.see_through_weight, 0, "weight of the see-through check (1.0)"),
+      GAML_REAL_OPTION("colour_gate", colour_gate_tolerance, 0,
+                       "drop segmented seeds this far in colour from all the object showed; 0 off (0.05)"),
+      GAML_REAL_OPTION("keypoint_weight", pose.search.keypoint_weight, 0,
+                       "weight of the voted keypoints in the search's score (0.8)"),
+      GAML_REAL_OPTION("switch_margin", pose.search.switch_margin, 0,
+                       "score another start must gain to replace the refined pose (0.03)"),
+      GAML_REAL_OPTION("abandon_margin", pose.search.abandon_margin, 0,
+                       "stop a start trailing the best by this much after 10 rounds; 0 off (0.35)"),
+      GAML_BOOL_OPTION("uniform_at_clusters", pose.search.uniform_rotations_at_clusters,
+                       "uniform rotations also at each scene cluster (False)"),
+      GAML_REAL_OPTION("resegment_below", resegment_below, 0,
+                       "second pass when the search scored below this; 0 off (1.0)"),
+      GAML_REAL_OPTION("resegment_distance", relative_resegment_distance, 1e-9,
+                       "second pass: seeds within this x diameter of the pose (0.05)"),
+      Option{"resegment_search", "rotation starts of the second pass: 'cube' | 'flips' | 'none' ('cube')",
+             [](const GamlPoseEstimationConfig& c) { return py::object(py::str(hypothesesName(c.resegment_hypotheses))); },
+             [](GamlPoseEstimationConfig& c, py::handle v) {
+               c.resegment_hypotheses =
+                   hypothesesFrom(valueOf<std::string>(v, "resegment_search", "a str"), "resegment_search");
+             }},
+      GAML_INT_OPTION("resegment_uniform_rotations", resegment_uniform_rotations, 0,
+                      "the second pass's uniform starts (144)"),
+      Option{"line_of_sight", "second pass: ICP also from the pose moved by these x diameter along the line of "
+                              "sight; [] off ([-0.2, -0.1, 0.1, 0.2])",
+             [](const GamlPoseEstimationConfig& c) { return py::object(py::cast(c.line_of_sight_shifts)); },
+             [](GamlPoseEstimationConfig& c, py::handle v) {
+               c.line_of_sight_shifts = valueOf<std::vector<double>>(v, "line_of_sight", "a list of numbers");
+             }},
+      GAML_BOOL_OPTION("zoom", view_scale.enabled,
+                       "frames larger than the training crops: coarse pass, regions, zoomed frames (True)"),
+      GAML_INT_OPTION("coarse_seeds", coarse_seeds, 0, "camera frames: seeds of the coarse pass; 0 = seeds (4096)"),
+      GAML_REAL_OPTION("coarse_threshold", coarse_object_threshold, 0,
+                       "camera frames: object probability of a coarse seed (0.5)"),
+      GAML_INT_OPTION("regions", regions.max_regions, 1, "camera frames: candidate regions estimated at most (3)"),
+      GAML_REAL_OPTION("region_accept", region_accept_score, 0,
+                       "camera frames: a region scoring this ends the search (0.6)"),
+      GAML_REAL_OPTION("region_radius", regions.radius, 1e-9,
+                       "camera frames: coarse seeds within this x diameter form a region (0.5)"),
+      GAML_BOOL_OPTION("symmetries", use_symmetries, "treat poses equal up to the object's symmetries as one (False)"),
+      GAML_REAL_OPTION("object_threshold", predict.object_threshold, 0,
+                       "object probability above which a seed is the object (0.5)"),
+      GAML_INT_OPTION("min_object_points", min_object_points, 1, "fewer object seeds: not found (20)"),
+      GAML_INT_OPTION("min_context_views", min_context_views, 1, "fewer context views are refused (2)"),
+  };
+  return list;
+}
+
+#undef GAML_INT_OPTION
+#undef GAML_REAL_OPTION
+#undef GAML_BOOL_OPTION
+
+std::string optionsDoc() {
+  std::string doc;
+  for (const Option& o : options()) doc += std::string("  ") + o.name + ": " + o.doc + "\n";
+  return doc;
+}
+
+GamlPoseEstimationConfig configFrom(const py::kwargs& kwargs) {
+  GamlPoseEstimationConfig c;
+  c.colour_check = true;
+  for (const auto& [key, value] : kwargs) {
+    const std::string name = py::str(key);
+    const auto& list = options();
+    const auto it = std::find_if(list.begin(), list.end(), [&](const Option& o) { return name == o.name; });
+    if (it == list.end()) {
+      std::string known;
+      for (const Option& o : list) known += (known.empty() ? "" : ", ") + std::string(o.name);
+      throw py::type_error("Estimator() got an unexpected keyword argument '" + name + "'; options: " + known);
+    }
+    it->set(c, value);
+  }
+  // As the gaml tool: the context colours are recorded when something uses them.
+  c.colour_check = c.pose.search.colour_weight > 0 || c.colour_gate_tolerance > 0;
+  return c;
+}
+
+py::dict configDict(const GamlPoseEstimationConfig& c) {
+  py::dict d;
+  for (const Option& o : options()) d[o.name] = o.get(c);
+  return d;
+}
+
+/// The pipeline with the state Python needs around it: the model kept alive, one call at a
+/// time (the GIL is released while it runs), and the arrays a frame views kept alive for as
+/// long as the C++ estimator may refer to them.
+class Estimator {
+ public:
+  Estimator(std::shared_ptr<Model> model, const GamlPoseEstimationConfig& config)
+      : model_(std::move(model)), est_(model_->model, config) {}
+  ~Estimator() { Py_XDECREF(kept_); }  // pybind11 deallocates with the GIL held
+  Estimator(const Estimator&) = delete;
+  Estimator& operator=(const Estimator&) = delete;
+
+  /// Runs `body` with the GIL released and the estimator locked. `keep` (a new reference or
+  /// null) replaces the arrays kept alive for the C++ estimator's input.
+  void run(const std::function<void(GamlPoseEstimation&)>& body, PyObject* keep = nullptr, bool replace_keep = false) {
+    std::exception_ptr error;
+    PyObject* dropped = nullptr;
+    {
+      py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mutex_);
+      try {
+        body(est_);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      if (replace_keep) {
+        dropped = kept_;
+        kept_ = keep;
+      }
+    }
+    if (!replace_keep) Py_XDECREF(keep);
+    Py_XDECREF(dropped);
+    if (error) std::rethrow_exception(error);
+  }
+
+  const std::shared_ptr<Model>& model() const { return model_; }
+  GamlPoseEstimationConfig config() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return est_.config();
+  }
+  bool has_object = false;   ///< register or load_embedding succeeded
+  bool has_mesh = false;     ///< ...with the object's mesh (dense search)
+
+ private:
+  std::shared_ptr<Model> model_;
+  GamlPoseEstimation est_;
+  std::mutex mutex_;
+  PyObject* kept_ = nullptr;
+};
+
+py::dict timesDict(const StageTimes& t) {
+  py::dict d;
+  d["cloud_and_seeds"] = t.cloud_and_seeds;
+  d["network"] = t.network;
+  d["voting_and_pose"] = t.voting_and_pose;
+  d["total"] = t.total;
+  return d;
+}
+
+py::array indicesArray(const pcl::Indices& indices) {
+  std::vector<std::int32_t> v(indices.begin(), indices.end());
+  return ownedArray(std::move(v), {static_cast<py::ssize_t>(indices.size())});
+}
+
+std::shared_ptr<Model> loadModel(py::handle path) {
+  auto m = std::make_shared<Model>();
+  m->path = path.is_none() ? defaultModelPath() : pathFrom(path, "Model.load: path");
+  py::gil_scoped_release release;
+  m->model = std::make_shared<learn::GamlModel>(learn::GamlModel::load(m->path));
+  return m;
+}
+
+}  // namespace
+
+void bindPipeline(py::module_& m) {
+  py::class_<Model, std::shared_ptr<Model>>(m, "Model",
+                                            "A trained GAML model (backbone, CNP encoder, decoders). Load it once\n"
+                                            "and share it between Estimators.")
+      .def_static("load", &loadModel, py::arg("path") = py::none(),
+                  "load(path=None) -> Model\n\n"
+                  "Reads a model file; None loads the shipped share/models/gaml_pbr_gnn.model\n"
+                  "(default_model_path()). Raises IoError when missing, FormatError on a wrong magic,\n"
+                  "version, checksum or shape, naming the file.")
+      .def_readonly("path", &Model::path, "The file it was loaded from.")
+      .def_property_readonly(
+          "model_id", [](const Model& mo) { return mo.model->modelId(); },
+          "A hash of config and weights; embeddings made with another model are refused.")
+      .def_property_readonly(
+          "name", [](const Model& mo) { return mo.model->config().name; }, "The model's name, e.g. 'gaml'.")
+      .def("__repr__", [](const Model& mo) { return "<pcl_gaml.Model '" + mo.path + "'>"; });
+
+  py::class_<learn::ObjectEmbedding>(m, "Embedding",
+                                     "A registered object: the CNP encoding of its context views, its keypoints and\n"
+                                     "diameter, and the colours the views showed. Reusable without the views.")
+      .def_static(
+          "load", [](py::handle path) { return learn::ObjectEmbedding::load(pathFrom(path, "Embedding.load: path")); },
+          py::arg("path"),
+          "load(path) -> Embedding. Raises IoError, or FormatError on a bad magic, version, size or checksum.")
+      .def(
+          "save", [](const learn::ObjectEmbedding& e, py::handle path) { e.save(pathFrom(path, "Embedding.save: path")); },
+          py::arg("path"), "save(path) -> None. Writes atomically.")
+      .def_readonly("object_id", &learn::ObjectEmbedding::object_id)
+      .def_readonly("diameter", &learn::ObjectEmbedding::diameter, "Metres.")
+      .def_readonly("model_id", &learn::ObjectEmbedding::model_id, "The model that made it.")
+      .def_property_readonly(
+          "keypoints", [](const learn::ObjectEmbedding& e) { return pointsArray(e.keypoints); },
+          "(9, 3) float32, object coordinates, metres.")
+      .def_property_readonly(
+          "has_colours", [](const learn::ObjectEmbedding& e) { return !e.appearance_points.empty(); },
+          "It holds the context views' colours (the dense search's colour check).")
+      .def("__repr__", [](const learn::ObjectEmbedding& e) {
+        return "<pcl_gaml.Embedding of object " + std::to_string(e.object_id) + ", diameter " +
+               std::to_string(e.diameter) + " m>";
+      });
+
+  py::class_<GamlPoseResult>(m, "Result",
+                             "What Estimator.estimate found. 'Not found' is an answer: found is False and reason\n"
+                             "says why; pose is then meaningless.")
+      .def_readonly("found", &GamlPoseResult::found)
+      .def_readonly("reason", &GamlPoseResult::reason, "Why not found ('' when found).")
+      .def_property_readonly(
+          "pose", [](const GamlPoseResult& r) { return poseArray(r.pose); },
+          "(4, 4) float64 object-to-camera transform, metres: x_cam = R x_obj + t.")
+      .def_readonly("confidence", &GamlPoseResult::confidence, "In [0, 1].")
+      .def_property_readonly(
+          "object_indices", [](const GamlPoseResult& r) { return indicesArray(r.object_indices); },
+          "int32 pixel indices (v * width + u) of the seeds segmented as the object.")
+      .def_property_readonly(
+          "seed_indices", [](const GamlPoseResult& r) { return indicesArray(r.seed_indices); },
+          "int32 pixel indices of every sampled seed.")
+      .def_property_readonly(
+          "keypoints", [](const GamlPoseResult& r) { return pointsArray(r.voted_keypoints); },
+          "(9, 3) float32 voted keypoints, camera frame, metres.")
+      .def_property_readonly(
+          "times", [](const GamlPoseResult& r) { return timesDict(r.times); },
+          "Milliseconds by stage: cloud_and_seeds, network, voting_and_pose, total.")
+      .def_readonly("zoomed", &GamlPoseResult::zoomed, "Estimated in a frame zoomed to the training scale.")
+      .def_readonly("resegmented", &GamlPoseResult::resegmented, "The second pass gave the answer.")
+      .def_readonly("regions_found", &GamlPoseResult::regions_found, "Candidate regions of the coarse pass.")
+      .def_readonly("mean_object_probability", &GamlPoseResult::mean_object_probability)
+      .def("__repr__", [](const GamlPoseResult& r) {
+        if (!r.found) return "<pcl_gaml.Result not found: " + r.reason + ">";
+        return "<pcl_gaml.Result found, confidence " + std::to_string(r.confidence) + ", t = [" +
+               std::to_string(r.pose.t.x()) + ", " + std::to_string(r.pose.t.y()) + ", " +
+               std::to_string(r.pose.t.z()) + "] m>";
+      });
+
+  const std::string estimator_doc =
+      "Estimator(model=None, **config)\n\n"
+      "Few-shot 6D pose of one object at a time: register it from a few annotated views (or load its\n"
+      "embedding), then estimate its pose in RGB-D frames. model: a Model (None: Model.load()).\n"
+      "One call runs at a time per Estimator; the GIL is released while it runs.\n\n"
+      "Config keywords (the gaml tool's pipeline flags; default in brackets):\n" +
+      optionsDoc() +
+      "\nImages: rgb (H, W, 3) uint8 in RGB order (converted to OpenCV's BGR inside); depth (H, W)\n"
+      "float32 metres (0 = no data; used in place when its rows are contiguous) or uint16 raw with\n"
+      "depth_scale millimetres per unit (BOP's convention); K 3x3; poses 4x4 object-to-camera.";
+  py::class_<Estimator>(m, "Estimator", estimator_doc.c_str())
+      .def(py::init([](py::handle model, const py::kwargs& kwargs) {
+             const GamlPoseEstimationConfig config = configFrom(kwargs);
+             if (!model.is_none() && !py::isinstance<Model>(model))
+               badArgument("Estimator: model", "a pcl_gaml.Model or None (the shipped model)", model);
+             std::shared_ptr<Model> mo = model.is_none() ? loadModel(py::none()) : model.cast<std::shared_ptr<Model>>();
+             return std::make_unique<Estimator>(mo, config);
+           }),
+           py::arg("model") = py::none())
+      .def_property_readonly(
+          "config", [](Estimator& e) { return configDict(e.config()); },
+          "The configuration as a dict of the keywords Estimator() takes.")
+      .def_property_readonly(
+          "model", [](const Estimator& e) { return e.model(); }, "The Model.")
+      .def(
+          "register",
+          [](Estimator& e, py::handle views, py::handle mesh) {
+            if (!py::isinstance<py::sequence>(views) || py::isinstance<py::str>(views))
+              badArgument("register: views", "a list of pcl_gaml.View or (rgb, depth, K, pose, mask) tuples", views);
+            std::vector<AnnotatedView> context;
+            const auto seq = py::reinterpret_borrow<py::sequence>(views);
+            for (size_t i = 0; i < seq.size(); ++i)
+              context.push_back(viewFrom(seq[i], "register: views[" + std::to_string(i) + "]"));
+            const ObjectModel object = objectFrom(mesh, "register: mesh");
+            for (auto& v : context) v.object_id = object.id;
+            learn::ObjectEmbedding embedding;
+            e.run([&](GamlPoseEstimation& est) {
+              est.setContext(context, object);
+              embedding = est.objectEmbedding();
+            });
+            e.has_object = e.has_mesh = true;
+            return embedding;
+          },
+          py::arg("views"), py::arg("mesh"),
+          "register(views, mesh) -> Embedding\n\n"
+          "Registers the object from annotated views (no fine-tuning). views: a list (2..8 work best)\n"
+          "of View or tuples (rgb, depth, K, pose, mask[, depth_scale]); mesh: the object's Object (or\n"
+          "the path of its mesh file, metres), used for its keypoints and the dense pose search.\n"
+          "Raises InvalidInput naming the view when there are too few, a mask is empty, or a pose does\n"
+          "not fit its view. Releases the GIL.")
+      // register_mesh(path): registering from the mesh alone (views rendered from it) goes here;
+      // not implemented yet (issue 18 leaves it to the renderer's owner).
+      .def(
+          "save_embedding",
+          [](Estimator& e, py::handle path) {
+            if (!e.has_object) throw InvalidInput("save_embedding: no object (call register or load_embedding first)");
+            const std::string p = pathFrom(path, "save_embedding: path");
+            e.run([&](GamlPoseEstimation& est) { est.objectEmbedding().save(p); });
+          },
+          py::arg("path"), "save_embedding(path) -> None: the registered object's Embedding, written atomically.")
+      .def(
+          "load_embedding",
+          [](Estimator& e, py::handle embedding, py::handle mesh) {
+            learn::ObjectEmbedding emb = py::isinstance<learn::ObjectEmbedding>(embedding)
+                                             ? embedding.cast<learn::ObjectEmbedding>()
+                                             : learn::ObjectEmbedding::load(pathFrom(embedding, "load_embedding: path"));
+            std::optional<ObjectModel> object;
+            if (!mesh.is_none()) object = objectFrom(mesh, "load_embedding: mesh");
+            e.run([&](GamlPoseEstimation& est) { est.setObjectEmbedding(emb, object ? &*object : nullptr); });
+            e.has_object = true;
+            e.has_mesh = object.has_value();
+          },
+          py::arg("embedding"), py::arg("mesh") = py::none(),
+          "load_embedding(embedding, mesh=None) -> None\n\n"
+          "Uses a saved embedding (a path, or an Embedding). mesh (an Object or a mesh path) enables\n"
+          "the dense pose search, as register() does; without it the pose comes from the keypoints.\n"
+          "Raises IoError / FormatError naming the file.")
+      .def_property_readonly(
+          "embedding",
+          [](Estimator& e) -> py::object {
+            if (!e.has_object) return py::none();
+            learn::ObjectEmbedding emb;
+            e.run([&](GamlPoseEstimation& est) { emb = est.objectEmbedding(); });
+            return py::cast(emb);
+          },
+          "The registered object's Embedding, or None.")
+      .def(
+          "estimate",
+          [](Estimator& e, py::handle rgb, py::handle depth, py::handle K, double depth_scale, py::handle roi,
+             py::handle mask) {
+            const char* where = "estimate";
+            RgbdFrame frame;
+            py::object keep_depth, keep_mask;
+            if (py::isinstance<RgbdFrame>(rgb)) {
+              if (!depth.is_none() || !K.is_none())
+                throw InvalidInput("estimate: with a Frame, leave depth and K out (the frame has them)");
+              frame = rgb.cast<RgbdFrame>();
+            } else {
+              if (depth.is_none() || K.is_none())
+                throw InvalidInput("estimate: expected (rgb, depth, K) arrays or a Frame");
+              frame = frameFrom(rgb, depth, K, depth_scale, where, &keep_depth);
+            }
+            cv::Rect box;
+            if (!roi.is_none()) {
+              std::vector<int> r;
+              try {
+                r = roi.cast<std::vector<int>>();
+              } catch (const py::cast_error&) {
+              }
+              if (r.size() != 4 || r[2] < 1 || r[3] < 1)
+                badArgument("estimate: roi", "(x, y, width, height) pixels, width and height >= 1", roi);
+              box = cv::Rect(r[0], r[1], r[2], r[3]);
+            }
+            cv::Mat given;
+            if (!mask.is_none()) given = maskImage(mask, "estimate: mask", frame.rgb.rows, frame.rgb.cols, &keep_mask);
+            if (!e.has_object) throw InvalidInput("estimate: no object (call register or load_embedding first)");
+            GamlPoseResult result;
+            PyObject* keep = py::make_tuple(keep_depth, keep_mask).release().ptr();
+            e.run(
+                [&](GamlPoseEstimation& est) {
+                  est.setInputFrame(frame);
+                  est.setRegionOfInterest(box);
+                  est.setSegmentationMask(given);
+                  result = est.estimate();
+                },
+                keep, true);
+            return result;
+          },
+          py::arg("rgb"), py::arg("depth") = py::none(), py::arg("K") = py::none(), py::kw_only(),
+          py::arg("depth_scale") = 1.0, py::arg("roi") = py::none(), py::arg("mask") = py::none(),
+          "estimate(rgb, depth, K, *, depth_scale=1.0, roi=None, mask=None) -> Result\n"
+          "estimate(frame, *, roi=None, mask=None) -> Result\n\n"
+          "The registered object's pose in one RGB-D frame. rgb (H, W, 3) uint8 RGB; depth (H, W)\n"
+          "float32 metres or uint16 raw (depth_scale mm per unit); K 3x3. Any camera and resolution:\n"
+          "frames larger than the training crops are searched at the training scale (config zoom).\n"
+          "roi: (x, y, width, height), a detector's box: the object is looked for there only\n"
+          "(setRegionOfInterest). mask: (H, W) bool, a given segmentation (LineMOD protocol, an\n"
+          "instance mask; setSegmentationMask). Both apply to this call only.\n"
+          "Not finding the object is an answer (found False, reason set); bad input raises\n"
+          "InvalidInput. Releases the GIL.")
+      .def("__repr__", [](Estimator& e) {
+        return "<pcl_gaml.Estimator model='" + e.model()->path + "'" + (e.has_object ? ", object registered" : "") + ">";
+      });
+}
+
+}  // namespace pcl_gaml::python
