@@ -24,4 +24,13 @@ step("configure" ${CMAKE_COMMAND} -S ${PROJECT_SRC} -B ${WORK}/build -G ${GENERA
 step("build" ${CMAKE_COMMAND} --build ${WORK}/build)
 step("run" ${WORK}/build/downstream_pose)
 message(STATUS "${step_output}")
+# The Python package, installed beside the libraries: imported from the prefix (not the build
+# tree), it finds its libraries and the shipped model there.
+if(DEFINED PYTHON AND IS_ABSOLUTE "${PYTHON_DIR}")
+  message(STATUS "downstream: python import: skipped (GAML_PYTHON_INSTALL_DIR ${PYTHON_DIR} is not under the prefix)")
+elseif(DEFINED PYTHON)
+  step("python import" ${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${PYTHON_DIR} PYTHONDONTWRITEBYTECODE=1
+       ${PYTHON} ${CMAKE_CURRENT_LIST_DIR}/check_python.py ${prefix})
+  message(STATUS "${step_output}")
+endif()
 file(REMOVE_RECURSE ${WORK})

@@ -1,0 +1,125 @@
+"""The pipeline from Python: a pose recovered on generated frames, the same answer whatever
+form the frame comes in, region and mask options, the GIL released while it runs."""
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import pcl_gaml
+
+
+def add_d(obj, pose, gt):
+    return pcl_gaml.add(obj.vertices, pose, gt) / obj.diameter
+
+
+def test_pose_is_recovered_on_generated_frames(estimator, obj, targets):
+    # The shipped model on a new mug (seed 5): the C++ pipeline gets most of these; a swapped
+    # colour order, wrong depth units or a transposed pose would get none.
+    errors = []
+    for t in targets:
+        r = estimator.estimate(t.rgb, t.depth, t.K)
+        assert r.pose.shape == (4, 4) and r.pose.dtype == np.float64
+        errors.append(add_d(obj, r.pose, t.pose) if r.found else np.inf)
+    correct = sum(e < 0.1 for e in errors)
+    assert correct >= 2, f"ADD / diameter per target: {errors}"
+
+
+def test_result_fields(estimator, targets):
+    t = targets[0]
+    r = estimator.estimate(t.rgb, t.depth, t.K)
+    assert r.found, r.reason
+    assert r.reason == ""
+    assert 0.0 < r.confidence <= 1.0
+    np.testing.assert_allclose(r.pose[3], [0, 0, 0, 1])
+    R = r.pose[:3, :3]
+    np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-9)
+    assert r.keypoints.shape == (9, 3) and r.keypoints.dtype == np.float32
+    h, w = t.depth.shape
+    assert r.object_indices.dtype == np.int32 and len(r.object_indices) >= 20
+    assert r.object_indices.min() >= 0 and r.object_indices.max() < h * w
+    # Segmented seeds are pixels with depth, and most lie on the object's visible mask.
+    u, v = r.object_indices % w, r.object_indices // w
+    assert (t.depth[v, u] > 0).all()
+    assert t.mask[v, u].mean() > 0.5
+    # The voted centre keypoint is near the true centre, in the camera frame.
+    centre = t.pose[:3, :3] @ estimator.embedding.keypoints[8] + t.pose[:3, 3]
+    assert np.linalg.norm(r.keypoints[8] - centre) < 0.5 * estimator.embedding.diameter
+    assert set(r.times) == {"cloud_and_seeds", "network", "voting_and_pose", "total"}
+    assert r.times["total"] > 0
+
+
+def test_same_answer_from_frame_arrays_uint16_and_strided_depth(estimator, dataset, keys, targets):
+    t = targets[1]
+    frame = dataset.load_frame(keys[5])
+    from_frame = estimator.estimate(frame)
+    from_arrays = estimator.estimate(frame.rgb, frame.depth, frame.K)
+    # The dataset's PNG holds depth in 0.1 mm (synth's default depth_scale).
+    raw = np.round(t.depth * 10000.0).astype(np.uint16)
+    from_uint16 = estimator.estimate(t.rgb, raw, t.K, depth_scale=0.1)
+    wide = np.zeros((t.depth.shape[0], 2 * t.depth.shape[1]), np.float32)
+    wide[:, ::2] = t.depth
+    from_strided = estimator.estimate(t.rgb, wide[:, ::2], t.K)  # not contiguous: copied inside
+    rgb_f = np.asfortranarray(t.rgb)
+    from_fortran = estimator.estimate(rgb_f, t.depth, t.K)
+    for r in (from_arrays, from_uint16, from_strided, from_fortran):
+        assert r.found == from_frame.found
+        np.testing.assert_array_equal(r.object_indices, from_frame.object_indices)
+        np.testing.assert_allclose(r.pose, from_frame.pose, atol=1e-9)
+
+
+def test_region_of_interest_and_mask(estimator, obj, targets):
+    t = targets[0]
+    ys, xs = np.nonzero(t.mask)
+    box = (int(xs.min()), int(ys.min()), int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1))
+    h, w = t.depth.shape
+    r = estimator.estimate(t.rgb, t.depth, t.K, roi=box)
+    u, v = r.object_indices % w, r.object_indices // w
+    assert ((u >= box[0]) & (u < box[0] + box[2]) & (v >= box[1]) & (v < box[1] + box[3])).all()
+    r = estimator.estimate(t.rgb, t.depth, t.K, mask=t.mask)
+    assert r.found, r.reason
+    assert t.mask[r.object_indices // w, r.object_indices % w].all()  # the given segmentation
+    assert add_d(obj, r.pose, t.pose) < 0.1
+    # Options apply to one call: an empty mask finds nothing, the next call is unaffected.
+    empty = estimator.estimate(t.rgb, t.depth, t.K, mask=np.zeros_like(t.mask))
+    assert not empty.found and empty.reason
+    again = estimator.estimate(t.rgb, t.depth, t.K)
+    assert again.found
+    with pytest.raises(pcl_gaml.InvalidInput, match="not inside"):
+        estimator.estimate(t.rgb, t.depth, t.K, roi=(w - 10, h - 10, 50, 50))
+
+
+def test_gil_is_released_during_estimate(estimator, targets):
+    t = targets[2]
+    span = {}
+
+    def work():
+        span["start"] = time.perf_counter()
+        estimator.estimate(t.rgb, t.depth, t.K)
+        span["end"] = time.perf_counter()
+
+    worker = threading.Thread(target=work)
+    ticks = []
+    worker.start()
+    while worker.is_alive():
+        ticks.append(time.perf_counter())
+    worker.join()
+    duration = span["end"] - span["start"]
+    middle = [x for x in ticks if span["start"] + 0.25 * duration < x < span["end"] - 0.25 * duration]
+    assert len(middle) > 100, f"the main thread ran {len(middle)} times in the middle of a {duration:.3f} s estimate"
+
+
+def test_config_keywords(model):
+    est = pcl_gaml.Estimator(model, seeds=512, search="flips", zoom=False, line_of_sight=[])
+    c = est.config
+    assert c["seeds"] == 512 and c["search"] == "flips" and c["zoom"] is False and c["line_of_sight"] == []
+    assert pcl_gaml.Estimator(model).config["seeds"] == 1024
+    assert pcl_gaml.Estimator(model, search="off").config["search"] == "off"
+    with pytest.raises(TypeError, match="unexpected keyword argument 'sedes'.*seeds"):
+        pcl_gaml.Estimator(model, sedes=512)
+    with pytest.raises(pcl_gaml.InvalidInput, match="search must be 'cube', 'flips' or 'none'"):
+        pcl_gaml.Estimator(model, search="sphere")
+    with pytest.raises(pcl_gaml.InvalidInput, match="seeds: expected an int, got a str"):
+        pcl_gaml.Estimator(model, seeds="many")
+    with pytest.raises(pcl_gaml.InvalidInput, match="regions must be >= 1"):
+        pcl_gaml.Estimator(model, regions=0)
