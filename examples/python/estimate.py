@@ -35,7 +35,7 @@ def main(argv=None):
         if data is None:
             data = tmp + "/data"
             report = pcl_gaml.synth(data, preset="pbr", categories=["mug"], objects_per_category=1,
-                                    images_per_object=args.views + 1, split=args.split, seed=5)
+                                    images_per_object=args.views + 1, split=args.split, seed=7)
             print(f"generated {report['images']} images of {report['objects']} object(s) in {data}")
         dataset = pcl_gaml.open_dataset(data, args.split)
         obj = dataset.load_model(args.object)

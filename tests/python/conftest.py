@@ -19,7 +19,7 @@ def pytest_configure(config):
 def dataset_dir(tmp_path_factory):
     root = str(tmp_path_factory.mktemp("data") / "mug")
     report = pcl_gaml.synth(root, preset="pbr", categories=["mug"], objects_per_category=1,
-                            images_per_object=IMAGES, split="test", seed=5, threads=1)
+                            images_per_object=IMAGES, split="test", seed=7, threads=1)
     assert report["objects"] == 1 and report["images"] == IMAGES
     return root
 

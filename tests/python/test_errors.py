@@ -98,7 +98,8 @@ def test_estimate_input_is_checked(estimator, model, targets):
 def test_files_errors_name_the_file(tmp_path):
     with pytest.raises(pcl_gaml.IoError) as e:
         pcl_gaml.Model.load(str(tmp_path / "nope.model"))
-    assert "nope.model" in str(e.value) and e.value.filename.endswith("nope.model")
+    assert "nope.model" in str(e.value) and e.value.path.endswith("nope.model")
+    assert str(e.value).startswith(e.value.path + ": ")
     bad = tmp_path / "bad.model"
     bad.write_bytes(b"\0" * 64)
     with pytest.raises(pcl_gaml.FormatError, match="bad.model"):

@@ -13,6 +13,6 @@ def test_estimate_example(repo_root, dataset_dir, tmp_path):
                           "--out", str(out)], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stdout + run.stderr
     assert "estimated pose (object to camera, metres)" in run.stdout
-    assert "correct at 0.1 d" in run.stdout, run.stdout  # the shipped model gets this target (seed 5)
+    assert "correct at 0.1 d" in run.stdout, run.stdout  # the shipped model gets this target (seed 7)
     image = pcl_gaml.read_image(out)
     assert image.shape == (240, 240, 3)

@@ -14,15 +14,15 @@ def add_d(obj, pose, gt):
 
 
 def test_pose_is_recovered_on_generated_frames(estimator, obj, targets):
-    # The shipped model on a new mug (seed 5): the C++ pipeline gets most of these; a swapped
-    # colour order, wrong depth units or a transposed pose would get none.
+    # The shipped model on a new mug (seed 7): ADD 0.02, 0.01, 0.07 and 0.12 diameters. With the
+    # colour channels swapped it gets 2 of them; wrong depth units or a transposed pose, none.
     errors = []
     for t in targets:
         r = estimator.estimate(t.rgb, t.depth, t.K)
         assert r.pose.shape == (4, 4) and r.pose.dtype == np.float64
         errors.append(add_d(obj, r.pose, t.pose) if r.found else np.inf)
     correct = sum(e < 0.1 for e in errors)
-    assert correct >= 2, f"ADD / diameter per target: {errors}"
+    assert correct >= 3, f"ADD / diameter per target: {errors}"
 
 
 def test_result_fields(estimator, targets):

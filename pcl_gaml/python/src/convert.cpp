@@ -63,8 +63,10 @@ std::string describe(py::handle obj) {
     return "a " + std::string(py::str(a.dtype())) + " array of shape " + shapeOf(a);
   }
   const std::string type = py::str(py::type::handle_of(obj).attr("__name__"));
-  py::array a = asArray(obj);
-  if (a && a.dtype().kind() != 'O') return "a " + type + " of shape " + shapeOf(a);
+  if (py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj)) {
+    py::array a = asArray(obj);
+    if (a && a.dtype().kind() != 'O') return "a " + type + " of shape " + shapeOf(a);
+  }
   return "a " + type;
 }
 

@@ -442,7 +442,7 @@ void bindData(py::module_& m) {
       m, "Dataset",
       "A dataset of annotated RGB-D images (BOP or Linemod_preprocessed); open one with\n"
       "open_dataset(). Images are keyed by (scene_id, im_id) tuples. Units are metres.")
-      .def("object_ids", &io::PoseDataset::objectIds, "Object ids that have a model, ascending.")
+      .def("object_ids", &io::PoseDataset::objectIds, "object_ids() -> list of int: the object ids that have a model, ascending.")
       .def("load_model", &io::PoseDataset::loadModel, py::arg("obj_id"),
            "load_model(obj_id) -> Object  (metres, with keypoints and symmetry)")
       .def(

@@ -48,7 +48,7 @@ void registerExceptions(py::module_& m) {
       {error_type, PyExc_ValueError});
   io_error_type = newException(m, "IoError",
                                "A file is missing, unreadable or cannot be written (also an OSError).\n"
-                               "Attributes: path (and filename, the same).",
+                               "Attribute: path (the file).",
                                {error_type, PyExc_OSError});
   format_error_type = newException(m, "FormatError",
                                    "A file exists but its content is wrong: corrupt image or PLY, malformed\n"
@@ -67,7 +67,7 @@ void registerExceptions(py::module_& m) {
     } catch (const FormatError& e) {
       raise(format_error_type, e.what(), {{"path", e.path()}, {"field", e.field()}});
     } catch (const IoError& e) {
-      raise(io_error_type, e.what(), {{"path", e.path()}, {"filename", e.path()}});
+      raise(io_error_type, e.what(), {{"path", e.path()}});  // not OSError.filename: it would change str()
     } catch (const InvalidInput& e) {
       raise(invalid_input_type, e.what());
     } catch (const NotFound& e) {
@@ -102,6 +102,10 @@ std::string defaultModelPath() {
 
 PYBIND11_MODULE(_pcl_gaml, m) {
   using namespace pcl_gaml::python;
+  // Every docstring starts with its Python signature (NumPy shapes and dtypes, not pybind11's
+  // "handle"), so pybind11's own is left out.
+  py::options options;
+  options.disable_function_signatures();
   m.doc() = "The compiled part of pcl_gaml; use `import pcl_gaml`.";
   m.attr("__version__") = GAML_VERSION;
   registerExceptions(m);
@@ -121,7 +125,7 @@ PYBIND11_MODULE(_pcl_gaml, m) {
         "built in, or under the install prefix's share/pcl_gaml/.");
   m.def(
       "_init_numpy", [] { return py::dtype::of<float>(); },
-      "Loads NumPy's C API (pcl_gaml/__init__.py calls it once, with NumPy 2's deprecation of\n"
+      "_init_numpy() -> numpy.dtype\n\nLoads NumPy's C API (pcl_gaml/__init__.py calls it once, with NumPy 2's deprecation of\n"
       "numpy.core silenced: pybind11 2.10 looks the API up there).");
   bindData(m);
   bindPipeline(m);

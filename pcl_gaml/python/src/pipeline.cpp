@@ -48,7 +48,10 @@ T valueOf(py::handle v, const char* key, const char* expected) {
   if constexpr (std::is_same_v<T, bool>) {
     if (!is_bool) badArgument(std::string("Estimator: ") + key, expected, v);
   } else if constexpr (std::is_arithmetic_v<T>) {
-    if (is_bool || !(py::isinstance<py::int_>(v) || (std::is_floating_point_v<T> && py::isinstance<py::float_>(v))))
+    // Python and NumPy integers (__index__); floats too where a real number is meant.
+    const bool integral = PyIndex_Check(v.ptr()) != 0;
+    const bool real = PyFloat_Check(v.ptr()) || py::hasattr(v, "__float__");
+    if (is_bool || !(integral || (std::is_floating_point_v<T> && real)))
       badArgument(std::string("Estimator: ") + key, expected, v);
   }
   try {
@@ -360,7 +363,9 @@ void bindPipeline(py::module_& m) {
              std::shared_ptr<Model> mo = model.is_none() ? loadModel(py::none()) : model.cast<std::shared_ptr<Model>>();
              return std::make_unique<Estimator>(mo, config);
            }),
-           py::arg("model") = py::none())
+           py::arg("model") = py::none(),
+           "Estimator(model=None, **config)\n\nmodel: a Model, None for the shipped one; config: the keywords\n"
+           "listed in help(pcl_gaml.Estimator). Raises TypeError on an unknown keyword, InvalidInput on a bad value.")
       .def_property_readonly(
           "config", [](Estimator& e) { return configDict(e.config()); },
           "The configuration as a dict of the keywords Estimator() takes.")
@@ -459,6 +464,8 @@ void bindPipeline(py::module_& m) {
             if (!mask.is_none()) given = maskImage(mask, "estimate: mask", frame.rgb.rows, frame.rgb.cols, &keep_mask);
             if (!e.has_object) throw InvalidInput("estimate: no object (call register or load_embedding first)");
             GamlPoseResult result;
+            for (py::object* k : {&keep_depth, &keep_mask})
+              if (!*k) *k = py::none();
             PyObject* keep = py::make_tuple(keep_depth, keep_mask).release().ptr();
             e.run(
                 [&](GamlPoseEstimation& est) {
