@@ -15,7 +15,10 @@ function(gaml_add_library name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${name} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
   target_compile_options(${name} PRIVATE ${GAML_WARNINGS})
-  set_target_properties(${name} PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  # $ORIGIN first: an installed library finds its siblings wherever the prefix is (the Python
+  # module loads pcl_gaml_pipeline, which needs pcl_gaml_registration, from any site-packages).
+  set_target_properties(${name} PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                        INSTALL_RPATH "\$ORIGIN;${CMAKE_INSTALL_RPATH}")
   install(TARGETS ${name} EXPORT pcl_gamlTargets
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

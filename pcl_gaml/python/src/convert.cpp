@@ -142,7 +142,7 @@ CameraIntrinsics intrinsics(py::handle K, const std::string& where, int cols, in
   if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3) badArgument(where, expected, K);
   CameraIntrinsics c;
   for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) c.K(r, k) = a.at(r, k);
+    for (int k = 0; k < 3; ++k) c.K(r, k) = a.data()[3 * r + k];  // C-contiguous; not at(): itemsize
   if (!c.K.allFinite() || !(c.K(0, 0) > 0) || !(c.K(1, 1) > 0) || c.K(2, 0) != 0 || c.K(2, 1) != 0 ||
       c.K(2, 2) != 1 || c.K(1, 0) != 0)
     throw InvalidInput(where + ": expected " + expected + " with fx, fy > 0, got [[" + std::to_string(c.K(0, 0)) +
@@ -162,7 +162,7 @@ Pose poseFrom(py::handle pose, const std::string& where) {
   if (a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4) badArgument(where, expected, pose);
   Eigen::Matrix4d m;
   for (int r = 0; r < 4; ++r)
-    for (int k = 0; k < 4; ++k) m(r, k) = a.at(r, k);
+    for (int k = 0; k < 4; ++k) m(r, k) = a.data()[4 * r + k];
   if (!m.allFinite()) throw InvalidInput(where + ": the pose holds NaN or infinite values");
   if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6)
     throw InvalidInput(where + ": the pose's last row must be [0, 0, 0, 1] (a 4x4 x_cam = R x_obj + t)");

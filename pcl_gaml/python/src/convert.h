@@ -6,7 +6,8 @@
 //
 // NumPy 1.x and 2.x: pybind11 2.10 (Debian 12) reads the dtype descriptor's itemsize at the
 // NumPy 1 offset, which moved in NumPy 2. Nothing here asks pybind11 for an itemsize: every
-// array is created with explicit strides, and dtypes are compared, not measured.
+// array is created with explicit strides, dtypes are compared, not measured, and elements are
+// read through data() (array_t::at() divides by the itemsize).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
