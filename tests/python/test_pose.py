@@ -123,3 +123,48 @@ def test_config_keywords(model):
         pcl_gaml.Estimator(model, seeds="many")
     with pytest.raises(pcl_gaml.InvalidInput, match="regions must be >= 1"):
         pcl_gaml.Estimator(model, regions=0)
+
+
+def test_register_from_the_mesh_alone(model, obj, targets):
+    # Views rendered from the mesh: no annotated view at all. A mug is the shipped model's
+    # weakest category (near-symmetric: 17% ADD-0.1d on the PBR test set), so its four targets
+    # say little about accuracy, which RESULTS.md measures on the whole test set from the mesh
+    # alone. Here: every target found and located (centre within a quarter diameter), the pose
+    # right in one at least (ADD 0.02, 0.66, 0.11, 0.11 d when written), deterministic in seed.
+    est = pcl_gaml.Estimator(model)
+    emb = est.register_mesh(obj, views=8, seed=0)
+    assert emb.object_id == obj.id and emb.has_colours
+    errors, located = [], 0
+    for t in targets:
+        r = est.estimate(t.rgb, t.depth, t.K)
+        assert r.found, r.reason
+        errors.append(add_d(obj, r.pose, t.pose))
+        c = emb.keypoints[8]
+        located += np.linalg.norm(r.pose[:3, :3] @ c + r.pose[:3, 3] - (t.pose[:3, :3] @ c + t.pose[:3, 3])) \
+            < 0.25 * obj.diameter
+    assert located == len(targets)
+    assert sum(e < 0.1 for e in errors) >= 1, f"ADD / diameter per target: {errors}"
+    again = pcl_gaml.Estimator(model)
+    np.testing.assert_array_equal(again.register_mesh(obj, views=8, seed=0).keypoints, emb.keypoints)
+    r1 = est.estimate(targets[0].rgb, targets[0].depth, targets[0].K)
+    r2 = again.estimate(targets[0].rgb, targets[0].depth, targets[0].K)
+    np.testing.assert_array_equal(r1.pose, r2.pose)
+    with pytest.raises(pcl_gaml.InvalidInput, match="elevation"):
+        est.register_mesh(obj, elevation=(10, 89))
+    with pytest.raises(pcl_gaml.InvalidInput, match="size"):
+        est.register_mesh(obj, K=targets[0].K)
+
+
+def test_instances_start_with_the_single_answer(estimator, targets):
+    t = targets[0]
+    one = estimator.estimate(t.rgb, t.depth, t.K)
+    many = estimator.estimate_instances(t.rgb, t.depth, t.K, max_instances=3)
+    assert 1 <= len(many) <= 3
+    np.testing.assert_array_equal(many[0].pose, one.pose)
+    centre = estimator.embedding.keypoints[8]
+    for r in many[1:]:  # further copies are found ones, away from the first
+        assert r.found
+        assert np.linalg.norm(r.pose[:3, :3] @ centre + r.pose[:3, 3] - (one.pose[:3, :3] @ centre + one.pose[:3, 3])) \
+            >= 0.5 * estimator.embedding.diameter
+    with pytest.raises(pcl_gaml.InvalidInput):
+        estimator.estimate_instances(t.rgb, t.depth, t.K, max_instances=0)

@@ -9,6 +9,7 @@
 #include "bindings.h"
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
+#include "pcl_gaml/synth/mesh_views.h"
 
 namespace pcl_gaml::python {
 
@@ -397,8 +398,51 @@ void bindPipeline(py::module_& m) {
           "the path of its mesh file, metres), used for its keypoints and the dense pose search.\n"
           "Raises InvalidInput naming the view when there are too few, a mask is empty, or a pose does\n"
           "not fit its view. Releases the GIL.")
-      // register_mesh(path): registering from the mesh alone (views rendered from it) goes here;
-      // not implemented yet (issue 18 leaves it to the renderer's owner).
+      .def(
+          "register_mesh",
+          [](Estimator& e, py::handle mesh, int views, py::handle K, py::handle size, std::pair<double, double> elevation,
+             const std::string& depth_model, int distractors, std::uint64_t seed) {
+            const ObjectModel object = objectFrom(mesh, "register_mesh: mesh");
+            synth::MeshViewsConfig c;
+            c.views = views;
+            if (!K.is_none()) {
+              std::vector<int> wh;
+              try {
+                wh = size.cast<std::vector<int>>();
+              } catch (const py::cast_error&) {
+              }
+              if (wh.size() != 2 || wh[0] < 1 || wh[1] < 1)
+                badArgument("register_mesh: size", "(width, height) pixels of the camera K belongs to", size);
+              c.camera = intrinsics(K, "register_mesh: K", wh[0], wh[1], 1.0);
+            }
+            c.min_elevation_deg = static_cast<float>(elevation.first);
+            c.max_elevation_deg = static_cast<float>(elevation.second);
+            if (depth_model != "auto" && depth_model != "simple" && depth_model != "sensor")
+              throw InvalidInput("register_mesh: depth_model must be 'auto', 'simple' or 'sensor', got '" + depth_model + "'");
+            c.noise.sensor = depth_model == "sensor" || (depth_model == "auto" && !K.is_none());
+            c.distractors = distractors;
+            c.seed = seed;
+            learn::ObjectEmbedding embedding;
+            e.run([&](GamlPoseEstimation& est) {
+              est.setContext(synth::renderMeshViews(object, c), object);
+              embedding = est.objectEmbedding();
+            });
+            e.has_object = e.has_mesh = true;
+            return embedding;
+          },
+          py::arg("mesh"), py::kw_only(), py::arg("views") = 8, py::arg("K") = py::none(), py::arg("size") = py::none(),
+          py::arg("elevation") = std::pair<double, double>(15.0, 70.0), py::arg("depth_model") = "auto",
+          py::arg("distractors") = 4, py::arg("seed") = 0,
+          "register_mesh(mesh, *, views=8, K=None, size=None, elevation=(15, 70), depth_model='auto',\n"
+          "              distractors=4, seed=0) -> Embedding\n\n"
+          "Registers the object from its mesh alone (a CAD model or a scan, no annotated views): the\n"
+          "synth renderer draws `views` context views of it in the training data's room (exact poses,\n"
+          "masks and depth; the mesh's vertex colours, plain grey without), from directions spread over\n"
+          "`elevation` degrees above its base plane (the mesh's z axis up), then registers from them.\n"
+          "mesh: an Object or a mesh path (metres; Object.load(path, unit='mm') for millimetres).\n"
+          "K (3x3) and size (width, height): the expected targets' camera (None: the training crops'\n"
+          "240x240); depth_model 'auto' is 'simple' for the crops, 'sensor' for a given camera.\n"
+          "Deterministic in seed. Releases the GIL.")
       .def(
           "save_embedding",
           [](Estimator& e, py::handle path) {
@@ -421,8 +465,9 @@ void bindPipeline(py::module_& m) {
           },
           py::arg("embedding"), py::arg("mesh") = py::none(),
           "load_embedding(embedding, mesh=None) -> None\n\n"
-          "Uses a saved embedding (a path, or an Embedding). mesh (an Object or a mesh path) enables\n"
-          "the dense pose search, as register() does; without it the pose comes from the keypoints.\n"
+          "Uses a saved embedding (a path, or an Embedding). Embeddings carry the object's surface\n"
+          "points, so the dense pose search runs without a mesh; mesh (an Object or a mesh path) is\n"
+          "needed only for embeddings written before session 7 (else the pose comes from the keypoints).\n"
           "Raises IoError / FormatError naming the file.")
       .def_property_readonly(
           "embedding",
@@ -489,6 +534,40 @@ void bindPipeline(py::module_& m) {
           "instance mask; setSegmentationMask). Both apply to this call only.\n"
           "Not finding the object is an answer (found False, reason set); bad input raises\n"
           "InvalidInput. Releases the GIL.")
+      .def(
+          "estimate_instances",
+          [](Estimator& e, py::handle rgb, py::handle depth, py::handle K, int max_instances, double depth_scale) {
+            RgbdFrame frame;
+            py::object keep_depth;
+            if (py::isinstance<RgbdFrame>(rgb)) {
+              if (!depth.is_none() || !K.is_none())
+                throw InvalidInput("estimate_instances: with a Frame, leave depth and K out (the frame has them)");
+              frame = rgb.cast<RgbdFrame>();
+            } else {
+              if (depth.is_none() || K.is_none())
+                throw InvalidInput("estimate_instances: expected (rgb, depth, K) arrays or a Frame");
+              frame = frameFrom(rgb, depth, K, depth_scale, "estimate_instances", &keep_depth);
+            }
+            if (!e.has_object) throw InvalidInput("estimate_instances: no object (call register or load_embedding first)");
+            if (!keep_depth) keep_depth = py::none();
+            std::vector<GamlPoseResult> results;
+            e.run(
+                [&](GamlPoseEstimation& est) {
+                  est.setInputFrame(frame);
+                  est.setRegionOfInterest(cv::Rect());
+                  est.setSegmentationMask(cv::Mat());
+                  results = est.estimateInstances(max_instances);
+                },
+                py::make_tuple(keep_depth).release().ptr(), true);
+            return results;
+          },
+          py::arg("rgb"), py::arg("depth") = py::none(), py::arg("K") = py::none(), py::kw_only(),
+          py::arg("max_instances") = 2, py::arg("depth_scale") = 1.0,
+          "estimate_instances(rgb, depth, K, *, max_instances=2, depth_scale=1.0) -> list[Result]\n"
+          "estimate_instances(frame, *, max_instances=2) -> list[Result]\n\n"
+          "Up to max_instances copies of the registered object in one frame: the first Result is\n"
+          "estimate()'s answer (found or not), then one per further copy found (config\n"
+          "instance_min_score, instance_exclusion). Releases the GIL.")
       .def("__repr__", [](Estimator& e) {
         return "<pcl_gaml.Estimator model='" + e.model()->path + "'" + (e.has_object ? ", object registered" : "") + ">";
       });
