@@ -131,6 +131,7 @@ void benchSeveralObjects(const pcl_gaml::GamlPoseEstimation& prototype, const st
     multi.addObject(alone.back()->objectEmbedding(), &models[k]);
   }
   double one_ms = 0, three_ms = 0;
+  pcl_gaml::StageTimes first, later;  // the object that computes the shared work, and the others
   int timed = 0, found_one = 0, found_three = 0;
   for (size_t k = 0; k < ids.size(); ++k) {
     const auto keys = data->imagesOf(ids[k]);
@@ -142,8 +143,14 @@ void benchSeveralObjects(const pcl_gaml::GamlPoseEstimation& prototype, const st
       one_ms += ms(t1);
       const auto t3 = Clock::now();
       multi.setInputFrame(frame);
-      found_three += multi.estimate()[k].found;
+      const std::vector<pcl_gaml::GamlPoseResult> rs = multi.estimate();
       three_ms += ms(t3);
+      found_three += rs[k].found;
+      for (size_t j = 0; j < rs.size(); ++j) {
+        (j == 0 ? first : later).cloud_and_seeds += rs[j].times.cloud_and_seeds;
+        (j == 0 ? first : later).network += rs[j].times.network;
+        (j == 0 ? first : later).voting_and_pose += rs[j].times.voting_and_pose;
+      }
     }
   }
   const double n = std::max(1, timed);
@@ -151,6 +158,10 @@ void benchSeveralObjects(const pcl_gaml::GamlPoseEstimation& prototype, const st
               found_one, found_three);
   std::printf("%-34s %10.1f\n%-34s %10.1f   %.2f x one\n", "one object, ms/frame", one_ms / n,
               "three objects, ms/frame", three_ms / n, three_ms / std::max(1e-9, one_ms));
+  const double m = n * std::max<size_t>(1, ids.size() - 1);
+  std::printf("  first object: cloud + seeds %.1f, network %.1f, pose %.1f; each further one: %.1f, %.1f, %.1f\n",
+              first.cloud_and_seeds / n, first.network / n, first.voting_and_pose / n, later.cloud_and_seeds / m,
+              later.network / m, later.voting_and_pose / m);
 }
 }  // namespace
 
