@@ -119,6 +119,11 @@ int runSynth(const std::vector<std::string>& argv) {
     const DatasetReport r = generator.run();
     std::cout << "synth: " << r.objects << " objects, " << r.scenes_written << " scenes written ("
               << r.images << " images), " << r.scenes_skipped << " already complete -> " << config.out << "\n";
+    // An object no valid view can be made of (a flat two-triangle mesh, say) is left out,
+    // named here, rather than failing the whole dataset.
+    for (const std::string& u : r.unrenderable) std::cerr << "synth: warning: left out " << u << "\n";
+    if (!r.unrenderable.empty())
+      std::cout << "synth: " << r.unrenderable.size() << " object(s) left out: no valid view (listed on stderr)\n";
   }
   if (args.on("preview")) {
     DatasetConfig one = config;

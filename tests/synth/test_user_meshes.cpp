@@ -415,5 +415,26 @@ TEST_F(UserMeshTest, DatasetFromAMeshTreeOnly) {
   EXPECT_NE(ss.str().find("plate"), std::string::npos) << ss.str();
 }
 
+// A mesh no valid view can be made of (a 6 mm speck: fewer than 50 pixels from any allowed
+// distance) is left out and named; the other objects' scenes are written as usual.
+TEST_F(UserMeshTest, AnUnrenderableMeshIsLeftOutAndNamed) {
+  write("tree/box/a.obj", cubeObj(0.1));
+  write("tree/speck/s.off", "OFF\n3 1 0\n0 0 0\n0.006 0 0\n0 0.0001 0\n3 0 1 2\n");
+  DatasetConfig c;
+  c.out = (dir_ / "out").string();
+  c.mesh_dir = (dir_ / "tree").string();
+  c.images_per_object = 2;
+  c.threads = 1;
+  c.scene.max_attempts = 5;
+  const DatasetReport r = DatasetGenerator(c).run();
+  EXPECT_EQ(r.objects, 2);
+  EXPECT_EQ(r.scenes_written, 1);
+  EXPECT_EQ(r.images, 2);
+  ASSERT_EQ(r.unrenderable.size(), 1u);
+  EXPECT_NE(r.unrenderable[0].find("s (id 2)"), std::string::npos) << r.unrenderable[0];
+  EXPECT_TRUE(fs::exists(dir_ / "out/train/000001/scene_gt.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "out/train/000002"));
+}
+
 }  // namespace
 }  // namespace pcl_gaml::synth

@@ -96,7 +96,7 @@ DatasetReport DatasetGenerator::run() {
   parallelFor(report.objects, threads, [&](int i) {
     const SynthObject& obj = objects[i];
     const int scene_id = obj.model.id;
-    bool skipped = writer.sceneComplete(c.split, scene_id);
+    bool skipped = writer.sceneComplete(c.split, scene_id), unrenderable = false;
     if (!skipped) {
       std::vector<TexturedMesh::ConstPtr> distractors;
       if (c.scene.preset != Preset::Toy) {
@@ -108,7 +108,15 @@ DatasetReport DatasetGenerator::run() {
       std::vector<io::BopImageRecord> records;
       for (int im = 0; im < c.images_per_object; ++im) {
         const std::uint64_t s = hashSeed({c.seed, preset_key, static_cast<std::uint64_t>(scene_id), static_cast<std::uint64_t>(im)});
-        SynthView view = generator.render(obj, distractors, s);
+        SynthView view;
+        try {
+          view = generator.render(obj, distractors, s);
+        } catch (const NotFound& e) {
+          std::lock_guard<std::mutex> lock(report_mutex);
+          report.unrenderable.push_back(obj.model.name + " (id " + std::to_string(scene_id) + "): " + e.what());
+          records.clear();
+          break;
+        }
         io::BopImageRecord rec;
         rec.im_id = im;
         rec.frame = std::move(view.frame);
@@ -123,14 +131,16 @@ DatasetReport DatasetGenerator::run() {
         rec.full_masks.push_back(view.full_mask);
         records.push_back(std::move(rec));
       }
-      writer.writeScene(c.split, scene_id, records, c.depth_scale_mm);
+      if (!records.empty()) writer.writeScene(c.split, scene_id, records, c.depth_scale_mm);
+      unrenderable = records.empty();
     }
     std::lock_guard<std::mutex> lock(report_mutex);
-    (skipped ? report.scenes_skipped : report.scenes_written)++;
-    if (!skipped) report.images += c.images_per_object;
+    if (!unrenderable) (skipped ? report.scenes_skipped : report.scenes_written)++;
+    if (!skipped && !unrenderable) report.images += c.images_per_object;
     ++done;
     if (progress_) progress_(done, report.objects);
   });
+  std::sort(report.unrenderable.begin(), report.unrenderable.end());
   return report;
 }
 

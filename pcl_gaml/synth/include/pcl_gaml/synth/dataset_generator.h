@@ -35,6 +35,10 @@ struct DatasetReport {
   int scenes_written = 0;
   int scenes_skipped = 0;  ///< already complete from an earlier run
   int images = 0;          ///< images written by this run
+  /// Objects left out because no valid view of them could be rendered (SceneGenerator's
+  /// NotFound: e.g. a flat two-triangle mesh), as "name (id N): reason". Their models are in
+  /// models/, but they have no scene; the other objects are as they would be without them.
+  std::vector<std::string> unrenderable;
 };
 
 class DatasetGenerator {
