@@ -168,3 +168,26 @@ def test_instances_start_with_the_single_answer(estimator, targets):
             >= 0.5 * estimator.embedding.diameter
     with pytest.raises(pcl_gaml.InvalidInput):
         estimator.estimate_instances(t.rgb, t.depth, t.K, max_instances=0)
+
+
+def test_several_objects_get_the_answers_they_get_alone(model, estimator, obj, targets):
+    # Two registered objects (from the views and from the mesh) in one MultiEstimator: the
+    # frame's backbone is shared, and each gets exactly its own Estimator's pose.
+    from_mesh = pcl_gaml.Estimator(model)
+    from_mesh.register_mesh(obj, views=8, seed=0)
+    multi = pcl_gaml.MultiEstimator(model)
+    assert multi.add(estimator.embedding) == 0
+    assert multi.add(from_mesh.embedding) == 1
+    assert len(multi) == 2
+    t = targets[0]
+    both = multi.estimate(t.rgb, t.depth, t.K)
+    assert len(both) == 2
+    for r, alone in zip(both, (estimator, from_mesh)):
+        a = alone.estimate(t.rgb, t.depth, t.K)
+        assert r.found == a.found
+        np.testing.assert_array_equal(r.pose, a.pose)
+    inst = multi.estimate_instances(t.rgb, t.depth, t.K, max_instances=2)
+    assert len(inst) == 2 and all(len(x) >= 1 for x in inst)
+    np.testing.assert_array_equal(inst[0][0].pose, both[0].pose)
+    with pytest.raises(pcl_gaml.InvalidInput):
+        multi.estimate(t.rgb, t.depth)  # no K

@@ -40,6 +40,7 @@ from ._pcl_gaml import (  # noqa: F401
     InvalidInput,
     IoError,
     Model,
+    MultiEstimator,
     NotFound,
     Object,
     Result,
@@ -69,7 +70,7 @@ with _warnings.catch_warnings():
 
 __all__ = [
     "Dataset", "Embedding", "Error", "Estimator", "FormatError", "Frame", "GtInstance",
-    "InvalidInput", "IoError", "Model", "NotFound", "Object", "Result", "View", "add", "adds",
+    "InvalidInput", "IoError", "Model", "MultiEstimator", "NotFound", "Object", "Result", "View", "add", "adds",
     "auc", "category_split", "default_model_path", "draw_overlay", "open_dataset",
     "procedural_categories", "read_depth", "read_image", "set_threads", "synth", "write_image",
 ]

@@ -9,6 +9,7 @@
 #include "bindings.h"
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
+#include "pcl_gaml/pipeline/multi_object_estimation.h"
 #include "pcl_gaml/synth/mesh_views.h"
 
 namespace pcl_gaml::python {
@@ -272,6 +273,39 @@ std::shared_ptr<Model> loadModel(py::handle path) {
 }
 
 }  // namespace
+
+/// Several registered objects in one frame (MultiObjectPoseEstimation) behind a lock; the
+/// GIL is released while it runs.
+class MultiEstimator {
+ public:
+  MultiEstimator(std::shared_ptr<Model> model, const GamlPoseEstimationConfig& config)
+      : model_(std::move(model)), multi_(model_->model, config) {}
+  template <typename F>
+  auto run(F&& body) {
+    py::gil_scoped_release release;
+    std::lock_guard<std::mutex> lock(mutex_);
+    return body(multi_);
+  }
+  const std::shared_ptr<Model>& model() const { return model_; }
+
+ private:
+  std::shared_ptr<Model> model_;
+  MultiObjectPoseEstimation multi_;
+  std::mutex mutex_;
+};
+
+/// (rgb, depth, K) arrays or a Frame, for the estimate methods; `keep` holds the arrays the
+/// frame views in place.
+RgbdFrame targetFrame(py::handle rgb, py::handle depth, py::handle K, double depth_scale, const std::string& where,
+                      py::object* keep) {
+  if (py::isinstance<RgbdFrame>(rgb)) {
+    if (!depth.is_none() || !K.is_none())
+      throw InvalidInput(where + ": with a Frame, leave depth and K out (the frame has them)");
+    return rgb.cast<RgbdFrame>();
+  }
+  if (depth.is_none() || K.is_none()) throw InvalidInput(where + ": expected (rgb, depth, K) arrays or a Frame");
+  return frameFrom(rgb, depth, K, depth_scale, where, keep);
+}
 
 void bindPipeline(py::module_& m) {
   py::class_<Model, std::shared_ptr<Model>>(m, "Model",
@@ -570,6 +604,69 @@ void bindPipeline(py::module_& m) {
           "instance_min_score, instance_exclusion). Releases the GIL.")
       .def("__repr__", [](Estimator& e) {
         return "<pcl_gaml.Estimator model='" + e.model()->path + "'" + (e.has_object ? ", object registered" : "") + ">";
+      });
+
+  py::class_<MultiEstimator>(m, "MultiEstimator",
+                             "MultiEstimator(model=None, **config)\n\n"
+                             "Several registered objects in one frame: the frame's cloud, seeds and backbone are\n"
+                             "computed once, then each object gets its own segmentation, keypoints and pose, the\n"
+                             "same answer as an Estimator of it alone. Config keywords as Estimator's. Releases the\n"
+                             "GIL while it runs.")
+      .def(py::init([](py::handle model, const py::kwargs& kwargs) {
+             const GamlPoseEstimationConfig config = configFrom(kwargs);
+             if (!model.is_none() && !py::isinstance<Model>(model))
+               badArgument("MultiEstimator: model", "a pcl_gaml.Model or None (the shipped model)", model);
+             std::shared_ptr<Model> mo = model.is_none() ? loadModel(py::none()) : model.cast<std::shared_ptr<Model>>();
+             return std::make_unique<MultiEstimator>(mo, config);
+           }),
+           py::arg("model") = py::none())
+      .def(
+          "add",
+          [](MultiEstimator& e, py::handle embedding, py::handle mesh) {
+            learn::ObjectEmbedding emb = py::isinstance<learn::ObjectEmbedding>(embedding)
+                                             ? embedding.cast<learn::ObjectEmbedding>()
+                                             : learn::ObjectEmbedding::load(pathFrom(embedding, "add: embedding"));
+            std::optional<ObjectModel> object;
+            if (!mesh.is_none()) object = objectFrom(mesh, "add: mesh");
+            return e.run([&](MultiObjectPoseEstimation& multi) { return multi.addObject(emb, object ? &*object : nullptr); });
+          },
+          py::arg("embedding"), py::arg("mesh") = py::none(),
+          "add(embedding, mesh=None) -> int\n\n"
+          "Adds a registered object (an Embedding, e.g. Estimator.register(...), or a path); returns its\n"
+          "index, the position of its results.")
+      .def("__len__", [](MultiEstimator& e) { return e.run([](MultiObjectPoseEstimation& multi) { return multi.size(); }); })
+      .def(
+          "estimate",
+          [](MultiEstimator& e, py::handle rgb, py::handle depth, py::handle K, double depth_scale) {
+            py::object keep;
+            const RgbdFrame frame = targetFrame(rgb, depth, K, depth_scale, "MultiEstimator.estimate", &keep);
+            return e.run([&](MultiObjectPoseEstimation& multi) {
+              multi.setInputFrame(frame);
+              return multi.estimate();
+            });
+          },
+          py::arg("rgb"), py::arg("depth") = py::none(), py::arg("K") = py::none(), py::kw_only(),
+          py::arg("depth_scale") = 1.0,
+          "estimate(rgb, depth, K, *, depth_scale=1.0) -> list[Result]\n"
+          "estimate(frame) -> list[Result]\n\n"
+          "One Result per object, in the order added (found or not).")
+      .def(
+          "estimate_instances",
+          [](MultiEstimator& e, py::handle rgb, py::handle depth, py::handle K, int max_instances, double depth_scale) {
+            py::object keep;
+            const RgbdFrame frame = targetFrame(rgb, depth, K, depth_scale, "MultiEstimator.estimate_instances", &keep);
+            return e.run([&](MultiObjectPoseEstimation& multi) {
+              multi.setInputFrame(frame);
+              return multi.estimateInstances(max_instances);
+            });
+          },
+          py::arg("rgb"), py::arg("depth") = py::none(), py::arg("K") = py::none(), py::kw_only(),
+          py::arg("max_instances") = 2, py::arg("depth_scale") = 1.0,
+          "estimate_instances(rgb, depth, K, *, max_instances=2, depth_scale=1.0) -> list[list[Result]]\n\n"
+          "Per object, up to max_instances copies: the first Result found or not, the others found.")
+      .def("__repr__", [](MultiEstimator& e) {
+        return "<pcl_gaml.MultiEstimator model='" + e.model()->path + "', " +
+               std::to_string(e.run([](MultiObjectPoseEstimation& multi) { return multi.size(); })) + " objects>";
       });
 }
 
