@@ -204,6 +204,28 @@ py::dict configDict(const GamlPoseEstimationConfig& c) {
 /// The pipeline with the state Python needs around it: the model kept alive, one call at a
 /// time (the GIL is released while it runs), and the arrays a frame views kept alive for as
 /// long as the C++ estimator may refer to them.
+/// (rgb, depth, K) arrays or a Frame, for the estimate methods; `keep` holds the arrays the
+/// frame views in place.
+RgbdFrame targetFrame(py::handle rgb, py::handle depth, py::handle K, double depth_scale, const std::string& where,
+                      py::object* keep) {
+  if (py::isinstance<RgbdFrame>(rgb)) {
+    if (!depth.is_none() || !K.is_none())
+      throw InvalidInput(where + ": with a Frame, leave depth and K out (the frame has them)");
+    return rgb.cast<RgbdFrame>();
+  }
+  if (depth.is_none() || K.is_none()) throw InvalidInput(where + ": expected (rgb, depth, K) arrays or a Frame");
+  return frameFrom(rgb, depth, K, depth_scale, where, keep);
+}
+
+/// A sequence of ints (a tuple, list or array), or empty when it is not one.
+std::vector<int> intsFrom(py::handle value) {
+  try {
+    return value.cast<std::vector<int>>();
+  } catch (const py::cast_error&) {
+    return {};
+  }
+}
+
 class Estimator {
  public:
   Estimator(std::shared_ptr<Model> model, const GamlPoseEstimationConfig& config)
@@ -293,19 +315,6 @@ class MultiEstimator {
   MultiObjectPoseEstimation multi_;
   std::mutex mutex_;
 };
-
-/// (rgb, depth, K) arrays or a Frame, for the estimate methods; `keep` holds the arrays the
-/// frame views in place.
-RgbdFrame targetFrame(py::handle rgb, py::handle depth, py::handle K, double depth_scale, const std::string& where,
-                      py::object* keep) {
-  if (py::isinstance<RgbdFrame>(rgb)) {
-    if (!depth.is_none() || !K.is_none())
-      throw InvalidInput(where + ": with a Frame, leave depth and K out (the frame has them)");
-    return rgb.cast<RgbdFrame>();
-  }
-  if (depth.is_none() || K.is_none()) throw InvalidInput(where + ": expected (rgb, depth, K) arrays or a Frame");
-  return frameFrom(rgb, depth, K, depth_scale, where, keep);
-}
 
 void bindPipeline(py::module_& m) {
   py::class_<Model, std::shared_ptr<Model>>(m, "Model",
@@ -440,11 +449,7 @@ void bindPipeline(py::module_& m) {
             synth::MeshViewsConfig c;
             c.views = views;
             if (!K.is_none()) {
-              std::vector<int> wh;
-              try {
-                wh = size.cast<std::vector<int>>();
-              } catch (const py::cast_error&) {
-              }
+              const std::vector<int> wh = intsFrom(size);
               if (wh.size() != 2 || wh[0] < 1 || wh[1] < 1)
                 badArgument("register_mesh: size", "(width, height) pixels of the camera K belongs to", size);
               c.camera = intrinsics(K, "register_mesh: K", wh[0], wh[1], 1.0);
@@ -516,25 +521,11 @@ void bindPipeline(py::module_& m) {
           "estimate",
           [](Estimator& e, py::handle rgb, py::handle depth, py::handle K, double depth_scale, py::handle roi,
              py::handle mask) {
-            const char* where = "estimate";
-            RgbdFrame frame;
             py::object keep_depth, keep_mask;
-            if (py::isinstance<RgbdFrame>(rgb)) {
-              if (!depth.is_none() || !K.is_none())
-                throw InvalidInput("estimate: with a Frame, leave depth and K out (the frame has them)");
-              frame = rgb.cast<RgbdFrame>();
-            } else {
-              if (depth.is_none() || K.is_none())
-                throw InvalidInput("estimate: expected (rgb, depth, K) arrays or a Frame");
-              frame = frameFrom(rgb, depth, K, depth_scale, where, &keep_depth);
-            }
+            const RgbdFrame frame = targetFrame(rgb, depth, K, depth_scale, "estimate", &keep_depth);
             cv::Rect box;
             if (!roi.is_none()) {
-              std::vector<int> r;
-              try {
-                r = roi.cast<std::vector<int>>();
-              } catch (const py::cast_error&) {
-              }
+              const std::vector<int> r = intsFrom(roi);
               if (r.size() != 4 || r[2] < 1 || r[3] < 1)
                 badArgument("estimate: roi", "(x, y, width, height) pixels, width and height >= 1", roi);
               box = cv::Rect(r[0], r[1], r[2], r[3]);
@@ -571,17 +562,8 @@ void bindPipeline(py::module_& m) {
       .def(
           "estimate_instances",
           [](Estimator& e, py::handle rgb, py::handle depth, py::handle K, int max_instances, double depth_scale) {
-            RgbdFrame frame;
             py::object keep_depth;
-            if (py::isinstance<RgbdFrame>(rgb)) {
-              if (!depth.is_none() || !K.is_none())
-                throw InvalidInput("estimate_instances: with a Frame, leave depth and K out (the frame has them)");
-              frame = rgb.cast<RgbdFrame>();
-            } else {
-              if (depth.is_none() || K.is_none())
-                throw InvalidInput("estimate_instances: expected (rgb, depth, K) arrays or a Frame");
-              frame = frameFrom(rgb, depth, K, depth_scale, "estimate_instances", &keep_depth);
-            }
+            const RgbdFrame frame = targetFrame(rgb, depth, K, depth_scale, "estimate_instances", &keep_depth);
             if (!e.has_object) throw InvalidInput("estimate_instances: no object (call register or load_embedding first)");
             if (!keep_depth) keep_depth = py::none();
             std::vector<GamlPoseResult> results;
