@@ -1,11 +1,13 @@
 // gaml eval: the few-shot protocol on a BOP split -> ADD / ADD-S tables, CSV, bar chart.
 #include <filesystem>
+#include <random>
 #include <iostream>
 
 #include "cli.h"
 #include "commands.h"
 #include "eval_report.h"
 #include "mesh_view_args.h"
+#include "pcl_gaml/error.h"
 #include "pcl_gaml/io/dataset.h"
 #include "pcl_gaml/synth/categories.h"
 #include "pipeline_args.h"
@@ -30,7 +32,9 @@ int runEval(const std::vector<std::string>& argv) {
       .flag("gt-roi", "give the estimator the ground-truth mask's bounding box as its region (a perfect detector)")
       .flag("score-truth", "also score the ground-truth pose on each segmentation (frames.csv gt_* columns)")
       .flag("context-from-mesh", "register each object from --context-views views rendered from its mesh alone "
-                                 "(gaml register --mesh) instead of its images; the targets stay the same");
+                                 "(gaml register --mesh) instead of its images; the targets stay the same")
+      .option("context-split", "", "register each object from --context-views of its images in this split of the "
+                                   "same dataset (e.g. train, train_pbr) instead; the targets stay the same");
   declareMeshViewArgs(args, "mesh-");
   declarePipelineArgs(args);
   if (!args.parse(argv)) return kExitOk;
@@ -57,6 +61,7 @@ int runEval(const std::vector<std::string>& argv) {
   if (args.on("context-from-mesh")) {
     pcl_gaml::synth::MeshViewsConfig views = meshViewsConfig(args, "mesh-");
     views.views = req.config.context_views;
+    req.context_description = "views rendered from its mesh";
     req.config.context_from_model = [views, seed = req.config.seed](const pcl_gaml::ObjectModel& model) {
       pcl_gaml::synth::MeshViewsConfig c = views;
       c.seed = seed * 1000003ull + static_cast<std::uint64_t>(model.id);
@@ -64,6 +69,26 @@ int runEval(const std::vector<std::string>& argv) {
     };
   }
 
+  if (args.on("context-from-mesh") && !args.str("context-split").empty())
+    throw UsageError("gaml eval: --context-from-mesh and --context-split are two sources of context: give one");
+  std::shared_ptr<pcl_gaml::io::PoseDataset> context_data;
+  if (!args.str("context-split").empty()) {
+    context_data = pcl_gaml::io::openDataset(args.str("data"), args.str("context-split"));
+    req.context_description = "annotated views of split '" + args.str("context-split") + "'";
+    req.config.context_from_model = [context_data, n = req.config.context_views,
+                                     seed = req.config.seed](const pcl_gaml::ObjectModel& model) {
+      std::vector<pcl_gaml::io::ImageKey> keys = context_data->imagesOf(model.id);
+      if (static_cast<int>(keys.size()) < n)
+        throw pcl_gaml::InvalidInput("--context-split: object " + std::to_string(model.id) + " has " +
+                                     std::to_string(keys.size()) + " images there, " + std::to_string(n) +
+                                     " context views asked for");
+      std::mt19937_64 rng(seed * 1000003ull + static_cast<std::uint64_t>(model.id));
+      for (size_t i = keys.size(); i > 1; --i) std::swap(keys[i - 1], keys[rng() % i]);
+      std::vector<pcl_gaml::AnnotatedView> views;
+      for (int i = 0; i < n; ++i) views.push_back(context_data->loadView(keys[static_cast<size_t>(i)], model.id));
+      return views;
+    };
+  }
   auto estimator = makeEstimator(args);
   const auto dataset = pcl_gaml::io::openDataset(args.str("data"), args.str("split"));
   const EvalReport report = runEvaluation(*dataset, *estimator, req);

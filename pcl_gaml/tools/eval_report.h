@@ -9,6 +9,8 @@ namespace gaml_cli {
 struct EvalRequest {
   pcl_gaml::DatasetEvaluationConfig config;
   std::string out_dir;
+  /// What the context views are, for the report ("annotated views", ...).
+  std::string context_description = "annotated views";
 };
 
 struct EvalReport {

@@ -343,3 +343,36 @@ TEST(Cli, OneFrameFromTheEmbeddingAloneRunsTheWholePipeline) {
   EXPECT_NE(unit.output.find("obj_000001.ply"), std::string::npos) << unit.output;
   EXPECT_FALSE(fs::exists(dir + "/bad.emb"));
 }
+
+// Context views from another split of the same dataset (BOP's train / test): the same
+// targets, the registration from the other split's images; two context sources at once, or
+// a split that is not there, are refused.
+TEST(Cli, EvalTakesContextViewsFromAnotherSplit) {
+  const std::string dir = tempDir("ctxsplit");
+  fs::create_directories(dir + "/meshes/box");
+  std::FILE* f = std::fopen((dir + "/meshes/box/box.obj").c_str(), "w");
+  std::fputs("v -0.05 -0.04 0\nv 0.05 -0.04 0\nv 0.05 0.04 0\nv -0.05 0.04 0\n"
+             "v -0.05 -0.04 0.06\nv 0.05 -0.04 0.06\nv 0.05 0.04 0.06\nv -0.05 0.04 0.06\n"
+             "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n",
+             f);
+  std::fclose(f);
+  const std::string synth = "synth --preset pbr --mesh-dir " + dir + "/meshes --categories '' --objects-per-category 1 "
+                            "--threads 1 --out " + dir + "/data";
+  ASSERT_EQ(gaml(synth + " --images-per-object 4 --split test --seed 5").code, 0);
+  ASSERT_EQ(gaml(synth + " --images-per-object 3 --split train --seed 6").code, 0);
+  const std::string eval = "eval --data " + dir + "/data --context-views 2 --threads 1 --out " + dir + "/eval";
+  const CliRun run = gaml(eval + " --context-split train");
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find("(2 annotated views of split 'train')"), std::string::npos) << run.output;
+  std::FILE* csv = std::fopen((dir + "/eval/frames.csv").c_str(), "r");
+  ASSERT_NE(csv, nullptr);
+  char line[4096];
+  int rows = 0;
+  while (std::fgets(line, sizeof(line), csv)) ++rows;
+  std::fclose(csv);
+  EXPECT_EQ(rows, 1 + 2);  // header + the 4 test images less 2 (the protocol's targets stay the same)
+  EXPECT_EQ(gaml(eval + " --context-split train --context-from-mesh").code, 2);
+  const CliRun missing = gaml(eval + " --context-split nowhere");
+  EXPECT_EQ(missing.code, 1) << missing.output;
+  EXPECT_NE(missing.output.find("nowhere"), std::string::npos) << missing.output;
+}
