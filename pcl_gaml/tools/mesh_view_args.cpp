@@ -13,7 +13,8 @@ void declareMeshViewArgs(Args& args, const std::string& prefix) {
       .option(prefix + "elevation", "15,70",
               "MIN,MAX degrees: the views look from this band above the object's base plane (mesh z up)")
       .option(prefix + "depth-model", "auto", "depth noise of the views: simple | sensor | auto (simple for crop)")
-      .option(prefix + "distractors", "4", "procedural objects in the rendered room");
+      .option(prefix + "distractors", "4", "procedural objects in the rendered room")
+      .option(prefix + "up", "z", "the mesh's up axis: x | y | z | -x | -y | -z (glTF and many OBJ files: y)");
 }
 
 pcl_gaml::synth::MeshViewsConfig meshViewsConfig(const Args& args, const std::string& prefix) {
@@ -29,6 +30,12 @@ pcl_gaml::synth::MeshViewsConfig meshViewsConfig(const Args& args, const std::st
     throw UsageError("--" + prefix + "depth-model must be simple, sensor or auto, got '" + depth + "'");
   c.noise.sensor = depth == "sensor" || (depth == "auto" && args.str(prefix + "camera") != "crop");
   c.distractors = args.integer(prefix + "distractors");
+  const std::string up = args.str(prefix + "up");
+  const bool negative = !up.empty() && up[0] == '-';
+  const std::string axis = negative ? up.substr(1) : up;
+  if (axis != "x" && axis != "y" && axis != "z")
+    throw UsageError("--" + prefix + "up must be x, y, z, -x, -y or -z, got '" + up + "'");
+  c.up = Eigen::Vector3f::Unit(axis == "x" ? 0 : axis == "y" ? 1 : 2) * (negative ? -1.f : 1.f);
   if (c.distractors < 0) throw UsageError("--" + prefix + "distractors must be >= 0");
   return c;
 }

@@ -10,8 +10,8 @@
 
 namespace gaml_cli {
 
-/// Declares `<prefix>camera`, `<prefix>elevation`, `<prefix>depth-model` and
-/// `<prefix>distractors` ("" for register, "mesh-" for eval).
+/// Declares `<prefix>camera`, `<prefix>elevation`, `<prefix>depth-model`,
+/// `<prefix>distractors` and `<prefix>up` ("" for register, "mesh-" for eval).
 void declareMeshViewArgs(Args& args, const std::string& prefix);
 /// The config those flags give (views and seed left for the caller); UsageError on bad values.
 pcl_gaml::synth::MeshViewsConfig meshViewsConfig(const Args& args, const std::string& prefix);

@@ -79,6 +79,38 @@ TEST(MeshViews, PosesMasksAndDepthAreExact) {
   }
 }
 
+// A y-up copy of the mug with `up` = y: the same views, the poses in the copy's own frame
+// (the copy posed by them lands exactly on the masks).
+TEST(MeshViews, AnotherUpAxisKeepsThePosesInTheMeshsFrame) {
+  const ObjectModel mug = mugModel();
+  ObjectModel y_up = mug;
+  const Eigen::Matrix3f R = Eigen::AngleAxisf(-static_cast<float>(M_PI) / 2, Eigen::Vector3f::UnitX()).toRotationMatrix();
+  for (auto& v : y_up.mesh.vertices) v = R * v;  // z up -> y up
+  y_up.mesh.normals.clear();
+  y_up.updateFromMesh(true, 7);
+  MeshViewsConfig config;
+  config.views = 2;
+  config.noise.enabled = false;
+  config.up = Eigen::Vector3f::UnitY();
+  const auto views = renderMeshViews(y_up, config);
+  TexturedMesh copy;
+  copy.mesh = y_up.mesh;
+  copy.materials.push_back(Material());
+  copy.face_material.assign(copy.mesh.faces.size(), 0);
+  const auto mesh = std::make_shared<const TexturedMesh>(copy);
+  for (const auto& v : views) {
+    const RenderOutput alone = Renderer(v.frame.camera).render({{mesh, v.object_to_camera}}, false);
+    EXPECT_EQ(cv::countNonZero(alone.mask(0) != v.visible_mask), 0);
+    // The camera looks down on the copy's y axis, from inside the elevation band.
+    const Eigen::Vector3d from = v.object_to_camera.inverse().t - y_up.bbox.center().cast<double>();
+    const double el = std::asin(from.normalized().y()) * 180 / M_PI;
+    EXPECT_GT(el, config.min_elevation_deg - 5);
+    EXPECT_LT(el, config.max_elevation_deg + 5);
+  }
+  config.up = Eigen::Vector3f::Zero();
+  EXPECT_THROW(renderMeshViews(y_up, config), InvalidInput);
+}
+
 TEST(MeshViews, ColoursComeFromTheMeshOrArePlainGrey) {
   ObjectModel mug = mugModel();
   MeshViewsConfig config;

@@ -2,6 +2,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <array>
 #include <functional>
 #include <mutex>
 #include <optional>
@@ -444,10 +445,11 @@ void bindPipeline(py::module_& m) {
       .def(
           "register_mesh",
           [](Estimator& e, py::handle mesh, int views, py::handle K, py::handle size, std::pair<double, double> elevation,
-             const std::string& depth_model, int distractors, std::uint64_t seed) {
+             const std::string& depth_model, int distractors, std::uint64_t seed, std::array<float, 3> up) {
             const ObjectModel object = objectFrom(mesh, "register_mesh: mesh");
             synth::MeshViewsConfig c;
             c.views = views;
+            c.up = Eigen::Vector3f(up[0], up[1], up[2]);
             if (!K.is_none()) {
               const std::vector<int> wh = intsFrom(size);
               if (wh.size() != 2 || wh[0] < 1 || wh[1] < 1)
@@ -471,13 +473,14 @@ void bindPipeline(py::module_& m) {
           },
           py::arg("mesh"), py::kw_only(), py::arg("views") = 8, py::arg("K") = py::none(), py::arg("size") = py::none(),
           py::arg("elevation") = std::pair<double, double>(15.0, 70.0), py::arg("depth_model") = "auto",
-          py::arg("distractors") = 4, py::arg("seed") = 0,
+          py::arg("distractors") = 4, py::arg("seed") = 0, py::arg("up") = std::array<float, 3>{0.f, 0.f, 1.f},
           "register_mesh(mesh, *, views=8, K=None, size=None, elevation=(15, 70), depth_model='auto',\n"
-          "              distractors=4, seed=0) -> Embedding\n\n"
+          "              distractors=4, seed=0, up=(0, 0, 1)) -> Embedding\n\n"
           "Registers the object from its mesh alone (a CAD model or a scan, no annotated views): the\n"
           "synth renderer draws `views` context views of it in the training data's room (exact poses,\n"
           "masks and depth; the mesh's vertex colours, plain grey without), from directions spread over\n"
-          "`elevation` degrees above its base plane (the mesh's z axis up), then registers from them.\n"
+          "`elevation` degrees above its base plane (`up`: the mesh's up direction, z by default; glTF\n"
+          "and many OBJ files are y-up: up=(0, 1, 0)), then registers from them.\n"
           "mesh: an Object or a mesh path (metres; Object.load(path, unit='mm') for millimetres).\n"
           "K (3x3) and size (width, height): the expected targets' camera (None: the training crops'\n"
           "240x240); depth_model 'auto' is 'simple' for the crops, 'sensor' for a given camera.\n"

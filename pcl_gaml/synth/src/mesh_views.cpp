@@ -34,9 +34,18 @@ std::vector<AnnotatedView> renderMeshViews(const ObjectModel& object, const Mesh
       config.max_elevation_deg > 85.f)
     throw InvalidInput(what + ": the elevation band must satisfy 0 <= min <= max <= 85 degrees");
 
+  if (!(config.up.norm() > 0.f) || !config.up.allFinite()) throw InvalidInput(what + ": the up direction is zero");
   TexturedMesh tm;
   tm.mesh = object.mesh;
   if (tm.mesh.normals.size() != tm.mesh.vertices.size()) tm.mesh.computeVertexNormals();
+  // Rendered with `up` turned to z; the poses are turned back into the mesh's frame below.
+  const Eigen::Matrix3f to_z = Eigen::Quaternionf::FromTwoVectors(config.up.normalized(), Eigen::Vector3f::UnitZ())
+                                   .toRotationMatrix();
+  const bool turned = !to_z.isIdentity(1e-7f);
+  if (turned) {
+    for (auto& v : tm.mesh.vertices) v = to_z * v;
+    for (auto& n : tm.mesh.normals) n = to_z * n;
+  }
   Material m;  // plain grey where the mesh has no colours
   m.color_a = Eigen::Vector3f(0.6f, 0.6f, 0.6f);
   if (tm.mesh.colors.size() == tm.mesh.vertices.size()) m.pattern = Pattern::Vertex;
@@ -46,6 +55,9 @@ std::vector<AnnotatedView> renderMeshViews(const ObjectModel& object, const Mesh
   SynthObject query;
   query.model = object;  // its own frame, keypoints and diameter: nothing is re-centred
   query.model.bbox = tm.mesh.boundingBox();
+  if (turned)
+    for (auto& k : query.model.keypoints) k = to_z * k;
+  const Pose from_mesh(to_z.cast<double>(), Eigen::Vector3d::Zero());
   query.render_mesh = std::make_shared<const TexturedMesh>(std::move(tm));
 
   SceneConfig scene;
@@ -75,7 +87,7 @@ std::vector<AnnotatedView> renderMeshViews(const ObjectModel& object, const Mesh
     AnnotatedView a;
     a.frame = v.frame;
     a.frame.source = "rendered view " + std::to_string(i) + " of object " + std::to_string(object.id);
-    a.object_to_camera = v.object_to_camera;
+    a.object_to_camera = v.object_to_camera * from_mesh;
     a.visible_mask = v.visible_mask;
     a.object_id = object.id;
     a.visible_fraction = v.visib_fract;

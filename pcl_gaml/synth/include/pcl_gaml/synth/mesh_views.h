@@ -27,6 +27,10 @@ struct MeshViewsConfig {
   /// drawn from `seed`. At most 85 degrees.
   float min_elevation_deg = 15.f;
   float max_elevation_deg = 70.f;
+  /// The mesh's up direction, in its own frame: the object rests on the floor with this up.
+  /// Its z axis by default (BOP, LineMOD, the training data); glTF and many OBJ files are y-up.
+  /// The views' poses stay in the mesh's own frame whatever it is.
+  Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
   /// Camera distance in object diameters (SceneConfig::min/max_distance), or with
   /// max_object_pixels > 0 the object's size in the image (SceneConfig::min/max_object_pixels).
   float min_distance = 1.5f;
