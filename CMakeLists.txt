@@ -16,6 +16,17 @@ option(BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 option(GAML_WITH_TORCH "Build the learned stages (needs LibTorch)" ON)
 option(GAML_PYTHON "Build the Python module pcl_gaml where pybind11 is found (needs LibTorch)" ON)
+option(GAML_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; a build dir of its own: scripts/fuzz)" OFF)
+
+if(GAML_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GAML_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+  endif()
+  # Every library is instrumented for coverage and checked by ASan + UBSan; a UBSan report aborts.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 include(pcl_gaml/cmake/GamlHelpers.cmake)
@@ -73,6 +84,10 @@ endif()
 if(BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(tests/bench)
+endif()
+
+if(GAML_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---- install + export a CMake package: find_package(pcl_gaml) ----

@@ -1,0 +1,6 @@
+// BOP models/models_info.json, read by io::BopDataset (and everything it then loads).
+#include "fuzz_dataset_util.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  return gaml_fuzz::fuzzBop("models/models_info.json", data, size);
+}
