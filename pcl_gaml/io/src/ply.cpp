@@ -198,7 +198,7 @@ Header parseHeader(const std::string& data, const std::string& path) {
     size_t nl = data.find('\n', pos);
     if (nl == std::string::npos) nl = data.size();
     std::string line = data.substr(pos, nl - pos);
-    pos = nl + 1;
+    pos = std::min(nl + 1, data.size());  // a last line without '\n' leaves an empty body
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line_no == 1) {
@@ -228,7 +228,7 @@ Header parseHeader(const std::string& data, const std::string& path) {
       ss >> e.name >> count;
       char* stop = nullptr;
       const long long n = std::strtoll(count.c_str(), &stop, 10);
-      if (e.name.empty() || count.empty() || *stop != '\0' || n < 0)
+      if (e.name.empty() || count.empty() || stop != count.c_str() + count.size() || n < 0)
         throw fail("bad element line '" + line + "'");
       e.count = n;
       h.elements.push_back(std::move(e));
