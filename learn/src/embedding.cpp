@@ -1,5 +1,7 @@
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
+
 #include "container.h"
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/learn/types.h"
@@ -45,17 +47,25 @@ ObjectEmbedding ObjectEmbedding::load(const std::string& path) {
   std::string field = "json";
   try {
     const json j = json::parse(c.json);
+    // nlohmann casts a float or an out-of-range integer to int unchecked (undefined behaviour).
+    auto integer = [&](const json& v) {
+      if (!v.is_number_integer() || (v.is_number_unsigned() ? v.get<uint64_t>() > INT32_MAX
+                                                            : v.get<int64_t>() < INT32_MIN || v.get<int64_t>() > INT32_MAX))
+        throw FormatError(path, field, "expected an integer, got " + v.dump());
+      return v.get<int>();
+    };
     field = "object_id";
-    e.object_id = j.at(field).get<int>();
+    e.object_id = integer(j.at(field));
     field = "diameter";
     e.diameter = j.at(field).get<double>();
     field = "model_id";
     e.model_id = j.at(field).get<std::string>();
     field = "latent_dim";
-    const int L = j.at(field).get<int>();
+    const int L = integer(j.at(field));
+    if (L <= 0) throw FormatError(path, field, "latent_dim must be positive");
     field = "z_kp";
     const auto z_kp = j.at(field).get<std::vector<float>>();
-    if (L <= 0 || z_kp.size() != static_cast<size_t>(9 * L)) throw FormatError(path, field, "expected 9 x latent_dim numbers");
+    if (z_kp.size() != 9 * static_cast<size_t>(L)) throw FormatError(path, field, "expected 9 x latent_dim numbers");
     e.z_kp = Eigen::Map<const FeatureMatrix>(z_kp.data(), 9, L);
     field = "z_seg";
     const auto z_seg = j.at(field).get<std::vector<float>>();
