@@ -5,6 +5,7 @@
 
 #include "io_test_util.h"
 #include "pcl_gaml/error.h"
+#include "pcl_gaml/io/image.h"
 #include "pcl_gaml/io/ply.h"
 
 using namespace pcl_gaml;
@@ -47,4 +48,50 @@ TEST(FuzzRegression, PlyElementCountWithNulByte) {
   const auto e = formatErrorOf([&] { io::readPly(path); });
   ASSERT_TRUE(e);
   EXPECT_EQ(e->field(), "header");
+}
+
+// fuzz_image: a 57-byte PNG whose header claims 30000 x 30000 RGB made OpenCV allocate 2.7 GB
+// (its own limit is 2^30 pixels); PNG and JPEG headers are now checked before decoding.
+TEST(FuzzRegression, ImageHeaderClaimingHugeSize) {
+  TempDir dir;
+  const std::string png = dir("huge.png");
+  // Signature, IHDR (30000 x 30000, 8-bit RGB; CRC not checked: refused before decoding), IEND.
+  const unsigned char png_bytes[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
+                                     0, 0, 0x75, 0x30, 0, 0, 0x75, 0x30, 8, 2, 0, 0, 0, 0, 0, 0, 0,
+                                     0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+  writeBytes(png, std::string(reinterpret_cast<const char*>(png_bytes), sizeof(png_bytes)));
+  // JPEG: SOI, SOF0 (8-bit, 30000 x 30000, 3 components), EOI.
+  const std::string jpg = dir("huge.jpg");
+  const unsigned char jpg_bytes[] = {0xff, 0xd8, 0xff, 0xc0, 0, 17, 8, 0x75, 0x30, 0x75, 0x30, 3,
+                                     1, 0x11, 0, 2, 0x11, 0, 3, 0x11, 0, 0xff, 0xd9};
+  writeBytes(jpg, std::string(reinterpret_cast<const char*>(jpg_bytes), sizeof(jpg_bytes)));
+  for (const std::string& path : {png, jpg}) {
+    for (int reader = 0; reader < 3; ++reader) {
+      const auto e = formatErrorOf([&] {
+        if (reader == 0) io::readColor(path);
+        if (reader == 1) io::readDepth(path, 1.0);
+        if (reader == 2) io::readMask(path);
+      });
+      ASSERT_TRUE(e) << path;
+      EXPECT_EQ(e->path(), path);
+      EXPECT_EQ(e->field(), "image");
+      EXPECT_PRED2(contains, std::string(e->what()), "30000x30000");
+    }
+  }
+}
+
+// fuzz_image: a file with "DICM" at byte 128 went to OpenCV's DICOM decoder, where Debian's
+// GDCM asserts (abort). Only PNG, JPEG, BMP, PNM and TIFF reach a decoder now.
+TEST(FuzzRegression, ImageOfAnotherFormatIsRefusedBeforeDecoding) {
+  const std::string path = regressionFile("image_dicom_signature.png");
+  for (int reader = 0; reader < 3; ++reader) {
+    const auto e = formatErrorOf([&] {
+      if (reader == 0) io::readColor(path);
+      if (reader == 1) io::readDepth(path, 1.0);
+      if (reader == 2) io::readMask(path);
+    });
+    ASSERT_TRUE(e);
+    EXPECT_EQ(e->path(), path);
+    EXPECT_EQ(e->field(), "image");
+  }
 }

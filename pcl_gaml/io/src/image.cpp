@@ -1,6 +1,7 @@
 #include "pcl_gaml/io/image.h"
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -18,13 +19,61 @@ std::string describe(const cv::Mat& m) {
   return std::string(depths[m.depth()]) + " " + std::to_string(m.channels()) + "-channel";
 }
 
+/// Larger images are refused before decoding: 8192 x 8192. (OpenCV's own limit, 2^30 pixels,
+/// lets a 100-byte PNG that claims 30000 x 30000 allocate 2.7 GB.)
+constexpr uint64_t kMaxImagePixels = uint64_t(1) << 26;
+
+/// Width and height a PNG or JPEG header claims; {0, 0} for other formats or no header.
+std::pair<uint64_t, uint64_t> headerSize(const std::string& b) {
+  const auto byte = [&](size_t i) -> uint64_t { return static_cast<unsigned char>(b[i]); };
+  const auto be16 = [&](size_t i) { return byte(i) << 8 | byte(i + 1); };
+  const auto be32 = [&](size_t i) { return be16(i) << 16 | be16(i + 2); };
+  if (b.size() >= 24 && b.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0 && b.compare(12, 4, "IHDR") == 0)
+    return {be32(16), be32(20)};
+  if (b.size() >= 4 && byte(0) == 0xFF && byte(1) == 0xD8) {  // JPEG: the first SOFn segment
+    size_t p = 2;
+    while (p + 4 <= b.size() && byte(p) == 0xFF) {
+      const uint64_t marker = byte(p + 1);
+      if (marker == 0xFF) {  // fill byte
+        ++p;
+        continue;
+      }
+      if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC)
+        return p + 9 <= b.size() ? std::make_pair(be16(p + 7), be16(p + 5)) : std::make_pair(uint64_t(0), uint64_t(0));
+      const uint64_t length = be16(p + 2);
+      if (length < 2) break;
+      p += 2 + length;
+    }
+  }
+  return {0, 0};
+}
+
+/// PNG, JPEG, BMP, PNM or TIFF, by signature. OpenCV would also hand any other file to the
+/// decoder whose signature it matches (DICOM, JPEG 2000, OpenEXR, ...), where a hostile one
+/// can abort inside the system library (Debian's GDCM asserts): those are refused.
+bool decodableFormat(const std::string& b) {
+  const auto starts = [&](const char* sig, size_t n) { return b.size() >= n && b.compare(0, n, sig, n) == 0; };
+  return starts("\x89PNG", 4) || starts("\xff\xd8\xff", 3) || starts("BM", 2) || starts("II*\0", 4) ||
+         starts("MM\0*", 4) || (b.size() >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6');
+}
+
 /// Decodes `path` as stored (any depth, any channel count).
 cv::Mat readRaw(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path, "image file not found");
+  const std::string bytes = readFile(path);
+  const auto [w, h] = headerSize(bytes);
+  if (bytes.size() > static_cast<size_t>(INT32_MAX)) throw FormatError(path, "image", "file is larger than 2 GB");
+  if (w * h > kMaxImagePixels)  // both < 2^32: no overflow
+    throw FormatError(path, "image", "the header claims " + std::to_string(w) + "x" + std::to_string(h) +
+                                         " pixels, more than the " + std::to_string(kMaxImagePixels) +
+                                         " this reader accepts");
+  if (!decodableFormat(bytes))
+    throw FormatError(path, "image", "not a PNG, JPEG, BMP, PNM or TIFF file (by its first bytes)");
   cv::Mat image;
   try {
-    image = cv::imread(path, cv::IMREAD_UNCHANGED);
+    image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
+                         cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     throw FormatError(path, "image", std::string("cannot decode: ") + e.what());
   }
