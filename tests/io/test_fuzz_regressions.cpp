@@ -26,7 +26,7 @@ TEST(FuzzRegression, PlyEndHeaderWithoutNewline) {
   const auto e = formatErrorOf([&] { io::readPly(path); });
   ASSERT_TRUE(e);
   EXPECT_EQ(e->path(), path);
-  EXPECT_EQ(e->field(), "face.vertex_indices");
+  EXPECT_EQ(e->field(), "header");  // its "element v\t\0\0..." line is refused first now (below)
 
   TempDir dir;
   const std::string minimal = dir("minimal.ply");
