@@ -1,5 +1,5 @@
 gaml_add_test(test_synth
-  SOURCES test_renderer.cpp test_categories.cpp test_scene.cpp test_dataset.cpp test_user_meshes.cpp test_mesh_views.cpp
+  SOURCES test_renderer.cpp test_categories.cpp test_scene.cpp test_dataset.cpp test_user_meshes.cpp test_mesh_views.cpp test_fuzz_regressions.cpp
   LIBS pcl_gaml_synth pcl_gaml_io opencv_imgproc opencv_imgcodecs)
 
 # A mesh checker for scripts/real_meshes (not a test): loads each file named on stdin.

@@ -144,11 +144,22 @@ TriangleMesh loadUserMesh(const std::string& path, float scale) {
         throw FormatError(path, "vertices",
                           "vertex " + std::to_string(v) + " of mesh " + std::to_string(i) + " is not finite");
     }
-    for (unsigned f = 0; f < am->mNumFaces; ++f)
-      for (unsigned k = 0; k < am->mFaces[f].mNumIndices; ++k)
+    unsigned types = 0;
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      const unsigned n = am->mFaces[f].mNumIndices;
+      if (n == 0 || am->mFaces[f].mIndices == nullptr)
+        throw FormatError(path, "faces", "face " + std::to_string(f) + " of mesh " + std::to_string(i) + " has no vertices");
+      types |= n == 1 ? aiPrimitiveType_POINT : n == 2 ? aiPrimitiveType_LINE : n == 3 ? aiPrimitiveType_TRIANGLE
+                                                                                       : aiPrimitiveType_POLYGON;
+      for (unsigned k = 0; k < n; ++k)
         if (am->mFaces[f].mIndices[k] >= am->mNumVertices)
           throw FormatError(path, "faces",
                             "face " + std::to_string(f) + " of mesh " + std::to_string(i) + " indexes a missing vertex");
+    }
+    // The primitive types as the faces have them: a loader that claims polygons for a mesh of
+    // triangles only (Assimp 5.2's PLY loader, on a corrupt file) trips an assert of
+    // aiProcess_Triangulate that aborts. The importer owns the scene; it is not const.
+    const_cast<aiMesh*>(am)->mPrimitiveTypes = types;
   }
   // SortByPType leaves each mesh one primitive type; points, lines and the degenerate
   // triangles FindDegenerates turns into them are skipped below.
