@@ -95,3 +95,18 @@ TEST(FuzzRegression, ImageOfAnotherFormatIsRefusedBeforeDecoding) {
     EXPECT_EQ(e->field(), "image");
   }
 }
+
+// fuzz_ply: an ASCII face index of 3.3e116 was cast to long long for the error message (UBSan:
+// outside the range of representable values).
+TEST(FuzzRegression, PlyHugeFaceIndexInTheMessage) {
+  TempDir dir;
+  const std::string path = dir("huge_index.ply");
+  writeBytes(path,
+             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+             "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+             "3 0 1 3.33333e116\n");
+  const auto e = formatErrorOf([&] { io::readPly(path); });
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->field(), "face.vertex_indices");
+  EXPECT_PRED2(contains, std::string(e->what()), "index 3.33333e+116 in face 0 is out of range");
+}

@@ -361,10 +361,12 @@ TriangleMesh readPly(const std::string& path) {
           st = body.read(p.type, value);
           if (st != BodyReader::Status::Ok) throw fail(st, "list item");
           if (keep) {
-            if (value < 0 || value > INT32_MAX)
+            if (value < 0 || value > INT32_MAX) {
+              std::ostringstream shown;  // not a cast to an integer: 1e116 does not fit one
+              shown << value;
               throw FormatError(path, e.name + "." + p.name,
-                                "index " + std::to_string(static_cast<long long>(value)) + " in " + e.name +
-                                    " " + std::to_string(i) + " is out of range");
+                                "index " + shown.str() + " in " + e.name + " " + std::to_string(i) + " is out of range");
+            }
             polygon.push_back(static_cast<int>(value));
           }
         }
