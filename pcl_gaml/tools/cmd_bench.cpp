@@ -29,19 +29,28 @@ struct BenchSet {
   int timed = 0, found = 0, registrations = 0, zoomed = 0;
 };
 
-/// Generates a small set (a mug and a laptop) with `scene`'s camera and times it.
-BenchSet timeSet(pcl_gaml::GamlPoseEstimation& est, const std::string& out, const pcl_gaml::synth::SceneConfig& scene,
-                 int views, int frames) {
+/// One object of each category, `views` context images and their share of `frames` targets
+/// each, generated (or kept from an earlier run) under `out` and opened.
+pcl_gaml::io::PoseDataset::Ptr benchSet(const std::string& out, const pcl_gaml::synth::SceneConfig& scene,
+                                        const std::vector<std::string>& categories, int views, int frames,
+                                        std::uint64_t seed) {
   pcl_gaml::synth::DatasetConfig dc;
   dc.out = out;
   dc.scene = scene;
-  dc.categories = {"mug", "laptop"};
+  dc.categories = categories;
   dc.objects_per_category = 1;
-  dc.images_per_object = views + (frames + 1) / 2;
+  const int n = static_cast<int>(categories.size());
+  dc.images_per_object = views + (frames + n - 1) / n;
   dc.split = "test";
-  dc.seed = 7;
+  dc.seed = seed;
   pcl_gaml::synth::DatasetGenerator(dc).run();
-  const auto data = pcl_gaml::io::openDataset(dc.out, dc.split);
+  return pcl_gaml::io::openDataset(dc.out, dc.split);
+}
+
+/// Generates a small set (a mug and a laptop) with `scene`'s camera and times it.
+BenchSet timeSet(pcl_gaml::GamlPoseEstimation& est, const std::string& out, const pcl_gaml::synth::SceneConfig& scene,
+                 int views, int frames) {
+  const auto data = benchSet(out, scene, {"mug", "laptop"}, views, frames, 7);
   BenchSet b;
   b.width = scene.camera.width;
   b.height = scene.camera.height;
@@ -108,15 +117,7 @@ void print(const BenchSet& b, int seeds, int views) {
 /// Three objects registered, every target frame of a set estimated for all three at once
 /// against for its own object alone, in the same run.
 void benchSeveralObjects(const pcl_gaml::GamlPoseEstimation& prototype, const std::string& out, int views, int frames) {
-  pcl_gaml::synth::DatasetConfig dc;
-  dc.out = out;
-  dc.categories = {"mug", "laptop", "camera"};
-  dc.objects_per_category = 1;
-  dc.images_per_object = views + (frames + 2) / 3;
-  dc.split = "test";
-  dc.seed = 8;
-  pcl_gaml::synth::DatasetGenerator(dc).run();
-  const auto data = pcl_gaml::io::openDataset(dc.out, dc.split);
+  const auto data = benchSet(out, {}, {"mug", "laptop", "camera"}, views, frames, 8);
   pcl_gaml::MultiObjectPoseEstimation multi(prototype.model(), prototype.config());
   std::vector<std::unique_ptr<pcl_gaml::GamlPoseEstimation>> alone;
   std::vector<pcl_gaml::ObjectModel> models;
