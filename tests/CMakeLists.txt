@@ -1,7 +1,7 @@
 include(GoogleTest)
 # One folder of suites per module; each folder's CMakeLists calls gaml_add_test().
-foreach(module core io eval filters registration synth learn pipeline cli examples)
-  if(module MATCHES "^(learn|pipeline)$" AND NOT TARGET pcl_gaml_learn)
+foreach(module core io eval filters registration synth learn pipeline parallel cli examples)
+  if(module MATCHES "^(learn|pipeline|parallel)$" AND NOT TARGET pcl_gaml_learn)
     continue()  # built without LibTorch (GAML_WITH_TORCH=OFF)
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)

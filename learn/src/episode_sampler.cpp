@@ -37,27 +37,50 @@ EpisodeSampler::EpisodeSampler(io::PoseDataset::Ptr dataset, const FrameSeeds& s
                        " usable images in the dataset");
 }
 
+TaskPlan EpisodeSampler::drawTask(int obj_id, int num_context, std::mt19937_64& rng) const {
+  TaskPlan p;
+  p.obj_id = obj_id;
+  p.num_context = num_context;
+  p.keys = images_.at(obj_id);
+  shuffle(p.keys, rng);
+  p.keys.resize(config_.images_per_object);
+  for (int i = 0; i < config_.images_per_object; ++i) p.seeds.push_back(static_cast<unsigned>(rng()));
+  return p;
+}
+
 ObjectTask EpisodeSampler::task(int obj_id, int num_context, std::mt19937_64& rng) const {
-  std::vector<io::ImageKey> keys = images_.at(obj_id);
-  shuffle(keys, rng);
-  keys.resize(config_.images_per_object);
-  const ObjectModel& model = models_.at(obj_id);
+  return load(drawTask(obj_id, num_context, rng));
+}
+
+ObjectTask EpisodeSampler::load(const TaskPlan& p) const {
+  const ObjectModel& model = models_.at(p.obj_id);
   ObjectTask t;
   t.keypoints = model.keypoints;
-  for (int i = 0; i < config_.images_per_object; ++i) {
-    const AnnotatedView view = dataset_->loadView(keys[i], obj_id);
-    LabeledFrame f = seeder_.computeLabeled(view, model.keypoints, static_cast<unsigned>(rng()));
-    (i < num_context ? t.context : t.targets).push_back(std::move(f));
+  t.episode_index = p.episode_index;
+  for (size_t i = 0; i < p.keys.size(); ++i) {
+    const AnnotatedView view = dataset_->loadView(p.keys[i], p.obj_id);
+    LabeledFrame f = seeder_.computeLabeled(view, model.keypoints, p.seeds.at(i));
+    (static_cast<int>(i) < p.num_context ? t.context : t.targets).push_back(std::move(f));
   }
   return t;
 }
 
-Episode EpisodeSampler::sample(std::mt19937_64& rng) const {
+std::vector<TaskPlan> EpisodeSampler::plan(std::mt19937_64& rng) const {
   std::vector<int> ids = object_ids_;
   shuffle(ids, rng);
   ids.resize(std::min<size_t>(ids.size(), config_.objects_per_episode));
+  std::vector<TaskPlan> plans;
+  for (int id : ids) {
+    const int num_context = uniform(rng, config_.min_context, config_.max_context);
+    plans.push_back(drawTask(id, num_context, rng));
+    plans.back().episode_index = static_cast<int>(plans.size()) - 1;
+  }
+  return plans;
+}
+
+Episode EpisodeSampler::sample(std::mt19937_64& rng) const {
   Episode episode;
-  for (int id : ids) episode.push_back(task(id, uniform(rng, config_.min_context, config_.max_context), rng));
+  for (const TaskPlan& p : plan(rng)) episode.push_back(load(p));
   return episode;
 }
 

@@ -1,12 +1,15 @@
 #include "pcl_gaml/learn/trainer.h"
 
 #include <nlohmann/json.hpp>
+#include <chrono>
+#include <cstring>
 #include <random>
 #include <sstream>
 
 #include "container.h"
 #include "model_impl.h"
 #include "pcl_gaml/error.h"
+#include "pcl_gaml/parallel/communicator.h"
 
 namespace pcl_gaml::learn {
 
@@ -79,17 +82,75 @@ struct MetaTrainer::Impl {
     return lc.segmentation_weight * focal + lc.offset_weight * offset_loss;
   }
 
-  torch::Tensor episodeLoss(const Episode& episode, std::mt19937_64& gen, StepStats& stats) {
-    if (episode.empty()) throw InvalidInput("training episode has no object");
+  // Task k's randomness (which object points the offsets are learned on) comes from its own
+  // generator, seeded from the iteration's draw and k: the same whichever process has it.
+  static std::mt19937_64 taskRng(uint64_t base, int k) {
+    return std::mt19937_64(base ^ (0x9E3779B97F4A7C15ull * static_cast<uint64_t>(k + 1)));
+  }
+
+  // Sum over the tasks of their losses / `episode_tasks`; stats get the same sums.
+  torch::Tensor shareLoss(const Episode& share, int episode_tasks, uint64_t base, StepStats& stats) {
     torch::Tensor total = torch::zeros({});
-    for (const ObjectTask& task : episode) total = total + taskLoss(task, gen, stats);
-    const double n = static_cast<double>(episode.size());
+    for (size_t i = 0; i < share.size(); ++i) {
+      const int k = share[i].episode_index >= 0 ? share[i].episode_index : static_cast<int>(i);
+      std::mt19937_64 gen = taskRng(base, k);
+      total = total + taskLoss(share[i], gen, stats);
+    }
+    const double n = static_cast<double>(episode_tasks);
     stats.segmentation_loss /= n;
     stats.offset_loss /= n;
     stats.offset_l1_m /= n;
     total = total / n;
     stats.loss = total.item<double>();
     return total;
+  }
+
+  torch::Tensor episodeLoss(const Episode& episode, std::mt19937_64& gen, StepStats& stats) {
+    if (episode.empty()) throw InvalidInput("training episode has no object");
+    return shareLoss(episode, static_cast<int>(episode.size()), gen(), stats);
+  }
+
+  // Sums the gradients (and the share's stats) over the processes, identically on each.
+  void reduce(StepStats& stats) {
+    const parallel::Communicator& comm = *config.communicator;
+    std::vector<torch::Tensor> params = model.root->parameters();
+    size_t n = 0;
+    for (const torch::Tensor& p : params) n += static_cast<size_t>(p.numel());
+    // Gradients, then per parameter whether any process has one (Adam skips those without),
+    // then the stats.
+    std::vector<float> flat(n + params.size() + 4, 0.f);
+    size_t at = 0;
+    for (size_t i = 0; i < params.size(); ++i) {
+      const torch::Tensor& g = params[i].grad();
+      const auto m = static_cast<size_t>(params[i].numel());
+      if (g.defined()) {
+        const torch::Tensor c = g.contiguous();
+        std::memcpy(flat.data() + at, c.data_ptr<float>(), m * sizeof(float));
+        flat[n + i] = 1.f;
+      }
+      at += m;
+    }
+    std::vector<double> sums = {stats.loss, stats.segmentation_loss, stats.offset_loss, stats.offset_l1_m};
+    const auto t0 = std::chrono::steady_clock::now();
+    comm.sum(flat);
+    comm.sum(sums);
+    stats.reduce_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    stats.reduce_bytes = 2.0 * (flat.size() * sizeof(float) + sums.size() * sizeof(double));  // reduce + broadcast
+    at = 0;
+    for (size_t i = 0; i < params.size(); ++i) {
+      const auto m = static_cast<size_t>(params[i].numel());
+      if (flat[n + i] > 0.f) {
+        torch::Tensor g = torch::from_blob(flat.data() + at, params[i].sizes(), torch::kFloat32).clone();
+        params[i].mutable_grad() = g;
+      } else {
+        params[i].mutable_grad() = torch::Tensor();
+      }
+      at += m;
+    }
+    stats.loss = sums[0];
+    stats.segmentation_loss = sums[1];
+    stats.offset_loss = sums[2];
+    stats.offset_l1_m = sums[3];
   }
 };
 
@@ -98,14 +159,23 @@ MetaTrainer::MetaTrainer(GamlModel& model, const TrainerConfig& config)
 MetaTrainer::~MetaTrainer() = default;
 
 StepStats MetaTrainer::step(const Episode& episode) {
+  if (episode.empty()) throw InvalidInput("training episode has no object");
+  return step(episode, static_cast<int>(episode.size()));
+}
+
+StepStats MetaTrainer::step(const Episode& share, int episode_tasks) {
+  if (episode_tasks < 1) throw InvalidInput("training episode has no object");
+  const bool distributed = impl_->config.communicator && impl_->config.communicator->distributed();
+  if (share.empty() && !distributed) throw InvalidInput("training episode has no object");
   StepStats stats;
   stats.iteration = impl_->iteration;
   stats.learning_rate = impl_->learningRate(impl_->iteration);
   for (auto& group : impl_->adam.param_groups())
     static_cast<torch::optim::AdamOptions&>(group.options()).lr(stats.learning_rate);
   impl_->adam.zero_grad();
-  torch::Tensor loss = impl_->episodeLoss(episode, impl_->rng, stats);
-  loss.backward();
+  const uint64_t base = impl_->rng();  // one draw per iteration on every process
+  if (!share.empty()) impl_->shareLoss(share, episode_tasks, base, stats).backward();
+  if (distributed) impl_->reduce(stats);
   torch::nn::utils::clip_grad_norm_(impl_->model.root->parameters(), impl_->config.grad_clip);
   impl_->adam.step();
   impl_->model.model_id.clear();

@@ -5,4 +5,4 @@ gaml_add_library(pcl_gaml_synth
     src/categories.cpp src/contact_sheet.cpp src/depth_noise.cpp src/scene_parts.cpp src/scene.cpp
     src/user_meshes.cpp src/dataset_generator.cpp src/mesh_views.cpp
   PUBLIC pcl_gaml_core
-  PRIVATE pcl_gaml_io pcl_io pcl_common opencv_imgproc opencv_imgcodecs assimp::assimp Threads::Threads)
+  PRIVATE pcl_gaml_parallel pcl_gaml_io pcl_io pcl_common opencv_imgproc opencv_imgcodecs assimp::assimp Threads::Threads)

@@ -1,7 +1,7 @@
 # The argument parser, exit codes and error mapping, shared with examples/.
 add_library(gaml_cli STATIC cli.cpp)
 target_include_directories(gaml_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gaml_cli PUBLIC pcl_gaml_core)
+target_link_libraries(gaml_cli PUBLIC pcl_gaml_core pcl_gaml_parallel)
 target_compile_options(gaml_cli PRIVATE ${GAML_WARNINGS})
 
 add_executable(gaml main.cpp commands.cpp plot.cpp cmd_version.cpp cmd_keypoints.cpp cmd_synth.cpp)

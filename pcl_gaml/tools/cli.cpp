@@ -1,11 +1,14 @@
 #include "cli.h"
 
 #include "pcl_gaml/error.h"
+#include "pcl_gaml/parallel/communicator.h"
 
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
+#include <thread>
+#include <algorithm>
 
 namespace gaml_cli {
 
@@ -159,21 +162,36 @@ pcl_gaml::CameraIntrinsics cameraFromSpec(const std::string& spec, const std::st
   return pcl_gaml::CameraIntrinsics::fromFocal(v[0], v[1], v[2], v[3], static_cast<int>(v[4]), static_cast<int>(v[5]));
 }
 
+int threadsPerProcess(int requested) {
+  const int cores = std::max(1u, std::thread::hardware_concurrency());
+  const int share = std::max(1, cores / std::max(1, pcl_gaml::parallel::localProcesses()));
+  if (requested <= 0) return share;
+  return pcl_gaml::parallel::launchedByMpi() ? std::min(requested, share) : requested;
+}
+
 int runGuarded(const std::string& program, const std::function<int()>& body) {
+  const pcl_gaml::parallel::Communicator& world = pcl_gaml::parallel::Communicator::world();
+  // One of several processes: the message names the rank, and the whole job ends with the
+  // code (MPI_Abort), so that no other rank waits for this one forever.
+  const std::string who =
+      world.distributed() ? program + ": rank " + std::to_string(world.rank()) + " of " + std::to_string(world.size()) : program;
+  int code = kExitOk;
   try {
     return body();
   } catch (const UsageError& e) {
     // Args' own messages already start with the program's name; a caller's may not.
     const std::string what = e.what();
-    std::cerr << (what.rfind(program, 0) == 0 ? what : program + ": " + what) << "\n";
-    return kExitUsage;
+    std::cerr << (what.rfind(program, 0) == 0 ? who + what.substr(program.size()) : who + ": " + what) << std::endl;
+    code = kExitUsage;
   } catch (const pcl_gaml::NotFound& e) {
-    std::cerr << program << ": not found: " << e.what() << "\n";
-    return kExitNotFound;
+    std::cerr << who << ": not found: " << e.what() << std::endl;
+    code = kExitNotFound;
   } catch (const std::exception& e) {
-    std::cerr << program << ": error: " << e.what() << "\n";
-    return kExitError;
+    std::cerr << who << ": error: " << e.what() << std::endl;
+    code = kExitError;
   }
+  if (world.distributed()) world.abort(code);
+  return code;
 }
 
 std::string Args::help() const {

@@ -68,7 +68,15 @@ struct Command {
   std::string name;
   std::string summary;
   std::function<int(const std::vector<std::string>&)> run;
+  /// Under mpirun -np N the command splits its work over the ranks; the others run on rank 0
+  /// alone while the rest exit at once.
+  bool splits_over_ranks = false;
 };
+
+/// Threads for this process: `requested`, but at most this machine's cores divided among the
+/// job's processes on it when started by mpirun (2 ranks on 2 cores: 1 thread each, so that
+/// no rank's OpenMP team waits for a core another rank holds). 0 = that share.
+int threadsPerProcess(int requested);
 
 /// Runs `body` and maps the project's exceptions to the exit codes above, printing the
 /// message prefixed by `program` on stderr. Used by gaml's main() and the examples.

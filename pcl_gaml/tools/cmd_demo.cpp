@@ -50,7 +50,8 @@ int runDemo(const std::vector<std::string>& argv) {
   req.config.seed = static_cast<unsigned>(args.integer("seed"));
   req.out_dir = args.str("out");
   const auto dataset = pcl_gaml::io::openDataset(dc.out, dc.split);
-  const EvalReport report = runEvaluation(*dataset, *estimator, req);
+  // Under mpirun the demo runs on rank 0 alone (gaml's main), so its evaluation is not split.
+  const EvalReport report = runEvaluation(*dataset, *estimator, req, pcl_gaml::parallel::Communicator::self());
   std::cout << report.markdown << "\nTables, bar chart and " << report.evaluation.overlays.size()
             << " overlays (truth: red outline and triangles; estimate: green outline, yellow circles) in "
             << args.str("out") << "/\n"

@@ -1,6 +1,7 @@
 // gaml estimate: poses of a registered object in one RGB-D frame or in every image of a split.
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <iostream>
 
 #include "cli.h"
@@ -11,6 +12,9 @@
 #include "pcl_gaml/pipeline/multi_object_estimation.h"
 #include "pcl_gaml/pipeline/overlay.h"
 #include "pcl_gaml/error.h"
+#include "pcl_gaml/parallel/archive.h"
+#include "pcl_gaml/parallel/job_progress.h"
+#include "pcl_gaml/parallel/partition.h"
 #include "pipeline_args.h"
 #include "progress.h"
 
@@ -43,6 +47,12 @@ void printPose(const pcl_gaml::GamlPoseResult& r) {
   std::cout << "found, confidence " << r.confidence
             << (r.dense_stage ? "" : " (keypoint pose only: not checked against the object's surface)") << "\nR =\n"
             << r.pose.R << "\nt (m) = " << r.pose.t.transpose() << "\n";
+}
+
+// A results row, both directions of a parallel archive.
+template <class A>
+void bopFields(A& a, pcl_gaml::eval::BopResult& b) {
+  a(b.scene_id, b.im_id, b.obj_id, b.score, b.object_to_camera.R, b.object_to_camera.t, b.time);
 }
 
 void warnWithoutModelPoints(const pcl_gaml::learn::ObjectEmbedding& e, const std::string& path) {
@@ -83,6 +93,8 @@ int runEstimate(const std::vector<std::string>& argv) {
   if (instances < 1) throw UsageError("gaml estimate: --instances must be at least 1");
 
   if (args.str("data").empty()) {
+    // One frame is one process's work: under mpirun rank 0 does it, the others end here.
+    if (!pcl_gaml::parallel::Communicator::world().root()) return kExitOk;
     if (args.str("rgb").empty() || args.str("depth").empty()) throw UsageError("gaml estimate: give --data, or --rgb and --depth");
     for (size_t i = 0; i < embeddings.size(); ++i) {
       multi.addObject(embeddings[i]);
@@ -149,21 +161,27 @@ int runEstimate(const std::vector<std::string>& argv) {
     multi.addObject(embeddings[i], have_model[i] ? &models[i] : nullptr);
     if (!have_model[i]) warnWithoutModelPoints(embeddings[i], paths[i]);
   }
-  std::vector<pcl_gaml::eval::BopResult> results;
+  // Under mpirun the images are split over the ranks (each image one unit of cost); rank 0
+  // gathers the rows and writes them in image order, as one process would.
+  const pcl_gaml::parallel::Communicator& world = pcl_gaml::parallel::Communicator::world();
   const auto images = dataset->images();
+  const std::vector<int> owner = pcl_gaml::parallel::partitionByCost(std::vector<double>(images.size(), 1.0), world.size());
   ProgressPrinter progress("estimate", "images");
-  std::vector<int> found(embeddings.size(), 0);
-  int done = 0;
-  for (const auto& key : images) {
+  pcl_gaml::parallel::JobProgress job(world, static_cast<int>(images.size()),
+                                      [&](int done, int total) { progress(done, total); });
+  pcl_gaml::parallel::ByteWriter mine;  // per image of ours: its index, rows, and found flags
+  for (int index : pcl_gaml::parallel::itemsOf(owner, world.rank())) {
+    const pcl_gaml::io::ImageKey& key = images[static_cast<size_t>(index)];
     const pcl_gaml::RgbdFrame frame = dataset->loadFrame(key);
     multi.setInputFrame(frame);
     const std::vector<std::vector<pcl_gaml::GamlPoseResult>> rs = multi.estimateInstances(instances);
     cv::Mat overlay = frame.rgb;
+    std::vector<pcl_gaml::eval::BopResult> rows;
+    std::vector<std::uint8_t> found_here;
     for (size_t i = 0; i < rs.size(); ++i) {
-      found[i] += rs[i][0].found;
+      found_here.push_back(rs[i][0].found);
       for (const pcl_gaml::GamlPoseResult& r : rs[i]) {
-        if (r.found)
-          results.push_back({key.scene_id, key.im_id, embeddings[i].object_id, r.confidence, r.pose, r.times.total / 1000.0});
+        if (r.found) rows.push_back({key.scene_id, key.im_id, embeddings[i].object_id, r.confidence, r.pose, r.times.total / 1000.0});
         if (!args.str("overlays").empty() && have_model[i])
           overlay = pcl_gaml::drawPoseOverlay(overlay, frame.camera, models[i], r.found ? &r.pose : nullptr,
                                               r.found ? &r.voted_keypoints : nullptr, nullptr);
@@ -174,8 +192,32 @@ int runEstimate(const std::vector<std::string>& argv) {
                         ("scene_" + std::to_string(key.scene_id) + "_im_" + std::to_string(key.im_id) + ".png");
       pcl_gaml::io::writeImage(path.string(), overlay);
     }
-    progress(++done, static_cast<int>(images.size()));
+    mine(index, static_cast<std::uint64_t>(rows.size()));
+    for (pcl_gaml::eval::BopResult& b : rows) bopFields(mine, b);
+    mine(found_here);
+    job.add();
   }
+  job.finish();
+  const std::vector<std::string> parts = world.gather(mine.bytes());
+  if (!world.root()) return kExitOk;
+  std::map<int, std::vector<pcl_gaml::eval::BopResult>> by_image;
+  std::vector<int> found(embeddings.size(), 0);
+  for (const std::string& part : parts) {
+    pcl_gaml::parallel::ByteReader in(part, "estimate results");
+    while (!in.atEnd()) {
+      int index = 0;
+      std::uint64_t n = 0;
+      in(index, n);
+      std::vector<pcl_gaml::eval::BopResult>& rows = by_image[index];
+      rows.resize(static_cast<size_t>(std::min<std::uint64_t>(n, part.size())));
+      for (pcl_gaml::eval::BopResult& b : rows) bopFields(in, b);
+      std::vector<std::uint8_t> found_here;
+      in(found_here);
+      for (size_t i = 0; i < found.size() && i < found_here.size(); ++i) found[i] += found_here[i];
+    }
+  }
+  std::vector<pcl_gaml::eval::BopResult> results;
+  for (const auto& [index, rows] : by_image) results.insert(results.end(), rows.begin(), rows.end());
   pcl_gaml::eval::writeBopResults(args.str("out"), results);
   for (size_t i = 0; i < embeddings.size(); ++i)
     std::cout << "object " << embeddings[i].object_id << " found in " << found[i] << " of " << images.size()

@@ -28,6 +28,8 @@ int runEval(const std::vector<std::string>& argv) {
       .option("max-targets", "0", "targets per object (0 = all the others)")
       .option("novel-categories", "", "categories unseen in training (default: the pbr novel split)")
       .option("overlays", "1", "overlay PNGs per object")
+      .option("instances", "1", "look for up to N instances per target and score them against every copy of the "
+                                "object in the image (data of gaml synth --copies): instance precision and recall")
       .flag("gt-seg", "use the ground-truth mask as segmentation (LineMOD protocol)")
       .flag("gt-roi", "give the estimator the ground-truth mask's bounding box as its region (a perfect detector)")
       .flag("score-truth", "also score the ground-truth pose on each segmentation (frames.csv gt_* columns)")
@@ -47,6 +49,8 @@ int runEval(const std::vector<std::string>& argv) {
   req.config.seed = static_cast<unsigned>(args.integer("seed"));
   req.config.overlays_per_object = args.integer("overlays");
   req.config.score_ground_truth = args.on("score-truth");
+  req.config.max_instances = args.integer("instances");
+  if (req.config.max_instances < 1) throw UsageError("gaml eval: --instances must be at least 1");
   for (const auto& id : args.list("objects")) {
     try {
       req.config.object_ids.push_back(std::stoi(id));

@@ -5,6 +5,8 @@
 #include "cli.h"
 #include "commands.h"
 #include "progress.h"
+#include "pcl_gaml/parallel/archive.h"
+#include "pcl_gaml/parallel/job_progress.h"
 #include "pcl_gaml/io/image.h"
 #include "pcl_gaml/synth/contact_sheet.h"
 #include "pcl_gaml/synth/dataset_generator.h"
@@ -62,6 +64,9 @@ int runSynth(const std::vector<std::string>& argv) {
                                  "object lands anywhere in the frame (default: 60,200 for a camera other than "
                                  "crop; none for crop: 1.5-2.8 diameters away, centred)")
       .option("distractors", "4", "pbr/occlusion: other objects in the room")
+      .option("copies", "1", "pbr/occlusion: copies of the object per image, N or MIN,MAX (instance data: each copy "
+                             "stands beside another and has its own ground truth; use a camera frame, e.g. --camera "
+                             "linemod, so that they fit)")
       .option("depth-model", "auto", "simple (noise ~ z^2, edge holes) | sensor (also holes on dark and shiny "
                                      "parts, disparity quantisation) | auto (simple for crop, sensor otherwise)")
       .flag("no-noise", "disable the depth sensor noise")
@@ -95,6 +100,13 @@ int runSynth(const std::vector<std::string>& argv) {
   if (!crop) config.depth_scale_mm = 1.0;
   config.scene.distractors = args.integer("distractors");
   if (config.scene.distractors < 0) throw UsageError("gaml synth: --distractors must be >= 0");
+  const std::vector<int> copies = args.integers("copies");
+  if (copies.empty() || copies.size() > 2 || copies[0] < 1 || copies.back() < copies[0] || copies.back() > 8)
+    throw UsageError("gaml synth: --copies must be N or MIN,MAX with 1 <= MIN <= MAX <= 8");
+  config.scene.min_copies = copies[0];
+  config.scene.max_copies = copies.back();
+  if (config.scene.max_copies > 1 && config.scene.preset == Preset::Toy)
+    throw UsageError("gaml synth: --copies needs --preset pbr or occlusion");
   config.scene.near_distractors = args.integer("near-distractors");
   if (config.scene.near_distractors < 0 || config.scene.near_distractors > config.scene.distractors)
     throw UsageError("gaml synth: --near-distractors must be in [0, " + std::to_string(config.scene.distractors) + "]");
@@ -112,11 +124,37 @@ int runSynth(const std::vector<std::string>& argv) {
     throw UsageError("gaml synth: --objects-per-category and --images-per-object must be >= 1");
 
   const bool sheet_only = args.on("preview") && endsWith(config.out, ".png");
+  const pcl_gaml::parallel::Communicator& world = pcl_gaml::parallel::Communicator::world();
   if (!sheet_only) {
+    // Under mpirun each rank makes its share of the scenes; rank 0 shows the job's progress
+    // and sums the reports.
+    config.part = world.rank();
+    config.parts = world.size();
+    config.threads = threadsPerProcess(config.threads);
     DatasetGenerator generator(config);
     ProgressPrinter progress("synth", "scenes");
-    generator.setProgressCallback([&](int done, int total) { progress(done, total); });
-    const DatasetReport r = generator.run();
+    const std::vector<SynthObject> objects = generator.buildObjects();
+    pcl_gaml::parallel::JobProgress job(world, static_cast<int>(objects.size()),
+                                        [&](int done, int total) { progress(done, total); });
+    generator.setProgressCallback([&](int, int) { job.add(); });
+    DatasetReport r = generator.run(objects);
+    job.finish();
+    pcl_gaml::parallel::ByteWriter mine;
+    mine(r.scenes_written, r.scenes_skipped, r.images, r.unrenderable);
+    const std::vector<std::string> parts = world.gather(mine.bytes());
+    if (!world.root()) return kExitOk;
+    r = DatasetReport{};
+    for (const std::string& part : parts) {
+      pcl_gaml::parallel::ByteReader in(part, "synth report");
+      DatasetReport p;
+      in(p.scenes_written, p.scenes_skipped, p.images, p.unrenderable);
+      r.scenes_written += p.scenes_written;
+      r.scenes_skipped += p.scenes_skipped;
+      r.images += p.images;
+      r.unrenderable.insert(r.unrenderable.end(), p.unrenderable.begin(), p.unrenderable.end());
+    }
+    std::sort(r.unrenderable.begin(), r.unrenderable.end());
+    r.objects = static_cast<int>(objects.size());
     std::cout << "synth: " << r.objects << " objects, " << r.scenes_written << " scenes written ("
               << r.images << " images), " << r.scenes_skipped << " already complete -> " << config.out << "\n";
     // An object no valid view can be made of (a flat two-triangle mesh, say) is left out,
@@ -125,6 +163,7 @@ int runSynth(const std::vector<std::string>& argv) {
     if (!r.unrenderable.empty())
       std::cout << "synth: " << r.unrenderable.size() << " object(s) left out: no valid view (listed on stderr)\n";
   }
+  if (!world.root()) return kExitOk;  // the contact sheet: rank 0's
   if (args.on("preview")) {
     DatasetConfig one = config;
     one.objects_per_category = 1;

@@ -10,6 +10,7 @@
 #include "pcl_gaml/io/atomic_file.h"
 #include "pcl_gaml/learn/episode_sampler.h"
 #include "pcl_gaml/learn/runtime.h"
+#include "pcl_gaml/parallel/communicator.h"
 #include "pcl_gaml/pipeline/dataset_evaluation.h"
 #include "plot.h"
 #include "progress.h"
@@ -125,7 +126,7 @@ int runTrain(const std::vector<std::string>& argv) {
       .option("checkpoint-every", "100", "write a checkpoint (and validate) every N iterations")
       .flag("resume", "continue from OUT.ckpt")
       .option("seed", "0", "seed of initialisation and sampling")
-      .option("threads", "2", "LibTorch threads");
+      .option("threads", "2", "LibTorch threads (under mpirun at most the cores / ranks on this machine)");
   if (!args.parse(argv)) return kExitOk;
   const std::string out = args.str("out"), ckpt = out + ".ckpt", log = out + ".csv", curve = out + ".png";
   const std::string backbone = args.str("backbone");
@@ -133,7 +134,7 @@ int runTrain(const std::vector<std::string>& argv) {
   const std::string decoder = args.str("decoder");
   if (decoder != "gnn" && decoder != "mlp") throw UsageError("gaml train: --decoder must be gnn or mlp");
   const unsigned seed = static_cast<unsigned>(args.integer("seed"));
-  configureRuntime(args.integer("threads"));
+  configureRuntime(threadsPerProcess(args.integer("threads")));
 
   ModelConfig mc;
   mc.meta.decoder = decoder == "gnn" ? KeypointDecoderType::kGnn : KeypointDecoderType::kMlp;
@@ -159,11 +160,17 @@ int runTrain(const std::vector<std::string>& argv) {
   tc.lr_half_cycle = args.integer("half-cycle");
   tc.grad_clip = args.real("clip");
   tc.seed = seed;
+  // Under mpirun: data-parallel. Each rank loads its share of every episode (task k on rank
+  // k mod N), the gradients are summed over the ranks, and rank 0 validates and writes the
+  // checkpoints, the log and the model. The episodes and their randomness are the same for
+  // any number of ranks, so -np N follows the -np 1 curve and resumes with any N.
+  const pcl_gaml::parallel::Communicator& world = pcl_gaml::parallel::Communicator::world();
+  tc.communicator = &world;
 
   const EpisodeSampler sampler(io::openDataset(args.str("data"), args.str("split")), FrameSeeds(fc), ec);
   std::vector<ObjectTask> validation;
   io::PoseDataset::Ptr val_data;
-  if (!args.str("val-data").empty()) {
+  if (!args.str("val-data").empty() && world.root()) {
     val_data = io::openDataset(args.str("val-data"), args.str("val-split"));
     const EpisodeSampler val(val_data, FrameSeeds(fc), ec);
     std::mt19937_64 vrng(seed + 1);
@@ -172,8 +179,10 @@ int runTrain(const std::vector<std::string>& argv) {
       if (validation.size() >= 8) break;  // a fixed, small set: validation must stay cheap
     }
   }
-  std::cerr << "train: " << sampler.objectIds().size() << " objects, " << validation.size()
-            << " validation objects, decoder " << decoder << "\n";
+  if (world.root())
+    std::cerr << "train: " << sampler.objectIds().size() << " objects, " << validation.size()
+              << " validation objects, decoder " << decoder
+              << (world.distributed() ? ", " + std::to_string(world.size()) + " processes" : std::string()) << "\n";
 
   GamlModel model(mc, seed);
   MetaTrainer trainer(model, tc);
@@ -181,42 +190,50 @@ int runTrain(const std::vector<std::string>& argv) {
   if (args.on("resume")) {
     trainer.loadCheckpoint(ckpt);
     rows = readLog(log, trainer.iteration());
-    std::cerr << "train: resumed at iteration " << trainer.iteration() << " from " << ckpt << "\n";
+    if (world.root()) std::cerr << "train: resumed at iteration " << trainer.iteration() << " from " << ckpt << "\n";
   }
   const int iterations = args.integer("iterations"), every = std::max(1, args.integer("checkpoint-every"));
   ProgressPrinter progress("train", "iterations");
   const int first_iteration = trainer.iteration();  // > 0 when resumed
   progress.resumeFrom(first_iteration);
-  double data_s = 0, step_s = 0;  // where the time goes in this run, shown with the progress
+  double data_s = 0, step_s = 0, reduce_ms = 0;  // where the time goes in this run, shown with the progress
   while (trainer.iteration() < iterations) {
     const int it = trainer.iteration();
     std::mt19937_64 rng = episodeRng(seed, it);
     const auto t0 = std::chrono::steady_clock::now();
-    const Episode episode = sampler.sample(rng);
+    const std::vector<TaskPlan> plan = sampler.plan(rng);
+    Episode share;
+    for (const TaskPlan& p : plan)
+      if (p.episode_index % world.size() == world.rank()) share.push_back(sampler.load(p));
     const auto t1 = std::chrono::steady_clock::now();
-    const StepStats s = trainer.step(episode);
+    const StepStats s = trainer.step(share, static_cast<int>(plan.size()));
     const auto t2 = std::chrono::steady_clock::now();
     data_s += std::chrono::duration<double>(t1 - t0).count();
     step_s += std::chrono::duration<double>(t2 - t1).count();
+    reduce_ms += s.reduce_ms;
     LogRow row{it, s.loss, s.segmentation_loss, s.offset_loss, s.offset_l1_m, s.learning_rate, -1};
-    const bool save = trainer.iteration() % every == 0 || trainer.iteration() == iterations;
+    const bool save = world.root() && (trainer.iteration() % every == 0 || trainer.iteration() == iterations);
     if (save && !validation.empty()) {
       row.val_l1 = trainer.evaluate(validation).offset_l1_m;
       row.val_add = validationAdd(model, *val_data, seed);
     }
     rows.push_back(row);
-    char extra[192];
+    char extra[256];
     const int done = trainer.iteration() - first_iteration;
-    std::snprintf(extra, sizeof(extra), "loss %.3f  L1 %.1f mm  (data %.2fs + step %.2fs per it)%s", s.loss,
-                  1000 * s.offset_l1_m, data_s / done, step_s / done,
+    const std::string reduce = world.distributed() ? ", of it summing " + std::to_string(s.reduce_bytes / 1e6).substr(0, 4) +
+                                                         " MB " + std::to_string(reduce_ms / done).substr(0, 5) + " ms"
+                                                   : std::string();
+    std::snprintf(extra, sizeof(extra), "loss %.3f  L1 %.1f mm  (data %.2fs + step %.2fs per it%s)%s", s.loss,
+                  1000 * s.offset_l1_m, data_s / done, step_s / done, reduce.c_str(),
                   row.val_add >= 0 ? ("  val ADD(-S)-0.1d " + std::to_string(row.val_add).substr(0, 5) + "%").c_str() : "");
-    progress(trainer.iteration(), iterations, extra);
+    if (world.root()) progress(trainer.iteration(), iterations, extra);
     if (save) {
       trainer.saveCheckpoint(ckpt);
       io::writeFileAtomically(log, csv(rows));
       plotCurves(curve, rows);
     }
   }
+  if (!world.root()) return kExitOk;
   model.save(out);
   io::writeFileAtomically(log, csv(rows));
   plotCurves(curve, rows);

@@ -6,14 +6,14 @@ namespace gaml_cli {
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"keypoints", "compute the 9 canonical keypoints of meshes (BOP models folder or PLY files)", runKeypoints},
-      {"synth", "generate an MCMS-style synthetic BOP dataset (toy, pbr, occlusion) on the CPU", runSynth},
+      {"synth", "generate an MCMS-style synthetic BOP dataset (toy, pbr, occlusion) on the CPU", runSynth, true},
 #ifdef GAML_WITH_LEARN
       {"demo", "the main job: few-shot pose of never-seen objects with the shipped model", runDemo},
       {"register", "context views of an object -> an object embedding file", runRegister},
-      {"estimate", "poses of a registered object in a frame or a dataset split -> BOP CSV", runEstimate},
-      {"eval", "few-shot evaluation on a split: ADD/ADD-S tables, CSV, bar chart, overlays", runEval},
+      {"estimate", "poses of a registered object in a frame or a dataset split -> BOP CSV", runEstimate, true},
+      {"eval", "few-shot evaluation on a split: ADD/ADD-S tables, CSV, bar chart, overlays", runEval, true},
       {"bench", "speed of the pipeline by stage, against a baseline measured in the same run", runBench},
-      {"train", "meta-train a GAML (gnn) or Vanilla-ML (mlp) model on a BOP dataset", runTrain},
+      {"train", "meta-train a GAML (gnn) or Vanilla-ML (mlp) model on a BOP dataset", runTrain, true},
 #endif
       {"version", "print the version and the libraries it was built with", runVersion},
   };

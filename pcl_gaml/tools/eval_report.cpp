@@ -4,20 +4,24 @@
 #include <sstream>
 
 #include "pcl_gaml/io/atomic_file.h"
+#include "pcl_gaml/pipeline/distributed_evaluation.h"
 #include "plot.h"
 #include "progress.h"
 
 namespace gaml_cli {
 
 EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::GamlPoseEstimation& estimator,
-                         EvalRequest req) {
+                         EvalRequest req, const pcl_gaml::parallel::Communicator& world) {
   namespace fs = std::filesystem;
   const fs::path out(req.out_dir);
   req.config.overlay_dir = (out / "overlays").string();
   ProgressPrinter progress("eval", "targets");
   EvalReport report;
-  report.evaluation = pcl_gaml::evaluateDataset(dataset, estimator, req.config,
-                                                [&](int done, int total) { progress(done, total); });
+  // Under mpirun the objects are split over the ranks; rank 0 gets the whole evaluation and
+  // writes every file but the overlays (each written by its object's rank).
+  report.evaluation = pcl_gaml::evaluateDatasetDistributed(dataset, estimator, req.config, world,
+                                                           [&](int done, int total) { progress(done, total); });
+  if (!world.root()) return report;
   const auto& e = report.evaluation;
   std::ostringstream md;
   md << e.summary.markdown() << "\n";
@@ -41,6 +45,18 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
     std::snprintf(timing, sizeof(timing),
                   "Regions: one of those tried lay on the object in %d targets, the chosen one in %d.\n",
                   e.region_on_object, e.chosen_region_on_object);
+    md << timing;
+  }
+  if (req.config.max_instances > 1) {
+    const auto pct = [](int a, int b) { return b > 0 ? 100.0 * a / b : 0.0; };
+    std::snprintf(timing, sizeof(timing),
+                  "Instances (up to %d per target): %d reported, %d in the images; %d of them right (within 0.1 d, "
+                  "one-to-one): precision %.1f %%, recall %.1f %%; %d located (centre within 0.5 d): precision "
+                  "%.1f %%, recall %.1f %%.\n",
+                  req.config.max_instances, e.found_instances, e.gt_instances, e.correct_instances,
+                  pct(e.correct_instances, e.found_instances), pct(e.correct_instances, e.gt_instances),
+                  e.located_instances, pct(e.located_instances, e.found_instances),
+                  pct(e.located_instances, e.gt_instances));
     md << timing;
   }
   if (req.config.score_ground_truth) {

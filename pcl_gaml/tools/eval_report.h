@@ -2,6 +2,7 @@
 // The evaluation run and its files, shared by `gaml eval` and `gaml demo`.
 #include <string>
 
+#include "pcl_gaml/parallel/communicator.h"
 #include "pcl_gaml/pipeline/dataset_evaluation.h"
 
 namespace gaml_cli {
@@ -19,8 +20,10 @@ struct EvalReport {
 };
 
 /// Runs the evaluation with a progress bar and writes out_dir/{results.md, results.csv,
-/// results_bop.csv, results.png, overlays/}.
+/// results_bop.csv, results.png, overlays/}. Under mpirun the objects are split over the
+/// ranks; rank 0 gets the whole report and writes the files, the others an empty report.
 EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::GamlPoseEstimation& estimator,
-                         EvalRequest request);
+                         EvalRequest request,
+                         const pcl_gaml::parallel::Communicator& comm = pcl_gaml::parallel::Communicator::world());
 
 }  // namespace gaml_cli

@@ -209,7 +209,8 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
   ASSERT_NE(std::fgets(line, sizeof(line), f), nullptr);
   const std::string header(line);
   EXPECT_NE(header.find(",gt_score,"), std::string::npos) << header;
-  EXPECT_NE(header.find(",gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,mssd_d\n"),
+  EXPECT_NE(header.find(",gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,mssd_d,gt_instances,found_instances,"
+                        "correct_instances,located_instances\n"),
             std::string::npos) << header;  // appended last
   int rows = 0, scored = 0;
   while (std::fgets(line, sizeof(line), f)) {
@@ -375,4 +376,46 @@ TEST(Cli, EvalTakesContextViewsFromAnotherSplit) {
   const CliRun missing = gaml(eval + " --context-split nowhere");
   EXPECT_EQ(missing.code, 1) << missing.output;
   EXPECT_NE(missing.output.find("nowhere"), std::string::npos) << missing.output;
+}
+
+TEST(Cli, EvalCountsInstancesAgainstEveryCopyInTheImage) {
+  // Two or three mugs per camera frame; the shipped model looks for up to three.
+  const std::string dir = tempDir("copies");
+  ASSERT_EQ(gaml("synth --preset pbr --camera linemod --object-size 90,140 --copies 2,3 --categories mug "
+                 "--objects-per-category 1 --images-per-object 7 --split test --seed 4 --threads 1 --out " + dir + "/data")
+                .code,
+            0);
+  const CliRun run = gaml("eval --data " + dir + "/data --context-views 4 --instances 3 --threads 1 --out " + dir + "/eval");
+  ASSERT_EQ(run.code, 0) << run.output;
+  // frames.csv: per target the copies in the image, those reported, those right.
+  std::FILE* csv = std::fopen((dir + "/eval/frames.csv").c_str(), "r");
+  ASSERT_NE(csv, nullptr);
+  char line[4096];
+  ASSERT_TRUE(std::fgets(line, sizeof(line), csv));
+  ASSERT_NE(std::string(line).find("gt_instances,found_instances,correct_instances,located_instances"), std::string::npos);
+  int targets = 0, gt = 0, found = 0, correct = 0, located = 0;
+  while (std::fgets(line, sizeof(line), csv)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    ASSERT_GE(cells.size(), 4u);
+    const size_t n = cells.size();
+    const int g = std::stoi(cells[n - 4]), f = std::stoi(cells[n - 3]), c = std::stoi(cells[n - 2]),
+              l = std::stoi(cells[n - 1]);
+    EXPECT_GE(g, 2);
+    EXPECT_LE(g, 3);
+    EXPECT_LE(f, 3);
+    EXPECT_LE(c, std::min(f, g));
+    EXPECT_LE(l, std::min(f, g));
+    ++targets, gt += g, found += f, correct += c, located += l;
+  }
+  std::fclose(csv);
+  EXPECT_EQ(targets, 3);
+  // Copies besides the first were found where they stand (one-to-one, so not the first again).
+  EXPECT_GT(located, targets) << run.output;
+  EXPECT_GT(correct, 0) << run.output;
+  char expect[128];
+  std::snprintf(expect, sizeof(expect), "%d reported, %d in the images; %d of them right", found, gt, correct);
+  EXPECT_NE(run.output.find(expect), std::string::npos) << run.output;
+  EXPECT_EQ(gaml("synth --preset toy --copies 2 --categories mug --out " + dir + "/toy").code, 2);
 }

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <opencv2/imgproc.hpp>
+
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/io/bop.h"
 #include "pcl_gaml/synth/dataset_generator.h"
@@ -78,6 +80,64 @@ TEST(Dataset, SameSeedIdenticalBytesAnyThreadCountAndResumes) {
     EXPECT_LE(gt[0].visible_fraction, 0.95);
   }
   fs::remove_all(a);
+}
+
+TEST(Dataset, PartsOfOneDatasetMakeTheFilesOfOneRun) {
+  // What two ranks of `mpirun gaml synth` do: each writes its part into the same folder.
+  const std::string whole = tempDir("whole"), split = tempDir("split");
+  DatasetGenerator(smallConfig(whole, 1)).run();
+  int scenes = 0;
+  for (int part = 1; part >= 0; --part) {  // in either order
+    DatasetConfig c = smallConfig(split, 1);
+    c.part = part;
+    c.parts = 2;
+    const DatasetReport r = DatasetGenerator(c).run();
+    EXPECT_EQ(r.objects, 4);
+    EXPECT_EQ(r.scenes, 2);  // equal costs: two scenes each
+    scenes += r.scenes_written;
+  }
+  EXPECT_EQ(scenes, 4);
+  EXPECT_EQ(readTree(whole), readTree(split));
+  DatasetConfig bad = smallConfig(split, 1);
+  bad.part = 2;
+  bad.parts = 2;
+  EXPECT_THROW(DatasetGenerator(bad).run(), InvalidInput);
+  fs::remove_all(whole);
+  fs::remove_all(split);
+}
+
+TEST(Dataset, CopiesAreAnnotatedAsInstancesOfTheSameObject) {
+  const std::string out = tempDir("copies");
+  DatasetConfig c = smallConfig(out, 2);
+  c.scene.preset = Preset::Pbr;
+  c.scene.camera = CameraIntrinsics::linemod();
+  c.scene.min_object_pixels = 60;
+  c.scene.max_object_pixels = 110;
+  c.scene.min_copies = 2;
+  c.scene.max_copies = 3;
+  c.categories = {"mug"};
+  const DatasetReport r = DatasetGenerator(c).run();
+  ASSERT_EQ(r.scenes_written, 2);
+  const io::BopDataset ds(out, "train");
+  for (const auto& key : ds.images()) {
+    const auto gt = ds.groundTruth(key);
+    ASSERT_GE(gt.size(), 2u);
+    ASSERT_LE(gt.size(), 3u);
+    for (size_t g = 0; g < gt.size(); ++g) {
+      EXPECT_EQ(gt[g].obj_id, key.scene_id);
+      EXPECT_EQ(gt[g].gt_index, static_cast<int>(g));
+      const cv::Mat mask = ds.loadVisibleMask(key, gt[g].gt_index);
+      EXPECT_GT(cv::countNonZero(mask), 50);
+      // The pose puts the object's centre inside its own mask's box.
+      const Eigen::Vector3d centre = gt[g].object_to_camera * ds.loadModel(key.scene_id).bbox.center().cast<double>();
+      const Eigen::Vector2d uv = c.scene.camera.project(centre);
+      const cv::Rect box = cv::boundingRect(mask);
+      EXPECT_TRUE(box.contains(cv::Point(static_cast<int>(uv.x()), static_cast<int>(uv.y())))) << g;
+    }
+    // The first is the query, as without copies: its view is what registration uses.
+    EXPECT_EQ(ds.loadView(key, key.scene_id).object_to_camera.t, gt[0].object_to_camera.t);
+  }
+  fs::remove_all(out);
 }
 
 TEST(Dataset, TrainAndTestSplitsHaveDifferentObjects) {

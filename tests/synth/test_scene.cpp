@@ -149,6 +149,56 @@ TEST(Scene, CameraFramesPutTheObjectAtTheAskedSizeAnywhere) {
   EXPECT_GT(farthest_from_middle, 80.0);
 }
 
+TEST(Scene, CopiesOfTheObjectEachHaveTheirOwnTruthAndMasks) {
+  const SynthObject obj = generateObject("mug", 4, 1, false);
+  SceneConfig config;
+  config.camera = CameraIntrinsics::linemod();
+  config.min_object_pixels = 60;
+  config.max_object_pixels = 120;
+  config.noise.enabled = false;
+  config.min_copies = 2;
+  config.max_copies = 3;
+  const SceneGenerator gen(config);
+  int three = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const SynthView v = gen.render(obj, pool(), seed);
+    ASSERT_GE(v.more_copies.size(), 1u) << seed;
+    ASSERT_LE(v.more_copies.size(), 2u) << seed;
+    three += v.more_copies.size() == 2;
+    EXPECT_EQ(v.visible_pixels, v.full_pixels);  // the query stays unoccluded (pbr)
+    std::vector<Pose> poses = {v.object_to_camera};
+    for (const CopyView& c : v.more_copies) {
+      // Its full mask is the object rendered alone at its pose; what shows of it is inside.
+      const RenderOutput alone = Renderer(config.camera).render({{obj.render_mesh, c.object_to_camera}}, false);
+      EXPECT_EQ(cv::countNonZero(alone.mask(0) != c.full_mask), 0);
+      EXPECT_EQ(cv::countNonZero(c.visible_mask & ~c.full_mask), 0);
+      EXPECT_GE(c.visib_fract, 0.5);
+      EXPECT_DOUBLE_EQ(c.visib_fract, double(cv::countNonZero(c.visible_mask)) / cv::countNonZero(c.full_mask));
+      // Where it shows, the frame's depth is its depth; and it shows apart from the query.
+      for (int r = 0; r < c.visible_mask.rows; ++r)
+        for (int col = 0; col < c.visible_mask.cols; ++col)
+          if (c.visible_mask.at<uchar>(r, col)) {
+            ASSERT_FLOAT_EQ(v.frame.depth.at<float>(r, col), alone.depth.at<float>(r, col));
+            ASSERT_EQ(v.visible_mask.at<uchar>(r, col), 0);
+          }
+      poses.push_back(c.object_to_camera);
+    }
+    // Every copy rests upright on the floor, in a place of its own.
+    for (size_t a = 0; a < poses.size(); ++a)
+      for (size_t b = a + 1; b < poses.size(); ++b) {
+        EXPECT_GT((poses[a].t - poses[b].t).norm(), 0.5 * obj.model.diameter) << seed;
+        const Eigen::Vector3d up_a = poses[a].R.col(2), up_b = poses[b].R.col(2);
+        EXPECT_GT(up_a.dot(up_b), 0.999) << seed;  // both upright on the floor
+      }
+  }
+  EXPECT_GT(three, 0);  // the range is used
+  SceneConfig one = config;
+  one.min_copies = one.max_copies = 1;
+  EXPECT_TRUE(SceneGenerator(one).render(obj, pool(), 3).more_copies.empty());
+  config.preset = Preset::Toy;
+  EXPECT_THROW(SceneGenerator(config).render(obj, pool(), 3), InvalidInput);
+}
+
 TEST(DepthNoise, SensorHolesOnDarkAndShinyPartsOnly) {
   cv::Mat depth(64, 64, CV_32FC1, cv::Scalar(1.0f));
   cv::Mat bgr(64, 64, CV_8UC3, cv::Scalar(128, 128, 128));

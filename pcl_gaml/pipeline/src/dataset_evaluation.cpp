@@ -57,7 +57,8 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
   csv << "scene_id,im_id,obj_id,found,add_d,adds_d,t_err_d,seg_precision,seg_recall,search_starts,search_chosen,"
          "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,see_through_ratio,"
          "keypoint_error,ms,gt_score,gt_inlier_ratio,gt_violation_ratio,gt_colour_mismatch_ratio,gt_see_through_ratio,"
-         "gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,mssd_d\n";
+         "gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,mssd_d,gt_instances,found_instances,"
+         "correct_instances,located_instances\n";
   for (const FrameRecord& f : frames) {
     char row[512];
     std::snprintf(row, sizeof(row), "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f",
@@ -75,8 +76,8 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
     } else {
       csv << ",,,,,,,";
     }
-    std::snprintf(row, sizeof(row), ",%d,%.3f,%d,%d,%.4f\n", f.zoomed ? 1 : 0, f.zoom, f.regions_found, f.regions_tried,
-                  f.mssd);
+    std::snprintf(row, sizeof(row), ",%d,%.3f,%d,%d,%.4f,%d,%d,%d,%d\n", f.zoomed ? 1 : 0, f.zoom, f.regions_found,
+                  f.regions_tried, f.mssd, f.gt_instances, f.found_instances, f.correct_instances, f.located_instances);
     csv << row;
   }
   io::writeFileAtomically(path, csv.str());
@@ -108,19 +109,12 @@ void segmentationQuality(const GamlPoseResult& result, const cv::Mat& visible_ma
   recall = in_mask == 0 ? 0.0 : static_cast<double>(hits) / in_mask;
 }
 
-DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstimation& estimator,
-                                  const DatasetEvaluationConfig& config, const EvaluationProgress& progress) {
+std::vector<EvaluationItem> planEvaluation(const io::PoseDataset& dataset, const DatasetEvaluationConfig& config) {
   if (config.context_views < 1) throw InvalidInput("evaluation: need at least one context view");
   std::vector<int> ids = config.object_ids.empty() ? dataset.objectIds() : config.object_ids;
-  const std::map<int, std::string> categories = dataset.categories();
-  DatasetEvaluation out;
-  StageTimes sum;
-  double register_ms = 0;
-  int registered = 0, done = 0;
-
-  // Plan first, so progress knows the total.
-  std::map<int, std::vector<io::ImageKey>> plan;
-  int total = 0;
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  std::vector<EvaluationItem> plan;
   for (int id : ids) {
     std::vector<io::ImageKey> keys = dataset.imagesOf(id);
     if (static_cast<int>(keys.size()) <= config.context_views) continue;
@@ -128,95 +122,171 @@ DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstima
     for (size_t i = keys.size(); i > 1; --i) std::swap(keys[i - 1], keys[rng() % i]);
     if (config.max_targets_per_object > 0)
       keys.resize(std::min<size_t>(keys.size(), config.context_views + config.max_targets_per_object));
-    total += static_cast<int>(keys.size()) - config.context_views;
-    plan[id] = std::move(keys);
+    plan.push_back({id, std::move(keys)});
   }
   if (plan.empty()) throw InvalidInput("evaluation: no object has more than " + std::to_string(config.context_views) +
                                        " images");
+  return plan;
+}
 
-  for (const auto& [id, keys] : plan) {
-    const ObjectModel model = dataset.loadModel(id);
-    std::vector<AnnotatedView> context;
-    if (!config.context_from_model)
-      for (int i = 0; i < config.context_views; ++i) context.push_back(dataset.loadView(keys[i], id));
-    const auto t0 = Clock::now();
-    if (config.context_from_model) context = config.context_from_model(model);
-    estimator.setContext(context, model);
-    register_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    ++registered;
-    const eval::AddsEvaluator metric(evaluationPoints(model.mesh));
-    const auto cat = categories.count(id) ? categories.at(id) : model.category;
-    for (size_t i = config.context_views; i < keys.size(); ++i) {
-      const AnnotatedView target = dataset.loadView(keys[i], id);
-      estimator.setInputFrame(target.frame);
-      estimator.setSegmentationMask(config.gt_segmentation ? target.visible_mask : cv::Mat());
-      estimator.setRegionOfInterest(config.gt_region ? cv::boundingRect(target.visible_mask) : cv::Rect());
-      const GamlPoseResult r = estimator.estimate();
-      accumulate(sum, r.times);
-      double precision = 0, recall = 0;
-      segmentationQuality(r, target.visible_mask, precision, recall);
-      out.mean_segmentation_precision += precision;
-      out.mean_segmentation_recall += recall;
-      // One ADD / ADD-S computation serves the summary and the frame record.
-      const eval::ImageResult scored =
-          scoreEstimate(model, metric, r, target.object_to_camera, cat, config.novel_categories.count(cat) > 0);
-      out.summary.add(scored);
-      FrameRecord rec;
-      rec.key = keys[i];
-      rec.obj_id = id;
-      rec.found = r.found;
-      if (r.found) {
-        rec.add = scored.add / model.diameter;
-        rec.adds = scored.adds / model.diameter;
-        rec.mssd = scored.mssd / model.diameter;
-        rec.translation_error = (r.pose.t - target.object_to_camera.t).norm() / model.diameter;
-      }
-      rec.zoomed = r.zoomed;
-      rec.zoom = r.zoom;
-      rec.regions_found = r.regions_found;
-      rec.regions_tried = r.regions_tried;
-      out.zoomed_targets += r.zoomed;
-      out.located_targets += r.found && rec.translation_error < 1.0;
-      if (!r.region_attempts.empty()) {
-        const Eigen::Vector2d truth =
-            target.frame.camera.project(target.object_to_camera * model.keypoints[kCenterKeypoint].cast<double>());
-        auto on = [&](const GamlPoseResult::RegionAttempt& a) {
-          return (Eigen::Vector2d(a.region.u, a.region.v) - truth).norm() < 0.5 * a.region.projected_diameter;
-        };
-        out.region_on_object += std::any_of(r.region_attempts.begin(), r.region_attempts.end(), on);
-        out.chosen_region_on_object += r.chosen_region >= 0 && on(r.region_attempts[r.chosen_region]);
-      }
-      rec.segmentation_precision = precision;
-      rec.segmentation_recall = recall;
-      rec.search = r.details.search;
-      rec.ms = r.times.total;
-      if (config.score_ground_truth && r.found && !r.object_indices.empty()) {
-        rec.ground_truth_search = estimator.scorePose(r, target.object_to_camera);
-        rec.ground_truth_icp_add = metric.computeAdd(rec.ground_truth_search.pose, target.object_to_camera) / model.diameter;
-        rec.has_ground_truth_score = true;
-      }
-      out.frames.push_back(rec);
+ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation& estimator,
+                             const DatasetEvaluationConfig& config, const EvaluationItem& item,
+                             const std::function<void()>& target_done) {
+  const int id = item.obj_id;
+  const std::vector<io::ImageKey>& keys = item.keys;
+  const std::map<int, std::string> categories = dataset.categories();
+  ObjectOutcome out;
+  out.obj_id = id;
+  const ObjectModel model = dataset.loadModel(id);
+  std::vector<AnnotatedView> context;
+  if (!config.context_from_model)
+    for (int i = 0; i < config.context_views; ++i) context.push_back(dataset.loadView(keys[i], id));
+  const auto t0 = Clock::now();
+  if (config.context_from_model) context = config.context_from_model(model);
+  estimator.setContext(context, model);
+  out.register_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  const eval::AddsEvaluator metric(evaluationPoints(model.mesh));
+  const auto cat = categories.count(id) ? categories.at(id) : model.category;
+  for (size_t i = config.context_views; i < keys.size(); ++i) {
+    const AnnotatedView target = dataset.loadView(keys[i], id);
+    estimator.setInputFrame(target.frame);
+    estimator.setSegmentationMask(config.gt_segmentation ? target.visible_mask : cv::Mat());
+    estimator.setRegionOfInterest(config.gt_region ? cv::boundingRect(target.visible_mask) : cv::Rect());
+    const std::vector<GamlPoseResult> found =
+        config.max_instances > 1 ? estimator.estimateInstances(config.max_instances)
+                                 : std::vector<GamlPoseResult>{estimator.estimate()};
+    const GamlPoseResult& r = found.front();
+    // Every ground-truth instance of the object in the image (the target's is the first).
+    std::vector<Pose> truths;
+    for (const io::GtInstance& g : dataset.groundTruth(keys[i]))
+      if (g.obj_id == id) truths.push_back(g.object_to_camera);
+    if (truths.empty()) truths.push_back(target.object_to_camera);
+    auto within = [&](const Pose& p, const Pose& truth) {
+      const double e = model.symmetric ? metric.compute(p, truth) : metric.computeAdd(p, truth);
+      return e < 0.1 * model.diameter;
+    };
+    // With copies, the first instance is scored against the copy it is nearest.
+    Pose truth = target.object_to_camera;
+    if (truths.size() > 1 && r.found)
+      for (const Pose& p : truths)
+        if (metric.computeAdd(r.pose, p) < metric.computeAdd(r.pose, truth)) truth = p;
+    TargetOutcome t;
+    t.times = r.times;
+    FrameRecord& rec = t.record;
+    segmentationQuality(r, target.visible_mask, rec.segmentation_precision, rec.segmentation_recall);
+    // One ADD / ADD-S computation serves the summary and the frame record.
+    t.scored = scoreEstimate(model, metric, r, truth, cat, config.novel_categories.count(cat) > 0);
+    rec.key = keys[i];
+    rec.obj_id = id;
+    rec.found = r.found;
+    if (r.found) {
+      rec.add = t.scored.add / model.diameter;
+      rec.adds = t.scored.adds / model.diameter;
+      rec.mssd = t.scored.mssd / model.diameter;
+      rec.translation_error = (r.pose.t - truth.t).norm() / model.diameter;
+    }
+    rec.gt_instances = static_cast<int>(truths.size());
+    std::vector<bool> matched(truths.size(), false), placed(truths.size(), false);
+    for (const GamlPoseResult& instance : found) {
+      if (!instance.found) continue;
+      ++rec.found_instances;
+      for (size_t g = 0; g < truths.size(); ++g)
+        if (!matched[g] && within(instance.pose, truths[g])) {
+          matched[g] = true;
+          ++rec.correct_instances;
+          break;
+        }
+      for (size_t g = 0; g < truths.size(); ++g)
+        if (!placed[g] && (instance.pose.t - truths[g].t).norm() < 0.5 * model.diameter) {
+          placed[g] = true;
+          ++rec.located_instances;
+          break;
+        }
+    }
+    rec.zoomed = r.zoomed;
+    rec.zoom = r.zoom;
+    rec.regions_found = r.regions_found;
+    rec.regions_tried = r.regions_tried;
+    if (!r.region_attempts.empty()) {
+      const Eigen::Vector2d truth =
+          target.frame.camera.project(target.object_to_camera * model.keypoints[kCenterKeypoint].cast<double>());
+      auto on = [&](const GamlPoseResult::RegionAttempt& a) {
+        return (Eigen::Vector2d(a.region.u, a.region.v) - truth).norm() < 0.5 * a.region.projected_diameter;
+      };
+      t.region_tried = true;
+      t.region_on_object = std::any_of(r.region_attempts.begin(), r.region_attempts.end(), on);
+      t.chosen_region_on_object = r.chosen_region >= 0 && on(r.region_attempts[r.chosen_region]);
+    }
+    rec.search = r.details.search;
+    rec.ms = r.times.total;
+    if (config.score_ground_truth && r.found && !r.object_indices.empty()) {
+      rec.ground_truth_search = estimator.scorePose(r, truth);
+      rec.ground_truth_icp_add = metric.computeAdd(rec.ground_truth_search.pose, truth) / model.diameter;
+      rec.has_ground_truth_score = true;
+    }
+    if (r.found) {
+      t.has_bop = true;
+      t.bop = {keys[i].scene_id, keys[i].im_id, id, r.confidence, r.pose, r.times.total / 1000.0};
+    }
+    if (!config.overlay_dir.empty() && static_cast<int>(i) - config.context_views < config.overlays_per_object) {
+      const cv::Mat img = drawPoseOverlay(target.frame.rgb, target.frame.camera, model, r.found ? &r.pose : nullptr,
+                                          r.found ? &r.voted_keypoints : nullptr, &target.object_to_camera);
+      const std::string path = (std::filesystem::path(config.overlay_dir) /
+                                ("obj_" + std::to_string(id) + "_im_" + std::to_string(keys[i].im_id) + ".png"))
+                                   .string();
+      io::writeImage(path, img);
+      out.overlays.push_back(path);
+    }
+    out.targets.push_back(std::move(t));
+    if (target_done) target_done();
+  }
+  return out;
+}
 
-      if (r.found) out.bop.push_back({keys[i].scene_id, keys[i].im_id, id, r.confidence, r.pose, r.times.total / 1000.0});
-      if (!config.overlay_dir.empty() && static_cast<int>(i) - config.context_views < config.overlays_per_object) {
-        const cv::Mat img = drawPoseOverlay(target.frame.rgb, target.frame.camera, model, r.found ? &r.pose : nullptr,
-                                            r.found ? &r.voted_keypoints : nullptr, &target.object_to_camera);
-        const std::string path = (std::filesystem::path(config.overlay_dir) /
-                                  ("obj_" + std::to_string(id) + "_im_" + std::to_string(keys[i].im_id) + ".png"))
-                                     .string();
-        io::writeImage(path, img);
-        out.overlays.push_back(path);
-      }
+DatasetEvaluation combineOutcomes(const std::vector<ObjectOutcome>& objects) {
+  DatasetEvaluation out;
+  StageTimes sum;
+  double register_ms = 0;
+  for (const ObjectOutcome& o : objects) {
+    register_ms += o.register_ms;
+    out.overlays.insert(out.overlays.end(), o.overlays.begin(), o.overlays.end());
+    for (const TargetOutcome& t : o.targets) {
+      accumulate(sum, t.times);
+      out.mean_segmentation_precision += t.record.segmentation_precision;
+      out.mean_segmentation_recall += t.record.segmentation_recall;
+      out.summary.add(t.scored);
+      out.zoomed_targets += t.record.zoomed;
+      out.located_targets += t.record.found && t.record.translation_error < 1.0;
+      out.region_on_object += t.region_on_object;
+      out.chosen_region_on_object += t.chosen_region_on_object;
+      out.gt_instances += t.record.gt_instances;
+      out.found_instances += t.record.found_instances;
+      out.correct_instances += t.record.correct_instances;
+      out.located_instances += t.record.located_instances;
+      out.frames.push_back(t.record);
+      if (t.has_bop) out.bop.push_back(t.bop);
       ++out.targets;
-      if (progress) progress(++done, total);
     }
   }
   const double n = std::max(1, out.targets);
   out.mean_times = {sum.cloud_and_seeds / n, sum.network / n, sum.voting_and_pose / n, sum.total / n};
-  out.mean_register_ms = register_ms / std::max(1, registered);
+  out.mean_register_ms = register_ms / std::max<size_t>(1, objects.size());
   out.mean_segmentation_precision /= n;
   out.mean_segmentation_recall /= n;
   return out;
+}
+
+DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstimation& estimator,
+                                  const DatasetEvaluationConfig& config, const EvaluationProgress& progress) {
+  const std::vector<EvaluationItem> plan = planEvaluation(dataset, config);
+  int total = 0, done = 0;
+  for (const EvaluationItem& item : plan) total += item.targets(config);
+  std::vector<ObjectOutcome> objects;
+  for (const EvaluationItem& item : plan)
+    objects.push_back(evaluateObject(dataset, estimator, config, item, [&] {
+      if (progress) progress(++done, total);
+    }));
+  return combineOutcomes(objects);
 }
 
 }  // namespace pcl_gaml

@@ -8,6 +8,7 @@
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/io/bop.h"
+#include "pcl_gaml/parallel/partition.h"
 #include "pcl_gaml/synth/user_meshes.h"
 
 namespace pcl_gaml::synth {
@@ -70,10 +71,11 @@ std::vector<SynthObject> DatasetGenerator::buildObjects() const {
   return objects;
 }
 
-DatasetReport DatasetGenerator::run() {
+DatasetReport DatasetGenerator::run() { return run(buildObjects()); }
+
+DatasetReport DatasetGenerator::run(const std::vector<SynthObject>& objects) {
   const DatasetConfig& c = config_;
   if (c.out.empty()) throw InvalidInput("synth: no output folder given");
-  const std::vector<SynthObject> objects = buildObjects();
   const io::BopWriter writer(c.out);
   std::vector<ObjectModel> models;
   std::map<int, std::string> categories;
@@ -81,20 +83,29 @@ DatasetReport DatasetGenerator::run() {
     models.push_back(o.model);
     categories[o.model.id] = o.model.category;
   }
+  if (c.parts < 1 || c.part < 0 || c.part >= c.parts)
+    throw InvalidInput("synth: part " + std::to_string(c.part) + " of " + std::to_string(c.parts) + " does not exist");
+  // A scene's cost: its images, each rendering the object's triangles (and a room's worth).
+  std::vector<double> costs;
+  for (const auto& o : objects) costs.push_back(c.images_per_object * (1.0 + o.model.mesh.faces.size() / 20000.0));
+  const std::vector<int> mine = parallel::itemsOf(parallel::partitionByCost(costs, c.parts), c.part);
   const int threads = threadCount(c.threads);
-  parallelFor(static_cast<int>(models.size()), threads, [&](int i) { writer.writeModel(models[i]); });
-  writer.writeModelsInfo(models);
-  writer.writeCategories(categories);
+  parallelFor(static_cast<int>(mine.size()), threads, [&](int k) { writer.writeModel(models[mine[k]]); });
+  if (c.part == 0) {
+    writer.writeModelsInfo(models);
+    writer.writeCategories(categories);
+  }
 
   DatasetReport report;
   report.objects = static_cast<int>(objects.size());
+  report.scenes = static_cast<int>(mine.size());
   std::mutex report_mutex;
   int done = 0;
   const SceneGenerator generator(c.scene);
   const std::uint64_t preset_key = hashString(presetName(c.scene.preset));
   const auto& all = proceduralCategories();
-  parallelFor(report.objects, threads, [&](int i) {
-    const SynthObject& obj = objects[i];
+  parallelFor(report.scenes, threads, [&](int k) {
+    const SynthObject& obj = objects[mine[k]];
     const int scene_id = obj.model.id;
     bool skipped = writer.sceneComplete(c.split, scene_id), unrenderable = false;
     if (!skipped) {
@@ -129,6 +140,15 @@ DatasetReport DatasetGenerator::run() {
         rec.gt.push_back(gt);
         rec.visible_masks.push_back(view.visible_mask);
         rec.full_masks.push_back(view.full_mask);
+        for (const CopyView& copy : view.more_copies) {  // instance data: the same object again
+          io::GtInstance more = gt;
+          more.gt_index = static_cast<int>(rec.gt.size());
+          more.object_to_camera = copy.object_to_camera;
+          more.visible_fraction = copy.visib_fract;
+          rec.gt.push_back(more);
+          rec.visible_masks.push_back(copy.visible_mask);
+          rec.full_masks.push_back(copy.full_mask);
+        }
         records.push_back(std::move(rec));
       }
       if (!records.empty()) writer.writeScene(c.split, scene_id, records, c.depth_scale_mm);
@@ -138,7 +158,7 @@ DatasetReport DatasetGenerator::run() {
     if (!unrenderable) (skipped ? report.scenes_skipped : report.scenes_written)++;
     if (!skipped && !unrenderable) report.images += c.images_per_object;
     ++done;
-    if (progress_) progress_(done, report.objects);
+    if (progress_) progress_(done, report.scenes);
   });
   std::sort(report.unrenderable.begin(), report.unrenderable.end());
   return report;

@@ -106,6 +106,10 @@ SynthView SceneGenerator::render(const SynthObject& query, const std::vector<Tex
   }
   const size_t qi = scene.size();
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  if (config_.min_copies < 1 || config_.max_copies < config_.min_copies)
+    throw InvalidInput("SceneGenerator: copies must be 1 <= min_copies <= max_copies");
+  if (config_.max_copies > 1 && !room) throw InvalidInput("SceneGenerator: copies of the object need the pbr or occlusion preset");
+  const int copies = config_.max_copies > 1 ? rng.integer(config_.min_copies, config_.max_copies) : 1;
   for (int attempt = 0; attempt < config_.max_attempts; ++attempt) {
     scene.resize(qi);
     Pose cam_from_world;
@@ -126,6 +130,28 @@ SynthView SceneGenerator::render(const SynthObject& query, const std::vector<Tex
     } else {
       scene.push_back(onFloor(&query, nullptr, rng, 0.0, 0.0));
       centre = scene[qi].world * query.model.bbox.center().cast<double>();
+      // More copies of the query, each beside one placed before it.
+      for (int k = 1, tries = 0; k < copies && tries < 40; ++tries) {
+        const Placed& next_to = scene[qi + rng.integer(0, k - 1)];
+        const double a = rng.uniform(0.0, 6.2832);
+        const double r = 2.0 * scene[qi].radius + std::max(0.021, qd * rng.uniform(0.01, 0.4));
+        Placed p = onFloor(&query, nullptr, rng, next_to.world.t.x() + r * std::cos(a), next_to.world.t.y() + r * std::sin(a));
+        bool free = true;
+        for (size_t j = qi; j < scene.size() && free; ++j)
+          free = (p.world.t - scene[j].world.t).head<2>().norm() > p.radius + scene[j].radius + 0.02;
+        if (free) { scene.push_back(p); ++k; }
+      }
+      if (static_cast<int>(scene.size() - qi) < copies) continue;
+      // The camera aims at the group of copies: their mean centre, their extent.
+      double group_radius = 0.5 * qd;
+      if (copies > 1) {
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        for (int k = 0; k < copies; ++k) mean += scene[qi + k].world * query.model.bbox.center().cast<double>();
+        mean /= copies;
+        for (int k = 0; k < copies; ++k)
+          group_radius = std::max(group_radius, (scene[qi + k].world * query.model.bbox.center().cast<double>() - mean).norm() + 0.5 * qd);
+        centre = mean;
+      }
       // Fewer distractors as attempts fail, so crowded layouts cannot exhaust the budget.
       const int wanted = distractors.empty() ? 0 : std::max(0, config_.distractors - attempt / 12);
       for (int k = 0, tries = 0; k < wanted && tries < 40; ++tries) {
@@ -160,7 +186,7 @@ SynthView SceneGenerator::render(const SynthObject& query, const std::vector<Tex
                              : std::max(0.25, qd * rng.uniform(config_.min_distance, config_.max_distance));
       const Eigen::Vector3d target = centre + 0.08 * qd * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
       cam_from_world = lookAt(centre + d * dir, target);
-      if (sized) cam_from_world = aimedAway(cam_from_world, centre, 0.5 * focal * qd / d, cam, rng);
+      if (sized) cam_from_world = aimedAway(cam_from_world, centre, focal * group_radius / d, cam, rng);
     }
     const Pose query_pose = cam_from_world * scene[qi].world;
     const RenderOutput alone = renderer.render({{query.render_mesh, query_pose}}, false);
@@ -208,6 +234,18 @@ SynthView SceneGenerator::render(const SynthObject& query, const std::vector<Tex
     view.visible_pixels = vis_px;
     view.full_pixels = full_px;
     view.visib_fract = visib;
+    bool copies_ok = true;
+    for (int k = 1; k < copies && copies_ok; ++k) {
+      CopyView c;
+      c.object_to_camera = cam_from_world * scene[qi + k].world;
+      c.full_mask = renderer.render({{query.render_mesh, c.object_to_camera}}, false).mask(0);
+      c.visible_mask = out.mask(static_cast<int>(qi) + k);
+      const int full = cv::countNonZero(c.full_mask);
+      c.visib_fract = full > 0 ? static_cast<double>(cv::countNonZero(c.visible_mask)) / full : 0.0;
+      copies_ok = full >= 50 && !touchesBorder(c.full_mask) && c.visib_fract >= 0.5;
+      view.more_copies.push_back(std::move(c));
+    }
+    if (!copies_ok) continue;
     view.frame.rgb = out.rgb;
     view.frame.depth = out.depth;
     view.frame.camera = cam;

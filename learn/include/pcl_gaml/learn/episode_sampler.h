@@ -23,6 +23,16 @@ struct EpisodeConfig {
   double min_visible_fraction = 0.3;
 };
 
+/// What one task of an episode will be, before any image is read: the object, its images
+/// (the first num_context are its context) and the seed of each image's seed points.
+struct TaskPlan {
+  int obj_id = 0;
+  int num_context = 0;
+  int episode_index = -1;  ///< see ObjectTask::episode_index
+  std::vector<io::ImageKey> keys;
+  std::vector<unsigned> seeds;
+};
+
 class EpisodeSampler {
  public:
   /// `object_ids` empty means every object of the dataset that has enough images.
@@ -30,7 +40,12 @@ class EpisodeSampler {
                  std::vector<int> object_ids = {});
 
   /// A new episode; all randomness comes from `rng`, so a seeded run repeats exactly.
+  /// = load() of every task of plan(rng).
   Episode sample(std::mt19937_64& rng) const;
+  /// The episode's tasks, drawing from `rng` exactly what sample() does but reading nothing:
+  /// each process of a data-parallel run plans the whole episode and loads its share.
+  std::vector<TaskPlan> plan(std::mt19937_64& rng) const;
+  ObjectTask load(const TaskPlan& plan) const;
   /// One object's task with a fixed split (for validation).
   ObjectTask task(int obj_id, int num_context, std::mt19937_64& rng) const;
 
@@ -38,6 +53,7 @@ class EpisodeSampler {
   const ObjectModel& model(int obj_id) const { return models_.at(obj_id); }
 
  private:
+  TaskPlan drawTask(int obj_id, int num_context, std::mt19937_64& rng) const;
   io::PoseDataset::Ptr dataset_;
   FrameSeeds seeder_;
   EpisodeConfig config_;

@@ -7,6 +7,10 @@
 
 #include "pcl_gaml/learn/model.h"
 
+namespace pcl_gaml::parallel {
+class Communicator;
+}
+
 namespace pcl_gaml::learn {
 
 /// One meta-learning task: an object's context views and target views.
@@ -14,6 +18,9 @@ struct ObjectTask {
   std::vector<LabeledFrame> context;
   std::vector<LabeledFrame> targets;
   Keypoints keypoints{};
+  /// Its place in the whole episode (its randomness follows it); -1: its place in the
+  /// episode given to step(). Data-parallel training hands each process a share of the tasks.
+  int episode_index = -1;
 };
 /// One training iteration: several objects.
 using Episode = std::vector<ObjectTask>;
@@ -27,6 +34,10 @@ struct TrainerConfig {
   /// Gradient norm clip.
   double grad_clip = 5.0;
   unsigned seed = 0;
+  /// Data-parallel training (gaml train under mpirun): each process steps on its share of
+  /// each episode, and the gradients are summed over the processes before the step, so every
+  /// process holds the same weights. nullptr or one process: alone.
+  const parallel::Communicator* communicator = nullptr;
 };
 
 struct StepStats {
@@ -35,6 +46,9 @@ struct StepStats {
   double offset_l1_m = 0;
   double learning_rate = 0;
   int iteration = 0;
+  /// Data-parallel steps: the bytes each process sent to sum the gradients (reduce to rank 0,
+  /// then broadcast) and the time it took, waiting for the slowest process included.
+  double reduce_bytes = 0, reduce_ms = 0;
 };
 
 class MetaTrainer {
@@ -44,6 +58,10 @@ class MetaTrainer {
 
   /// One Adam step on the episode's loss; returns the losses before the step.
   StepStats step(const Episode& episode);
+  /// Data-parallel: this process's share of an episode of `episode_tasks` tasks (each with its
+  /// episode_index). The loss is the mean over the whole episode, the gradient summed over the
+  /// processes; returns the whole episode's losses on every process.
+  StepStats step(const Episode& share, int episode_tasks);
   /// Losses without a step (validation).
   StepStats evaluate(const Episode& episode) const;
 

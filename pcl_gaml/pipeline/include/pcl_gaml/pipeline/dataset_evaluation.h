@@ -41,6 +41,13 @@ struct DatasetEvaluationConfig {
   /// stay the images the shuffle leaves after `context_views`, so that both protocols score
   /// the same targets; the registration time then includes making the views.
   std::function<std::vector<AnnotatedView>(const ObjectModel&)> context_from_model;
+  /// Look for up to this many instances of the object per target (estimateInstances) and
+  /// score them against every ground-truth instance of the object in the image (data from
+  /// `gaml synth --copies`): DatasetEvaluation's instance counts. The first instance is also
+  /// the target's pose for ADD / ADD-S. In an image with several instances of the object, that
+  /// pose is scored against the instance it is nearest (any copy is a right answer); with one,
+  /// as always.
+  int max_instances = 1;
 };
 
 /// One target frame's outcome, for per-frame analysis (`gaml eval` writes frames.csv).
@@ -62,6 +69,11 @@ struct FrameRecord {
   double ground_truth_icp_add = 0;
   double ms = 0;
   double mssd = 0;  ///< BOP's MSSD over the object's symmetries, in diameters (0 when not found)
+  /// Instances of the object in the image (ground truth), instances reported, reported
+  /// instances matched one-to-one to a ground-truth one within 0.1 diameter (ADD, ADD-S for
+  /// symmetric objects; in the order reported), and those matched one-to-one to one whose
+  /// centre is within half a diameter (the copy was found, whatever the rotation).
+  int gt_instances = 1, found_instances = 0, correct_instances = 0, located_instances = 0;
 };
 
 struct DatasetEvaluation {
@@ -83,6 +95,9 @@ struct DatasetEvaluation {
   /// centre pixel within half its projected diameter of the true centre's), and where the
   /// chosen region did: what the coarse pass found, and what the ranking picked.
   int region_on_object = 0, chosen_region_on_object = 0;
+  /// Sums of the FrameRecords' instance counts: precision = correct / found, recall =
+  /// correct / ground truth (config.max_instances > 1 makes them interesting).
+  int gt_instances = 0, found_instances = 0, correct_instances = 0, located_instances = 0;
 };
 
 /// The model points ADD and ADD-S average over: the mesh vertices (BOP's definition),
@@ -119,5 +134,44 @@ using EvaluationProgress = std::function<void(int done, int total)>;
 /// Runs the protocol. Objects without context views + 1 images are skipped.
 DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstimation& estimator,
                                   const DatasetEvaluationConfig& config, const EvaluationProgress& progress = {});
+
+// ---- The protocol in parts (evaluateDataset = plan, evaluateObject each, combine) -------------
+// Each object's part depends only on the dataset, the config and the object, never on which
+// objects ran before it in the same process: parts may run in any process and any order, and
+// combined in plan order they give evaluateDataset's result bit for bit (times apart).
+
+/// One object of the plan: its images after the seeded shuffle; the first
+/// config.context_views are its context, the rest (at most max_targets_per_object) targets.
+struct EvaluationItem {
+  int obj_id = 0;
+  std::vector<io::ImageKey> keys;
+  int targets(const DatasetEvaluationConfig& c) const { return static_cast<int>(keys.size()) - c.context_views; }
+};
+/// The objects evaluated, ascending by id. Throws InvalidInput when there is none.
+std::vector<EvaluationItem> planEvaluation(const io::PoseDataset& dataset, const DatasetEvaluationConfig& config);
+
+/// What one target gave.
+struct TargetOutcome {
+  eval::ImageResult scored;
+  FrameRecord record;
+  StageTimes times;
+  bool has_bop = false;  ///< found: `bop` is its results row
+  eval::BopResult bop;
+  /// Zoomed targets: one of the regions tried lay on the object; the chosen one did.
+  bool region_tried = false, region_on_object = false, chosen_region_on_object = false;
+};
+struct ObjectOutcome {
+  int obj_id = 0;
+  double register_ms = 0;
+  std::vector<TargetOutcome> targets;
+  std::vector<std::string> overlays;  ///< files written
+};
+/// Registers the item's object and estimates it in each of its targets; `target_done` runs
+/// after each.
+ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation& estimator,
+                             const DatasetEvaluationConfig& config, const EvaluationItem& item,
+                             const std::function<void()>& target_done = {});
+/// The evaluation of these parts, in this order.
+DatasetEvaluation combineOutcomes(const std::vector<ObjectOutcome>& objects);
 
 }  // namespace pcl_gaml

@@ -28,6 +28,12 @@ struct DatasetConfig {
   int threads = 0;                      ///< 0 = all cores
   /// Unit of the 16-bit depth PNGs, mm (0.1: up to 6.55 m; 1: up to 65 m, as LineMOD's).
   double depth_scale_mm = 0.1;
+  /// Several processes make one dataset (gaml synth under mpirun): this one writes the models
+  /// and scenes of part `part` of `parts` (split by their rendering cost, the same split in
+  /// every process), and part 0 also models_info.json and categories.json. Each scene is a
+  /// function of (seed, scene_id), so the files are those one process writes.
+  int part = 0;
+  int parts = 1;
 };
 
 struct DatasetReport {
@@ -35,6 +41,7 @@ struct DatasetReport {
   int scenes_written = 0;
   int scenes_skipped = 0;  ///< already complete from an earlier run
   int images = 0;          ///< images written by this run
+  int scenes = 0;          ///< scenes of this part (all of them with one part)
   /// Objects left out because no valid view of them could be rendered (SceneGenerator's
   /// NotFound: e.g. a flat two-triangle mesh), as "name (id N): reason". Their models are in
   /// models/, but they have no scene; the other objects are as they would be without them.
@@ -43,7 +50,8 @@ struct DatasetReport {
 
 class DatasetGenerator {
  public:
-  /// Called after every finished scene with (done, total); may be called from any worker.
+  /// Called after every finished scene with (done, total) of this part; may be called from any
+  /// worker.
   using Progress = std::function<void(int done, int total)>;
 
   explicit DatasetGenerator(DatasetConfig config) : config_(std::move(config)) {}
@@ -55,6 +63,8 @@ class DatasetGenerator {
   /// Writes models, models_info.json, categories.json and every missing scene.
   /// Throws InvalidInput on a bad configuration, IoError when writing fails.
   DatasetReport run();
+  /// The same with the objects buildObjects() gave (built once when the caller needs them too).
+  DatasetReport run(const std::vector<SynthObject>& objects);
 
  private:
   DatasetConfig config_;

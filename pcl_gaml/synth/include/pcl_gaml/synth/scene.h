@@ -34,6 +34,13 @@ struct SceneConfig {
   /// query stays unoccluded in pbr. Training data with them teaches the segmentation to tell
   /// the object from a look-alike neighbour by the context, not by being in the middle.
   int near_distractors = 0;
+  /// pbr/occlusion: copies of the queried object per image, drawn in [min_copies, max_copies]
+  /// (instance data: `gaml synth --copies 2,3`). The first is the query, under the preset's
+  /// rules; each other stands beside one already placed (a gap of 1-40% of its diameter, its
+  /// own yaw), is in view without touching the border and at least half visible, and has its
+  /// own ground truth (SynthView::more_copies).
+  int min_copies = 1;
+  int max_copies = 1;
   float min_distance = 1.5f;    ///< camera distance range, in object diameters
   float max_distance = 2.8f;
   /// pbr/occlusion: the object's size in the image instead of its distance. When
@@ -52,6 +59,13 @@ struct SceneConfig {
   int max_attempts = 60;        ///< resampling budget before the scene is simplified
 };
 
+/// Another copy of the queried object in a view.
+struct CopyView {
+  Pose object_to_camera;
+  cv::Mat visible_mask, full_mask;  ///< as SynthView's
+  double visib_fract = 0.0;
+};
+
 /// One rendered image of the queried object.
 struct SynthView {
   RgbdFrame frame;
@@ -61,6 +75,7 @@ struct SynthView {
   int visible_pixels = 0;
   int full_pixels = 0;
   double visib_fract = 0.0;
+  std::vector<CopyView> more_copies;  ///< with SceneConfig::max_copies > 1
 };
 
 /// A requested viewing direction, in the object's frame as it rests on the floor (its mesh's
