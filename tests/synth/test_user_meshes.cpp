@@ -234,7 +234,7 @@ TEST_F(UserMeshTest, GltfBaseColourAndNodeScale) {
 TEST_F(UserMeshTest, BadFilesGiveIoErrorNamingTheFile) {
   std::string junk;
   for (int i = 0; i < 4096; ++i) junk.push_back(static_cast<char>((i * 2654435761u) >> 13));
-  for (const char* name : {"junk.ply", "junk.stl", "junk.dae"}) {
+  for (const char* name : {"junk.stl", "junk.dae"}) {
     const std::string p = write(name, junk);
     try {
       loadUserMesh(p);
@@ -243,6 +243,16 @@ TEST_F(UserMeshTest, BadFilesGiveIoErrorNamingTheFile) {
       EXPECT_EQ(e.path(), p);
       EXPECT_NE(std::string(e.what()).find(p), std::string::npos);
     }
+  }
+  // PLY goes through io::readPly (Assimp's PLY loader crashed on fuzzed files): its errors
+  // name the file and the field.
+  const std::string junk_ply = write("junk.ply", junk);
+  try {
+    loadUserMesh(junk_ply);
+    ADD_FAILURE() << "junk.ply loaded";
+  } catch (const FormatError& e) {
+    EXPECT_EQ(e.path(), junk_ply);
+    EXPECT_EQ(e.field(), "header");
   }
   const std::string empty = write("empty.obj", "");
   try {
@@ -285,7 +295,7 @@ TEST_F(UserMeshTest, NonFiniteVerticesAreRefused) {
     ADD_FAILURE() << "NaN vertex loaded";
   } catch (const FormatError& e) {
     EXPECT_EQ(e.path(), bin);
-    EXPECT_EQ(e.field(), "vertices");
+    EXPECT_EQ(e.field(), "vertex.x");
   }
 }
 

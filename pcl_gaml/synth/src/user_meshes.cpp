@@ -17,6 +17,7 @@
 
 #include "generators.h"
 #include "pcl_gaml/error.h"
+#include "pcl_gaml/io/ply.h"
 
 namespace pcl_gaml::synth {
 
@@ -125,10 +126,30 @@ bool isMeshFile(const std::string& path) {
   return importer.IsExtensionSupported(ext.c_str());
 }
 
-TriangleMesh loadUserMesh(const std::string& path, float scale) {
+namespace {
+
+// PLY through the project's own reader (io::readPly, fuzzed, the one BOP models use), not
+// Assimp's: Assimp 5.2's PLY loader crashes inside Importer::ReadFile on some corrupt files
+// (a SEGV found by fuzzing, before the scene reaches us). Triangles that repeat a vertex are
+// dropped, as Assimp's FindDegenerates would; normals are recomputed like every format's.
+TriangleMesh readPlyMesh(const std::string& path, float scale) {
+  TriangleMesh mesh = io::readPly(path);
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    if (!mesh.vertices[v].allFinite())
+      throw FormatError(path, "vertices", "vertex " + std::to_string(v) + " is not finite");
+    mesh.vertices[v] *= scale;
+  }
+  mesh.normals.clear();
+  std::vector<Eigen::Vector3i> faces;
+  for (const Eigen::Vector3i& f : mesh.faces)
+    if (f[0] != f[1] && f[1] != f[2] && f[0] != f[2]) faces.push_back(f);
+  mesh.faces = std::move(faces);
+  return mesh;
+}
+
+// Any format Assimp imports: its meshes' triangles, vertex colours or material colours.
+TriangleMesh readWithAssimp(const std::string& path, float scale) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw IoError(path, "no such mesh file");
-  if (!(scale > 0.f) || !std::isfinite(scale)) throw InvalidInput(path + ": mesh scale must be > 0");
   Assimp::Importer importer;
   // Read as it is first: the vertices are checked before JoinIdenticalVertices, which
   // merges a NaN vertex into another one, and the face indices before any step uses them.
@@ -213,6 +234,16 @@ TriangleMesh loadUserMesh(const std::string& path, float scale) {
                               offset + static_cast<int>(face.mIndices[2]));
     }
   }
+  return mesh;
+}
+
+}  // namespace
+
+TriangleMesh loadUserMesh(const std::string& path, float scale) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw IoError(path, "no such mesh file");
+  if (!(scale > 0.f) || !std::isfinite(scale)) throw InvalidInput(path + ": mesh scale must be > 0");
+  TriangleMesh mesh = lowerExtension(path) == ".ply" ? readPlyMesh(path, scale) : readWithAssimp(path, scale);
   if (mesh.faces.empty()) throw IoError(path, "the file holds no triangles");
 
   // Unit sanity check on the bounding-box diagonal (O(N), unlike the exact diameter).
