@@ -131,10 +131,15 @@ struct MetaTrainer::Impl {
       at += m;
     }
     std::vector<double> sums = {stats.loss, stats.segmentation_loss, stats.offset_loss, stats.offset_l1_m};
+    // The barrier first, so that the time of the sums is what moving the bytes costs and the
+    // time waiting for the slowest process is told apart.
     const auto t0 = std::chrono::steady_clock::now();
+    comm.barrier();
+    const auto t1 = std::chrono::steady_clock::now();
     comm.sum(flat);
     comm.sum(sums);
-    stats.reduce_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    stats.wait_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    stats.reduce_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
     stats.reduce_bytes = 2.0 * (flat.size() * sizeof(float) + sums.size() * sizeof(double));  // reduce + broadcast
     at = 0;
     for (size_t i = 0; i < params.size(); ++i) {

@@ -196,7 +196,7 @@ int runTrain(const std::vector<std::string>& argv) {
   ProgressPrinter progress("train", "iterations");
   const int first_iteration = trainer.iteration();  // > 0 when resumed
   progress.resumeFrom(first_iteration);
-  double data_s = 0, step_s = 0, reduce_ms = 0;  // where the time goes in this run, shown with the progress
+  double data_s = 0, step_s = 0, reduce_ms = 0, wait_ms = 0;  // where the time goes, shown with the progress
   while (trainer.iteration() < iterations) {
     const int it = trainer.iteration();
     std::mt19937_64 rng = episodeRng(seed, it);
@@ -211,6 +211,7 @@ int runTrain(const std::vector<std::string>& argv) {
     data_s += std::chrono::duration<double>(t1 - t0).count();
     step_s += std::chrono::duration<double>(t2 - t1).count();
     reduce_ms += s.reduce_ms;
+    wait_ms += s.wait_ms;
     LogRow row{it, s.loss, s.segmentation_loss, s.offset_loss, s.offset_l1_m, s.learning_rate, -1};
     const bool save = world.root() && (trainer.iteration() % every == 0 || trainer.iteration() == iterations);
     if (save && !validation.empty()) {
@@ -220,11 +221,12 @@ int runTrain(const std::vector<std::string>& argv) {
     rows.push_back(row);
     char extra[256];
     const int done = trainer.iteration() - first_iteration;
-    const std::string reduce = world.distributed() ? ", of it summing " + std::to_string(s.reduce_bytes / 1e6).substr(0, 4) +
-                                                         " MB " + std::to_string(reduce_ms / done).substr(0, 5) + " ms"
-                                                   : std::string();
+    char reduce[128] = "";
+    if (world.distributed())
+      std::snprintf(reduce, sizeof(reduce), ", of it waiting %.1f ms + summing %.2f MB %.1f ms", wait_ms / done,
+                    s.reduce_bytes / 1e6, reduce_ms / done);
     std::snprintf(extra, sizeof(extra), "loss %.3f  L1 %.1f mm  (data %.2fs + step %.2fs per it%s)%s", s.loss,
-                  1000 * s.offset_l1_m, data_s / done, step_s / done, reduce.c_str(),
+                  1000 * s.offset_l1_m, data_s / done, step_s / done, reduce,
                   row.val_add >= 0 ? ("  val ADD(-S)-0.1d " + std::to_string(row.val_add).substr(0, 5) + "%").c_str() : "");
     if (world.root()) progress(trainer.iteration(), iterations, extra);
     if (save) {

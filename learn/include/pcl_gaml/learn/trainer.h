@@ -46,9 +46,10 @@ struct StepStats {
   double offset_l1_m = 0;
   double learning_rate = 0;
   int iteration = 0;
-  /// Data-parallel steps: the bytes each process sent to sum the gradients (reduce to rank 0,
-  /// then broadcast) and the time it took, waiting for the slowest process included.
-  double reduce_bytes = 0, reduce_ms = 0;
+  /// Data-parallel steps: the bytes each process moved to sum the gradients (reduce to rank 0,
+  /// then broadcast), the time that took, and the time spent before it waiting for the
+  /// slowest process (a barrier).
+  double reduce_bytes = 0, reduce_ms = 0, wait_ms = 0;
 };
 
 class MetaTrainer {
