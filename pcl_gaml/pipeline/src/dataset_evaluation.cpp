@@ -158,8 +158,12 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
     const GamlPoseResult& r = found.front();
     // Every ground-truth instance of the object in the image (the target's is the first).
     std::vector<Pose> truths;
+    cv::Mat object_mask = target.visible_mask;  // with copies: where any of them shows
     for (const io::GtInstance& g : dataset.groundTruth(keys[i]))
-      if (g.obj_id == id) truths.push_back(g.object_to_camera);
+      if (g.obj_id == id) {
+        if (!truths.empty()) object_mask = object_mask | dataset.loadVisibleMask(keys[i], g.gt_index);
+        truths.push_back(g.object_to_camera);
+      }
     if (truths.empty()) truths.push_back(target.object_to_camera);
     auto within = [&](const Pose& p, const Pose& truth) {
       const double e = model.symmetric ? metric.compute(p, truth) : metric.computeAdd(p, truth);
@@ -173,7 +177,7 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
     TargetOutcome t;
     t.times = r.times;
     FrameRecord& rec = t.record;
-    segmentationQuality(r, target.visible_mask, rec.segmentation_precision, rec.segmentation_recall);
+    segmentationQuality(r, object_mask, rec.segmentation_precision, rec.segmentation_recall);
     // One ADD / ADD-S computation serves the summary and the frame record.
     t.scored = scoreEstimate(model, metric, r, truth, cat, config.novel_categories.count(cat) > 0);
     rec.key = keys[i];

@@ -45,8 +45,8 @@ struct DatasetEvaluationConfig {
   /// score them against every ground-truth instance of the object in the image (data from
   /// `gaml synth --copies`): DatasetEvaluation's instance counts. The first instance is also
   /// the target's pose for ADD / ADD-S. In an image with several instances of the object, that
-  /// pose is scored against the instance it is nearest (any copy is a right answer); with one,
-  /// as always.
+  /// pose is scored against the instance it is nearest (any copy is a right answer), and the
+  /// segmentation against the union of the copies' visible masks; with one, as always.
   int max_instances = 1;
 };
 
