@@ -85,7 +85,18 @@ int runEstimate(const std::vector<std::string>& argv) {
   const std::vector<std::string> paths = args.list("embedding");
   if (paths.empty()) throw UsageError("gaml estimate: --embedding names no file");
   std::vector<pcl_gaml::learn::ObjectEmbedding> embeddings;
-  for (const auto& p : paths) embeddings.push_back(pcl_gaml::learn::ObjectEmbedding::load(p));
+  for (const auto& p : paths) {
+    embeddings.push_back(pcl_gaml::learn::ObjectEmbedding::load(p));
+    const pcl_gaml::learn::ObjectEmbedding& e = embeddings.back();
+    // Checked here, where the files are known, so that the message names them.
+    if (e.model_id != est->model()->modelId())
+      throw pcl_gaml::FormatError(p, "model_id", "made by model " + e.model_id + ", but the model in use is " +
+                                                     est->model()->modelId() + "; register the object again with it");
+    for (size_t i = 0; i + 1 < embeddings.size(); ++i)
+      if (embeddings[i].object_id == e.object_id)
+        throw pcl_gaml::FormatError(p, "object_id", "object " + std::to_string(e.object_id) + " again (also in " +
+                                                        paths[i] + "): give each object once");
+  }
   if ((!args.str("roi").empty() || !args.str("mask").empty()) && embeddings.size() > 1)
     throw UsageError("gaml estimate: --roi and --mask hold one object: give one --embedding with them");
   pcl_gaml::MultiObjectPoseEstimation multi(est->model(), est->config());

@@ -160,6 +160,17 @@ TEST(Cli, RegisterThenEstimateOverASplitWritesBopResults) {
   }
   std::fclose(f);
   EXPECT_GT(rows, 0);
+  // The same object twice, or an embedding of another model: refused naming the file and field.
+  const std::string emb = dir + "/mug.emb";
+  const CliRun twice = gaml("estimate --embedding " + emb + "," + emb + " --data " + dir + " --threads 1 --out " + dir +
+                            "/twice.csv");
+  EXPECT_EQ(twice.code, 1) << twice.output;
+  EXPECT_NE(twice.output.find(emb + ": field 'object_id'"), std::string::npos) << twice.output;
+  const CliRun other = gaml("estimate --embedding " + emb + " --data " + dir + " --threads 1 --out " + dir +
+                            "/other.csv --model " + std::string(GAML_SOURCE_DIR) + "/share/models/gaml_pbr_mlp.model");
+  EXPECT_EQ(other.code, 1) << other.output;
+  EXPECT_NE(other.output.find(emb + ": field 'model_id'"), std::string::npos) << other.output;
+  EXPECT_FALSE(fs::exists(dir + "/twice.csv") || fs::exists(dir + "/other.csv"));
 }
 
 // One VGA frame from the command line: a region or mask that does not fit the frame, or

@@ -11,6 +11,10 @@ MultiObjectPoseEstimation::MultiObjectPoseEstimation(std::shared_ptr<const learn
 }
 
 int MultiObjectPoseEstimation::addObject(const learn::ObjectEmbedding& embedding, const ObjectModel* object) {
+  if (embedding.model_id != model_->modelId())
+    throw InvalidInput("MultiObjectPoseEstimation: the embedding of object " + std::to_string(embedding.object_id) +
+                       " was made by model " + embedding.model_id + ", this is model " + model_->modelId() +
+                       "; register the object again with this model");
   auto est = std::make_unique<GamlPoseEstimation>(model_, config_);
   est->setObjectEmbedding(embedding, object);
   objects_.push_back(std::move(est));

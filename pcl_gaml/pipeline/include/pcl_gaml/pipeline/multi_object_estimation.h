@@ -24,6 +24,9 @@ class MultiObjectPoseEstimation {
                                      const GamlPoseEstimationConfig& config = {});
 
   /// Adds a registered object (see GamlPoseEstimation::setObjectEmbedding); returns its index.
+  /// Throws InvalidInput when the embedding was made by another model. (Two embeddings of one
+  /// object id are allowed here, e.g. two registrations to compare; `gaml estimate` refuses
+  /// them, as its result rows could not be told apart.)
   int addObject(const learn::ObjectEmbedding& embedding, const ObjectModel* object = nullptr);
   /// Registers an object from annotated views (GamlPoseEstimation::setContext); its index.
   int addObject(const std::vector<AnnotatedView>& views, const ObjectModel& object);
