@@ -17,6 +17,7 @@ option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 option(GAML_WITH_TORCH "Build the learned stages (needs LibTorch)" ON)
 option(GAML_PYTHON "Build the Python module pcl_gaml where pybind11 is found (needs LibTorch)" ON)
 option(GAML_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; a build dir of its own: scripts/fuzz)" OFF)
+option(GAML_SANITIZE "Instrument everything with ASan + UBSan (a build dir of its own: scripts/test --sanitize)" OFF)
 
 if(GAML_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -25,6 +26,15 @@ if(GAML_FUZZ)
   # Every library is instrumented for coverage and checked by ASan + UBSan; a UBSan report aborts.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(GAML_SANITIZE)
+  if(GAML_FUZZ)
+    message(FATAL_ERROR "GAML_SANITIZE and GAML_FUZZ both instrument the build: pick one")
+  endif()
+  # GCC or clang. Our libraries, tools and tests are checked; LibTorch, OpenMP, VTK and Python
+  # are not instrumented (their leaks: tests/sanitize/lsan.supp). A UBSan report aborts.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

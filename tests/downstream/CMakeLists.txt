@@ -3,6 +3,11 @@
 # The install needs every installed target built, which `ctest` after the full build gives;
 # With the Python module built, the installed package is imported from the prefix too.
 # RUN_SERIAL keeps the downstream compile from competing with other tests on small machines.
+if(GAML_SANITIZE)
+  # It checks the installed package, not memory: its project is built without the sanitizers,
+  # and an uninstrumented program cannot load the instrumented libraries (ASan must come first).
+  return()
+endif()
 set(python_args "")
 if(TARGET _pcl_gaml)
   set(python_args -DPYTHON=${Python3_EXECUTABLE} -DPYTHON_DIR=${GAML_PYTHON_INSTALL_DIR})
