@@ -584,6 +584,8 @@ void BopWriter::writeScene(const std::string& split, int scene_id, const std::ve
   // A rewrite must not look complete while it is under way.
   std::error_code ec;
   fs::remove(dir / "scene_gt.json", ec);
+  // What a writer killed in an earlier attempt at this scene left half-written.
+  removeStaleTemporariesIn(dir.string(), true);
 
   ordered_json scene_gt = ordered_json::object(), scene_info = ordered_json::object(),
                scene_camera = ordered_json::object();

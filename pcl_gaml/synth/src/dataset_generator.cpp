@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 
 #include "pcl_gaml/error.h"
+#include "pcl_gaml/io/atomic_file.h"
 #include "pcl_gaml/io/bop.h"
 #include "pcl_gaml/synth/user_meshes.h"
 
@@ -75,6 +77,10 @@ DatasetReport DatasetGenerator::run() {
   if (c.out.empty()) throw InvalidInput("synth: no output folder given");
   const std::vector<SynthObject> objects = buildObjects();
   const io::BopWriter writer(c.out);
+  // A run killed mid-write left temporaries (nothing reads them): gone before this one writes.
+  // Those of incomplete scenes go when the scene is rewritten (BopWriter::writeScene).
+  io::removeStaleTemporariesIn(c.out, false);
+  io::removeStaleTemporariesIn((std::filesystem::path(c.out) / "models").string(), false);
   std::vector<ObjectModel> models;
   std::map<int, std::string> categories;
   for (const auto& o : objects) {
