@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "cli.h"
@@ -42,10 +43,10 @@ std::string csv(const std::vector<LogRow>& rows) {
   return os.str();
 }
 
-// Rows of an earlier run's log up to (excluding) `iteration`, for --resume.
-std::vector<LogRow> readLog(const std::string& path, int iteration) {
+// Rows of a log's text up to (excluding) `iteration`.
+std::vector<LogRow> parseLog(const std::string& text, int iteration) {
   std::vector<LogRow> rows;
-  std::ifstream in(path);
+  std::istringstream in(text);
   std::string line;
   std::getline(in, line);
   while (std::getline(in, line)) {
@@ -61,7 +62,15 @@ std::vector<LogRow> readLog(const std::string& path, int iteration) {
   return rows;
 }
 
-void plotCurves(const std::string& path, const std::vector<LogRow>& rows) {
+// An earlier run's log up to (excluding) `iteration`, for --resume (none: no rows).
+std::vector<LogRow> readLog(const std::string& path, int iteration) {
+  return std::filesystem::exists(path) ? parseLog(io::readFile(path), iteration) : std::vector<LogRow>{};
+}
+
+void plotCurves(const std::string& path, const std::vector<LogRow>& logged) {
+  // From the log's text, not the values in memory: a resumed run has only the text of the
+  // rows before its checkpoint, and its curve must be the uninterrupted run's.
+  const std::vector<LogRow> rows = parseLog(csv(logged), std::numeric_limits<int>::max());
   // Per-iteration losses of random episodes are noisy: plot means over 25 iterations.
   constexpr size_t kWindow = 25;
   Series loss{"loss (avg 25)", {}, {}}, l1{"L1 x10 m (avg 25)", {}, {}}, val{"val L1 x10 m", {}, {}};
@@ -175,6 +184,8 @@ int runTrain(const std::vector<std::string>& argv) {
   std::cerr << "train: " << sampler.objectIds().size() << " objects, " << validation.size()
             << " validation objects, decoder " << decoder << "\n";
 
+  // A run killed mid-write left a temporary beside its target (never read): removed.
+  for (const std::string& f : {out, ckpt, log, curve}) io::removeStaleTemporaries(f);
   GamlModel model(mc, seed);
   MetaTrainer trainer(model, tc);
   std::vector<LogRow> rows;
@@ -212,9 +223,12 @@ int runTrain(const std::vector<std::string>& argv) {
                   row.val_add >= 0 ? ("  val ADD(-S)-0.1d " + std::to_string(row.val_add).substr(0, 5) + "%").c_str() : "");
     progress(trainer.iteration(), iterations, extra);
     if (save) {
-      trainer.saveCheckpoint(ckpt);
+      // The log first: killed before the checkpoint is written, the resumed run reads the
+      // log's rows up to the previous checkpoint and drops the rest; killed after, the log
+      // has every row the checkpoint's iteration needs.
       io::writeFileAtomically(log, csv(rows));
       plotCurves(curve, rows);
+      trainer.saveCheckpoint(ckpt);
     }
   }
   model.save(out);
