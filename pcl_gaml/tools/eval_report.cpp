@@ -1,8 +1,13 @@
 #include "eval_report.h"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
+#include <vector>
 
+#include "pcl_gaml/error.h"
 #include "pcl_gaml/io/atomic_file.h"
 #include "plot.h"
 #include "progress.h"
@@ -13,7 +18,21 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
                          EvalRequest req) {
   namespace fs = std::filesystem;
   const fs::path out(req.out_dir);
-  req.config.overlay_dir = (out / "overlays").string();
+  // Everything goes to a staging folder first and is moved into place at the end, results.md
+  // last: a killed run leaves no new results or complete ones (and its staging folder, a
+  // stale temporary the next run removes).
+  pcl_gaml::io::removeStaleTemporariesIn(out.string(), true);
+  const fs::path staging = out / (".tmp." + std::to_string(::getpid()) + ".0.staging");
+  struct RemoveOnExit {
+    fs::path path;
+    ~RemoveOnExit() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  } staging_guard{staging};
+  fs::remove_all(staging);
+  fs::create_directories(staging);
+  req.config.overlay_dir = (staging / "overlays").string();
   ProgressPrinter progress("eval", "targets");
   EvalReport report;
   report.evaluation = pcl_gaml::evaluateDataset(dataset, estimator, req.config,
@@ -53,17 +72,35 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
     md << timing;
   }
   report.markdown = md.str();
-  pcl_gaml::io::writeFileAtomically((out / "results.md").string(), report.markdown);
-  e.summary.writeCsv((out / "results.csv").string());
-  pcl_gaml::writeFrameRecords((out / "frames.csv").string(), e.frames);
-  pcl_gaml::eval::writeBopResults((out / "results_bop.csv").string(), e.bop);
+  pcl_gaml::io::writeFileAtomically((staging / "results.md").string(), report.markdown);
+  e.summary.writeCsv((staging / "results.csv").string());
+  pcl_gaml::writeFrameRecords((staging / "frames.csv").string(), e.frames);
+  pcl_gaml::eval::writeBopResults((staging / "results_bop.csv").string(), e.bop);
   std::vector<std::string> labels;
   std::vector<double> values;
   for (const auto& g : e.summary.perCategory()) labels.push_back(g.name), values.push_back(g.add_s_01d);
   for (const auto& g : e.summary.perSplit()) labels.push_back("[" + g.name + "]"), values.push_back(g.add_s_01d);
   labels.push_back("[all]");
   values.push_back(e.summary.overall().add_s_01d);
-  writeBarChart((out / "results.png").string(), "ADD(-S)-0.1d % per category", labels, values);
+  writeBarChart((staging / "results.png").string(), "ADD(-S)-0.1d % per category", labels, values);
+
+  std::vector<std::string> moves;  // relative to staging, results.md last
+  if (fs::is_directory(staging / "overlays")) {
+    fs::create_directories(out / "overlays");
+    for (const auto& entry : fs::directory_iterator(staging / "overlays"))
+      moves.push_back("overlays/" + entry.path().filename().string());
+    std::sort(moves.begin(), moves.end());
+  }
+  for (const char* f : {"results.csv", "frames.csv", "results_bop.csv", "results.png", "results.md"}) moves.push_back(f);
+  // From here until results.md is in place the files are of two runs: no results.md says so.
+  std::error_code removed;
+  fs::remove(out / "results.md", removed);
+  for (const std::string& m : moves) {
+    std::error_code ec;
+    fs::rename(staging / m, out / m, ec);
+    if (ec) throw pcl_gaml::IoError((out / m).string(), "cannot move into place: " + ec.message());
+  }
+  for (std::string& p : report.evaluation.overlays) p = (out / "overlays" / fs::path(p).filename()).string();
   return report;
 }
 

@@ -19,7 +19,9 @@ struct EvalReport {
 };
 
 /// Runs the evaluation with a progress bar and writes out_dir/{results.md, results.csv,
-/// results_bop.csv, results.png, overlays/}.
+/// frames.csv, results_bop.csv, results.png, overlays/}: staged, then moved into place with
+/// results.md last: where results.md is, the files are complete and of one run (a killed run
+/// leaves the earlier run's, or none).
 EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::GamlPoseEstimation& estimator,
                          EvalRequest request);
 
