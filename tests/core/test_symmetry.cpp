@@ -235,7 +235,9 @@ TEST(SymmetryDetection, TakesWellUnderFiftyMillisecondsOnACube) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(s.discrete.size(), 23u);
   std::printf("detectSymmetries(cube): %.1f ms\n", ms);
+#ifndef __SANITIZE_ADDRESS__  // instrumented (scripts/test --sanitize) it is several times slower
   EXPECT_LT(ms, 250.0);  // generous for a loaded 2-core machine; typically a few ms
+#endif
 }
 
 TEST(ObjectModelSymmetry, DetectAndSetKeepTheFlagConsistent) {

@@ -94,7 +94,9 @@ TEST(Categories, SymmetryDetectionCost) {
     }
   std::printf("detectSymmetries over %d procedural objects: mean %.1f ms, worst %.1f ms; %d symmetric\n", n,
               total / n, worst, symmetric);
+#ifndef __SANITIZE_ADDRESS__  // instrumented (scripts/test --sanitize) it is several times slower
   EXPECT_LT(total / n, 50.0);  // typically 6-7 ms on a 2-core VM
+#endif
 }
 
 }  // namespace
