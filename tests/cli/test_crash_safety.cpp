@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <map>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -32,24 +33,41 @@ std::string tempDir(const std::string& name) {
   return p.string();
 }
 
-/// When a run's first file appeared in the folder watched (its writing began), and its end.
+/// When a run began writing (a file new to the folder watched appeared, often a temporary)
+/// and when it ended, from its start.
 struct Timing {
   double first_write_s = -1, total_s = 0;
 };
 
-bool hasAnyFile(const std::string& dir) {
+/// A kill: `delay_s` after the start, or with `after_first_write` after the run began
+/// writing (so that start-up time, which varies with the machine's load, does not move it
+/// out of the writing).
+struct Kill {
+  double delay_s;
+  bool after_first_write;
+};
+
+std::set<std::string> names(const std::string& dir) {
+  std::set<std::string> out;
   std::error_code ec;
   for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
-    if (it->is_regular_file(ec)) return true;
+    out.insert(it->path().string());
+  return out;
+}
+
+bool hasNewName(const std::string& dir, const std::set<std::string>& before) {
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (!before.count(it->path().string())) return true;
   return false;
 }
 
-/// Runs `gaml args` (output to `log`) and kills it with SIGKILL once `kill_after_s` has
-/// passed (never when negative). Returns its exit code, or -1 when it was killed. With
-/// `timing`, notes when a file first appeared below `watch`.
-int runGaml(const std::string& args, const std::string& log, double kill_after_s = -1, const std::string& watch = "",
-            Timing* timing = nullptr) {
+/// Runs `gaml args` (output to `log`), watching the folder `watch`, and kills it with SIGKILL
+/// as `kill` says (never without one). Returns its exit code, or -1 when it was killed.
+int runGaml(const std::string& args, const std::string& log, const std::string& watch = "",
+            const Kill* kill = nullptr, Timing* timing = nullptr) {
   const std::string cmd = "exec " + std::string(GAML_BINARY) + " " + args + " > " + log + " 2>&1";
+  const std::set<std::string> before = watch.empty() ? std::set<std::string>{} : names(watch);
   const Clock::time_point start = Clock::now();
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -57,15 +75,17 @@ int runGaml(const std::string& args, const std::string& log, double kill_after_s
     ::_exit(127);
   }
   auto since = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  double first_write = -1;
   int status = 0;
   for (;;) {
-    if (timing && timing->first_write_s < 0 && hasAnyFile(watch)) timing->first_write_s = since();
+    if (first_write < 0 && !watch.empty() && hasNewName(watch, before)) first_write = since();
     if (::waitpid(pid, &status, WNOHANG) == pid) {
-      if (timing) timing->total_s = since();
+      if (timing) *timing = {first_write, since()};
       return WIFEXITED(status) ? WEXITSTATUS(status) : -2;
     }
-    if (kill_after_s >= 0 && since() >= kill_after_s) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    if (kill && !kill->after_first_write && since() >= kill->delay_s) break;
+    if (kill && kill->after_first_write && first_write >= 0 && since() >= first_write + kill->delay_s) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   ::kill(pid, SIGKILL);
   ::waitpid(pid, &status, 0);
@@ -89,15 +109,15 @@ bool isTemporary(const std::string& rel) {
   return false;
 }
 
-/// Seeded moments over a run: one while it starts up (before its first write), the other
-/// n - 1 one in each of equal slices of the time it writes in (first write to end).
-std::vector<double> killMoments(const Timing& run, int n, unsigned seed) {
+/// Seeded kills over a run like `ref`: one while it starts up (before its first write), the
+/// other n - 1 in equal slices of the time it writes in, counted from its first write.
+std::vector<Kill> kills(const Timing& ref, int n, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double first = std::max(0.0, run.first_write_s), span = run.total_s - first;
-  std::vector<double> t = {first * u(rng)};
-  for (int i = 0; i < n - 1; ++i) t.push_back(first + span * (i + u(rng)) / (n - 1));
-  return t;
+  const double first = std::max(0.0, ref.first_write_s), span = ref.total_s - first;
+  std::vector<Kill> k = {{first * u(rng), false}};
+  for (int i = 0; i < n - 1; ++i) k.push_back({span * (i + u(rng)) / (n - 1), true});
+  return k;
 }
 
 /// `text` with column `column` (0-based) of each CSV line after the header emptied.
@@ -129,11 +149,12 @@ int columnOf(const std::string& csv, const std::string& name) {
 }
 
 /// One line per kill on stdout (where it landed), for the record; nothing is asserted on it.
-void report(const std::string& command, double at, int code, const std::map<std::string, std::string>& left) {
+void report(const std::string& command, const Kill& k, int code, const std::map<std::string, std::string>& left) {
   int temporaries = 0;
   for (const auto& [rel, bytes] : left) temporaries += isTemporary(rel);
-  std::printf("%s: kill at %.2f s: %s, %zu files, %d temporaries\n", command.c_str(), at,
-              code == -1 ? "killed" : "had finished", left.size(), temporaries);
+  std::printf("%s: kill %.2f s after its %s: %s, %zu files, %d temporaries\n", command.c_str(), k.delay_s,
+              k.after_first_write ? "first write" : "start", code == -1 ? "killed" : "had finished", left.size(),
+              temporaries);
 }
 
 }  // namespace
@@ -149,7 +170,7 @@ TEST(CrashSafety, TrainKilledAndResumedGivesTheUninterruptedModel) {
                             "--max-context 2 --seeds 64 --half-cycle 3 --threads 1 --checkpoint-every 1 --seed 2";
   fs::create_directories(dir + "/ref");
   Timing timing;
-  ASSERT_EQ(runGaml(train + " --out " + dir + "/ref/m.gaml", dir + "/ref.log", -1, dir + "/ref", &timing), 0);
+  ASSERT_EQ(runGaml(train + " --out " + dir + "/ref/m.gaml", dir + "/ref.log", dir + "/ref", nullptr, &timing), 0);
   const auto ref = files(dir + "/ref");
   ASSERT_EQ(ref.size(), 4u);  // m.gaml, .ckpt, .csv, .png
   const std::string ref_log = ref.at("m.gaml.csv");
@@ -157,20 +178,20 @@ TEST(CrashSafety, TrainKilledAndResumedGivesTheUninterruptedModel) {
   const std::string out = dir + "/run";
   fs::create_directories(out);
   int killed = 0;
-  for (double at : killMoments(timing, 6, 16)) {
+  for (const Kill& k : kills(timing, 6, 16)) {
     const bool resume = fs::exists(out + "/m.gaml.ckpt");
-    const int code = runGaml(train + " --out " + out + "/m.gaml" + (resume ? " --resume" : ""), dir + "/run.log", at);
+    const int code = runGaml(train + " --out " + out + "/m.gaml" + (resume ? " --resume" : ""), dir + "/run.log", out, &k);
     ASSERT_TRUE(code == 0 || code == -1) << code << ": " << pcl_gaml::io::readFile(dir + "/run.log");
     killed += code == -1;
     const auto left = files(out);
-    report("train", at, code, left);
+    report("train", k, code, left);
     if (left.count("m.gaml.csv")) std::printf("  log rows: %d\n", static_cast<int>(std::count(left.at("m.gaml.csv").begin(), left.at("m.gaml.csv").end(), '\n')) - 1);
     for (const auto& [rel, bytes] : left) {
       if (isTemporary(rel)) continue;  // a write the kill cut short: never read
       if (rel == "m.gaml.csv") {
-        EXPECT_EQ(ref_log.compare(0, bytes.size(), bytes), 0) << "after a kill at " << at << " s: " << bytes;
+        EXPECT_EQ(ref_log.compare(0, bytes.size(), bytes), 0) << "after a kill " << k.delay_s << " s in: " << bytes;
       } else if (rel != "m.gaml.ckpt" && rel != "m.gaml.png") {  // those change as it goes
-        EXPECT_TRUE(bytes == ref.at(rel)) << rel << " after a kill at " << at << " s";
+        EXPECT_TRUE(bytes == ref.at(rel)) << rel << " after a kill " << k.delay_s << " s in";
       }
     }
   }
@@ -204,22 +225,25 @@ TEST(CrashSafety, SynthKilledAndRerunCompletesTheSameDataset) {
   const std::string synth = "synth --preset toy --categories mug,laptop,camera --objects-per-category 2 "
                             "--images-per-object 3 --split test --seed 3 --threads 1 --out ";
   Timing timing;
-  ASSERT_EQ(runGaml(synth + dir + "/ref", dir + "/ref.log", -1, dir + "/ref", &timing), 0);
+  ASSERT_EQ(runGaml(synth + dir + "/ref", dir + "/ref.log", dir + "/ref", nullptr, &timing), 0);
   const auto ref = files(dir + "/ref");
   ASSERT_GT(ref.size(), 6u * 3 * 3);  // rgb, depth, masks of 18 images and more
 
   int killed = 0;
-  for (double at : killMoments(timing, 6, 17)) {
-    const int code = runGaml(synth + dir + "/run", dir + "/run.log", at);
+  for (const Kill& k : kills(timing, 6, 17)) {
+    const int code = runGaml(synth + dir + "/run", dir + "/run.log", dir + "/run", &k);
     ASSERT_TRUE(code == 0 || code == -1) << code << ": " << pcl_gaml::io::readFile(dir + "/run.log");
     killed += code == -1;
     const auto left = files(dir + "/run");
-    report("synth", at, code, left);
+    report("synth", k, code, left);
     for (const auto& [rel, bytes] : left) {
       if (isTemporary(rel)) continue;
       ASSERT_TRUE(ref.count(rel)) << rel;
-      EXPECT_TRUE(bytes == ref.at(rel)) << rel << " after a kill at " << at << " s";
+      EXPECT_TRUE(bytes == ref.at(rel)) << rel << " after a kill " << k.delay_s << " s in";
     }
+    // A re-run skips the scenes already complete and is soon done: one that finished starts
+    // over, so that the next kill lands in a run's writing again.
+    if (code == 0) fs::remove_all(dir + "/run");
   }
   EXPECT_GT(killed, 0);
   ASSERT_EQ(runGaml(synth + dir + "/run", dir + "/run.log"), 0);
@@ -255,7 +279,7 @@ TEST(CrashSafety, EvalKilledLeavesNoResultsOrCompleteOnes) {
                     "--seed 5 --threads 1 --out " + dir + "/data", dir + "/synth.log"), 0);
   const std::string eval = "eval --data " + dir + "/data --context-views 4 --threads 1 --out ";
   Timing timing;
-  ASSERT_EQ(runGaml(eval + dir + "/ref", dir + "/ref.log", -1, dir + "/ref", &timing), 0)
+  ASSERT_EQ(runGaml(eval + dir + "/ref", dir + "/ref.log", dir + "/ref", nullptr, &timing), 0)
       << pcl_gaml::io::readFile(dir + "/ref.log");
   const auto ref = files(dir + "/ref");
   for (const char* f : {"results.md", "results.csv", "frames.csv", "results_bop.csv", "results.png"})
@@ -271,16 +295,16 @@ TEST(CrashSafety, EvalKilledLeavesNoResultsOrCompleteOnes) {
     }
   };
   int killed = 0;
-  for (double at : killMoments(timing, 5, 18)) {
-    const int code = runGaml(eval + dir + "/run", dir + "/run.log", at);
+  for (const Kill& k : kills(timing, 5, 18)) {
+    const int code = runGaml(eval + dir + "/run", dir + "/run.log", dir + "/run", &k);
     ASSERT_TRUE(code == 0 || code == -1) << code << ": " << pcl_gaml::io::readFile(dir + "/run.log");
     killed += code == -1;
     const auto all = files(dir + "/run");
-    report("eval", at, code, all);
+    report("eval", k, code, all);
     std::map<std::string, std::string> left;
     for (const auto& [rel, bytes] : all)
       if (!isTemporary(rel)) left[rel] = bytes;
-    if (!left.empty()) sameAsReference(left, "after a kill at " + std::to_string(at) + " s");
+    if (!left.empty()) sameAsReference(left, "after a kill " + std::to_string(k.delay_s) + " s in");
   }
   EXPECT_GT(killed, 0);
   ASSERT_EQ(runGaml(eval + dir + "/run", dir + "/run.log"), 0);
