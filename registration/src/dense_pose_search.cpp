@@ -290,7 +290,8 @@ DensePoseScore DensePoseSearch::score(const Pose& pose, const Cloud& scene, bool
   const double bin = std::max(1e-6, config_.relative_ray_bin * diameter_ / std::max(mean_depth, 1e-3));
   auto key = [bin](double x, double y, double z) {
     const int64_t ix = static_cast<int64_t>(std::floor(x / z / bin)), iy = static_cast<int64_t>(std::floor(y / z / bin));
-    return (ix << 32) ^ (iy & 0xffffffff);
+    // Shifted unsigned: a negative ix (left of the optical axis) shifted left is undefined.
+    return static_cast<int64_t>((static_cast<uint64_t>(ix) << 32) ^ (static_cast<uint64_t>(iy) & 0xffffffffu));
   };
   std::unordered_map<int64_t, double> front;
   for (const pcl::PointXYZ& m : *model_) {
