@@ -74,8 +74,9 @@ struct TriangleRaster {
     const std::int64_t pu0 = static_cast<std::int64_t>(umin) << kSubBits, pv0 = static_cast<std::int64_t>(vmin) << kSubBits;
     for (int e = 0; e < 3; ++e) {
       row[e] = (bx[e] - ax[e]) * (pv0 - ay[e]) - (by[e] - ay[e]) * (pu0 - ax[e]) + edgeBias(ax[e], ay[e], bx[e], by[e]);
-      step_u[e] = -(by[e] - ay[e]) << kSubBits;
-      step_v[e] = (bx[e] - ax[e]) << kSubBits;
+      // Times 2^kSubBits, not shifted: the steps are negative as often as not.
+      step_u[e] = -(by[e] - ay[e]) * (std::int64_t{1} << kSubBits);
+      step_v[e] = (bx[e] - ax[e]) * (std::int64_t{1} << kSubBits);
     }
     for (int pv = vmin; pv <= vmax; ++pv) {
       std::int64_t e0 = row[0], e1 = row[1], e2 = row[2];
