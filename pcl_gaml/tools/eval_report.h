@@ -20,8 +20,11 @@ struct EvalReport {
 };
 
 /// Runs the evaluation with a progress bar and writes out_dir/{results.md, results.csv,
-/// results_bop.csv, results.png, overlays/}. Under mpirun the objects are split over the
-/// ranks; rank 0 gets the whole report and writes the files, the others an empty report.
+/// frames.csv, results_bop.csv, results.png, overlays/}: staged, then moved into place with
+/// results.md last: where results.md is, the files are complete and of one run (a killed run
+/// leaves the earlier run's, or none). Under mpirun the objects are split over the ranks, each
+/// writes its overlays into rank 0's staging folder, and rank 0 gets the whole report and
+/// writes and moves the files; the others get an empty report.
 EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::GamlPoseEstimation& estimator,
                          EvalRequest request,
                          const pcl_gaml::parallel::Communicator& comm = pcl_gaml::parallel::Communicator::world());

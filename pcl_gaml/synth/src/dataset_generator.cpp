@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 
 #include "pcl_gaml/error.h"
+#include "pcl_gaml/io/atomic_file.h"
 #include "pcl_gaml/io/bop.h"
 #include "pcl_gaml/parallel/partition.h"
 #include "pcl_gaml/synth/user_meshes.h"
@@ -76,22 +78,30 @@ DatasetReport DatasetGenerator::run() { return run(buildObjects()); }
 DatasetReport DatasetGenerator::run(const std::vector<SynthObject>& objects) {
   const DatasetConfig& c = config_;
   if (c.out.empty()) throw InvalidInput("synth: no output folder given");
+  if (c.parts < 1 || c.part < 0 || c.part >= c.parts)
+    throw InvalidInput("synth: part " + std::to_string(c.part) + " of " + std::to_string(c.parts) + " does not exist");
   const io::BopWriter writer(c.out);
+  // A run killed mid-write left temporaries (nothing reads them): gone before this one writes.
+  // Those of incomplete scenes go when the scene is rewritten (BopWriter::writeScene). Part 0
+  // alone writes the root and models/ and cleans them: another part may run on another
+  // machine, where a live writer's process id means nothing.
+  if (c.part == 0) {
+    io::removeStaleTemporariesIn(c.out, false);
+    io::removeStaleTemporariesIn((std::filesystem::path(c.out) / "models").string(), false);
+  }
   std::vector<ObjectModel> models;
   std::map<int, std::string> categories;
   for (const auto& o : objects) {
     models.push_back(o.model);
     categories[o.model.id] = o.model.category;
   }
-  if (c.parts < 1 || c.part < 0 || c.part >= c.parts)
-    throw InvalidInput("synth: part " + std::to_string(c.part) + " of " + std::to_string(c.parts) + " does not exist");
   // A scene's cost: its images, each rendering the object's triangles (and a room's worth).
   std::vector<double> costs;
   for (const auto& o : objects) costs.push_back(c.images_per_object * (1.0 + o.model.mesh.faces.size() / 20000.0));
   const std::vector<int> mine = parallel::itemsOf(parallel::partitionByCost(costs, c.parts), c.part);
   const int threads = threadCount(c.threads);
-  parallelFor(static_cast<int>(mine.size()), threads, [&](int k) { writer.writeModel(models[mine[k]]); });
   if (c.part == 0) {
+    parallelFor(static_cast<int>(models.size()), threads, [&](int i) { writer.writeModel(models[i]); });
     writer.writeModelsInfo(models);
     writer.writeCategories(categories);
   }

@@ -28,9 +28,9 @@ struct DatasetConfig {
   int threads = 0;                      ///< 0 = all cores
   /// Unit of the 16-bit depth PNGs, mm (0.1: up to 6.55 m; 1: up to 65 m, as LineMOD's).
   double depth_scale_mm = 0.1;
-  /// Several processes make one dataset (gaml synth under mpirun): this one writes the models
-  /// and scenes of part `part` of `parts` (split by their rendering cost, the same split in
-  /// every process), and part 0 also models_info.json and categories.json. Each scene is a
+  /// Several processes make one dataset (gaml synth under mpirun): this one writes the scenes
+  /// of part `part` of `parts` (split by their rendering cost, the same split in every
+  /// process); part 0 also writes the models, models_info.json and categories.json. Each scene is a
   /// function of (seed, scene_id), so the files are those one process writes.
   int part = 0;
   int parts = 1;
