@@ -36,6 +36,11 @@ if(GAML_SANITIZE)
   # are not instrumented (their leaks: tests/sanitize/lsan.supp). A UBSan report aborts.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=address,undefined)
+  # Under __SANITIZE_ADDRESS__ Eigen stops trusting malloc's 16-byte alignment and frees with
+  # its own offset scheme, while the uninstrumented PCL still allocates with plain malloc: an
+  # Eigen vector PCL made and our code frees (pcl::FPFHEstimation's) is a false
+  # heap-buffer-overflow. Both sides as in the normal build:
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 include(GNUInstallDirs)
