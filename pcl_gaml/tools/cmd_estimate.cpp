@@ -92,10 +92,12 @@ int runEstimate(const std::vector<std::string>& argv) {
     if (e.model_id != est->model()->modelId())
       throw pcl_gaml::FormatError(p, "model_id", "made by model " + e.model_id + ", but the model in use is " +
                                                      est->model()->modelId() + "; register the object again with it");
-    for (size_t i = 0; i + 1 < embeddings.size(); ++i)
+    // A results CSV names an object by its id alone: two embeddings of one id could not be
+    // told apart there. (One frame's printout names each file, so there both may be compared.)
+    for (size_t i = 0; i + 1 < embeddings.size() && !args.str("data").empty(); ++i)
       if (embeddings[i].object_id == e.object_id)
         throw pcl_gaml::FormatError(p, "object_id", "object " + std::to_string(e.object_id) + " again (also in " +
-                                                        paths[i] + "): give each object once");
+                                                        paths[i] + "): the results CSV could not tell them apart");
   }
   if ((!args.str("roi").empty() || !args.str("mask").empty()) && embeddings.size() > 1)
     throw UsageError("gaml estimate: --roi and --mask hold one object: give one --embedding with them");

@@ -44,11 +44,15 @@ TEST(ScoreEstimate, SymmetricTurnPassesMssdAndFailsAdd) {
   EXPECT_TRUE(std::isnan(scoreEstimate(box, metric, r, gt, "box", false).mssd));
 }
 
-TEST(FrameRecords, MssdIsTheLastColumn) {
+TEST(FrameRecords, MssdThenTheInstanceCountsAreTheLastColumns) {
   FrameRecord a, b;
   a.found = true;
   a.add = 0.5;
   a.mssd = 0.0123;
+  a.gt_instances = 3;
+  a.found_instances = 2;
+  a.correct_instances = 1;
+  a.located_instances = 2;
   b.found = true;
   b.has_ground_truth_score = true;
   b.mssd = 0.25;
@@ -57,16 +61,17 @@ TEST(FrameRecords, MssdIsTheLastColumn) {
   const std::string text = io::readFile(path.string());
   std::filesystem::remove(path);
   const std::string header = text.substr(0, text.find('\n'));
-  const std::string tail = ",gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,mssd_d";
+  const std::string tail = ",gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,mssd_d,gt_instances,found_instances,"
+                           "correct_instances,located_instances";
   EXPECT_EQ(header.rfind(tail), header.size() - tail.size()) << header;
   const size_t second = text.find('\n') + 1, third = text.find('\n', second) + 1;
   const std::string row_a = text.substr(second, third - second - 1), row_b = text.substr(third);
   auto ends = [](const std::string& s, const std::string& end) {
     return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
   };
-  // No ground-truth score, not zoomed (zoom 1, no regions), then MSSD.
-  EXPECT_TRUE(ends(row_a, ",,,,,,,,0,1.000,0,0,0.0123")) << row_a;
-  EXPECT_TRUE(ends(row_b, ",0.2500\n")) << row_b;
+  // No ground-truth score, not zoomed (zoom 1, no regions), MSSD, then the instance counts.
+  EXPECT_TRUE(ends(row_a, ",,,,,,,,0,1.000,0,0,0.0123,3,2,1,2")) << row_a;
+  EXPECT_TRUE(ends(row_b, ",0.2500,1,0,0,0\n")) << row_b;
   auto commas = [](const std::string& s) { return std::count(s.begin(), s.end(), ','); };
   EXPECT_EQ(commas(row_a), commas(header));
   EXPECT_EQ(commas(row_b), commas(header));
