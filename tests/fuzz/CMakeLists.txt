@@ -13,6 +13,7 @@ function(gaml_add_fuzzer name)
 endfunction()
 
 gaml_add_fuzzer(ply SOURCES fuzz_ply.cpp LIBS pcl_gaml_io)
+gaml_add_fuzzer(off SOURCES fuzz_off.cpp LIBS pcl_gaml_io)
 gaml_add_fuzzer(image SOURCES fuzz_image.cpp LIBS pcl_gaml_io)
 foreach(file scene_gt scene_camera scene_gt_info models_info)
   gaml_add_fuzzer(bop_${file} SOURCES fuzz_bop_${file}.cpp LIBS pcl_gaml_io opencv_imgcodecs)

@@ -124,6 +124,12 @@ put("container", "model.model", container(1, '{"name": "seed", "backbone": {"typ
                                           b"\x00" * 16))
 put("container", "checkpoint.ckpt", container(2, '{"iteration": 3, "rng": "1", "model": "{}", "weights_size": 4}', b"abcdefgh"))
 
+# ---- OFF: a cube of quads with comments, CNOFF vertex normals and colours, glued counts and face colours
+put("off", "cube_quads.off", "OFF\n# a unit cube of quads\n8 6 12\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
+    "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 2 3 7 6\n4 1 2 6 5\n4 0 4 7 3\n")
+put("off", "cnoff_colors.off", "CNOFF\n3 1 0\n0 0 0 0 0 1 255 0 0 255\n1 0 0 0 0 1 0 255 0 255\n0 1 0 0 0 1 0 0 255 255\n3 0 1 2\n")
+put("off", "glued_face_colors.off", "OFF4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2 1.0 0.0 0.0\n3 0 2 3 0 0 255 255\n")
+
 # ---- user meshes: first byte picks the extension (fuzz_user_mesh.cpp: obj ply stl off dae 3ds glb gltf ac)
 put("user_mesh", "tetra.obj", b"\x00" + ("".join("v %g %g %g\n" % v for v in V) +
                                        "".join("f %d %d %d\n" % (a + 1, b + 1, c + 1) for a, b, c in F)).encode())

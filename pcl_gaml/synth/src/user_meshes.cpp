@@ -17,6 +17,7 @@
 
 #include "generators.h"
 #include "pcl_gaml/error.h"
+#include "pcl_gaml/io/off.h"
 #include "pcl_gaml/io/ply.h"
 
 namespace pcl_gaml::synth {
@@ -128,12 +129,13 @@ bool isMeshFile(const std::string& path) {
 
 namespace {
 
-// PLY through the project's own reader (io::readPly, fuzzed, the one BOP models use), not
-// Assimp's: Assimp 5.2's PLY loader crashes inside Importer::ReadFile on some corrupt files
-// (a SEGV found by fuzzing, before the scene reaches us). Triangles that repeat a vertex are
-// dropped, as Assimp's FindDegenerates would; normals are recomputed like every format's.
-TriangleMesh readPlyMesh(const std::string& path, float scale) {
-  TriangleMesh mesh = io::readPly(path);
+// PLY and OFF through the project's own readers (io::readPly, the one BOP models use, and
+// io::readOff; both fuzzed), not Assimp's: Assimp 5.2's PLY and OFF loaders crash inside
+// Importer::ReadFile on some corrupt files (SEGVs found by fuzzing, before the scene reaches
+// us). Triangles that repeat a vertex are dropped, as Assimp's FindDegenerates would;
+// normals are recomputed like every format's.
+TriangleMesh readOwnFormat(const std::string& path, float scale, bool off) {
+  TriangleMesh mesh = off ? io::readOff(path) : io::readPly(path);
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
     if (!mesh.vertices[v].allFinite())
       throw FormatError(path, "vertices", "vertex " + std::to_string(v) + " is not finite");
@@ -194,7 +196,7 @@ TriangleMesh readWithAssimp(const std::string& path, float scale) {
   if (fs::is_symlink(path, ec)) mesh_dirs.push_back(fs::canonical(path, ec).parent_path());
   std::map<std::string, std::optional<Eigen::Vector3f>> texture_cache;
   const std::string ext = lowerExtension(path);
-  const bool materials_in_format = ext != ".ply" && ext != ".off" && ext != ".stl";
+  const bool materials_in_format = ext != ".stl";  // (PLY and OFF are read by our own readers)
   std::vector<std::optional<Eigen::Vector3f>> mat_colors(scene->mNumMaterials);
   for (unsigned m = 0; m < scene->mNumMaterials; ++m)
     mat_colors[m] = materialColor(*scene, *scene->mMaterials[m], mesh_dirs, materials_in_format, texture_cache);
@@ -243,7 +245,8 @@ TriangleMesh loadUserMesh(const std::string& path, float scale) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw IoError(path, "no such mesh file");
   if (!(scale > 0.f) || !std::isfinite(scale)) throw InvalidInput(path + ": mesh scale must be > 0");
-  TriangleMesh mesh = lowerExtension(path) == ".ply" ? readPlyMesh(path, scale) : readWithAssimp(path, scale);
+  const std::string ext = lowerExtension(path);
+  TriangleMesh mesh = ext == ".ply" || ext == ".off" ? readOwnFormat(path, scale, ext == ".off") : readWithAssimp(path, scale);
   if (mesh.faces.empty()) throw IoError(path, "the file holds no triangles");
 
   // Unit sanity check on the bounding-box diagonal (O(N), unlike the exact diameter).

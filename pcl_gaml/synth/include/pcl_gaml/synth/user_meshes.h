@@ -2,8 +2,9 @@
 /// \file user_meshes.h
 /// Categories from the user's own meshes: every mesh file Assimp reads (.obj with .mtl, .ply,
 /// .stl, .off, .dae, .3ds, .glb/.gltf, .ac, ...) in a folder (or a folder tree, one category
-/// per sub-folder), loaded through the Open Asset Import Library (Assimp), triangulated and
-/// scaled to metres.
+/// per sub-folder), loaded through the Open Asset Import Library (Assimp) (.ply and .off
+/// through the project's own readers, io::readPly and io::readOff: Assimp 5.2's loaders of
+/// those two crash on some corrupt files), triangulated and scaled to metres.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -21,11 +22,12 @@ constexpr double kMaxUserMeshSize = 5.0;
 /// transform applied, polygons triangulated, points and lines dropped. `scale` converts its
 /// unit to metres (0.001 for millimetres). Colours, per vertex: the file's vertex colours;
 /// else the mean colour of the material's diffuse (or base-colour) texture when OpenCV can
-/// read it; else the material's diffuse colour. Materials Assimp invents (named
-/// "DefaultMaterial", or any material of a .ply / .off / .stl) are no colour; a scene with
-/// no colour at all (e.g. plain STL) gives mesh.colors empty.
+/// read it; else the material's diffuse colour (.off: its vertex or face colours). Materials
+/// Assimp invents (named "DefaultMaterial", or any material of a .stl) are no colour; a scene
+/// with no colour at all (e.g. plain STL) gives mesh.colors empty.
 /// Throws IoError naming the file when Assimp cannot read it (with Assimp's message) or it has
-/// no triangles; FormatError on a non-finite vertex; InvalidInput (naming the file and
+/// no triangles; FormatError naming the field on a corrupt .ply or .off or a non-finite
+/// vertex; InvalidInput (naming the file and
 /// suggesting --mesh-unit) when the scaled size fails the unit sanity check.
 TriangleMesh loadUserMesh(const std::string& path, float scale = 1.f);
 
