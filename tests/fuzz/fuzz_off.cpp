@@ -3,10 +3,5 @@
 #include "pcl_gaml/io/off.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const std::string path = gaml_fuzz::pathOf("mesh.off");
-  gaml_fuzz::writeFile(path, data, size);
-  return gaml_fuzz::run([] {
-    const pcl_gaml::TriangleMesh mesh = pcl_gaml::io::readOff(path);
-    mesh.validate("fuzz_off");  // what readOff returns is a valid mesh
-  });
+  return gaml_fuzz::fuzzMeshReader(data, size, "mesh.off", pcl_gaml::io::readOff);
 }

@@ -64,4 +64,13 @@ int run(F&& f) {
   return 0;
 }
 
+/// One input through a mesh reader of ours (io::readPly, io::readOff) as the file `name`:
+/// what the reader returns must be a valid mesh.
+template <typename Reader>
+int fuzzMeshReader(const uint8_t* data, size_t size, const char* name, Reader&& read) {
+  static const std::string path = pathOf(name);
+  writeFile(path, data, size);
+  return run([&] { read(path).validate(name); });
+}
+
 }  // namespace gaml_fuzz
