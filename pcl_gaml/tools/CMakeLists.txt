@@ -1,5 +1,6 @@
-# The argument parser, exit codes and error mapping, shared with examples/.
-add_library(gaml_cli STATIC cli.cpp)
+# The argument parser, exit codes and error mapping, shared with examples/; the benchmarks'
+# CPU competitor.
+add_library(gaml_cli STATIC cli.cpp cpu_load.cpp)
 target_include_directories(gaml_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gaml_cli PUBLIC pcl_gaml_core pcl_gaml_parallel)
 target_compile_options(gaml_cli PRIVATE ${GAML_WARNINGS})

@@ -2,13 +2,17 @@
 // a generated set; with the RGB-D -> cloud conversion of the same frames as the baseline
 // measured in the same run (the machine is noisy; ratios travel better than milliseconds).
 // With --camera, the same is measured on frames of that camera too, in the same run, and
-// their end-to-end time is reported against the crops'.
+// their end-to-end time is reported against the crops'. With --load, the crops are timed
+// again beside a CPU-bound competitor on every core, and each stage's loaded time is reported
+// against its idle time of the same run.
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <thread>
 
 #include "cli.h"
 #include "commands.h"
+#include "cpu_load.h"
 #include "pcl_gaml/io/dataset.h"
 #include "pcl_gaml/pipeline/multi_object_estimation.h"
 #include "pcl_gaml/synth/dataset_generator.h"
@@ -114,6 +118,23 @@ void print(const BenchSet& b, int seeds, int views) {
               b.mesh_register_ms / std::max(1, b.registrations), views);
 }
 
+/// Each stage with the competitor running over the same stage idle, same run.
+void printLoaded(const BenchSet& idle, const BenchSet& loaded, int competitors) {
+  const double ni = std::max(1, idle.timed), nl = std::max(1, loaded.timed);
+  std::printf("under load (%d busy processes, one per core), against idle in this run:\n", competitors);
+  std::printf("%-34s %10s %10s %10s\n", "stage", "idle ms", "loaded ms", "x idle");
+  auto row = [&](const char* name, double i, double l) {
+    std::printf("%-34s %10.1f %10.1f %10.2f\n", name, i, l, l / std::max(1e-9, i));
+  };
+  row("baseline: RGB-D -> cloud + normals", idle.baseline_ms / ni, loaded.baseline_ms / nl);
+  row("cloud + normals + seeds + kNN", idle.sum.cloud_and_seeds / ni, loaded.sum.cloud_and_seeds / nl);
+  row("network (backbone + seg + decoder)", idle.sum.network / ni, loaded.sum.network / nl);
+  row("voting + SVD + Ceres + search", idle.sum.voting_and_pose / ni, loaded.sum.voting_and_pose / nl);
+  row("end to end", idle.sum.total / ni, loaded.sum.total / nl);
+  const double ri = std::max(1, idle.registrations), rl = std::max(1, loaded.registrations);
+  row("registration (ms per object)", idle.register_ms / ri, loaded.register_ms / rl);
+}
+
 /// Three objects registered, every target frame of a set estimated for all three at once
 /// against for its own object alone, in the same run.
 void benchSeveralObjects(const pcl_gaml::GamlPoseEstimation& prototype, const std::string& out, int views, int frames) {
@@ -172,7 +193,9 @@ int runBench(const std::vector<std::string>& argv) {
       .option("frames", "20", "target frames to time")
       .option("views", "8", "context views for the registration timing")
       .option("camera", "crop", "also time frames of this camera (linemod | fx,fy,cx,cy,width,height; objects of "
-                                "60-200 px anywhere in the frame) against the crops, in the same run");
+                                "60-200 px anywhere in the frame) against the crops, in the same run")
+      .flag("load", "also time the crops beside a CPU-bound competitor (one busy process per core) and report "
+                    "each stage loaded against idle, in the same run");
   declarePipelineArgs(args);
   if (!args.parse(argv)) return kExitOk;
   auto est = makeEstimator(args);
@@ -182,6 +205,15 @@ int runBench(const std::vector<std::string>& argv) {
   BenchSet crop = timeSet(*est, args.str("out"), {}, views, frames);
   crop.name = "crops";
   print(crop, seeds, views);
+  if (args.on("load")) {
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    BenchSet loaded;
+    {
+      const CpuLoad competitor(cores);
+      loaded = timeSet(*est, args.str("out"), {}, views, frames);
+    }
+    printLoaded(crop, loaded, cores);
+  }
   benchSeveralObjects(*est, args.str("out") + "_three", views, frames);
   if (args.str("camera") == "crop") return kExitOk;
   pcl_gaml::synth::SceneConfig scene;

@@ -6,3 +6,6 @@ add_dependencies(test_cli gaml)
 gaml_add_test(test_crash_safety SOURCES test_crash_safety.cpp LIBS pcl_gaml_io)
 target_compile_definitions(test_crash_safety PRIVATE GAML_BINARY="$<TARGET_FILE:gaml>")
 add_dependencies(test_crash_safety gaml)
+
+# gaml bench --load's competitor processes.
+gaml_add_test(test_cpu_load SOURCES test_cpu_load.cpp LIBS gaml_cli)

@@ -1,0 +1,54 @@
+// gaml bench --load's competitor: its processes run and burn CPU while it lives, and are gone
+// (killed and reaped, no zombie) once it is destroyed.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cpu_load.h"
+
+namespace {
+
+/// User + system CPU ticks of a process from /proc/<pid>/stat; -1 when it is not there.
+long cpuTicks(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(in, line)) return -1;
+  // Fields after the command name "(...)": state is field 3, utime 14, stime 15.
+  std::istringstream rest(line.substr(line.rfind(')') + 2));
+  std::vector<std::string> f;
+  for (std::string w; rest >> w;) f.push_back(w);
+  return f.size() > 12 ? std::stol(f[11]) + std::stol(f[12]) : -1;
+}
+
+}  // namespace
+
+TEST(CpuLoad, ProcessesBurnCpuUntilDestroyed) {
+  std::vector<pid_t> pids;
+  {
+    const gaml_cli::CpuLoad load(2);
+    pids = load.pids();
+    ASSERT_EQ(pids.size(), 2u);
+    for (pid_t pid : pids) {
+      // Busy: CPU time grows (waited for up to 20 s on a loaded machine; a tick is 10 ms).
+      long ticks = 0;
+      for (int i = 0; i < 200 && ticks < 2; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        ticks = cpuTicks(pid);
+      }
+      EXPECT_GE(ticks, 2) << "competitor " << pid << " is not running";
+    }
+  }
+  for (pid_t pid : pids) {
+    errno = 0;
+    EXPECT_EQ(kill(pid, 0), -1) << "competitor " << pid << " still exists";
+    EXPECT_EQ(errno, ESRCH);
+  }
+}
