@@ -34,13 +34,13 @@ target_link_libraries(gaml_example_icp PUBLIC pcl_gaml_filters pcl_gaml_core
 target_compile_options(gaml_example_icp PRIVATE ${GAML_WARNINGS})
 
 add_executable(linemod_fewshot linemod_fewshot/main.cpp)
-target_link_libraries(linemod_fewshot PRIVATE gaml_example_linemod)
+target_link_libraries(linemod_fewshot PRIVATE gaml_passive_openmp gaml_example_linemod)
 
 add_executable(pcl_pipeline pcl_pipeline/pcl_pipeline.cpp)
-target_link_libraries(pcl_pipeline PRIVATE gaml_example_common gaml_example_icp pcl_gaml_eval)
+target_link_libraries(pcl_pipeline PRIVATE gaml_passive_openmp gaml_example_common gaml_example_icp pcl_gaml_eval)
 
 add_executable(batch_clouds batch_clouds/main.cpp)
-target_link_libraries(batch_clouds PRIVATE gaml_example_batch)
+target_link_libraries(batch_clouds PRIVATE gaml_passive_openmp gaml_example_batch)
 
 foreach(example linemod_fewshot pcl_pipeline batch_clouds)
   target_compile_options(${example} PRIVATE ${GAML_WARNINGS})

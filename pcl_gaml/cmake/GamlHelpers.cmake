@@ -33,13 +33,16 @@ function(gaml_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${GAML_WARNINGS})
   target_compile_definitions(${name} PRIVATE GAML_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # The gaml tool's OpenMP wait policy (pcl_gaml/tools/openmp_wait_policy.cpp), given by the
+  # environment here rather than by a restart of every test process; the commands the tests
+  # run inherit it.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 endfunction()
 
 # gaml_add_benchmark(<name> SOURCES ... LIBS ...): a Google Benchmark binary (not a test).
 function(gaml_add_benchmark name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark gaml_passive_openmp)
   target_compile_options(${name} PRIVATE ${GAML_WARNINGS})
 endfunction()

@@ -7,6 +7,7 @@
 // against its idle time of the same run.
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <thread>
 
@@ -201,7 +202,10 @@ int runBench(const std::vector<std::string>& argv) {
   auto est = makeEstimator(args);
   const int views = args.integer("views"), frames = args.integer("frames"), seeds = args.integer("seeds");
 
-  std::printf("gaml bench: %d threads\n", args.integer("threads"));
+  const char* policy = std::getenv("OMP_WAIT_POLICY");
+  const char* spin = std::getenv("GOMP_SPINCOUNT");
+  std::printf("gaml bench: %d threads, OpenMP wait policy %s%s%s\n", args.integer("threads"), policy ? policy : "unset",
+              spin ? ", GOMP_SPINCOUNT " : "", spin ? spin : "");
   BenchSet crop = timeSet(*est, args.str("out"), {}, views, frames);
   crop.name = "crops";
   print(crop, seeds, views);

@@ -27,8 +27,9 @@ struct CliRun {
   std::string output;  // stdout and stderr
 };
 
-CliRun gaml(const std::string& args) {
-  const std::string cmd = std::string(GAML_BINARY) + " " + args + " 2>&1";
+/// Runs a shell command line, stdout and stderr together.
+CliRun shell(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -37,12 +38,27 @@ CliRun gaml(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+CliRun gaml(const std::string& args) { return shell(std::string(GAML_BINARY) + " " + args); }
+
 std::string tempDir(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("gaml_cli_" + std::to_string(::getpid()) + "_" + name);
   fs::create_directories(p);
   return p.string();
 }
 }  // namespace
+
+// LibTorch's OpenMP team waits passively unless the environment says otherwise: what libgomp
+// itself took, as it prints it (GOMP_SPINCOUNT is 0 only for PASSIVE; 300000 when unset).
+TEST(Cli, OpenMpWaitsPassivelyUnlessTheEnvironmentSaysOtherwise) {
+  const std::string bin = GAML_BINARY;
+  const CliRun unset = shell("env -u OMP_WAIT_POLICY OMP_DISPLAY_ENV=verbose " + bin + " version");
+  ASSERT_EQ(unset.code, 0) << unset.output;
+  EXPECT_NE(unset.output.find("GOMP_SPINCOUNT = '0'"), std::string::npos) << unset.output;
+  const CliRun active = shell("env OMP_WAIT_POLICY=ACTIVE OMP_DISPLAY_ENV=verbose " + bin + " version");
+  ASSERT_EQ(active.code, 0) << active.output;
+  EXPECT_NE(active.output.find("OMP_WAIT_POLICY = 'ACTIVE'"), std::string::npos) << active.output;
+  EXPECT_EQ(active.output.find("GOMP_SPINCOUNT = '0'"), std::string::npos) << active.output;
+}
 
 TEST(Cli, HelpAndUsageErrors) {
   EXPECT_EQ(gaml("--help").code, 0);

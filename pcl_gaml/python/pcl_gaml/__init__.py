@@ -28,7 +28,15 @@ OSError), FormatError (a ValueError) and NotFound (a LookupError).
 
 import warnings as _warnings
 
-from . import _pcl_gaml
+import os as _os
+
+# LibTorch's OpenMP team waits passively unless the environment chooses (as the gaml tool does:
+# spinning waits stall when another process holds a core). libgomp reads this when it is
+# loaded, i.e. on the import below, unless something imported before (NumPy with an OpenMP
+# BLAS) loaded it already: then set OMP_WAIT_POLICY=PASSIVE before starting Python.
+_os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
+from . import _pcl_gaml  # noqa: E402
 from ._pcl_gaml import (  # noqa: F401
     Dataset,
     Embedding,
