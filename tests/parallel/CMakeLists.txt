@@ -7,6 +7,11 @@ if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
   if(_mpiexec_version MATCHES "Open MPI|OpenRTE")
     # Two ranks on any machine (even one core), and as root in CI containers.
     list(APPEND _launch --oversubscribe --allow-run-as-root)
+    if(GAML_SANITIZE)
+      # The ranks' allocation stacks whole, through OpenMPI's frames (no frame pointers), so
+      # that tests/sanitize/lsan.supp can name OpenMPI's own leaks (env.sh's options plus this).
+      list(APPEND _launch -x ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:fast_unwind_on_malloc=0)
+    endif()
   endif()
   add_executable(test_mpi_collectives test_mpi_collectives.cpp)
   target_link_libraries(test_mpi_collectives PRIVATE pcl_gaml_parallel GTest::gtest)

@@ -11,7 +11,16 @@ if(GAML_SANITIZE)
     message(STATUS "pcl_gaml: python_pytest is not run under GAML_SANITIZE: no libasan.so from ${CMAKE_CXX_COMPILER}")
     return()
   endif()
-  set(sanitize_env LD_PRELOAD=${libasan} ASAN_OPTIONS=detect_leaks=0:halt_on_error=1)
+  # libstdc++ is preloaded too: the interpreter does not link it, and ASan's __cxa_throw
+  # interceptor, set up when ASan starts, must find it then (else the first C++ exception
+  # the module throws is an ASan CHECK failure that kills the interpreter).
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6
+                  OUTPUT_VARIABLE libstdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(preload ${libasan})
+  if(IS_ABSOLUTE "${libstdcxx}" AND EXISTS "${libstdcxx}")
+    string(APPEND preload ":${libstdcxx}")
+  endif()
+  set(sanitize_env LD_PRELOAD=${preload} ASAN_OPTIONS=detect_leaks=0:halt_on_error=1)
 endif()
 add_test(NAME python_pytest
   COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${GAML_PYTHON_BUILD_DIR} PYTHONDONTWRITEBYTECODE=1 ${sanitize_env}
