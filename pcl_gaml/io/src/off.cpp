@@ -147,30 +147,30 @@ TriangleMesh readOff(const std::string& path) {
 
   TriangleMesh mesh;
   mesh.vertices.reserve(static_cast<size_t>(nv));
-  const size_t n_pos = 3, n_normal = kw.normals ? 3 : 0;
+  const size_t n_pos = 3, n_normal = kw.normals ? 3 : 0, needed = n_pos + n_normal + (kw.colors ? 3 : 0);
   bool colors_255 = false;
   std::vector<Eigen::Vector3f> colors;
   for (long long v = 0; v < nv; ++v) {
-    const std::string what = "vertex " + std::to_string(v) + " of " + std::to_string(nv);
-    if (!lines.next(line)) throw FormatError(path, "vertices", "the file ends before " + what);
+    // The element's name for a message, made only when one is thrown (not per vertex).
+    const auto what = [&] { return "vertex " + std::to_string(v) + " of " + std::to_string(nv); };
+    if (!lines.next(line)) throw FormatError(path, "vertices", "the file ends before " + what());
     t = tokens(line);
     const int ln = lines.lineNumber();
-    if (t.size() < n_pos + n_normal + (kw.colors ? 3 : 0))
-      throw FormatError(path, lineField("vertices", ln), what + " has " + std::to_string(t.size()) + " values, expected " +
-                                                            std::to_string(n_pos + n_normal + (kw.colors ? 3 : 0)));
-    double x[10];
-    const size_t used = std::min<size_t>(t.size(), n_pos + n_normal + (kw.colors ? 3 : 0));
-    for (size_t k = 0; k < used; ++k)
+    if (t.size() < needed)
+      throw FormatError(path, lineField("vertices", ln),
+                        what() + " has " + std::to_string(t.size()) + " values, expected " + std::to_string(needed));
+    double x[9];
+    for (size_t k = 0; k < needed; ++k)
       if (!parseNumber(t[k], x[k]) || !std::isfinite(x[k]))
-        throw FormatError(path, lineField("vertices", ln), what + ": '" + t[k].substr(0, 40) + "' is not a finite number");
+        throw FormatError(path, lineField("vertices", ln), what() + ": '" + t[k].substr(0, 40) + "' is not a finite number");
     mesh.vertices.emplace_back(float(x[0]), float(x[1]), float(x[2]));
     if (!mesh.vertices.back().allFinite())
-      throw FormatError(path, lineField("vertices", ln), what + " is beyond float range");
+      throw FormatError(path, lineField("vertices", ln), what() + " is beyond float range");
     if (kw.colors) {
       const size_t at = n_pos + n_normal;
       const Eigen::Vector3f c(static_cast<float>(x[at]), static_cast<float>(x[at + 1]), static_cast<float>(x[at + 2]));
       if ((c.array() < 0.f).any() || (c.array() > 255.f).any())
-        throw FormatError(path, lineField("vertices", ln), what + ": a colour value outside 0..255");
+        throw FormatError(path, lineField("vertices", ln), what() + ": a colour value outside 0..255");
       colors_255 = colors_255 || (c.array() > 1.f).any();
       colors.push_back(c);
     }
@@ -188,22 +188,22 @@ TriangleMesh readOff(const std::string& path) {
   bool any_face_color = false, face_colors_255 = false;
   std::vector<int> poly;
   for (long long f = 0; f < nf; ++f) {
-    const std::string what = "face " + std::to_string(f) + " of " + std::to_string(nf);
-    if (!lines.next(line)) throw FormatError(path, "faces", "the file ends before " + what);
+    const auto what = [&] { return "face " + std::to_string(f) + " of " + std::to_string(nf); };
+    if (!lines.next(line)) throw FormatError(path, "faces", "the file ends before " + what());
     t = tokens(line);
     const int ln = lines.lineNumber();
     long long n = 0;
     if (!parseIndex(t[0], n) || n < 0)
-      throw FormatError(path, lineField("faces", ln), what + ": '" + t[0].substr(0, 40) + "' is not a vertex count");
+      throw FormatError(path, lineField("faces", ln), what() + ": '" + t[0].substr(0, 40) + "' is not a vertex count");
     if (static_cast<long long>(t.size()) < n + 1)
       throw FormatError(path, lineField("faces", ln),
-                        what + " claims " + std::to_string(n) + " vertices and gives " + std::to_string(t.size() - 1));
+                        what() + " claims " + std::to_string(n) + " vertices and gives " + std::to_string(t.size() - 1));
     poly.clear();
     for (long long k = 0; k < n; ++k) {
       long long idx = 0;
       if (!parseIndex(t[k + 1], idx) || idx < 0 || idx >= nv)
         throw FormatError(path, lineField("faces", ln),
-                          what + ": '" + t[k + 1].substr(0, 40) + "' is not a vertex index below " + std::to_string(nv));
+                          what() + ": '" + t[k + 1].substr(0, 40) + "' is not a vertex index below " + std::to_string(nv));
       poly.push_back(static_cast<int>(idx));
     }
     Eigen::Vector3f fc = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
@@ -212,7 +212,7 @@ TriangleMesh readOff(const std::string& path) {
       double c[3];
       bool ok = true;
       for (int k = 0; k < 3; ++k) ok = ok && parseNumber(t[n + 1 + k], c[k]) && c[k] >= 0.0 && c[k] <= 255.0;
-      if (!ok) throw FormatError(path, lineField("faces", ln), what + ": its colour is not 3 values in 0..255");
+      if (!ok) throw FormatError(path, lineField("faces", ln), what() + ": its colour is not 3 values in 0..255");
       fc = Eigen::Vector3f(float(c[0]), float(c[1]), float(c[2]));
       any_face_color = true;
       face_colors_255 = face_colors_255 || (fc.array() > 1.f).any();
