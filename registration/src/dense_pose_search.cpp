@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <unordered_map>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
@@ -107,6 +106,42 @@ pcl::PointCloud<pcl::PointXYZ> subsample(const pcl::PointCloud<pcl::PointXYZ>& c
   return out;
 }
 
+// The nearest depth per line-of-sight bin: an open-addressing table sized for `n` bins
+// (std::unordered_map allocated a node per model point and rehashed on every score).
+class NearestDepthPerBin {
+ public:
+  explicit NearestDepthPerBin(size_t n) {
+    size_t capacity = 16;
+    while (capacity < 2 * n) capacity <<= 1;
+    mask_ = capacity - 1;
+    keys_.resize(capacity);
+    depth_.assign(capacity, std::numeric_limits<double>::quiet_NaN());  // NaN: empty slot
+  }
+  void add(int64_t key, double z) {
+    size_t i = slot(key);
+    while (!std::isnan(depth_[i]) && keys_[i] != key) i = (i + 1) & mask_;
+    if (std::isnan(depth_[i]) || z < depth_[i]) {
+      keys_[i] = key;
+      depth_[i] = z;
+    }
+  }
+  /// The nearest depth in the bin, or NaN when nothing of the model falls in it.
+  double find(int64_t key) const {
+    for (size_t i = slot(key);; i = (i + 1) & mask_) {
+      if (std::isnan(depth_[i])) return depth_[i];
+      if (keys_[i] == key) return depth_[i];
+    }
+  }
+
+ private:
+  size_t slot(int64_t key) const {
+    return static_cast<size_t>((static_cast<uint64_t>(key) * 0x9E3779B97F4A7C15ull) >> 32) & mask_;
+  }
+  size_t mask_ = 0;
+  std::vector<int64_t> keys_;
+  std::vector<double> depth_;
+};
+
 Eigen::Vector3d centroidOf(const pcl::PointCloud<pcl::PointXYZ>& cloud, const std::vector<int>& indices) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (int i : indices) c += cloud[i].getVector3fMap().cast<double>() / static_cast<double>(indices.size());
@@ -183,6 +218,28 @@ void DensePoseSearch::setScene(Cloud::ConstPtr scene) {
   scene_ = scene;
 }
 
+std::vector<int> DensePoseSearch::pointsNear(const Pose& pose, const std::vector<Eigen::Vector3f>& points,
+                                             double max_distance) const {
+  if (!model_) throw InvalidInput("DensePoseSearch: field 'model points': not set");
+  const Pose to_object = pose.inverse();
+  const Eigen::Matrix3f r = to_object.R.cast<float>();
+  const Eigen::Vector3f t = to_object.t.cast<float>();
+  std::vector<float> queries(3 * points.size()), d2;
+  for (size_t i = 0; i < points.size(); ++i) {
+    Eigen::Map<Eigen::Vector3f> q(&queries[3 * i]);
+    q = r * points[i] + t;
+  }
+  std::vector<int> nn, out;
+  const float limit = static_cast<float>(max_distance);
+  if (config_.fast_correspondences)
+    model_index_->nearestFast(queries, nn, d2, limit);
+  else
+    model_index_->nearest(queries, nn, d2);
+  for (size_t i = 0; i < points.size(); ++i)
+    if (d2[i] <= limit * limit) out.push_back(static_cast<int>(i));
+  return out;
+}
+
 std::vector<Pose> DensePoseSearch::starts(const Pose& start) const { return starts(start, true); }
 
 std::vector<Pose> DensePoseSearch::starts(const Pose& start, bool with_uniform, int* merged) const {
@@ -223,6 +280,10 @@ Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations,
   Pose pose = start;
   const int n = std::max(1, iterations);
   const double huber = config_.relative_huber * diameter_;
+  // Scene points farther from the model than the widest gate and the inlier distance are
+  // neither a correspondence nor an inlier: how far they are does not matter.
+  const float beyond = static_cast<float>(
+      diameter_ * std::max({config_.relative_initial_gate, config_.relative_final_gate, config_.relative_inlier_distance}));
   std::vector<float> queries, d2;
   std::vector<int> nn;
   // The gate shrinks over all the rounds: shrinking it over the first 2/3 and stopping once
@@ -233,7 +294,7 @@ Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations,
                         std::pow(config_.relative_final_gate / config_.relative_initial_gate, f);
     toObject(scene, pose.inverse(), queries);
     if (config_.fast_correspondences)
-      model_index_->nearestFast(queries, nn, d2);
+      model_index_->nearestFast(queries, nn, d2, beyond);
     else
       model_index_->nearest(queries, nn, d2, static_cast<float>(config_.icp_search_eps));
     PairSums sums;
@@ -279,7 +340,9 @@ double DensePoseSearch::seeThrough(const Pose& pose) const {
   return on_depth == 0 ? 0.0 : static_cast<double>(through) / on_depth;
 }
 
-DensePoseScore DensePoseSearch::score(const Pose& pose, const Cloud& scene, bool full, bool see_through) const {
+DensePoseScore DensePoseSearch::score(const Pose& pose, const Cloud& scene, bool full, bool see_through,
+                                      double need_above, bool* below) const {
+  if (below) *below = false;
   DensePoseScore terms;
   const double max_d = config_.relative_inlier_distance * diameter_;
   const float max_d2 = static_cast<float>(max_d * max_d);
@@ -293,40 +356,48 @@ DensePoseScore DensePoseSearch::score(const Pose& pose, const Cloud& scene, bool
     // Shifted unsigned: a negative ix (left of the optical axis) shifted left is undefined.
     return static_cast<int64_t>((static_cast<uint64_t>(ix) << 32) ^ (static_cast<uint64_t>(iy) & 0xffffffffu));
   };
-  std::unordered_map<int64_t, double> front;
-  for (const pcl::PointXYZ& m : *model_) {
-    const Eigen::Vector3d x = pose * m.getVector3fMap().cast<double>();
-    if (!(x.z() > 1e-6)) continue;
-    auto [it, fresh] = front.emplace(key(x.x(), x.y(), x.z()), x.z());
-    if (!fresh) it->second = std::min(it->second, x.z());
-  }
-  const double tolerance = config_.relative_free_space_tolerance * diameter_;
   std::vector<float> queries, d2;
   std::vector<int> nn;
   toObject(scene, to_object, queries);
   if (config_.fast_correspondences)
-    model_index_->nearestFast(queries, nn, d2);
+    model_index_->nearestFast(queries, nn, d2, static_cast<float>(max_d));
   else
     model_index_->nearest(queries, nn, d2);
   const bool colours = full && hasColours();
   const float colour_tolerance = static_cast<float>(config_.colour_tolerance);
   int inliers = 0, violations = 0, mismatches = 0;
   for (size_t j = 0; j < scene.size(); ++j) {
-    const Eigen::Vector3d sc = scene[j].getVector3fMap().cast<double>();
     if (d2[j] <= max_d2) {
       ++inliers;
       // NaN (unseen model point, dark pixel) compares false: no evidence either way.
       if (colours && (scene_chroma_[j] - model_chroma_[nn[j]]).lpNorm<1>() > colour_tolerance) ++mismatches;
     }
-    if (!(sc.z() > 1e-6)) continue;
-    const auto it = front.find(key(sc.x(), sc.y(), sc.z()));
-    if (it != front.end() && it->second < sc.z() - tolerance) ++violations;
   }
   terms.inlier_ratio = static_cast<double>(inliers) / static_cast<double>(scene.size());
-  terms.violation_ratio = static_cast<double>(violations) / static_cast<double>(scene.size());
   terms.colour_mismatch_ratio = static_cast<double>(mismatches) / static_cast<double>(scene.size());
-  if (full && see_through && !depth_.empty()) terms.see_through_ratio = seeThrough(pose);
   if (full) terms.keypoint_error = keypointError(pose);
+  // The violations and the see-through points only lower the value: without them it is an
+  // upper bound, and when that cannot beat `need_above` the model's projection (most of a
+  // score's cost) is not needed.
+  if (below && terms.value(config_) <= need_above) {
+    *below = true;
+    return terms;
+  }
+  NearestDepthPerBin front(model_->size());
+  for (const pcl::PointXYZ& m : *model_) {
+    const Eigen::Vector3d x = pose * m.getVector3fMap().cast<double>();
+    if (!(x.z() > 1e-6)) continue;
+    front.add(key(x.x(), x.y(), x.z()), x.z());
+  }
+  const double tolerance = config_.relative_free_space_tolerance * diameter_;
+  for (const pcl::PointXYZ& s : scene) {
+    const Eigen::Vector3d sc = s.getVector3fMap().cast<double>();
+    if (!(sc.z() > 1e-6)) continue;
+    // (NaN, an empty bin, compares false.)
+    if (front.find(key(sc.x(), sc.y(), sc.z())) < sc.z() - tolerance) ++violations;
+  }
+  terms.violation_ratio = static_cast<double>(violations) / static_cast<double>(scene.size());
+  if (full && see_through && !depth_.empty()) terms.see_through_ratio = seeThrough(pose);
   return terms;
 }
 
@@ -367,8 +438,12 @@ void DensePoseSearch::searchPosition(const std::vector<Pose>& turned, const Eige
     auto wins = [&](double value) {
       return i == 0 || (value > best.score && value > best.start_score + config_.switch_margin);
     };
-    DensePoseScore terms = score(refined, *scene_, true, false);
-    if (!wins(terms.value(config_))) continue;
+    bool below = false;
+    DensePoseScore terms = score(refined, *scene_, true, false,
+                                 i == 0 ? -std::numeric_limits<double>::infinity()
+                                        : std::max(best.score, best.start_score + config_.switch_margin),
+                                 &below);
+    if (below || !wins(terms.value(config_))) continue;
     if (!depth_.empty()) terms.see_through_ratio = seeThrough(refined);
     const double value = terms.value(config_);
     if (wins(value)) {
@@ -402,7 +477,7 @@ DensePoseSearchResult DensePoseSearch::search(const Pose& start) const {
   const Cloud fine = subsample(*scene_, config_.max_scene_points);
   const Cloud coarse = subsample(*scene_, config_.coarse_scene_points);
   // The start's own position first; start index 0 is the given pose.
-  searchPosition(turned, Eigen::Vector3d::Zero(), 0, fine, coarse, std::numeric_limits<double>::infinity(), best);
+  searchPosition(turned, Eigen::Vector3d::Zero(), 0, fine, coarse, config_.accept_score, best);
   // The other positions are only worth their cost while the best explains too little of the
   // scene. They fit the whole scene too: fitting each to its own cluster was tried, but a
   // cluster can be part of the object, and the fit to it then scores below the truth.

@@ -49,6 +49,7 @@ void ModelPointIndex::buildGrid() const {
                                                    (hi[2] - lo[2]) * (hi[2] - lo[2])));
   cell_ = diagonal / kCellsPerDiagonal;
   const float margin = kRelativeMargin * diagonal;
+  margin_ = margin;
   for (int c = 0; c < 3; ++c) {
     origin_[c] = lo[c] - margin;
     dims_[c] = static_cast<int>(std::ceil((hi[c] - lo[c] + 2 * margin) / cell_));
@@ -64,7 +65,6 @@ void ModelPointIndex::buildGrid() const {
         centres[3 * k + 2] = origin_[2] + (z + 0.5f) * cell_;
       }
   const int m = std::min<int>(kCandidates, static_cast<int>(size()));
-  candidates_.assign(kCandidates * cells, -1);
   std::vector<int> nn(m * cells);
   std::vector<float> d2(m * cells);
   flann::Matrix<int> i(nn.data(), cells, m);
@@ -73,14 +73,41 @@ void ModelPointIndex::buildGrid() const {
   params.cores = 1;
   tree_->knnSearch(flann::Matrix<float>(centres.data(), cells, 3), i, d, m, params);
   // Fewer model points than kCandidates: repeat the last, so queries need no bounds check.
+  const bool small = size() <= 65536;
+  if (small)
+    candidates16_.resize(kCandidates * cells);
+  else
+    candidates32_.resize(kCandidates * cells);
   for (size_t c = 0; c < cells; ++c)
-    for (int j = 0; j < kCandidates; ++j) candidates_[kCandidates * c + j] = nn[m * c + std::min(j, m - 1)];
+    for (int j = 0; j < kCandidates; ++j) {
+      const int k = nn[m * c + std::min(j, m - 1)];
+      if (small)
+        candidates16_[kCandidates * c + j] = static_cast<uint16_t>(k);
+      else
+        candidates32_[kCandidates * c + j] = k;
+    }
   inverse_cell_ = 1.f / cell_;
 }
 
-void ModelPointIndex::nearestFast(const std::vector<float>& queries, std::vector<int>& index,
-                                  std::vector<float>& d2) const {
+float ModelPointIndex::gridMargin() const {
   std::call_once(grid_once_, [this] { buildGrid(); });
+  return margin_;
+}
+
+void ModelPointIndex::nearestFast(const std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2,
+                                  float beyond) const {
+  std::call_once(grid_once_, [this] { buildGrid(); });
+  if (!candidates16_.empty())
+    nearestInGrid(candidates16_, queries, index, d2, beyond);
+  else
+    nearestInGrid(candidates32_, queries, index, d2, beyond);
+}
+
+template <typename Index>
+void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const std::vector<float>& queries,
+                                    std::vector<int>& index, std::vector<float>& d2, float beyond) const {
+  // (0.99: the grid's far edge is computed in float, and may fall a hair short of the margin.)
+  const bool skip_outside = beyond <= 0.99f * margin_;
   const size_t n = queries.size() / 3;
   index.resize(n);
   d2.resize(n);
@@ -96,11 +123,17 @@ void ModelPointIndex::nearestFast(const std::vector<float>& queries, std::vector
       cell[c] = inside ? static_cast<int>(f) : 0;
     }
     if (!inside) {
+      if (skip_outside) {
+        index[q] = -1;
+        d2[q] = std::numeric_limits<float>::infinity();
+        continue;
+      }
       outside.insert(outside.end(), p, p + 3);
       outside_at.push_back(q);
       continue;
     }
-    const int* cand = &candidates_[kCandidates * ((static_cast<size_t>(cell[2]) * dims_[1] + cell[1]) * dims_[0] + cell[0])];
+    const Index* cand =
+        &candidates[kCandidates * ((static_cast<size_t>(cell[2]) * dims_[1] + cell[1]) * dims_[0] + cell[0])];
     int best = cand[0];
     float best_d2 = distance2(p, best);
     for (int j = 1; j < kCandidates; ++j) {

@@ -1,5 +1,7 @@
 #pragma once
 // Nearest model point queries for the dense pose search (private to registration/).
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -31,7 +33,16 @@ class ModelPointIndex {
   /// than the true nearest point by at most the cell's diagonal (1/32 of the model's box
   /// diagonal), and is exact when the true one is among the cell's candidates, as it
   /// almost always is near the surface.
-  void nearestFast(const std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2) const;
+  ///
+  /// `beyond` (optional): the caller only needs answers within this distance. A query
+  /// outside the grid is then answered index -1, d2 = +infinity without the tree, which is
+  /// exact in what matters: the grid reaches gridMargin() beyond the model's box, so such
+  /// a query is farther than that from every model point. Only used when beyond <=
+  /// 0.99 gridMargin(); otherwise (and by default) every query gets its point.
+  void nearestFast(const std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2,
+                   float beyond = std::numeric_limits<float>::infinity()) const;
+  /// How far beyond the model's box the grid reaches (builds the grid on first use).
+  float gridMargin() const;
 
  private:
   void buildGrid() const;
@@ -47,7 +58,15 @@ class ModelPointIndex {
   mutable float origin_[3] = {0, 0, 0};
   mutable float cell_ = 1.f, inverse_cell_ = 1.f;
   mutable int dims_[3] = {0, 0, 0};
-  mutable std::vector<int> candidates_;  ///< kCandidates per cell, x fastest
+  mutable float margin_ = 0.f;
+  /// kCandidates per cell, x fastest: 16-bit indices when the model has at most 65 536
+  /// points (the grid, 55 000 cells for a round object, then fits the cache far better:
+  /// its reads were most of a query's time), 32-bit ones otherwise.
+  mutable std::vector<uint16_t> candidates16_;
+  mutable std::vector<int> candidates32_;
+  template <typename Index>
+  void nearestInGrid(const std::vector<Index>& candidates, const std::vector<float>& queries, std::vector<int>& index,
+                     std::vector<float>& d2, float beyond) const;
   static constexpr int kCandidates = 8;
 };
 

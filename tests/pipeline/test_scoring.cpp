@@ -4,11 +4,14 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <random>
 #include <unistd.h>
 
 #include "../core/test_meshes.h"
 #include "pcl_gaml/io/atomic_file.h"
 #include "pcl_gaml/pipeline/dataset_evaluation.h"
+#include "pcl_gaml/pipeline/model_colours.h"
 
 namespace pcl_gaml {
 namespace {
@@ -79,3 +82,36 @@ TEST(FrameRecords, MssdThenTheInstanceCountsAreTheLastColumns) {
 
 }  // namespace
 }  // namespace pcl_gaml
+
+// ColourPalette (one index, batch queries) answers as a brute-force search does; NaN colours
+// match, NaN palette entries are ignored, an all-NaN palette matches everything.
+TEST(ColourPalette, MatchesWhatABruteForceSearchFinds) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  auto chroma = [&] {
+    Eigen::Vector3f c(u(rng), u(rng), u(rng));
+    return Eigen::Vector3f(c / c.sum());
+  };
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<Eigen::Vector3f> palette, colours;
+  for (int k = 0; k < 300; ++k) palette.push_back(chroma());
+  palette.push_back(Eigen::Vector3f::Constant(nan));
+  for (int k = 0; k < 2000; ++k) colours.push_back(chroma());
+  colours.push_back(Eigen::Vector3f::Constant(nan));
+  const double tolerance = 0.03;
+  const std::vector<bool> got = pcl_gaml::ColourPalette(palette).matches(colours, tolerance);
+  ASSERT_EQ(got.size(), colours.size());
+  int matched = 0;
+  for (size_t i = 0; i + 1 < colours.size(); ++i) {
+    bool near = false;
+    for (size_t j = 0; j + 1 < palette.size(); ++j) near = near || (colours[i] - palette[j]).norm() <= tolerance;
+    EXPECT_EQ(got[i], near) << i;
+    matched += near;
+  }
+  EXPECT_GT(matched, 100);
+  EXPECT_LT(matched, 1900);
+  EXPECT_TRUE(got.back()) << "a NaN colour (too dark) matches";
+  EXPECT_EQ(pcl_gaml::matchesPalette(palette, colours, tolerance), got);
+  const std::vector<bool> open = pcl_gaml::ColourPalette({Eigen::Vector3f::Constant(nan)}).matches(colours, tolerance);
+  EXPECT_EQ(std::count(open.begin(), open.end(), true), static_cast<long>(colours.size()));
+}

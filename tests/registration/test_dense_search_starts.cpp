@@ -1,6 +1,7 @@
 // The dense search's uniform rotation starts and its voxel-grid correspondences.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "../../registration/src/model_point_index.h"  // test-only: the private index
@@ -110,6 +111,100 @@ TEST(DenseSearchStarts, GridNearestPointsMatchTheKdTree) {
                                               1.5f * std::sqrt(exact_d2[q]) + 1e-6f))
         << q;
   }
+}
+
+// With a bound the caller needs no farther answer than: the same answers inside the grid,
+// and a query outside it gets -1 / infinity only when no model point is within the bound.
+TEST(DenseSearchStarts, GridNearestWithABoundSkipsOnlyQueriesBeyondIt) {
+  Fixture f;
+  std::vector<float> xyz;
+  for (const auto& p : f.model) xyz.insert(xyz.end(), p.data(), p.data() + 3);
+  const ModelPointIndex index(xyz);
+  const float beyond = 0.9f * index.gridMargin();
+  ASSERT_GT(beyond, 0.f);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> anywhere(-0.6f, 0.6f);
+  std::vector<float> space;
+  for (int k = 0; k < 3000; ++k)
+    for (int c = 0; c < 3; ++c) space.push_back(anywhere(rng));
+  std::vector<int> bounded_i, free_i, exact_i;
+  std::vector<float> bounded_d2, free_d2, exact_d2;
+  index.nearestFast(space, bounded_i, bounded_d2, beyond);
+  index.nearestFast(space, free_i, free_d2);
+  index.nearest(space, exact_i, exact_d2);
+  int skipped = 0;
+  for (size_t q = 0; q < bounded_i.size(); ++q) {
+    if (bounded_i[q] < 0) {
+      ++skipped;
+      EXPECT_TRUE(std::isinf(bounded_d2[q]));
+      EXPECT_GT(std::sqrt(exact_d2[q]), beyond) << q;
+    } else {
+      EXPECT_EQ(bounded_i[q], free_i[q]) << q;
+      EXPECT_EQ(bounded_d2[q], free_d2[q]) << q;
+    }
+  }
+  EXPECT_GT(skipped, 100) << "most of a 1.2 m cube lies outside the model's grid";
+  // A bound beyond the grid's margin: every query is answered, as without one.
+  index.nearestFast(space, bounded_i, bounded_d2, 2.f * index.gridMargin());
+  EXPECT_EQ(bounded_i, free_i);
+}
+
+// A model of more points than 16-bit indices hold takes the 32-bit grid.
+TEST(DenseSearchStarts, GridNearestOfALargeModelMatchesTheKdTree) {
+  std::mt19937 rng(2);
+  std::normal_distribution<float> g(0.f, 1.f);
+  std::vector<float> xyz;
+  for (int k = 0; k < 70000; ++k) {  // a sphere of radius 5 cm
+    Eigen::Vector3f p(g(rng), g(rng), g(rng));
+    p = 0.05f * p.normalized();
+    xyz.insert(xyz.end(), p.data(), p.data() + 3);
+  }
+  const ModelPointIndex index(xyz);
+  std::vector<float> near;
+  for (int k = 0; k < 1000; ++k) {
+    Eigen::Vector3f p(g(rng), g(rng), g(rng));
+    p = (0.05f + 0.002f * g(rng)) * p.normalized();
+    near.insert(near.end(), p.data(), p.data() + 3);
+  }
+  std::vector<int> fast_i, exact_i;
+  std::vector<float> fast_d2, exact_d2;
+  index.nearestFast(near, fast_i, fast_d2);
+  index.nearest(near, exact_i, exact_d2);
+  // Cells hold 8 of the many points near them: the answer is the point it names, and off
+  // the exact nearest by at most a cell's diagonal (box diagonal 0.17 m / 32).
+  for (size_t q = 0; q < fast_i.size(); ++q) {
+    ASSERT_GE(fast_i[q], 0);
+    ASSERT_LT(fast_i[q], 70000);
+    const Eigen::Vector3f m(xyz[3 * fast_i[q]], xyz[3 * fast_i[q] + 1], xyz[3 * fast_i[q] + 2]);
+    ASSERT_NEAR((m - Eigen::Vector3f(near[3 * q], near[3 * q + 1], near[3 * q + 2])).squaredNorm(), fast_d2[q], 1e-9f);
+    ASSERT_LE(std::sqrt(fast_d2[q]), std::sqrt(exact_d2[q]) + 1.74f * 0.1733f / 32.f) << q;
+  }
+}
+
+// pointsNear: the points within the distance of the posed model surface, by the exact
+// nearest distance (a few exactly at the boundary may go either way).
+TEST(DenseSearchStarts, PointsNearThePosedModelAreThoseWithinTheDistance) {
+  Fixture f;
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> around(-0.15f, 0.15f);
+  std::vector<Eigen::Vector3f> points;
+  const Eigen::Vector3d centre = f.truth * Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3000; ++k)
+    points.push_back(centre.cast<float>() + Eigen::Vector3f(around(rng), around(rng), around(rng)));
+  const double limit = 0.02;
+  const std::vector<int> near = f.search.pointsNear(f.truth, points, limit);
+  std::vector<bool> in(points.size(), false);
+  for (int i : near) in[static_cast<size_t>(i)] = true;
+  int agree = 0, inside = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d q = f.truth.inverse() * points[i].cast<double>();
+    double best = 1e9;
+    for (const auto& m : f.model) best = std::min(best, (m.cast<double>() - q).norm());
+    inside += best <= limit;
+    agree += in[i] == (best <= limit);
+  }
+  EXPECT_GT(inside, 200);
+  EXPECT_GE(agree, static_cast<int>(points.size()) - 5);
 }
 
 TEST(DenseSearchStarts, GridCorrespondencesGiveTheKdTreesPose) {

@@ -1,5 +1,8 @@
 #include "pcl_gaml/pipeline/model_colours.h"
 
+#include <flann/flann.hpp>
+
+#include <algorithm>
 #include <limits>
 
 #include "nearest_point.h"
@@ -60,17 +63,63 @@ std::vector<Eigen::Vector3f> transferChromaticity(const std::vector<Eigen::Vecto
   return out;
 }
 
+struct ColourPalette::Index {
+  std::vector<float> data;  ///< n x 3, row-major: the seen colours
+  std::unique_ptr<flann::Index<flann::L2_Simple<float>>> tree;
+};
+
+ColourPalette::ColourPalette(const std::vector<Eigen::Vector3f>& palette) {
+  auto index = std::make_unique<Index>();
+  for (const Eigen::Vector3f& c : palette)
+    if (c.allFinite()) index->data.insert(index->data.end(), c.data(), c.data() + 3);
+  if (index->data.empty()) return;
+  index->tree = std::make_unique<flann::Index<flann::L2_Simple<float>>>(
+      flann::Matrix<float>(index->data.data(), index->data.size() / 3, 3), flann::KDTreeSingleIndexParams(15));
+  index->tree->buildIndex();
+  index_ = std::move(index);
+}
+
+ColourPalette::~ColourPalette() = default;
+
+std::vector<bool> ColourPalette::matches(const std::vector<Eigen::Vector3f>& colours, double tolerance) const {
+  std::vector<bool> out(colours.size(), true);
+  if (!index_) return out;
+  std::vector<float> queries;
+  std::vector<size_t> at;
+  for (size_t i = 0; i < colours.size(); ++i)
+    if (colours[i].allFinite()) {
+      queries.insert(queries.end(), colours[i].data(), colours[i].data() + 3);
+      at.push_back(i);
+    }
+  if (at.empty()) return out;
+  std::vector<int> nn(at.size());
+  std::vector<float> d2(at.size());
+  flann::Matrix<int> i(nn.data(), at.size(), 1);
+  flann::Matrix<float> d(d2.data(), at.size(), 1);
+  flann::SearchParams params(-1, 0.f, false);
+  params.cores = 1;
+  index_->tree->knnSearch(flann::Matrix<float>(queries.data(), at.size(), 3), i, d, 1, params);
+  for (size_t j = 0; j < at.size(); ++j) out[at[j]] = d2[j] <= tolerance * tolerance;
+  return out;
+}
+
 std::vector<bool> matchesPalette(const std::vector<Eigen::Vector3f>& palette, const std::vector<Eigen::Vector3f>& colours,
                                  double tolerance) {
-  std::vector<Eigen::Vector3f> seen;
-  for (const Eigen::Vector3f& c : palette)
-    if (c.allFinite()) seen.push_back(c);
-  std::vector<bool> out(colours.size(), true);
-  if (seen.empty()) return out;
-  const detail::NearestPoint palette_index(seen);
-  for (size_t i = 0; i < colours.size(); ++i)
-    if (colours[i].allFinite()) out[i] = palette_index.within(colours[i], tolerance) >= 0;
-  return out;
+  return ColourPalette(palette).matches(colours, tolerance);
+}
+
+void keepPaletteColours(const ColourPalette& palette, const std::vector<Eigen::Vector3f>& colours, double tolerance,
+                        int min_kept, double min_fraction, std::vector<int>& indices) {
+  if (colours.size() != indices.size())
+    throw InvalidInput("keepPaletteColours: " + std::to_string(colours.size()) + " colours for " +
+                       std::to_string(indices.size()) + " points");
+  const std::vector<bool> keep = palette.matches(colours, tolerance);
+  const auto kept = std::count(keep.begin(), keep.end(), true);
+  if (kept < min_kept || kept < min_fraction * static_cast<double>(keep.size())) return;
+  std::vector<int> gated;
+  for (size_t j = 0; j < keep.size(); ++j)
+    if (keep[j]) gated.push_back(indices[j]);
+  indices = std::move(gated);
 }
 
 std::vector<int> pointsNearPosedModel(const std::vector<Eigen::Vector3f>& points,

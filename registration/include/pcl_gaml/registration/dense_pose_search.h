@@ -4,6 +4,7 @@
 /// plus rotated copies of it are each refined, and the one that explains the most scene
 /// points wins. Keypoint votes get the translation right far more often than the rotation
 /// (ADD-S passes where ADD fails), so the search spends its effort on rotation.
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -44,6 +45,9 @@ struct DensePoseSearchConfig {
   /// (0.2 lost accuracy). 0 turns this off.
   double abandon_margin = 0.35;
   int abandon_check_round = 10;
+  /// Stop the starts of the start's own position once the best scores this much (its
+  /// turned starts would have to beat it by switch_margin). Infinity: every start runs.
+  double accept_score = std::numeric_limits<double>::infinity();
   /// ICP rounds of a full refinement (each: correspondences, Huber weights, weighted SVD).
   int iterations = 30;
   /// ICP correspondences from a voxel grid around the model (ModelPointIndex: a few
@@ -229,6 +233,13 @@ class DensePoseSearch {
   DensePoseSearchResult searchAlongLineOfSight(const DensePoseSearchResult& result,
                                                const std::vector<double>& relative_shifts) const;
 
+  /// Indices of `points` (camera coordinates) within `max_distance` of the model posed by
+  /// `pose`, found as the ICP finds its correspondences (fast_correspondences: the voxel
+  /// grid, whose answer is the nearest model point almost always near the surface).
+  ///
+  ///   std::vector<int> near = search.pointsNear(last_pose, window_points, 0.05 * diameter);
+  std::vector<int> pointsNear(const Pose& pose, const std::vector<Eigen::Vector3f>& points, double max_distance) const;
+
   /// The start poses search() refines, the given one first.
   std::vector<Pose> starts(const Pose& start) const;
   /// Robust ICP of the whole scene from `start` (config().iterations rounds).
@@ -253,8 +264,11 @@ class DensePoseSearch {
   /// Translations of the start: 0, then the moves onto the large clusters (see config).
   std::vector<Eigen::Vector3d> clusterShifts(const Pose& start) const;
   /// `full`: also the colour term (scene must be scene_: colours index it), and with
-  /// `see_through` the see-through term.
-  DensePoseScore score(const Pose& pose, const Cloud& scene, bool full, bool see_through) const;
+  /// `see_through` the see-through term. With `below`: when the value cannot exceed
+  /// `need_above` whatever the free-space violations, stops before counting them and sets
+  /// *below (the terms are then incomplete).
+  DensePoseScore score(const Pose& pose, const Cloud& scene, bool full, bool see_through,
+                       double need_above = -std::numeric_limits<double>::infinity(), bool* below = nullptr) const;
   double seeThrough(const Pose& pose) const;
   bool hasColours() const { return !model_chroma_.empty() && !scene_chroma_.empty(); }
 

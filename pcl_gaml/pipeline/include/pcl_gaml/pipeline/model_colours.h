@@ -3,6 +3,7 @@
 /// The object's appearance as the context views saw it: a chromaticity per model point, for
 /// the dense search's colour check (registration::DensePoseSearch::setColours); and the
 /// segmentation a pose implies.
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -33,6 +34,30 @@ std::vector<Eigen::Vector3f> transferChromaticity(const std::vector<Eigen::Vecto
 /// tell) match. An empty or all-NaN palette matches everything.
 std::vector<bool> matchesPalette(const std::vector<Eigen::Vector3f>& palette, const std::vector<Eigen::Vector3f>& colours,
                                  double tolerance);
+
+/// matchesPalette() with the palette's index built once, for a caller that asks every frame
+/// (PoseTracker); the colours of one call are searched in one batch.
+///
+///   const ColourPalette palette(model_chroma);
+///   std::vector<bool> keep = palette.matches(scene_chroma, 0.05);
+class ColourPalette {
+ public:
+  explicit ColourPalette(const std::vector<Eigen::Vector3f>& palette);
+  ~ColourPalette();
+  ColourPalette(const ColourPalette&) = delete;
+  ColourPalette& operator=(const ColourPalette&) = delete;
+  std::vector<bool> matches(const std::vector<Eigen::Vector3f>& colours, double tolerance) const;
+
+ private:
+  struct Index;
+  std::unique_ptr<Index> index_;  ///< null: no seen colour, everything matches
+};
+
+/// The colour gate: the entries of `indices` whose colour (`colours`, one per entry) `palette`
+/// matches within `tolerance`. `indices` stays as it is when fewer than `min_kept`, or than
+/// `min_fraction` of them, would be left (a palette the frame's lighting does not reach).
+void keepPaletteColours(const ColourPalette& palette, const std::vector<Eigen::Vector3f>& colours, double tolerance,
+                        int min_kept, double min_fraction, std::vector<int>& indices);
 
 /// Indices of `points` (camera frame) within `max_distance` of `model_points` posed by
 /// `object_to_camera`: the segmentation a pose implies (the pipeline's second pass).
