@@ -1,5 +1,6 @@
 // gaml synth: generate an MCMS-style synthetic BOP dataset, or a contact sheet of it.
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 
 #include "cli.h"
@@ -67,6 +68,9 @@ int runSynth(const std::vector<std::string>& argv) {
       .option("copies", "1", "pbr/occlusion: copies of the object per image, N or MIN,MAX (instance data: each copy "
                              "stands beside another and has its own ground truth; use a camera frame, e.g. --camera "
                              "linemod, so that they fit)")
+      .option("sequence", "0", "tracking data: this many more images per scene after --images-per-object, a camera "
+                               "moving smoothly around the object in one room (see gaml track)")
+      .option("sequence-degrees", "90", "azimuth the --sequence camera sweeps from its first frame to its last")
       .option("depth-model", "auto", "simple (noise ~ z^2, edge holes) | sensor (also holes on dark and shiny "
                                      "parts, disparity quantisation) | auto (simple for crop, sensor otherwise)")
       .flag("no-noise", "disable the depth sensor noise")
@@ -113,6 +117,10 @@ int runSynth(const std::vector<std::string>& argv) {
   config.categories = resolveCategories(args.list("categories"), args.str("preset"));
   config.objects_per_category = args.integer("objects-per-category");
   config.images_per_object = args.integer("images-per-object");
+  config.sequence_frames = args.integer("sequence");
+  config.sequence_degrees = args.real("sequence-degrees");
+  if (config.sequence_frames < 0 || config.sequence_frames > 100000 || !std::isfinite(config.sequence_degrees))
+    throw UsageError("gaml synth: --sequence must be in [0, 100000] and --sequence-degrees a number");
   config.split = args.str("split");
   config.seed = static_cast<std::uint64_t>(args.integer("seed"));
   config.threads = args.integer("threads");

@@ -140,6 +140,42 @@ TEST(Dataset, CopiesAreAnnotatedAsInstancesOfTheSameObject) {
   fs::remove_all(out);
 }
 
+// Tracking data: after the random images, a sequence in one room whose camera moves a few
+// degrees per frame around the object at one distance; the random images are unchanged.
+TEST(Dataset, SequenceFramesFollowASmoothCameraPath) {
+  const std::string out = tempDir("sequence"), plain = tempDir("plain");
+  DatasetConfig c = smallConfig(out, 2);
+  c.scene.preset = Preset::Pbr;
+  c.categories = {"mug"};
+  c.objects_per_category = 1;
+  c.sequence_frames = 10;
+  c.sequence_degrees = 45.0;
+  const DatasetReport r = DatasetGenerator(c).run();
+  EXPECT_EQ(r.images, 2 + 10);
+  DatasetConfig without = c;
+  without.out = plain;
+  without.sequence_frames = 0;
+  DatasetGenerator(without).run();
+  const io::BopDataset ds(out, "train"), ref(plain, "train");
+  const auto keys = ds.imagesOf(1);
+  ASSERT_EQ(keys.size(), 12u);
+  for (int im = 0; im < 2; ++im)
+    EXPECT_EQ(ds.groundTruth(keys[im])[0].object_to_camera.t, ref.groundTruth(ref.imagesOf(1)[im])[0].object_to_camera.t);
+  const Eigen::Vector3d centre = ds.loadModel(1).bbox.center().cast<double>();
+  int smooth = 0;
+  for (int im = 3; im < 12; ++im) {
+    const Pose a = ds.groundTruth(keys[im - 1])[0].object_to_camera, b = ds.groundTruth(keys[im])[0].object_to_camera;
+    const double turn = Pose::rotationError(a, b) * 180.0 / M_PI;
+    EXPECT_GT(turn, 0.5) << im;  // it moves...
+    // ...by about 45 / 9 = 5 degrees of azimuth and a little elevation per frame, at one
+    // distance from the object.
+    smooth += turn < 8.0 && std::abs((a * centre).norm() - (b * centre).norm()) < 2e-3;
+  }
+  EXPECT_EQ(smooth, 9) << "a path whose frames all pass is found for this mug";
+  fs::remove_all(out);
+  fs::remove_all(plain);
+}
+
 TEST(Dataset, TrainAndTestSplitsHaveDifferentObjects) {
   DatasetConfig c = smallConfig("", 1);
   const auto train = DatasetGenerator(c).buildObjects();

@@ -152,7 +152,8 @@ CameraIntrinsics synthCamera(py::handle camera) {
 py::dict runSynth(const std::string& out, const std::string& preset, py::handle categories, int objects_per_category,
                   int images_per_object, const std::string& split, std::uint64_t seed, int threads,
                   const std::string& mesh_dir, const std::string& mesh_unit, int near_distractors, py::handle camera,
-                  py::handle object_size, int distractors, const std::string& depth_model, bool noise) {
+                  py::handle object_size, int distractors, const std::string& depth_model, bool noise, int sequence,
+                  double sequence_degrees) {
   synth::DatasetConfig config;
   config.out = out;
   if (preset != "toy" && preset != "pbr" && preset != "occlusion")
@@ -202,6 +203,10 @@ py::dict runSynth(const std::string& out, const std::string& preset, py::handle 
     throw InvalidInput("synth: objects_per_category and images_per_object must be >= 1");
   config.objects_per_category = objects_per_category;
   config.images_per_object = images_per_object;
+  if (sequence < 0 || !std::isfinite(sequence_degrees))
+    throw InvalidInput("synth: sequence must be >= 0 and sequence_degrees a number");
+  config.sequence_frames = sequence;
+  config.sequence_degrees = sequence_degrees;
   config.split = split;
   config.seed = seed;
   config.threads = threads;
@@ -585,10 +590,12 @@ void bindData(py::module_& m) {
         py::arg("objects_per_category") = 30, py::arg("images_per_object") = 50, py::arg("split") = "train",
         py::arg("seed") = 0, py::arg("threads") = 0, py::arg("mesh_dir") = "", py::arg("mesh_unit") = "m",
         py::arg("near_distractors") = 0, py::arg("camera") = "crop", py::arg("object_size") = py::none(),
-        py::arg("distractors") = 4, py::arg("depth_model") = "auto", py::arg("noise") = true,
+        py::arg("distractors") = 4, py::arg("depth_model") = "auto", py::arg("noise") = true, py::arg("sequence") = 0,
+        py::arg("sequence_degrees") = 90.0,
         "synth(out, *, preset='pbr', categories='train', objects_per_category=30, images_per_object=50,\n"
         "      split='train', seed=0, threads=0, mesh_dir='', mesh_unit='m', near_distractors=0,\n"
-        "      camera='crop', object_size=None, distractors=4, depth_model='auto', noise=True) -> dict\n\n"
+        "      camera='crop', object_size=None, distractors=4, depth_model='auto', noise=True,\n"
+        "      sequence=0, sequence_degrees=90.0) -> dict\n\n"
         "Generates an MCMS-style synthetic BOP dataset in `out` (what `gaml synth` does, same options):\n"
         "one scene per object (scene_id = obj_id), rendered on the CPU, deterministic in seed; a\n"
         "re-run skips complete scenes. Open it with open_dataset(out, split).\n"
@@ -601,6 +608,8 @@ void bindData(py::module_& m) {
         "  object_size: (min, max) object diameter in pixels (default (60, 200) unless camera='crop')\n"
         "  distractors, near_distractors: other objects in the room, and how many stand beside it\n"
         "  depth_model: 'simple' | 'sensor' | 'auto' (simple for crop); noise: depth noise on/off\n"
+        "  sequence, sequence_degrees: tracking data, this many more images per scene after the random\n"
+        "    ones, a camera sweeping sequence_degrees around the object in one room\n"
         "Returns {'objects', 'scenes_written', 'scenes_skipped', 'images', 'out'}. Releases the GIL.");
   m.def(
       "procedural_categories",

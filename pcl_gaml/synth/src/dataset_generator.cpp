@@ -1,6 +1,7 @@
 #include "pcl_gaml/synth/dataset_generator.h"
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <exception>
 #include <filesystem>
@@ -46,11 +47,40 @@ int threadCount(int requested) {
 
 }  // namespace
 
+std::vector<SynthView> DatasetGenerator::renderSequence(const SceneGenerator& generator, const SynthObject& obj,
+                                                        const std::vector<TexturedMesh::ConstPtr>& distractors,
+                                                        std::uint64_t seed) const {
+  const DatasetConfig& c = config_;
+  std::vector<SynthView> frames;
+  if (c.sequence_frames == 0) return frames;
+  // A path whose every frame passes the preset's checks in the seed's first layout is
+  // smooth; a few paths (each its own room and start) are tried for one.
+  constexpr int kPaths = 6;
+  for (int p = 0; p < kPaths; ++p) {
+    const std::uint64_t path_seed = hashSeed({seed, static_cast<std::uint64_t>(p)});
+    Rng path(path_seed);
+    const double lo = c.scene.min_elevation_deg + 8.0, hi = std::max(lo, c.scene.max_elevation_deg - 8.0);
+    const double elevation0 = path.uniform(lo, hi), azimuth0 = path.uniform(0.0, 360.0);
+    frames.clear();
+    bool smooth = true;
+    for (int k = 0; k < c.sequence_frames && (smooth || p == kPaths - 1); ++k) {
+      const double t = c.sequence_frames > 1 ? k / double(c.sequence_frames - 1) : 0.0;
+      const ViewDirection direction{elevation0 + 8.0 * std::sin(2.0 * M_PI * t), azimuth0 + c.sequence_degrees * t};
+      frames.push_back(generator.render(obj, distractors, path_seed, &direction));
+      smooth = smooth && frames.back().attempts == 1;
+    }
+    if (smooth) break;
+  }
+  return frames;
+}
+
 std::vector<SynthObject> DatasetGenerator::buildObjects() const {
   const DatasetConfig& c = config_;
   if (c.objects_per_category < 1 || c.images_per_object < 1)
     throw InvalidInput("synth: --objects-per-category and --images-per-object must be >= 1");
   if (c.categories.empty() && c.mesh_dir.empty()) throw InvalidInput("synth: no categories and no mesh folder");
+  if (c.sequence_frames < 0 || !std::isfinite(c.sequence_degrees))
+    throw InvalidInput("synth: --sequence must be >= 0 and --sequence-degrees a number");
   struct Job {
     std::string category;
     int index, obj_id;
@@ -97,7 +127,8 @@ DatasetReport DatasetGenerator::run(const std::vector<SynthObject>& objects) {
   }
   // A scene's cost: its images, each rendering the object's triangles (and a room's worth).
   std::vector<double> costs;
-  for (const auto& o : objects) costs.push_back(c.images_per_object * (1.0 + o.model.mesh.faces.size() / 20000.0));
+  for (const auto& o : objects)
+    costs.push_back((c.images_per_object + c.sequence_frames) * (1.0 + o.model.mesh.faces.size() / 20000.0));
   const std::vector<int> mine = parallel::itemsOf(parallel::partitionByCost(costs, c.parts), c.part);
   const int threads = threadCount(c.threads);
   if (c.part == 0) {
@@ -127,11 +158,21 @@ DatasetReport DatasetGenerator::run(const std::vector<SynthObject>& objects) {
               generateMesh(all[rng.integer(0, static_cast<int>(all.size()) - 1)].name, rng.next())));
       }
       std::vector<io::BopImageRecord> records;
-      for (int im = 0; im < c.images_per_object; ++im) {
+      std::vector<SynthView> sequence;
+      try {
+        sequence = renderSequence(generator, obj, distractors, hashSeed({c.seed, preset_key, static_cast<std::uint64_t>(scene_id), 0x5E9u}));
+      } catch (const NotFound& e) {
+        std::lock_guard<std::mutex> lock(report_mutex);
+        report.unrenderable.push_back(obj.model.name + " (id " + std::to_string(scene_id) + "): " + e.what());
+      }
+      for (int im = 0; im < c.images_per_object + c.sequence_frames && (c.sequence_frames == 0 || !sequence.empty()); ++im) {
         const std::uint64_t s = hashSeed({c.seed, preset_key, static_cast<std::uint64_t>(scene_id), static_cast<std::uint64_t>(im)});
         SynthView view;
         try {
-          view = generator.render(obj, distractors, s);
+          if (im < c.images_per_object)
+            view = generator.render(obj, distractors, s);
+          else
+            view = std::move(sequence[im - c.images_per_object]);
         } catch (const NotFound& e) {
           std::lock_guard<std::mutex> lock(report_mutex);
           report.unrenderable.push_back(obj.model.name + " (id " + std::to_string(scene_id) + "): " + e.what());
@@ -166,7 +207,7 @@ DatasetReport DatasetGenerator::run(const std::vector<SynthObject>& objects) {
     }
     std::lock_guard<std::mutex> lock(report_mutex);
     if (!unrenderable) (skipped ? report.scenes_skipped : report.scenes_written)++;
-    if (!skipped && !unrenderable) report.images += c.images_per_object;
+    if (!skipped && !unrenderable) report.images += c.images_per_object + c.sequence_frames;
     ++done;
     if (progress_) progress_(done, report.scenes);
   });

@@ -250,6 +250,7 @@ SynthView SceneGenerator::render(const SynthObject& query, const std::vector<Tex
     view.frame.depth = out.depth;
     view.frame.camera = cam;
     applyDepthNoise(view.frame.depth, config_.noise, rng, view.frame.rgb);
+    view.attempts = attempt + 1;
     return view;
   }
   throw NotFound("SceneGenerator: no valid " + presetName(config_.preset) + " view of '" + query.model.name +

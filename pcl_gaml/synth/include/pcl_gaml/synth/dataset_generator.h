@@ -23,6 +23,15 @@ struct DatasetConfig {
   float mesh_scale = 1.f;               ///< user mesh unit to metres (0.001 for mm)
   int objects_per_category = 30;
   int images_per_object = 50;
+  /// Tracking data: this many more images per scene after the images_per_object random ones
+  /// (im_id images_per_object, ...): one room, layout and light (one scene seed), seen by a
+  /// camera moving smoothly around the object: its azimuth sweeps `sequence_degrees` over the
+  /// sequence and its elevation swings 8 degrees about a drawn one, at a fixed distance.
+  /// Up to 6 rooms and paths are drawn until every frame passes the preset's checks (the
+  /// object neither occluded nor cut); failing that, the last path's failed frames are
+  /// redrawn in another layout, and the sequence jumps there, as a tracker's input can. 0: none.
+  int sequence_frames = 0;
+  double sequence_degrees = 90.0;
   std::string split = "train";          ///< BOP split folder; also part of the object seeds
   std::uint64_t seed = 0;
   int threads = 0;                      ///< 0 = all cores
@@ -67,6 +76,9 @@ class DatasetGenerator {
   DatasetReport run(const std::vector<SynthObject>& objects);
 
  private:
+  /// The sequence_frames views of `obj` (empty without a sequence); throws NotFound.
+  std::vector<SynthView> renderSequence(const SceneGenerator& generator, const SynthObject& obj,
+                                        const std::vector<TexturedMesh::ConstPtr>& distractors, std::uint64_t seed) const;
   DatasetConfig config_;
   Progress progress_;
 };

@@ -76,6 +76,8 @@ struct SynthView {
   int full_pixels = 0;
   double visib_fract = 0.0;
   std::vector<CopyView> more_copies;  ///< with SceneConfig::max_copies > 1
+  /// Layouts drawn until this view passed the preset's checks (1: the seed's first).
+  int attempts = 0;
 };
 
 /// A requested viewing direction, in the object's frame as it rests on the floor (its mesh's
