@@ -8,8 +8,17 @@
 
 namespace pcl_gaml::learn {
 
+namespace {
+int configured_threads = 1;
+}  // namespace
+
+int runtimeThreads() { return configured_threads; }
+
 void configureRuntime(int threads) {
-  if (threads > 0) torch::set_num_threads(threads);
+  if (threads > 0) {
+    torch::set_num_threads(threads);
+    configured_threads = threads;
+  }
 #if defined(__GLIBC__)
   // Serve tensors up to 32 MB from the heap, and keep up to 1 GB of freed heap mapped.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);

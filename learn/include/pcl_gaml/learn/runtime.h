@@ -11,5 +11,8 @@ namespace pcl_gaml::learn {
 ///
 ///   pcl_gaml::learn::configureRuntime(2);
 void configureRuntime(int threads);
+/// The threads configureRuntime() set (1 before it is called): what the pipeline's own
+/// per-view work may use too.
+int runtimeThreads();
 
 }  // namespace pcl_gaml::learn
