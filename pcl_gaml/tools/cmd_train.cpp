@@ -5,9 +5,11 @@
 #include <iostream>
 #include <limits>
 #include <sstream>
+#include <thread>
 
 #include "cli.h"
 #include "commands.h"
+#include "cpu_load.h"
 #include "pcl_gaml/io/atomic_file.h"
 #include "pcl_gaml/learn/episode_sampler.h"
 #include "pcl_gaml/learn/runtime.h"
@@ -144,6 +146,10 @@ int runTrain(const std::vector<std::string>& argv) {
   if (decoder != "gnn" && decoder != "mlp") throw UsageError("gaml train: --decoder must be gnn or mlp");
   const unsigned seed = static_cast<unsigned>(args.integer("seed"));
   configureRuntime(threadsPerProcess(args.integer("threads")));
+  const std::string busy = busyMachineWarning("gaml train", loadAverage(),
+                                              static_cast<int>(std::max(1u, std::thread::hardware_concurrency())),
+                                              threadsPerProcess(args.integer("threads")));
+  if (!busy.empty() && pcl_gaml::parallel::Communicator::world().root()) std::cerr << busy << std::endl;
 
   ModelConfig mc;
   mc.meta.decoder = decoder == "gnn" ? KeypointDecoderType::kGnn : KeypointDecoderType::kMlp;

@@ -7,6 +7,8 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "pcl_gaml/error.h"
@@ -47,6 +49,24 @@ void CpuLoad::stop() {
   for (pid_t pid : pids_) kill(pid, SIGKILL);
   for (pid_t pid : pids_) waitpid(pid, nullptr, 0);
   pids_.clear();
+}
+
+double loadAverage() {
+  std::ifstream in("/proc/loadavg");
+  double load = -1.0;
+  if (!(in >> load)) return -1.0;
+  return load;
+}
+
+std::string busyMachineWarning(const std::string& program, double load, int cores, int threads) {
+  if (threads <= 1 || cores < 1 || !(load >= cores - 0.5)) return "";
+  std::ostringstream os;
+  os.precision(2);
+  os << std::fixed << program << ": warning: the machine is busy (load average " << load << " on " << cores
+     << " cores): " << threads
+     << " LibTorch threads stall beside other processes (7x slower per training iteration in "
+        "scripts/train_under_load, against 1.6x with one thread); --threads 1 is faster here";
+  return os.str();
 }
 
 }  // namespace gaml_cli

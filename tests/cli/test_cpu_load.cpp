@@ -52,3 +52,18 @@ TEST(CpuLoad, ProcessesBurnCpuUntilDestroyed) {
     EXPECT_EQ(errno, ESRCH);
   }
 }
+
+// The warning a long job prints on a busy machine: only with more than one thread and the
+// cores already full, naming the load and the way out.
+TEST(CpuLoad, BusyMachineWarningOnlyWhenTheCoresAreFullAndThreadsShareThem) {
+  EXPECT_EQ(gaml_cli::busyMachineWarning("gaml train", 0.3, 2, 2), "");
+  EXPECT_EQ(gaml_cli::busyMachineWarning("gaml train", 1.2, 2, 2), "");
+  EXPECT_EQ(gaml_cli::busyMachineWarning("gaml train", 2.3, 2, 1), "") << "one thread does not stall";
+  EXPECT_EQ(gaml_cli::busyMachineWarning("gaml train", -1.0, 2, 2), "") << "no /proc/loadavg: nothing to say";
+  const std::string w = gaml_cli::busyMachineWarning("gaml train", 2.31, 2, 2);
+  EXPECT_NE(w.find("gaml train: warning: the machine is busy (load average 2.31 on 2 cores)"), std::string::npos) << w;
+  EXPECT_NE(w.find("--threads 1"), std::string::npos) << w;
+  EXPECT_NE(gaml_cli::busyMachineWarning("gaml train", 1.5, 2, 2), "") << "cores - 0.5 counts as full";
+  const double load = gaml_cli::loadAverage();
+  EXPECT_GE(load, 0.0) << "/proc/loadavg is readable on Linux";
+}
