@@ -4,7 +4,7 @@
 // With --camera, the same is measured on frames of that camera too, in the same run, and
 // their end-to-end time is reported against the crops'. With --load, the crops are timed
 // again beside a CPU-bound competitor on every core, and each stage's loaded time is reported
-// against its idle time of the same run.
+// against its idle time of the same run. Then several objects per frame, and tracking.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +16,7 @@
 #include "cpu_load.h"
 #include "pcl_gaml/io/dataset.h"
 #include "pcl_gaml/pipeline/multi_object_estimation.h"
+#include "pcl_gaml/pipeline/pose_tracker.h"
 #include "pcl_gaml/synth/dataset_generator.h"
 #include "pcl_gaml/synth/mesh_views.h"
 #include "pipeline_args.h"
@@ -25,6 +26,16 @@ namespace gaml_cli {
 namespace {
 using Clock = std::chrono::steady_clock;
 double ms(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+/// The baseline: the RGB-D -> organized cloud + normals conversion of `frame`, in ms.
+double baselineMs(const pcl_gaml::RgbdFrame& frame) {
+  const auto t = Clock::now();
+  pcl_gaml::filters::SeedCloud cloud;
+  pcl_gaml::filters::RgbdToCloud to_cloud;
+  to_cloud.setInputFrame(frame);
+  to_cloud.compute(cloud);
+  return ms(t);
+}
 
 struct BenchSet {
   std::string name;
@@ -79,12 +90,7 @@ BenchSet timeSet(pcl_gaml::GamlPoseEstimation& est, const std::string& out, cons
     ++b.registrations;
     for (size_t i = views; i < keys.size() && b.timed < frames; ++i, ++b.timed) {
       const pcl_gaml::RgbdFrame frame = data->loadFrame(keys[i]);
-      const auto t1 = Clock::now();
-      pcl_gaml::filters::SeedCloud cloud;
-      pcl_gaml::filters::RgbdToCloud to_cloud;
-      to_cloud.setInputFrame(frame);
-      to_cloud.compute(cloud);
-      b.baseline_ms += ms(t1);
+      b.baseline_ms += baselineMs(frame);
       const auto t2 = Clock::now();
       est.setInputFrame(frame);
       const double convert = ms(t2);
@@ -186,6 +192,49 @@ void benchSeveralObjects(const pcl_gaml::GamlPoseEstimation& prototype, const st
               first.cloud_and_seeds / n, first.network / n, first.voting_and_pose / n, later.cloud_and_seeds / m,
               later.network / m, later.voting_and_pose / m);
 }
+/// A sequence per object (a mug and a laptop: `views` context images, then `frames` / 2 frames
+/// of a camera sweeping 45 degrees), tracked (PoseTracker): ms per tracked frame and per full
+/// estimate, against the RGB-D -> cloud baseline of the same frames.
+void benchTracking(const std::shared_ptr<pcl_gaml::GamlPoseEstimation>& est, const std::string& out, int views,
+                   int frames) {
+  pcl_gaml::synth::DatasetConfig dc;
+  dc.out = out;
+  dc.categories = {"mug", "laptop"};
+  dc.objects_per_category = 1;
+  dc.images_per_object = views;
+  dc.sequence_frames = std::max(2, (frames + 1) / 2);
+  dc.sequence_degrees = 45.0;
+  dc.split = "test";
+  dc.seed = 7;
+  pcl_gaml::synth::DatasetGenerator(dc).run();
+  const auto data = pcl_gaml::io::openDataset(dc.out, dc.split);
+  double baseline_ms = 0, tracked_ms = 0, estimated_ms = 0;
+  int timed = 0, tracked = 0, estimated = 0;
+  for (int obj : data->objectIds()) {
+    const auto keys = data->imagesOf(obj);
+    std::vector<pcl_gaml::AnnotatedView> context;
+    for (int i = 0; i < views; ++i) context.push_back(data->loadView(keys[static_cast<size_t>(i)], obj));
+    est->setContext(context, data->loadModel(obj));
+    pcl_gaml::PoseTracker tracker(est);
+    for (size_t i = views; i < keys.size(); ++i, ++timed) {
+      const pcl_gaml::RgbdFrame frame = data->loadFrame(keys[i]);
+      baseline_ms += baselineMs(frame);
+      const pcl_gaml::TrackResult r = tracker.track(frame);
+      (r.tracked && !r.kept_over_estimate ? tracked_ms : estimated_ms) += r.ms;
+      ++(r.tracked && !r.kept_over_estimate ? tracked : estimated);
+    }
+  }
+  const double base = baseline_ms / std::max(1, timed);
+  std::printf("tracking: %d frames of 2 sequences (%dx%d), %d tracked, %d full estimates\n", timed,
+              data->loadFrame(data->images().front()).rgb.cols, data->loadFrame(data->images().front()).rgb.rows,
+              tracked, estimated);
+  std::printf("%-34s %10s %10s\n", "stage", "ms/frame", "x baseline");
+  auto row = [&](const char* name, double v) { std::printf("%-34s %10.1f %10.1f\n", name, v, v / base); };
+  row("baseline: RGB-D -> cloud + normals", base);
+  row("tracked frame (local search)", tracked_ms / std::max(1, tracked));
+  row("full estimate (first / lost)", estimated_ms / std::max(1, estimated));
+  row("every frame, on average", (tracked_ms + estimated_ms) / std::max(1, timed));
+}
 }  // namespace
 
 int runBench(const std::vector<std::string>& argv) {
@@ -219,6 +268,7 @@ int runBench(const std::vector<std::string>& argv) {
     printLoaded(crop, loaded, cores);
   }
   benchSeveralObjects(*est, args.str("out") + "_three", views, frames);
+  benchTracking(est, args.str("out") + "_track", views, frames);
   if (args.str("camera") == "crop") return kExitOk;
   pcl_gaml::synth::SceneConfig scene;
   scene.camera = cameraFromSpec(args.str("camera"), "camera");

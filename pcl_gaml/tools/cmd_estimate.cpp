@@ -21,28 +21,6 @@
 namespace gaml_cli {
 
 namespace {
-pcl_gaml::CameraIntrinsics parseCamera(const Args& args, const cv::Mat& rgb) {
-  std::vector<double> k;
-  for (const auto& s : args.list("K")) {
-    try {
-      k.push_back(std::stod(s));
-    } catch (const std::exception&) {
-      throw UsageError("gaml estimate: --K: '" + s + "' is not a number");
-    }
-  }
-  if (k.size() != 4) throw UsageError("gaml estimate: --K needs fx,fy,cx,cy");
-  // Intrinsics of another resolution (a 640x480 calibration on a 320x240 image or the
-  // reverse) put the principal point far from the image centre: every point would be wrong.
-  // Real cameras have it within a few percent of the centre.
-  if (!(k[0] > 0 && k[1] > 0) || std::abs(k[2] - 0.5 * rgb.cols) > 0.2 * rgb.cols ||
-      std::abs(k[3] - 0.5 * rgb.rows) > 0.2 * rgb.rows)
-    throw pcl_gaml::InvalidInput("--K " + args.str("K") + ": focal lengths must be positive and the principal point "
-                                 "within 20% of the centre of the " + std::to_string(rgb.cols) + "x" +
-                                 std::to_string(rgb.rows) + " image " + args.str("rgb") +
-                                 " (intrinsics of another resolution?)");
-  return pcl_gaml::CameraIntrinsics::fromFocal(k[0], k[1], k[2], k[3], rgb.cols, rgb.rows, args.real("depth-scale"));
-}
-
 void printPose(const pcl_gaml::GamlPoseResult& r) {
   std::cout << "found, confidence " << r.confidence
             << (r.dense_stage ? "" : " (keypoint pose only: not checked against the object's surface)") << "\nR =\n"
@@ -113,15 +91,8 @@ int runEstimate(const std::vector<std::string>& argv) {
       multi.addObject(embeddings[i]);
       warnWithoutModelPoints(embeddings[i], paths[i]);
     }
-    pcl_gaml::RgbdFrame frame;
-    frame.rgb = pcl_gaml::io::readColor(args.str("rgb"));
-    frame.camera = parseCamera(args, frame.rgb);
-    frame.depth = pcl_gaml::io::readDepth(args.str("depth"), frame.camera.depth_scale);
-    frame.source = args.str("depth");
-    if (frame.depth.size() != frame.rgb.size())
-      throw pcl_gaml::InvalidInput(args.str("depth") + ": depth is " + std::to_string(frame.depth.cols) + "x" +
-                                   std::to_string(frame.depth.rows) + " but " + args.str("rgb") + " is " +
-                                   std::to_string(frame.rgb.cols) + "x" + std::to_string(frame.rgb.rows));
+    const pcl_gaml::RgbdFrame frame =
+        loadFramePair("estimate", args.str("rgb"), args.str("depth"), args.str("K"), args.real("depth-scale"));
     if (!args.str("roi").empty()) {
       const std::vector<int> roi = args.integers("roi");
       if (roi.size() != 4 || roi[2] <= 0 || roi[3] <= 0)

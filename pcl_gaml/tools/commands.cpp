@@ -11,6 +11,7 @@ const std::vector<Command>& commands() {
       {"demo", "the main job: few-shot pose of never-seen objects with the shipped model", runDemo},
       {"register", "context views of an object -> an object embedding file", runRegister},
       {"estimate", "poses of a registered object in a frame or a dataset split -> BOP CSV", runEstimate, true},
+      {"track", "follow a registered object through a sequence of frames (a BOP scene in image order)", runTrack},
       {"eval", "few-shot evaluation on a split: ADD/ADD-S tables, CSV, bar chart, overlays", runEval, true},
       {"bench", "speed of the pipeline by stage, against a baseline measured in the same run", runBench},
       {"train", "meta-train a GAML (gnn) or Vanilla-ML (mlp) model on a BOP dataset", runTrain, true},

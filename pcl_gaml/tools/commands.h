@@ -12,5 +12,6 @@ int runEstimate(const std::vector<std::string>& args);
 int runEval(const std::vector<std::string>& args);
 int runDemo(const std::vector<std::string>& args);
 int runBench(const std::vector<std::string>& args);
+int runTrack(const std::vector<std::string>& args);
 int runSynth(const std::vector<std::string>& args);
 }  // namespace gaml_cli

@@ -2,6 +2,7 @@
 // Flags shared by the commands that run the pipeline (register, estimate, eval, demo, bench).
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -13,6 +14,16 @@ namespace gaml_cli {
 
 /// The shipped model, found beside the binary's share/ (build tree or install prefix).
 std::string defaultModelPath();
+
+/// The camera of --K "fx,fy,cx,cy" for images of `rgb`'s size (file `rgb_path`) with depth in
+/// units of `depth_scale` mm: UsageError naming `command` on a malformed --K, InvalidInput on
+/// intrinsics that cannot belong to that image.
+pcl_gaml::CameraIntrinsics cameraFromK(const std::string& command, const std::string& k, double depth_scale,
+                                       const cv::Mat& rgb, const std::string& rgb_path);
+/// A frame from a colour image and a 16-bit depth PNG: InvalidInput naming the file on a bad
+/// one, or when their sizes disagree.
+pcl_gaml::RgbdFrame loadFramePair(const std::string& command, const std::string& rgb, const std::string& depth,
+                                  const std::string& k, double depth_scale);
 
 inline void declarePipelineArgs(Args& args) {
   args.option("model", "", "model file (default: the shipped share/models/gaml_pbr_gnn.model)")
@@ -37,6 +48,8 @@ inline void declarePipelineArgs(Args& args) {
       .option("keypoint-weight", "0.8", "weight of the voted keypoints' disagreement with a pose (in diameters) in the search's score (0: off)")
       .option("switch-margin", "0.03", "another start must beat the refined start pose by this much score to replace it")
       .option("abandon-margin", "0.35", "the search stops a start whose inliers trail the best's by this much after 10 ICP rounds (0: off)")
+      .option("abandon-round", "10", "ICP round at which --abandon-margin is checked")
+      .option("accept-score", "inf", "the search stops trying rotations at the start's position once a pose scores this much (inf: never)")
       .flag("uniform-at-clusters", "the uniform rotations also start at each scene cluster's position")
       .option("line-of-sight", "-0.2,-0.1,0.1,0.2",
               "second pass: also ICP from its pose moved by these x diameter along the line of sight (comma list; none: off)")
@@ -82,6 +95,11 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.pose.search.uniform_rotations_at_clusters = args.on("uniform-at-clusters");
   c.pose.search.abandon_margin = args.real("abandon-margin");
   c.pose.search.switch_margin = args.real("switch-margin");
+  c.pose.search.abandon_check_round = args.integer("abandon-round");
+  c.pose.search.accept_score = args.str("accept-score") == "inf" ? std::numeric_limits<double>::infinity()
+                                                                 : args.real("accept-score");
+  if (c.pose.search.abandon_check_round < 0 || std::isnan(c.pose.search.accept_score))
+    throw UsageError("--abandon-round must be >= 0 and --accept-score a number or inf");
   c.pose.search.fast_correspondences = !args.on("exact-correspondences");
 
   c.pose.search.iterations = args.integer("icp-iterations");

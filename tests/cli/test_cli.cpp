@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -72,7 +73,7 @@ TEST(Cli, HelpAndUsageErrors) {
   const CliRun missing = gaml("eval --out y");
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.output.find("--data is required"), std::string::npos) << missing.output;
-  for (const char* cmd : {"synth", "train", "register", "estimate", "eval", "demo", "bench", "keypoints"})
+  for (const char* cmd : {"synth", "train", "register", "estimate", "eval", "demo", "bench", "keypoints", "track"})
     EXPECT_EQ(gaml(std::string(cmd) + " --help").code, 0) << cmd;
 }
 
@@ -445,4 +446,64 @@ TEST(Cli, EvalCountsInstancesAgainstEveryCopyInTheImage) {
   std::snprintf(expect, sizeof(expect), "%d reported, %d in the images; %d of them right", found, gt, correct);
   EXPECT_NE(run.output.find(expect), std::string::npos) << run.output;
   EXPECT_EQ(gaml("synth --preset toy --copies 2 --categories mug --out " + dir + "/toy").code, 2);
+}
+
+// gaml track on a generated sequence: one row per frame, the first estimated and the rest
+// tracked at poses the ground truth confirms; an embedding of another object is refused.
+TEST(Cli, TrackFollowsAGeneratedSequence) {
+  const std::string dir = tempDir("track");
+  const CliRun synth = gaml("synth --preset pbr --categories camera,mug --objects-per-category 1 --images-per-object 4 "
+                            "--sequence 6 --sequence-degrees 20 --split test --seed 11 --out " + dir + "/data");
+  ASSERT_EQ(synth.code, 0) << synth.output;
+  const CliRun r = gaml("track --data " + dir + "/data --object 1 --context-views 4 --threads 1 --out " + dir +
+                        "/track.csv");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("6 frames of 1 object(s): 5 tracked"), std::string::npos) << r.output;
+  std::ifstream in(dir + "/track.csv");
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("scene_id,im_id,obj_id,mode,found,score,lost_score,scene_points,ms,add_d", 0), 0u) << header;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    ASSERT_GE(f.size(), 22u) << line;
+    EXPECT_EQ(std::stoi(f[1]), 4 + rows) << "image order";
+    EXPECT_EQ(f[3], rows == 0 ? "estimated" : "tracked") << line;
+    EXPECT_LT(std::stod(f[9]), 0.1) << "ADD in diameters: " << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 6);
+  // An embedding of object 1 does not track object 2; no --object is a usage error.
+  ASSERT_EQ(gaml("register --data " + dir + "/data --split test --object 1 --views 4 --threads 1 --out " + dir +
+                 "/one.emb").code, 0);
+  const CliRun other = gaml("track --data " + dir + "/data --object 2 --embedding " + dir + "/one.emb --out " + dir + "/x.csv");
+  EXPECT_EQ(other.code, 1) << other.output;
+  EXPECT_EQ(gaml("track --data " + dir + "/data --out " + dir + "/x.csv").code, 2);
+  EXPECT_FALSE(fs::exists(dir + "/x.csv"));
+
+  // The same frames as a plain folder (rgb/, depth/), tracked from the embedding.
+  const std::string frames = dir + "/frames", scene = dir + "/data/test/000001";
+  fs::create_directories(frames + "/rgb");
+  fs::create_directories(frames + "/depth");
+  for (int im = 4; im < 10; ++im) {
+    char name[16];
+    std::snprintf(name, sizeof(name), "%06d.png", im);
+    fs::copy_file(scene + "/rgb/" + name, frames + "/rgb/" + name);
+    fs::copy_file(scene + "/depth/" + name, frames + "/depth/" + name);
+  }
+  const std::string folder_args = "track --frames " + frames + " --embedding " + dir +
+                                  "/one.emb --K 375,375,120,120 --depth-scale 0.1 --threads 1 --out " + dir + "/f.csv";
+  const CliRun f = gaml(folder_args);
+  ASSERT_EQ(f.code, 0) << f.output;
+  EXPECT_NE(f.output.find("6 frames of 1 object(s): 5 tracked"), std::string::npos) << f.output;
+  EXPECT_NE(f.output.find("no ground truth"), std::string::npos) << f.output;
+  EXPECT_EQ(gaml("track --frames " + frames + " --embedding " + dir + "/one.emb --out " + dir + "/y.csv").code, 2)
+      << "--frames needs --K";
+  fs::remove(frames + "/depth/000007.png");
+  const CliRun missing = gaml(folder_args);
+  EXPECT_EQ(missing.code, 1) << missing.output;
+  EXPECT_NE(missing.output.find("depth/000007.png: missing"), std::string::npos) << missing.output;
+  fs::remove_all(dir);
 }

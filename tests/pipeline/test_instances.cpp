@@ -10,16 +10,11 @@
 #include "pcl_gaml/synth/contact_sheet.h"
 #include "pcl_gaml/synth/mesh_views.h"
 #include "pcl_gaml/synth/renderer.h"
+#include "pose_error.h"
 
 using namespace pcl_gaml;
+using pcl_gaml::test::addInDiameters;
 
-namespace {
-double addInDiameters(const ObjectModel& m, const Pose& a, const Pose& b) {
-  double sum = 0;
-  for (const auto& v : m.mesh.vertices) sum += (a * v.cast<double>() - b * v.cast<double>()).norm();
-  return sum / m.mesh.vertices.size() / m.diameter;
-}
-}  // namespace
 
 TEST(Instances, TwoCopiesOfAnObjectAreTwoInstancesAtTheirPoses) {
   learn::configureRuntime(1);

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include <opencv2/imgproc.hpp>
 
@@ -91,6 +93,32 @@ TEST_F(PoseEstimation, RunsEndToEndAndIsDeterministic) {
   // Every segmented seed is a pixel of the mask.
   for (auto i : a.object_indices)
     EXPECT_NE(target.visible_mask.at<uchar>(i / target.frame.camera.width, i % target.frame.camera.width), 0);
+}
+
+// setContext prepares the views on several threads: the same embedding as on one, and a bad
+// view still named (the first of them).
+TEST_F(PoseEstimation, ContextViewsPreparedInParallelGiveTheSameEmbedding) {
+  GamlPoseEstimationConfig one = est_->config(), three = est_->config();
+  one.context_workers = 1;
+  three.context_workers = 3;
+  GamlPoseEstimation a(model_, one), b(model_, three);
+  a.setContext(views_, object_);
+  b.setContext(views_, object_);
+  const std::string pa = root_ + "/one.emb", pb = root_ + "/three.emb";
+  a.objectEmbedding().save(pa);
+  b.objectEmbedding().save(pb);
+  std::ifstream fa(pa, std::ios::binary), fb(pb, std::ios::binary);
+  const std::string ba((std::istreambuf_iterator<char>(fa)), {}), bb((std::istreambuf_iterator<char>(fb)), {});
+  ASSERT_GT(ba.size(), 1000u);
+  EXPECT_EQ(ba, bb) << "the embedding files differ";
+  std::vector<AnnotatedView> bad = views_;
+  bad[2].object_to_camera.t += Eigen::Vector3d(0.0, 0.0, 5.0);  // the pose does not fit view 2
+  try {
+    b.setContext(bad, object_);
+    FAIL() << "a view whose pose does not fit was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("view 2"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(PoseEstimation, SavedEmbeddingGivesTheSameAnswerAsTheContext) {

@@ -1,6 +1,8 @@
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
 
 #include <algorithm>
+#include <exception>
+#include <thread>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -9,6 +11,7 @@
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/keypoints.h"
+#include "pcl_gaml/learn/runtime.h"
 #include "pcl_gaml/pipeline/model_colours.h"
 
 namespace pcl_gaml {
@@ -77,25 +80,46 @@ void GamlPoseEstimation::setContext(const std::vector<AnnotatedView>& views, con
                        " are needed");
   if (!(object.diameter > 0)) throw InvalidInput("setContext: object " + std::to_string(object.id) + " has no diameter");
   const learn::FrameSeeds seeder(config_.seeds);
-  std::vector<learn::LabeledFrame> context;
-  std::vector<AnnotatedView> scaled;
+  auto which = [&](size_t i) { return "setContext: view " + std::to_string(i) + " (" + views[i].frame.source + ")"; };
   for (size_t i = 0; i < views.size(); ++i) {
-    const std::string which = "setContext: view " + std::to_string(i) + " (" + views[i].frame.source + ")";
     if (views[i].visible_mask.empty() || cv::countNonZero(views[i].visible_mask) == 0)
-      throw InvalidInput(which + " has an empty visible mask");
+      throw InvalidInput(which(i) + " has an empty visible mask");
     if (views[i].visible_mask.type() != CV_8UC1 || views[i].visible_mask.size() != views[i].frame.depth.size())
-      throw InvalidInput(which + ": the visible mask is not a CV_8UC1 image of the frame's size");
-    scaled.push_back(contextViewAtScale(views[i], object));
-    learn::LabeledFrame f = seeder.computeLabeled(scaled.back(), object.keypoints, config_.seed + static_cast<unsigned>(i));
+      throw InvalidInput(which(i) + ": the visible mask is not a CV_8UC1 image of the frame's size");
+  }
+  // Each view's cloud, seeds and labels depend on it alone (its own seed): context_workers
+  // threads share them, with the same results in any order.
+  std::vector<AnnotatedView> scaled(views.size());
+  std::vector<learn::LabeledFrame> labeled(views.size());
+  std::vector<std::exception_ptr> failed(views.size());
+  auto prepare = [&](size_t first, size_t step) {
+    for (size_t i = first; i < views.size(); i += step) try {
+        scaled[i] = contextViewAtScale(views[i], object);
+        labeled[i] = seeder.computeLabeled(scaled[i], object.keypoints, config_.seed + static_cast<unsigned>(i));
+      } catch (...) {
+        failed[i] = std::current_exception();
+      }
+  };
+  const int threads = config_.context_workers > 0 ? config_.context_workers : learn::runtimeThreads();
+  const size_t workers = std::min(views.size(), static_cast<size_t>(std::max(1, threads)));
+  std::vector<std::thread> pool;
+  for (size_t w = 1; w < workers; ++w) pool.emplace_back(prepare, w, workers);
+  prepare(0, workers);
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);  // the first view's error, as one worker would have met it
+  std::vector<learn::LabeledFrame> context;
+  for (size_t i = 0; i < views.size(); ++i) {
+    learn::LabeledFrame& f = labeled[i];
     int on = 0, far = 0;
     for (int j = 0; j < f.input.size(); ++j) {
       if (!f.targets.is_object[j]) continue;
       ++on;
       far += f.targets.offsets.block<1, 3>(j, 3 * kCenterKeypoint).norm() > 0.75 * object.diameter;
     }
-    if (on == 0) throw InvalidInput(which + ": no seed fell on the visible mask");
+    if (on == 0) throw InvalidInput(which(i) + ": no seed fell on the visible mask");
     if (far * 2 > on)
-      throw InvalidInput(which + ": the pose does not fit the view (" + std::to_string(far) + " of " +
+      throw InvalidInput(which(i) + ": the pose does not fit the view (" + std::to_string(far) + " of " +
                          std::to_string(on) + " object seeds lie farther than 0.75 diameter from the posed centre)");
     context.push_back(std::move(f));
   }
@@ -214,13 +238,8 @@ void GamlPoseEstimation::gateByColour(const learn::SeedInput& input, std::vector
   std::vector<Eigen::Vector3f> chroma;
   for (int i : object_indices)
     chroma.push_back(registration::DensePoseSearch::chromaticity(input.rgb(i, 0), input.rgb(i, 1), input.rgb(i, 2)));
-  const std::vector<bool> keep = matchesPalette(model_chroma_, chroma, config_.colour_gate_tolerance);
-  const auto kept = std::count(keep.begin(), keep.end(), true);
-  if (kept < config_.min_object_points || kept < config_.colour_gate_min_kept * static_cast<double>(keep.size())) return;
-  std::vector<int> gated;
-  for (size_t j = 0; j < keep.size(); ++j)
-    if (keep[j]) gated.push_back(object_indices[j]);
-  object_indices = std::move(gated);
+  keepPaletteColours(ColourPalette(model_chroma_), chroma, config_.colour_gate_tolerance, config_.min_object_points,
+                     config_.colour_gate_min_kept, object_indices);
 }
 
 registration::DensePoseSearch GamlPoseEstimation::preparedSearch(const registration::DensePoseSearchConfig& config,
@@ -239,6 +258,11 @@ registration::DensePoseSearch GamlPoseEstimation::preparedSearch(const registrat
   }
   search.setKeypointPrior(std::move(canonical), std::move(voted), std::move(weights));
   return search;
+}
+
+registration::DensePoseSearch GamlPoseEstimation::objectSearch(const registration::DensePoseSearchConfig& config) const {
+  if (model_points_.empty()) throw InvalidInput("objectSearch: no object model (register the object with its mesh or a full embedding)");
+  return preparedSearch(config, GamlPoseResult());
 }
 
 registration::DensePoseSearch::Cloud::Ptr GamlPoseEstimation::setSearchEvidence(

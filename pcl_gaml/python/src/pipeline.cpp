@@ -11,6 +11,7 @@
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
 #include "pcl_gaml/pipeline/multi_object_estimation.h"
+#include "pcl_gaml/pipeline/pose_tracker.h"
 #include "pcl_gaml/synth/mesh_views.h"
 
 namespace pcl_gaml::python {
@@ -266,9 +267,22 @@ class Estimator {
   bool has_object = false;   ///< register or load_embedding succeeded
   bool has_mesh = false;     ///< ...with the object's mesh (dense search)
 
+  /// The tracker over this estimator (made on first use; call inside run()), and forgetting
+  /// its last poses (a new object, or reset_track()).
+  PoseTracker& tracker() {
+    // Not owning: the tracker lives and dies with this Estimator.
+    if (!tracker_) tracker_ = std::make_unique<PoseTracker>(std::shared_ptr<GamlPoseEstimation>(std::shared_ptr<void>(), &est_));
+    return *tracker_;
+  }
+  void resetTrack() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (tracker_) tracker_->reset();
+  }
+
  private:
   std::shared_ptr<Model> model_;
   GamlPoseEstimation est_;
+  std::unique_ptr<PoseTracker> tracker_;
   std::mutex mutex_;
   PyObject* kept_ = nullptr;
 };
@@ -390,6 +404,23 @@ void bindPipeline(py::module_& m) {
                std::to_string(r.pose.t.z()) + "] m>";
       });
 
+  py::class_<TrackResult>(m, "Track",
+                          "What Estimator.track found in one frame of a sequence.")
+      .def_readonly("found", &TrackResult::found)
+      .def_readonly("tracked", &TrackResult::tracked,
+                    "True: the local search from the last pose; False: a full estimate (first frame, or lost).")
+      .def_property_readonly(
+          "pose", [](const TrackResult& r) { return poseArray(r.pose); },
+          "(4, 4) float64 object-to-camera transform, metres.")
+      .def_readonly("score", &TrackResult::score, "The local search's score, or the full estimate's.")
+      .def_readonly("ms", &TrackResult::ms, "Milliseconds for this frame, full estimate included.")
+      .def_readonly("kept_over_estimate", &TrackResult::kept_over_estimate,
+                    "The track looked lost, but its pose scored better than the full estimate's.")
+      .def("__repr__", [](const TrackResult& r) {
+        return std::string("<pcl_gaml.Track ") + (r.found ? (r.tracked ? "tracked" : "estimated") : "not found") +
+               ", score " + std::to_string(r.score) + ", " + std::to_string(r.ms) + " ms>";
+      });
+
   const std::string estimator_doc =
       "Estimator(model=None, **config)\n\n"
       "Few-shot 6D pose of one object at a time: register it from a few annotated views (or load its\n"
@@ -433,6 +464,7 @@ void bindPipeline(py::module_& m) {
               embedding = est.objectEmbedding();
             });
             e.has_object = e.has_mesh = true;
+            e.resetTrack();
             return embedding;
           },
           py::arg("views"), py::arg("mesh"),
@@ -469,6 +501,7 @@ void bindPipeline(py::module_& m) {
               embedding = est.objectEmbedding();
             });
             e.has_object = e.has_mesh = true;
+            e.resetTrack();
             return embedding;
           },
           py::arg("mesh"), py::kw_only(), py::arg("views") = 8, py::arg("K") = py::none(), py::arg("size") = py::none(),
@@ -503,6 +536,7 @@ void bindPipeline(py::module_& m) {
             if (!mesh.is_none()) object = objectFrom(mesh, "load_embedding: mesh");
             e.run([&](GamlPoseEstimation& est) { est.setObjectEmbedding(emb, object ? &*object : nullptr); });
             e.has_object = true;
+            e.resetTrack();
             e.has_mesh = object.has_value();
           },
           py::arg("embedding"), py::arg("mesh") = py::none(),
@@ -562,6 +596,27 @@ void bindPipeline(py::module_& m) {
           "instance mask; setSegmentationMask). Both apply to this call only.\n"
           "Not finding the object is an answer (found False, reason set); bad input raises\n"
           "InvalidInput. Releases the GIL.")
+      .def(
+          "track",
+          [](Estimator& e, py::handle rgb, py::handle depth, py::handle K, double depth_scale) {
+            py::object keep_depth;
+            const RgbdFrame frame = targetFrame(rgb, depth, K, depth_scale, "track", &keep_depth);
+            if (!e.has_object) throw InvalidInput("track: no object (call register or load_embedding first)");
+            TrackResult result;
+            e.run([&](GamlPoseEstimation&) { result = e.tracker().track(frame); });
+            return result;
+          },
+          py::arg("rgb"), py::arg("depth") = py::none(), py::arg("K") = py::none(), py::kw_only(),
+          py::arg("depth_scale") = 1.0,
+          "track(rgb, depth, K, *, depth_scale=1.0) -> Track\n"
+          "track(frame) -> Track\n\n"
+          "The next frame of a sequence (PoseTracker): the first frame, and any frame where the object\n"
+          "is lost, gets a full estimate; the others a local search from the last pose (no network,\n"
+          "about 2 ms). Needs the object's model points (register with a mesh, or an embedding that\n"
+          "carries them). reset_track() starts a new sequence. Releases the GIL.")
+      .def(
+          "reset_track", [](Estimator& e) { e.resetTrack(); },
+          "reset_track() -> None\n\nForget the last poses: the next track() makes a full estimate.")
       .def(
           "estimate_instances",
           [](Estimator& e, py::handle rgb, py::handle depth, py::handle K, int max_instances, double depth_scale) {

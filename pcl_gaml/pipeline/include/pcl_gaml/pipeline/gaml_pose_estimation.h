@@ -60,6 +60,9 @@ struct GamlPoseEstimationConfig {
   double relative_colour_distance = 0.02;
   /// Fewer context views than this is refused (the model was meta-trained on 2..8).
   int min_context_views = 2;
+  /// Threads preparing the context views' clouds and seeds in setContext (0: as many as
+  /// LibTorch was given, learn::runtimeThreads()). The embedding is the same for any count.
+  int context_workers = 0;
   /// Seed of seed sampling (and of the object-point subsample): same seed, same answer.
   unsigned seed = 0;
   /// The object's symmetries (ObjectModel::symmetry: detected from its mesh, or BOP's
@@ -239,6 +242,19 @@ class GamlPoseEstimation {
   ///   GamlPoseResult r = est.estimate();
   ///   registration::DensePoseSearchResult at_truth = est.scorePose(r, gt_pose);
   registration::DensePoseSearchResult scorePose(const GamlPoseResult& result, const Pose& pose) const;
+
+  /// The dense search of the registered object (its model points, the context's colours on
+  /// them, centre, diameter, symmetries), with `config` and no keypoint prior, for a caller
+  /// refining a pose it already has (PoseTracker). Throws InvalidInput without an object model.
+  ///
+  ///   registration::DensePoseSearch search = estimator.objectSearch(config);
+  ///   search.setScene(points_near_the_object);
+  ///   registration::DensePoseSearchResult r = search.search(last_pose);
+  registration::DensePoseSearch objectSearch(const registration::DensePoseSearchConfig& config) const;
+  /// The dense stage's model points (object coordinates; empty without an object model) and
+  /// their context chromaticity (NaN: unseen; empty when the colour check is off).
+  const std::vector<Eigen::Vector3f>& denseModelPoints() const { return model_points_; }
+  const std::vector<Eigen::Vector3f>& denseModelChroma() const { return model_chroma_; }
 
  private:
   /// One frame the pipeline runs on: the input, or a zoomed view of it.
