@@ -64,9 +64,11 @@ cv::Mat FrameSeeds::imageOf(const filters::SeedCloud& cloud) {
   return img;
 }
 
-pcl::Indices FrameSeeds::sampleSeeds(const filters::SeedCloud::ConstPtr& cloud, unsigned seed) const {
+pcl::Indices FrameSeeds::sampleSeeds(const filters::SeedCloud::ConstPtr& cloud, unsigned seed,
+                                     const pcl::IndicesConstPtr& candidates) const {
   filters::SeedSampler sampler;
   sampler.setInputCloud(cloud);
+  if (candidates) sampler.setIndices(candidates);
   sampler.setNumSeeds(config_.num_seeds);
   sampler.setMethod(config_.method);
   sampler.setSeed(seed);

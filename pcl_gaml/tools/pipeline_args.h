@@ -57,6 +57,7 @@ inline void declarePipelineArgs(Args& args) {
                             "candidate regions, zoomed frames); off: every frame as it is")
       .option("coarse-seeds", "4096", "camera frames: seeds of the coarse pass over the whole frame (0: --seeds)")
       .option("coarse-threshold", "0.5", "camera frames: object probability for a coarse seed to count towards a region")
+      .option("coarse-colours", "on", "camera frames: on: the coarse pass's seeds are drawn among the object's colours; off: anywhere")
       .option("regions", "3", "camera frames: candidate regions estimated at most")
       .option("region-accept", "0.6", "camera frames: a region whose dense-search score reaches this ends the search")
       .option("region-radius", "0.5", "camera frames: coarse object seeds within this x diameter form a region")
@@ -138,6 +139,9 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.view_scale.enabled = args.str("zoom") == "on";
   c.coarse_seeds = args.integer("coarse-seeds");
   c.coarse_object_threshold = static_cast<float>(args.real("coarse-threshold"));
+  if (args.str("coarse-colours") != "on" && args.str("coarse-colours") != "off")
+    throw UsageError("--coarse-colours must be on or off, got '" + args.str("coarse-colours") + "'");
+  c.coarse_colour_seeds = args.str("coarse-colours") == "on";
   c.regions.max_regions = args.integer("regions");
   c.region_accept_score = args.real("region-accept");
   c.regions.radius = args.real("region-radius");

@@ -496,6 +496,27 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
   const GamlPoseResult coarse = est_->estimate();
   EXPECT_GE(coarse.regions_found, 1);
   EXPECT_GE(coarse.regions_tried, 1);
+  // With its seeds among the mug's colours (every seed still "object"), the coarse pass's
+  // densest region is the mug, not the room's clutter, once the clutter's colours differ
+  // from the mug's (here painted green: the room's greys are the mug's too).
+  RgbdFrame painted = target.frame;
+  painted.rgb = target.frame.rgb.clone();
+  painted.rgb.setTo(cv::Scalar(30, 200, 30), target.visible_mask == 0);
+  GamlPoseEstimationConfig coloured = c;
+  coloured.colour_gate_tolerance = 0.05;
+  coloured.coarse_colour_seeds = true;
+  est_->setConfig(coloured);
+  est_->setContext({views[0], views[1], views[2]}, mug.model);
+  est_->setInputFrame(painted);
+  const GamlPoseResult by_colour = est_->estimate();
+  ASSERT_FALSE(by_colour.region_attempts.empty());
+  const ObjectRegion& first = by_colour.region_attempts.front().region;
+  EXPECT_TRUE(cv::Rect(box.x - box.width / 2, box.y - box.height / 2, 2 * box.width, 2 * box.height)
+                  .contains(cv::Point(static_cast<int>(first.u), static_cast<int>(first.v))))
+      << first.u << "," << first.v << " box " << box;
+  est_->setConfig(c);
+  est_->setContext({views[0], views[1], views[2]}, mug.model);
+  est_->setInputFrame(target.frame);
 
   // A region without depth holds nothing: "not found", not an error.
   RgbdFrame holed = target.frame;

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "../core/test_meshes.h"
+#include "pcl_gaml/error.h"
 #include "pcl_gaml/io/atomic_file.h"
 #include "pcl_gaml/pipeline/dataset_evaluation.h"
 #include "pcl_gaml/pipeline/model_colours.h"
@@ -114,4 +115,43 @@ TEST(ColourPalette, MatchesWhatABruteForceSearchFinds) {
   EXPECT_EQ(pcl_gaml::matchesPalette(palette, colours, tolerance), got);
   const std::vector<bool> open = pcl_gaml::ColourPalette({Eigen::Vector3f::Constant(nan)}).matches(colours, tolerance);
   EXPECT_EQ(std::count(open.begin(), open.end(), true), static_cast<long>(colours.size()));
+}
+
+// PaletteTable (a whole frame's pixels at once) accepts every colour the palette matches,
+// rejects colours far from every palette colour, lets dark pixels through, and an empty
+// palette passes everything.
+TEST(ColourPalette, TableAcceptsWhatThePaletteMatchesAndRejectsFarColours) {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> byte(0, 255);
+  // Two object colours: a red and a blue.
+  const std::vector<Eigen::Vector3f> palette{Eigen::Vector3f(0.6f, 0.25f, 0.15f), Eigen::Vector3f(0.2f, 0.3f, 0.5f)};
+  const pcl_gaml::ColourPalette index(palette);
+  const double tolerance = 0.05;
+  const pcl_gaml::PaletteTable table(index, tolerance);
+  int matched = 0, far = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const float r = byte(rng), g = byte(rng), b = byte(rng);
+    if (r + g + b < 0.1f * 255.f) continue;
+    const Eigen::Vector3f c = Eigen::Vector3f(r, g, b) / (r + g + b);
+    const bool exact = index.matches({c}, tolerance)[0];
+    if (exact) {
+      ++matched;
+      EXPECT_TRUE(table.matches(r, g, b)) << r << " " << g << " " << b;
+    }
+    double nearest = 1e9;
+    for (const auto& p : palette) nearest = std::min(nearest, static_cast<double>((c - p).norm()));
+    if (nearest > tolerance + 0.02) {
+      ++far;
+      EXPECT_FALSE(table.matches(r, g, b)) << r << " " << g << " " << b;
+    }
+  }
+  EXPECT_GT(matched, 50);
+  EXPECT_GT(far, 10000);
+  EXPECT_TRUE(table.matches(5.f, 5.f, 5.f)) << "too dark to tell: matches";
+  EXPECT_GT(table.fraction(), 0.0);
+  EXPECT_LT(table.fraction(), 0.2);
+  const pcl_gaml::PaletteTable open(pcl_gaml::ColourPalette({}), tolerance);
+  EXPECT_TRUE(open.matches(255.f, 0.f, 0.f));
+  EXPECT_DOUBLE_EQ(open.fraction(), 1.0);
+  EXPECT_THROW(pcl_gaml::PaletteTable(index, tolerance, 0), pcl_gaml::InvalidInput);
 }

@@ -242,6 +242,18 @@ void GamlPoseEstimation::gateByColour(const learn::SeedInput& input, std::vector
                      config_.colour_gate_min_kept, object_indices);
 }
 
+pcl::IndicesConstPtr GamlPoseEstimation::colourCandidates(const filters::SeedCloud& cloud) const {
+  if (!config_.coarse_colour_seeds || model_chroma_.empty() || !(config_.colour_gate_tolerance > 0)) return nullptr;
+  const PaletteTable table(ColourPalette(model_chroma_), config_.colour_gate_tolerance);
+  auto out = std::make_shared<pcl::Indices>();
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const filters::SeedPoint& p = cloud[i];
+    if (std::isfinite(p.z) && table.matches(p.r, p.g, p.b)) out->push_back(static_cast<pcl::index_t>(i));
+  }
+  if (static_cast<int>(out->size()) < config_.coarse_colour_min_pixels) return nullptr;
+  return out;
+}
+
 registration::DensePoseSearch GamlPoseEstimation::preparedSearch(const registration::DensePoseSearchConfig& config,
                                                                  const GamlPoseResult& result) const {
   registration::DensePoseSearch search = model_search_;
@@ -341,9 +353,14 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
 
   learn::FrameSeedsConfig seeds_config = config_.seeds;
   if (zoom_regions != nullptr && config_.coarse_seeds > 0) seeds_config.num_seeds = config_.coarse_seeds;
+  // The coarse pass may look only where the object's colours are; such a pass is this
+  // object's own, not shared with another's estimator.
+  const pcl::IndicesConstPtr candidates = zoom_regions != nullptr ? colourCandidates(*t.cloud) : nullptr;
+  if (candidates)
+    seeds_config.num_seeds = std::min(seeds_config.num_seeds, static_cast<int>(candidates->size()));
   const learn::FrameSeeds seeder(seeds_config);
   // Another object's estimator may have done this pass on the same input already.
-  const bool share = shared_ && shared_->cloud && t.cloud == shared_->cloud;
+  const bool share = shared_ && shared_->cloud && t.cloud == shared_->cloud && !candidates;
   const SharedFrameWork::Pass* done = nullptr;
   if (share)
     for (const auto& pass : shared_->passes)
@@ -352,7 +369,7 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
     seg.seeds = done->seeds;
     seg.input = done->input;
   } else {
-    seg.seeds = seeder.sampleSeeds(t.cloud, config_.seed);
+    seg.seeds = seeder.sampleSeeds(t.cloud, config_.seed, candidates);
     seg.input = seeder.fromCloud(*t.cloud, seg.seeds, t.image);
   }
   const learn::SeedInput& input = seg.input;

@@ -3,6 +3,7 @@
 #include <flann/flann.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "nearest_point.h"
@@ -101,6 +102,33 @@ std::vector<bool> ColourPalette::matches(const std::vector<Eigen::Vector3f>& col
   index_->tree->knnSearch(flann::Matrix<float>(queries.data(), at.size(), 3), i, d, 1, params);
   for (size_t j = 0; j < at.size(); ++j) out[at[j]] = d2[j] <= tolerance * tolerance;
   return out;
+}
+
+PaletteTable::PaletteTable(const ColourPalette& palette, double tolerance, int bins) : bins_(bins) {
+  if (bins < 1) throw InvalidInput("PaletteTable: bins must be >= 1, got " + std::to_string(bins));
+  std::vector<Eigen::Vector3f> centres;
+  centres.reserve(static_cast<size_t>(bins) * bins);
+  for (int i = 0; i < bins; ++i)
+    for (int j = 0; j < bins; ++j) {
+      const float r = (i + 0.5f) / bins, g = (j + 0.5f) / bins;
+      centres.emplace_back(r, g, 1.f - r - g);
+    }
+  // Half a cell's diagonal in (r, g) is at most that in (r, g, b): b moves by dr + dg.
+  const double half_diagonal = std::sqrt(6.0) / 2.0 / bins;
+  const std::vector<bool> keep = palette.matches(centres, tolerance + half_diagonal);
+  all_ = std::all_of(keep.begin(), keep.end(), [](bool k) { return k; });
+  cells_.assign(keep.begin(), keep.end());
+}
+
+double PaletteTable::fraction() const {
+  if (all_) return 1.0;
+  int in = 0, on = 0;
+  for (int i = 0; i < bins_; ++i)
+    for (int j = 0; i + j < bins_; ++j) {
+      ++in;
+      on += cells_[static_cast<size_t>(i) * bins_ + j];
+    }
+  return in == 0 ? 0.0 : static_cast<double>(on) / in;
 }
 
 std::vector<bool> matchesPalette(const std::vector<Eigen::Vector3f>& palette, const std::vector<Eigen::Vector3f>& colours,

@@ -154,6 +154,8 @@ const std::vector<Option>& options() {
       GAML_INT_OPTION("coarse_seeds", coarse_seeds, 0, "camera frames: seeds of the coarse pass; 0 = seeds (4096)"),
       GAML_REAL_OPTION("coarse_threshold", coarse_object_threshold, 0,
                        "camera frames: object probability of a coarse seed (0.5)"),
+      GAML_BOOL_OPTION("coarse_colours", coarse_colour_seeds,
+                       "camera frames: the coarse pass's seeds are drawn among the object's colours (True)"),
       GAML_INT_OPTION("regions", regions.max_regions, 1, "camera frames: candidate regions estimated at most (3)"),
       GAML_REAL_OPTION("region_accept", region_accept_score, 0,
                        "camera frames: a region scoring this ends the search (0.6)"),

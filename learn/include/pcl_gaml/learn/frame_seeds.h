@@ -37,8 +37,10 @@ class FrameSeeds {
   /// cloud, so idx = v * width + u) and the cloud. Throws InvalidInput on a bad frame.
   SeedInput compute(const RgbdFrame& frame, unsigned seed, pcl::Indices* seeds = nullptr,
                     filters::SeedCloud::Ptr* cloud = nullptr) const;
-  /// The seed indices of an organized cloud (SeedSampler with this config's count and method).
-  pcl::Indices sampleSeeds(const filters::SeedCloud::ConstPtr& cloud, unsigned seed) const;
+  /// The seed indices of an organized cloud (SeedSampler with this config's count and method),
+  /// drawn among `candidates` when given (indices into the cloud).
+  pcl::Indices sampleSeeds(const filters::SeedCloud::ConstPtr& cloud, unsigned seed,
+                           const pcl::IndicesConstPtr& candidates = nullptr) const;
   /// Backbone input plus labels of an annotated view.
   LabeledFrame computeLabeled(const AnnotatedView& view, const Keypoints& keypoints, unsigned seed) const;
   /// Backbone input from an organized cloud and its seeds (the PCL-pipeline entry point).

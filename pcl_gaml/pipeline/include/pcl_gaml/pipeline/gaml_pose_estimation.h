@@ -92,6 +92,14 @@ struct GamlPoseEstimationConfig {
   /// 4096 (both at 0.5); 0.3 found more targets but placed fewer of them right.
   int coarse_seeds = 4096;
   float coarse_object_threshold = 0.5f;
+  /// The coarse pass draws its seeds among the pixels whose colour the context views showed
+  /// on the object (colour_gate_tolerance; PaletteTable), so the object gets more of them.
+  /// Falls back to the whole frame when fewer than coarse_colour_min_pixels pixels match, or
+  /// without context colours. A frame with fewer matching pixels than coarse_seeds gets one
+  /// seed per matching pixel. On VGA validation: ADD-0.1d 43.9 / 46.7 -> 44.7 / 60.0, object
+  /// found 129 -> 139 of 144 targets (DESIGN.md, "Real camera frames").
+  bool coarse_colour_seeds = true;
+  int coarse_colour_min_pixels = 512;
   /// Several instances of the object (estimateInstances): after each instance the seeds
   /// within instance_exclusion x diameter of its posed model are taken out, and the object is
   /// looked for again among the remaining object seeds (in a camera frame also in the coarse
@@ -293,6 +301,9 @@ class GamlPoseEstimation {
   Target zoomedTarget(const ObjectRegion& region, ZoomedFrame& zoom) const;
   /// The context view as the network should see it (zoomed when not at the training scale).
   AnnotatedView contextViewAtScale(const AnnotatedView& view, const ObjectModel& object) const;
+  /// The coarse pass's seed candidates: finite pixels of the object's colours, or null (the
+  /// whole frame; config coarse_colour_*).
+  pcl::IndicesConstPtr colourCandidates(const filters::SeedCloud& cloud) const;
   /// Drops segmented seeds whose colour the object never showed (config colour_gate_*).
   void gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;
   /// A copy of model_search_ with `config`, the object's centre and diameter, and the keypoint

@@ -3,6 +3,7 @@
 /// The object's appearance as the context views saw it: a chromaticity per model point, for
 /// the dense search's colour check (registration::DensePoseSearch::setColours); and the
 /// segmentation a pose implies.
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -51,6 +52,34 @@ class ColourPalette {
  private:
   struct Index;
   std::unique_ptr<Index> index_;  ///< null: no seen colour, everything matches
+};
+
+/// ColourPalette::matches() for every colour at once, as a table over chromaticity (r, g)
+/// (b = 1 - r - g) in cells of side 1 / `bins`: for a whole frame's pixels (the coarse pass's
+/// colour-restricted seeds), where a kd-tree query per pixel would cost more than the pass. A
+/// cell matches when its centre lies within `tolerance` plus half the cell's diagonal of a
+/// palette colour, so every colour matches() accepts is accepted here too (a few beside them
+/// as well). Too dark to tell (r + g + b < 0.1) matches, as in matches().
+///
+///   const PaletteTable table(ColourPalette(model_chroma), 0.05);
+///   if (table.matches(p.r, p.g, p.b)) ...  // 0..255 values
+class PaletteTable {
+ public:
+  PaletteTable(const ColourPalette& palette, double tolerance, int bins = 128);
+  bool matches(float r, float g, float b) const {
+    const float sum = r + g + b;
+    if (all_ || !(sum >= 0.1f * 255.f)) return true;
+    const int i = std::min(bins_ - 1, static_cast<int>(r / sum * bins_));
+    const int j = std::min(bins_ - 1, static_cast<int>(g / sum * bins_));
+    return cells_[static_cast<size_t>(i) * bins_ + j] != 0;
+  }
+  /// Matching cells over cells with r + g <= 1: how selective the palette is.
+  double fraction() const;
+
+ private:
+  int bins_;
+  bool all_ = false;  ///< an empty palette: everything matches
+  std::vector<unsigned char> cells_;
 };
 
 /// The colour gate: the entries of `indices` whose colour (`colours`, one per entry) `palette`
