@@ -60,6 +60,7 @@ inline void declarePipelineArgs(Args& args) {
       .option("coarse-colours", "on", "camera frames: on: the coarse pass's seeds are drawn among the object's colours; off: anywhere")
       .option("regions", "3", "camera frames: candidate regions estimated at most")
       .option("region-accept", "0.6", "camera frames: a region whose dense-search score reaches this ends the search")
+      .option("region-full-searches", "2", "camera frames: the full search runs on this many of the best-ranked regions, the next while the best scores below --region-accept")
       .option("region-radius", "0.5", "camera frames: coarse object seeds within this x diameter form a region")
       .option("symmetries", "off", "on: the dense search treats poses equal up to the object's symmetries as one "
                                    "(better MSSD, worse plain ADD on textured objects); off")
@@ -144,6 +145,9 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.coarse_colour_seeds = args.str("coarse-colours") == "on";
   c.regions.max_regions = args.integer("regions");
   c.region_accept_score = args.real("region-accept");
+  c.region_full_searches = args.integer("region-full-searches");
+  if (c.region_full_searches < 1)
+    throw UsageError("--region-full-searches must be at least 1, got " + std::to_string(c.region_full_searches));
   c.regions.radius = args.real("region-radius");
   if (c.coarse_seeds < 0 || c.regions.max_regions < 1 || !(c.regions.radius > 0))
     throw UsageError("--coarse-seeds must be >= 0, --regions >= 1 and --region-radius > 0");

@@ -505,11 +505,23 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
   GamlPoseEstimationConfig coloured = c;
   coloured.colour_gate_tolerance = 0.05;
   coloured.coarse_colour_seeds = true;
+  coloured.region_full_searches = 2;
   est_->setConfig(coloured);
   est_->setContext({views[0], views[1], views[2]}, mug.model);
   est_->setInputFrame(painted);
   const GamlPoseResult by_colour = est_->estimate();
   ASSERT_FALSE(by_colour.region_attempts.empty());
+  // A full search on a second region can only raise the answer's score.
+  coloured.region_full_searches = 1;
+  est_->setConfig(coloured);
+  est_->setContext({views[0], views[1], views[2]}, mug.model);
+  const GamlPoseResult one_full = est_->estimate();
+  ASSERT_EQ(one_full.found, by_colour.found);
+  if (by_colour.found) {
+    EXPECT_GE(by_colour.details.search.score, one_full.details.search.score);
+    ASSERT_GE(by_colour.chosen_region, 0);
+    EXPECT_LT(by_colour.chosen_region, static_cast<int>(by_colour.region_attempts.size()));
+  }
   const ObjectRegion& first = by_colour.region_attempts.front().region;
   EXPECT_TRUE(cv::Rect(box.x - box.width / 2, box.y - box.height / 2, 2 * box.width, 2 * box.height)
                   .contains(cv::Point(static_cast<int>(first.u), static_cast<int>(first.v))))

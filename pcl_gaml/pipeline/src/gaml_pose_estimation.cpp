@@ -646,9 +646,26 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
     if (best < 0 || better(candidates[i].quick, candidates[best].quick)) best = i;
     if (candidates[best].quick.found && candidates[best].quick.details.search.score >= config_.region_accept_score) break;
   }
+  // The full search on the best of the quick ranking, or on several of them.
+  std::vector<int> order(candidates.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return better(candidates[a].quick, candidates[b].quick); });
+  std::swap(*std::find(order.begin(), order.end(), best), order.front());  // ties: the first best
+  const size_t full = std::min(order.size(), static_cast<size_t>(std::max(1, config_.region_full_searches)));
+  GamlPoseResult r;
+  for (size_t k = 0; k < full; ++k) {
+    const Candidate& c = candidates[order[k]];
+    // A further region only while the best full answer is not convincing.
+    if (k > 0 && (!c.quick.found || (r.found && r.details.search.score >= config_.region_accept_score))) break;
+    GamlPoseResult x = posePass(c.target, c.segmentation, false);
+    sum.voting_and_pose += x.times.voting_and_pose;
+    if (k == 0 || better(x, r)) {
+      r = std::move(x);
+      best = order[k];
+    }
+  }
   Candidate& chosen = candidates[best];
-  GamlPoseResult r = posePass(chosen.target, chosen.segmentation, false);
-  sum.voting_and_pose += r.times.voting_and_pose;
   auto inInput = [&](const Candidate& c, GamlPoseResult& x) {
     toInputPixels(c.zoom, x.object_indices);
     toInputPixels(c.zoom, x.seed_indices);

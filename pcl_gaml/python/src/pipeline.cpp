@@ -157,6 +157,8 @@ const std::vector<Option>& options() {
       GAML_BOOL_OPTION("coarse_colours", coarse_colour_seeds,
                        "camera frames: the coarse pass's seeds are drawn among the object's colours (True)"),
       GAML_INT_OPTION("regions", regions.max_regions, 1, "camera frames: candidate regions estimated at most (3)"),
+      GAML_INT_OPTION("region_full_searches", region_full_searches, 1,
+                      "camera frames: the full search runs on this many of the best-ranked regions (2)"),
       GAML_REAL_OPTION("region_accept", region_accept_score, 0,
                        "camera frames: a region scoring this ends the search (0.6)"),
       GAML_REAL_OPTION("region_radius", regions.radius, 1e-9,

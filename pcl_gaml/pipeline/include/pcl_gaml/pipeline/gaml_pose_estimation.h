@@ -85,6 +85,12 @@ struct GamlPoseEstimationConfig {
   /// region_accept_score; the full search then runs on the best. None found: "not found".
   ObjectRegionConfig regions;
   double region_accept_score = 0.6;
+  /// The full search runs on this many of the regions the quick search ranked best, the next
+  /// only while the best full answer scores below region_accept_score; the best full answer
+  /// is kept (1: the quick ranking alone decides). On VGA validation 2 placed 4 more of 144
+  /// targets at the object than 1 (ADD-0.1d 44.7 / 60.0 -> 47.4 / 66.7), for about 1.3x the
+  /// pose stage's time; 3 gave the same ADD-0.1d (DESIGN.md, "Real camera frames").
+  int region_full_searches = 2;
   /// The coarse pass's seeds over the whole frame (0: seeds.num_seeds) and the object
   /// probability above which a seed counts for a region. 4096 seeds over 640 x 480 is about
   /// the training crops' seed density. On the VGA validation objects (DESIGN.md) the answer
