@@ -13,12 +13,13 @@
 #include "pcl_gaml/keypoints.h"
 #include "pcl_gaml/learn/runtime.h"
 #include "pcl_gaml/pipeline/model_colours.h"
+#include "stopwatch.h"
 
 namespace pcl_gaml {
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+using detail::Clock;
+using detail::msSince;
 
 filters::SeedCloud::Ptr cloudOf(const RgbdFrame& frame) {
   filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
@@ -346,8 +347,8 @@ registration::DensePoseSearchResult GamlPoseEstimation::scorePose(const GamlPose
   return out;
 }
 
-GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t,
-                                                                std::vector<ObjectRegion>* zoom_regions) const {
+GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t, std::vector<ObjectRegion>* zoom_regions,
+                                                                int coarse_attempt) const {
   const auto start = Clock::now();
   Segmentation seg;
 
@@ -355,7 +356,11 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
   if (zoom_regions != nullptr && config_.coarse_seeds > 0) seeds_config.num_seeds = config_.coarse_seeds;
   // The coarse pass may look only where the object's colours are; such a pass is this
   // object's own, not shared with another's estimator.
-  const pcl::IndicesConstPtr candidates = zoom_regions != nullptr ? colourCandidates(*t.cloud) : nullptr;
+  const bool whole_frame_retry = coarse_attempt > 0 && config_.coarse_retry == GamlPoseEstimationConfig::CoarseRetry::kWholeFrame;
+  const pcl::IndicesConstPtr candidates =
+      zoom_regions != nullptr && !whole_frame_retry ? colourCandidates(*t.cloud) : nullptr;
+  // A retry's coarse pass draws another sample of seeds.
+  const unsigned sample_seed = config_.seed + static_cast<unsigned>(std::max(0, coarse_attempt));
   if (candidates)
     seeds_config.num_seeds = std::min(seeds_config.num_seeds, static_cast<int>(candidates->size()));
   const learn::FrameSeeds seeder(seeds_config);
@@ -364,12 +369,12 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
   const SharedFrameWork::Pass* done = nullptr;
   if (share)
     for (const auto& pass : shared_->passes)
-      if (pass.num_seeds == seeds_config.num_seeds && pass.seed == config_.seed) done = &pass;
+      if (pass.num_seeds == seeds_config.num_seeds && pass.seed == sample_seed) done = &pass;
   if (done != nullptr) {
     seg.seeds = done->seeds;
     seg.input = done->input;
   } else {
-    seg.seeds = seeder.sampleSeeds(t.cloud, config_.seed, candidates);
+    seg.seeds = seeder.sampleSeeds(t.cloud, sample_seed, candidates);
     seg.input = seeder.fromCloud(*t.cloud, seg.seeds, t.image);
   }
   const learn::SeedInput& input = seg.input;
@@ -380,7 +385,7 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
     seg.features = done->features;
   } else {
     seg.features = model_->features(input);
-    if (share) shared_->passes.push_back({seeds_config.num_seeds, config_.seed, seg.seeds, seg.input, seg.features});
+    if (share) shared_->passes.push_back({seeds_config.num_seeds, sample_seed, seg.seeds, seg.input, seg.features});
   }
   learn::PredictOptions opt = config_.predict;
   opt.seed = config_.seed;
@@ -474,239 +479,6 @@ GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation&
   r.times.voting_and_pose = msSince(start);
   finish();
   return r;
-}
-
-namespace {
-void addTimes(StageTimes& sum, const StageTimes& t) {
-  sum.cloud_and_seeds += t.cloud_and_seeds;
-  sum.network += t.network;
-  sum.voting_and_pose += t.voting_and_pose;
-  sum.total += t.total;
-}
-
-/// Input pixels of a zoomed pass's seeds (none lies beyond the input: those pixels have no depth).
-void toInputPixels(const ZoomedFrame& zoom, pcl::Indices& indices) {
-  pcl::Indices out;
-  for (int i : indices) {
-    const int s = zoom.toSource(i);
-    if (s >= 0) out.push_back(s);
-  }
-  indices = std::move(out);
-}
-
-/// Better answer of two region passes: found beats not found, then the dense search's score.
-bool better(const GamlPoseResult& a, const GamlPoseResult& b) {
-  if (a.found != b.found) return a.found;
-  return a.found && a.details.search.score > b.details.search.score;
-}
-}  // namespace
-
-bool GamlPoseEstimation::isNewInstance(const GamlPoseResult& r, const std::vector<GamlPoseResult>& found) const {
-  if (!r.found || r.details.search.starts == 0 || r.details.search.score < config_.instance_min_score) return false;
-  const Eigen::Vector3d c = embedding_.keypoints[kCenterKeypoint].cast<double>();
-  for (const auto& f : found)
-    if (f.found && ((r.pose * c) - (f.pose * c)).norm() < 0.5 * embedding_.diameter) return false;
-  return true;
-}
-
-void GamlPoseEstimation::moreInstances(const Target& t, const Segmentation& seg, int max_instances,
-                                       std::vector<GamlPoseResult>& found) const {
-  if (!t.mask.empty() || model_points_.empty()) return;  // a given mask is one instance
-  const learn::SeedInput& input = seg.input;
-  std::vector<Eigen::Vector3f> xyz;
-  for (int i = 0; i < input.size(); ++i) xyz.push_back(input.xyz.row(i).transpose());
-  std::vector<bool> taken(xyz.size(), false);
-  auto take = [&](const Pose& pose) {
-    for (int i : pointsNearPosedModel(xyz, model_points_, pose, config_.instance_exclusion * embedding_.diameter))
-      taken[static_cast<size_t>(i)] = true;
-  };
-  for (const auto& f : found)
-    if (f.found) take(f.pose);
-  while (static_cast<int>(found.size()) < max_instances) {
-    // The object seeds as the pass chose them (threshold, region, colours), less those taken.
-    std::vector<int> rest;
-    for (int i = 0; i < input.size(); ++i)
-      if (!taken[static_cast<size_t>(i)] && seg.prediction.object_probability[i] > config_.predict.object_threshold &&
-          (t.roi.empty() || t.roi.contains(cv::Point2d(input.pixels(i, 0), input.pixels(i, 1)))))
-        rest.push_back(i);
-    if (!model_chroma_.empty() && config_.colour_gate_tolerance > 0) gateByColour(input, rest);
-    if (static_cast<int>(rest.size()) < config_.min_object_points) return;
-    Segmentation next = seg;
-    learn::PredictOptions opt = config_.predict;
-    opt.seed = config_.seed;
-    opt.given_object_indices = rest;
-    next.prediction = model_->predict(input, seg.features, embedding_, opt);
-    next.prediction.object_probability = seg.prediction.object_probability;
-    GamlPoseResult r = posePass(t, next, false);
-    if (!isNewInstance(r, found)) return;
-    take(r.pose);
-    found.push_back(std::move(r));
-  }
-}
-
-GamlPoseResult GamlPoseEstimation::estimate() { return estimateInstances(1).front(); }
-
-std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instances) {
-  if (max_instances < 1) throw InvalidInput("estimateInstances: max_instances must be at least 1");
-  if (!has_embedding_) throw InvalidInput("estimate: no object (call setContext or setObjectEmbedding)");
-  if (!has_input_) throw InvalidInput("estimate: no target (call setInputFrame or setInputCloud)");
-  const auto start = Clock::now();
-  const int width = frame_.rgb.cols, height = frame_.rgb.rows;
-  if (!gt_mask_.empty() && (gt_mask_.cols != width || gt_mask_.rows != height || gt_mask_.type() != CV_8UC1))
-    throw InvalidInput("segmentation mask: " + std::to_string(gt_mask_.cols) + "x" + std::to_string(gt_mask_.rows) +
-                       " (type " + std::to_string(gt_mask_.type()) + ") but the target is a " + std::to_string(width) +
-                       "x" + std::to_string(height) + " frame; the mask must be CV_8UC1 of the target's size");
-  if (!roi_.empty() && (roi_.x < 0 || roi_.y < 0 || roi_.x + roi_.width > width || roi_.y + roi_.height > height))
-    throw InvalidInput("region of interest " + std::to_string(roi_.x) + "," + std::to_string(roi_.y) + "," +
-                       std::to_string(roi_.width) + "," + std::to_string(roi_.height) + " is not inside the " +
-                       std::to_string(width) + "x" + std::to_string(height) + " target");
-  if (roi_.width < 0 || roi_.height < 0 || (roi_.empty() && (roi_.width != 0 || roi_.height != 0)))
-    throw InvalidInput("region of interest: its width and height must both be positive");
-  // A camera frame (larger than the training crops) is searched at the training scale.
-  const bool can_zoom = !atTrainingScale(width, height, config_.view_scale) && frame_.camera.valid();
-  // An empty given mask runs the plain pass, which reports "segmentation found 0".
-  const bool mask_region = !gt_mask_.empty() && cv::countNonZero(gt_mask_) > 0;
-
-  // A given region or mask says where to look; otherwise the coarse pass over the whole frame.
-  std::vector<ObjectRegion> regions;
-  StageTimes coarse;
-  if (can_zoom && (!roi_.empty() || mask_region)) {
-    const cv::Rect box = roi_.empty() ? cv::boundingRect(gt_mask_) : roi_;
-    cv::Mat depth = frame_.depth;
-    if (!gt_mask_.empty() && roi_.empty()) {  // the mask's own depth, not its box's background
-      depth = cv::Mat(frame_.depth.size(), CV_32FC1, cv::Scalar(0.f));
-      frame_.depth.copyTo(depth, gt_mask_);
-    }
-    // The box is inside the frame (checked above); without depth in it there is nothing to
-    // find there: an answer, not an error.
-    if (cv::countNonZero(depth(box) > 0.f) == 0) {
-      GamlPoseResult r;
-      r.reason = "the given region holds no depth";
-      r.times.total = msSince(start);
-      return {r};
-    }
-    regions.push_back(regionOfBox(box, depth, frame_.camera, embedding_.diameter, config_.regions));
-  } else if (can_zoom) {
-    const auto t0 = Clock::now();
-    const Target& input = inputTarget();
-    const double cloud_ms = msSince(t0);
-    const Segmentation seg = segmentPass(input, &regions);  // the coarse pass
-    coarse = seg.times;
-    coarse.cloud_and_seeds += cloud_ms;
-    if (regions.empty()) {
-      GamlPoseResult r;
-      r.reason = "the coarse pass over the whole frame found no region of the object";
-      r.seed_indices = seg.seeds;
-      r.times = coarse;
-      r.times.total = msSince(start);
-      return {r};
-    }
-  } else {
-    const auto t0 = Clock::now();
-    const Target& input = inputTarget();
-    const double cloud_ms = msSince(t0);
-    const Segmentation seg = segmentPass(input, nullptr);
-    std::vector<GamlPoseResult> found{posePass(input, seg, false)};
-    found[0].times.cloud_and_seeds += cloud_ms;
-    found[0].times.total = msSince(start);
-    if (found[0].found && max_instances > 1) moreInstances(input, seg, max_instances, found);
-    return found;
-  }
-
-  // Each region at the training scale: its network pass, and (with several regions) a quick
-  // search to rank them; the full search runs on the best one only.
-  struct Candidate {
-    ZoomedFrame zoom;
-    Target target;
-    Segmentation segmentation;
-    GamlPoseResult quick;
-  };
-  std::vector<Candidate> candidates;
-  StageTimes sum = coarse;
-  std::vector<GamlPoseResult::RegionAttempt> attempts;
-  int best = -1;
-  for (const ObjectRegion& region : regions) {
-    const auto t0 = Clock::now();
-    Candidate c;
-    c.target = zoomedTarget(region, c.zoom);
-    const double zoom_ms = msSince(t0);
-    c.segmentation = segmentPass(c.target, nullptr);
-    c.segmentation.times.cloud_and_seeds += zoom_ms;
-    c.segmentation.times.total += zoom_ms;
-    addTimes(sum, c.segmentation.times);
-    if (regions.size() > 1) {
-      c.quick = posePass(c.target, c.segmentation, true);
-      sum.voting_and_pose += c.quick.times.voting_and_pose;
-    }
-    const GamlPoseResult& q = c.quick;
-    attempts.push_back({region, q.found, q.found ? q.details.search.score : 0.0, static_cast<int>(q.object_indices.size()),
-                        q.mean_object_probability});
-    candidates.push_back(std::move(c));
-    const int i = static_cast<int>(candidates.size()) - 1;
-    if (best < 0 || better(candidates[i].quick, candidates[best].quick)) best = i;
-    if (candidates[best].quick.found && candidates[best].quick.details.search.score >= config_.region_accept_score) break;
-  }
-  // The full search on the best of the quick ranking, or on several of them.
-  std::vector<int> order(candidates.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return better(candidates[a].quick, candidates[b].quick); });
-  std::swap(*std::find(order.begin(), order.end(), best), order.front());  // ties: the first best
-  const size_t full = std::min(order.size(), static_cast<size_t>(std::max(1, config_.region_full_searches)));
-  GamlPoseResult r;
-  for (size_t k = 0; k < full; ++k) {
-    const Candidate& c = candidates[order[k]];
-    // A further region only while the best full answer is not convincing.
-    if (k > 0 && (!c.quick.found || (r.found && r.details.search.score >= config_.region_accept_score))) break;
-    GamlPoseResult x = posePass(c.target, c.segmentation, false);
-    sum.voting_and_pose += x.times.voting_and_pose;
-    if (k == 0 || better(x, r)) {
-      r = std::move(x);
-      best = order[k];
-    }
-  }
-  Candidate& chosen = candidates[best];
-  auto inInput = [&](const Candidate& c, GamlPoseResult& x) {
-    toInputPixels(c.zoom, x.object_indices);
-    toInputPixels(c.zoom, x.seed_indices);
-    x.zoomed = true;
-    x.window = c.zoom.window();
-    x.zoom = c.zoom.scale;
-    x.regions_found = static_cast<int>(regions.size());
-  };
-  inInput(chosen, r);
-  r.regions_tried = static_cast<int>(candidates.size());
-  r.region_attempts = std::move(attempts);
-  r.chosen_region = best;
-  r.times = sum;
-  r.times.total = msSince(start);
-  std::vector<GamlPoseResult> found{r};
-  if (!r.found || max_instances < 2) return found;
-  // Further instances: beside the first in its own window, then in the other regions.
-  std::vector<GamlPoseResult> in_window{found[0]};
-  moreInstances(chosen.target, chosen.segmentation, max_instances, in_window);
-  for (size_t k = 1; k < in_window.size(); ++k) {
-    inInput(chosen, in_window[k]);
-    found.push_back(std::move(in_window[k]));
-  }
-  for (size_t k = 0; k < regions.size() && static_cast<int>(found.size()) < max_instances; ++k) {
-    if (static_cast<int>(k) == best) continue;
-    bool seen = false;
-    for (const auto& f : found) seen = seen || (f.pose * embedding_.keypoints[kCenterKeypoint].cast<double>() -
-                                                regions[k].centre).norm() < embedding_.diameter;
-    if (seen) continue;
-    Candidate fresh;
-    if (k >= candidates.size()) {  // not tried by the ranking: its own network pass now
-      fresh.target = zoomedTarget(regions[k], fresh.zoom);
-      fresh.segmentation = segmentPass(fresh.target, nullptr);
-    }
-    const Candidate& c = k < candidates.size() ? candidates[k] : fresh;
-    GamlPoseResult x = posePass(c.target, c.segmentation, false);
-    if (!isNewInstance(x, found)) continue;
-    inInput(c, x);
-    found.push_back(std::move(x));
-  }
-  return found;
 }
 
 }  // namespace pcl_gaml

@@ -7,12 +7,13 @@
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/pipeline/model_colours.h"
+#include "stopwatch.h"
 
 namespace pcl_gaml {
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+using detail::Clock;
+using detail::msSince;
 
 /// The frame's depth pixels inside a window, back-projected at an even stride.
 struct WindowPoints {

@@ -2,6 +2,7 @@
 /// \file gaml_pose_estimation.h
 /// The whole GAML pipeline in the PCL idiom: context (or a saved object embedding) + target
 /// frame or organized cloud -> pose, confidence, segmented indices and voted keypoints.
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -91,6 +92,15 @@ struct GamlPoseEstimationConfig {
   /// targets at the object than 1 (ADD-0.1d 44.7 / 60.0 -> 47.4 / 66.7), for about 1.3x the
   /// pose stage's time; 3 gave the same ADD-0.1d (DESIGN.md, "Real camera frames").
   int region_full_searches = 2;
+  /// A second coarse pass when the first is not convincing: when the coarse pass found no
+  /// region, or the best full answer scores below coarse_retry_below, the coarse pass runs
+  /// again on another sample of seeds (kWholeFrame: over the whole frame, not only the
+  /// object's colours; kResample: among the same pixels), its regions away from those of the
+  /// first are ranked and searched the same way, and the better answer is kept. kOff: one
+  /// coarse pass. A given region or mask never retries.
+  enum class CoarseRetry { kOff, kWholeFrame, kResample };
+  CoarseRetry coarse_retry = CoarseRetry::kOff;
+  double coarse_retry_below = 0.2;
   /// The coarse pass's seeds over the whole frame (0: seeds.num_seeds) and the object
   /// probability above which a seed counts for a region. 4096 seeds over 640 x 480 is about
   /// the training crops' seed density. On the VGA validation objects (DESIGN.md) the answer
@@ -164,6 +174,9 @@ struct GamlPoseResult {
   };
   std::vector<RegionAttempt> region_attempts;
   int chosen_region = -1;  ///< index into region_attempts of the answer's region (-1: none)
+  /// A second coarse pass ran (config coarse_retry); its regions follow the first's in
+  /// region_attempts.
+  bool coarse_retried = false;
   /// The network's mean object probability over the segmented seeds (0: none).
   double mean_object_probability = 0;
 };
@@ -290,6 +303,15 @@ class GamlPoseEstimation {
     learn::Prediction prediction;
     StageTimes times;
   };
+  struct Candidate;
+  /// Where to look in a camera frame: the given box or mask as one region, else the coarse
+  /// pass's regions (its times in `coarse`). None: `none` says why.
+  /// `attempt` > 0: the coarse pass of a retry (config coarse_retry).
+  std::vector<ObjectRegion> regionsToSearch(StageTimes& coarse, GamlPoseResult& none, int attempt = 0) const;
+  /// The regions at the training scale: each one's network pass, the quick ranking, the full
+  /// search on the best (and the second while the best is not convincing), further instances.
+  std::vector<GamlPoseResult> searchRegions(const std::vector<ObjectRegion>& regions, const StageTimes& coarse,
+                                            int max_instances, std::chrono::steady_clock::time_point start) const;
   /// Further instances in one segmentation of `t`: appends to `found` (which holds the first)
   /// while they count (config instance_*), up to `max_instances` in all.
   void moreInstances(const Target& t, const Segmentation& segmentation, int max_instances,
@@ -298,8 +320,9 @@ class GamlPoseEstimation {
   /// every result of `found`.
   bool isNewInstance(const GamlPoseResult& r, const std::vector<GamlPoseResult>& found) const;
   /// Seeds and segmentation (and decoding) of `t`. With `zoom_regions` this is the coarse
-  /// pass: it stops after the segmentation and returns the candidate regions there.
-  Segmentation segmentPass(const Target& t, std::vector<ObjectRegion>* zoom_regions) const;
+  /// pass: it stops after the segmentation and returns the candidate regions there;
+  /// `coarse_attempt` > 0 makes it a retry's (another seed sample, config coarse_retry).
+  Segmentation segmentPass(const Target& t, std::vector<ObjectRegion>* zoom_regions, int coarse_attempt = 0) const;
   /// Votes, pose and dense search (and the second pass) on a segmentation of `t`. `quick`:
   /// the search without its uniform starts and without the second pass (to rank regions).
   GamlPoseResult posePass(const Target& t, const Segmentation& segmentation, bool quick) const;
