@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli.h"
+#include "pcl_gaml/error.h"
 #include "pcl_gaml/learn/runtime.h"
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
 
@@ -61,10 +62,11 @@ inline void declarePipelineArgs(Args& args) {
       .option("regions", "3", "camera frames: candidate regions estimated at most")
       .option("region-accept", "0.6", "camera frames: a region whose dense-search score reaches this ends the search")
       .option("region-full-searches", "2", "camera frames: the full search runs on this many of the best-ranked regions, the next while the best scores below --region-accept")
-      .option("coarse-retry", "off", "camera frames: when the coarse pass finds no region or the best answer scores below "
+      .option("coarse-retry", "whole-frame", "camera frames: when the coarse pass finds no region or the best answer scores below "
                                      "--coarse-retry-below, a second coarse pass on other seeds: whole-frame (not only the "
                                      "object's colours) | resample (the same pixels) | off")
       .option("coarse-retry-below", "0.2", "camera frames: the score below which --coarse-retry runs")
+      .option("coarse-retry-threshold", "0.3", "camera frames: --coarse-threshold of the second coarse pass")
       .option("region-radius", "0.5", "camera frames: coarse object seeds within this x diameter form a region")
       .option("symmetries", "off", "on: the dense search treats poses equal up to the object's symmetries as one "
                                    "(better MSSD, worse plain ADD on textured objects); off")
@@ -152,13 +154,13 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.region_full_searches = args.integer("region-full-searches");
   if (c.region_full_searches < 1)
     throw UsageError("--region-full-searches must be at least 1, got " + std::to_string(c.region_full_searches));
-  const std::string retry = args.str("coarse-retry");
-  using Retry = pcl_gaml::GamlPoseEstimationConfig::CoarseRetry;
-  if (retry == "off") c.coarse_retry = Retry::kOff;
-  else if (retry == "whole-frame") c.coarse_retry = Retry::kWholeFrame;
-  else if (retry == "resample") c.coarse_retry = Retry::kResample;
-  else throw UsageError("--coarse-retry must be off, whole-frame or resample, got '" + retry + "'");
+  try {
+    c.coarse_retry = pcl_gaml::GamlPoseEstimationConfig::coarseRetryFromName(args.str("coarse-retry"));
+  } catch (const pcl_gaml::InvalidInput& e) {
+    throw UsageError(std::string("--coarse-retry: ") + e.what());
+  }
   c.coarse_retry_below = args.real("coarse-retry-below");
+  c.coarse_retry_threshold = static_cast<float>(args.real("coarse-retry-threshold"));
   c.regions.radius = args.real("region-radius");
   if (c.coarse_seeds < 0 || c.regions.max_regions < 1 || !(c.regions.radius > 0))
     throw UsageError("--coarse-seeds must be >= 0, --regions >= 1 and --region-radius > 0");

@@ -73,6 +73,11 @@ TEST(Cli, HelpAndUsageErrors) {
   const CliRun missing = gaml("eval --out y");
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.output.find("--data is required"), std::string::npos) << missing.output;
+  const CliRun retry = gaml("eval --data x --out y --coarse-retry sometimes");
+  EXPECT_EQ(retry.code, 2);
+  EXPECT_NE(retry.output.find("--coarse-retry: coarse retry must be off, whole-frame or resample, got 'sometimes'"),
+            std::string::npos)
+      << retry.output;
   for (const char* cmd : {"synth", "train", "register", "estimate", "eval", "demo", "bench", "keypoints", "track"})
     EXPECT_EQ(gaml(std::string(cmd) + " --help").code, 0) << cmd;
 }

@@ -506,6 +506,7 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
   coloured.colour_gate_tolerance = 0.05;
   coloured.coarse_colour_seeds = true;
   coloured.region_full_searches = 2;
+  coloured.coarse_retry = GamlPoseEstimationConfig::CoarseRetry::kOff;
   est_->setConfig(coloured);
   est_->setContext({views[0], views[1], views[2]}, mug.model);
   est_->setInputFrame(painted);
@@ -522,6 +523,30 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
     ASSERT_GE(by_colour.chosen_region, 0);
     EXPECT_LT(by_colour.chosen_region, static_cast<int>(by_colour.region_attempts.size()));
   }
+  // A second coarse pass over the whole frame when the answer is not convincing (here always:
+  // no score reaches 2): its regions (the clutter's: every seed is "object") follow the
+  // first's, and its answer, never convincing either, does not replace the first.
+  EXPECT_FALSE(by_colour.coarse_retried);
+  GamlPoseEstimationConfig retrying = coloured;
+  retrying.region_full_searches = 2;
+  retrying.coarse_retry = GamlPoseEstimationConfig::CoarseRetry::kWholeFrame;
+  retrying.coarse_retry_below = 2.0;
+  est_->setConfig(retrying);
+  est_->setContext({views[0], views[1], views[2]}, mug.model);
+  const GamlPoseResult retried = est_->estimate();
+  EXPECT_TRUE(retried.coarse_retried);
+  EXPECT_GT(retried.region_attempts.size(), by_colour.region_attempts.size());
+  EXPECT_GT(retried.regions_tried, by_colour.regions_tried);
+  EXPECT_EQ(retried.found, by_colour.found);
+  EXPECT_LT((retried.pose.R - by_colour.pose.R).norm() + (retried.pose.t - by_colour.pose.t).norm(), 1e-12);
+  if (retried.found) {
+    ASSERT_GE(retried.chosen_region, 0);
+    EXPECT_LT(retried.chosen_region, static_cast<int>(retried.region_attempts.size()));
+  }
+  // A given region never retries.
+  est_->setRegionOfInterest(roi);
+  EXPECT_FALSE(est_->estimate().coarse_retried);
+  est_->setRegionOfInterest(cv::Rect());
   const ObjectRegion& first = by_colour.region_attempts.front().region;
   EXPECT_TRUE(cv::Rect(box.x - box.width / 2, box.y - box.height / 2, 2 * box.width, 2 * box.height)
                   .contains(cv::Point(static_cast<int>(first.u), static_cast<int>(first.v))))

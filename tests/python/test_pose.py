@@ -123,6 +123,10 @@ def test_config_keywords(model):
         pcl_gaml.Estimator(model, seeds="many")
     with pytest.raises(pcl_gaml.InvalidInput, match="regions must be >= 1"):
         pcl_gaml.Estimator(model, regions=0)
+    retrying = pcl_gaml.Estimator(model, coarse_retry="resample", coarse_retry_below=0.3).config
+    assert retrying["coarse_retry"] == "resample" and retrying["coarse_retry_below"] == pytest.approx(0.3)
+    with pytest.raises(pcl_gaml.InvalidInput, match="coarse retry must be off, whole-frame or resample"):
+        pcl_gaml.Estimator(model, coarse_retry="twice")
 
 
 def test_register_from_the_mesh_alone(model, obj, targets):

@@ -211,6 +211,7 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
     rec.zoom = r.zoom;
     rec.regions_found = r.regions_found;
     rec.regions_tried = r.regions_tried;
+    t.coarse_retried = r.coarse_retried;
     if (!r.region_attempts.empty()) {
       const Eigen::Vector2d truth =
           target.frame.camera.project(target.object_to_camera * model.keypoints[kCenterKeypoint].cast<double>());
@@ -263,6 +264,7 @@ DatasetEvaluation combineOutcomes(const std::vector<ObjectOutcome>& objects) {
       out.located_targets += t.record.found && t.record.translation_error < 1.0;
       out.region_on_object += t.region_on_object;
       out.chosen_region_on_object += t.chosen_region_on_object;
+      out.coarse_retried += t.coarse_retried;
       out.gt_instances += t.record.gt_instances;
       out.found_instances += t.record.found_instances;
       out.correct_instances += t.record.correct_instances;

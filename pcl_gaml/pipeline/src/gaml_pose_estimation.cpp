@@ -389,7 +389,8 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
   }
   learn::PredictOptions opt = config_.predict;
   opt.seed = config_.seed;
-  if (zoom_regions != nullptr) opt.object_threshold = config_.coarse_object_threshold;
+  if (zoom_regions != nullptr)
+    opt.object_threshold = coarse_attempt > 0 ? config_.coarse_retry_threshold : config_.coarse_object_threshold;
   if (!t.mask.empty()) {
     for (int i = 0; i < input.size(); ++i)
       if (t.mask.at<uchar>(input.pixels(i, 1), input.pixels(i, 0)) != 0) opt.given_object_indices.push_back(i);

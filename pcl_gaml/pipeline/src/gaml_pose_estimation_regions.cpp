@@ -50,6 +50,24 @@ struct GamlPoseEstimation::Candidate {
   GamlPoseResult quick;
 };
 
+std::string GamlPoseEstimationConfig::coarseRetryName(CoarseRetry retry) {
+  switch (retry) {
+    case CoarseRetry::kWholeFrame:
+      return "whole-frame";
+    case CoarseRetry::kResample:
+      return "resample";
+    case CoarseRetry::kOff:
+      break;
+  }
+  return "off";
+}
+
+GamlPoseEstimationConfig::CoarseRetry GamlPoseEstimationConfig::coarseRetryFromName(const std::string& name) {
+  for (CoarseRetry r : {CoarseRetry::kOff, CoarseRetry::kWholeFrame, CoarseRetry::kResample})
+    if (coarseRetryName(r) == name) return r;
+  throw InvalidInput("coarse retry must be off, whole-frame or resample, got '" + name + "'");
+}
+
 bool GamlPoseEstimation::isNewInstance(const GamlPoseResult& r,
                                        const std::vector<GamlPoseResult>& found) const {
   if (!r.found || r.details.search.starts == 0 || r.details.search.score < config_.instance_min_score)
@@ -154,35 +172,33 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
     for (const ObjectRegion& y : regions) near = near || (x.centre - y.centre).norm() < embedding_.diameter;
     if (!near) more.push_back(x);
   }
-  if (found.empty()) {  // the first coarse pass found nothing: its times go to the second's
-    addTimes(again, coarse);
-    if (more.empty()) {
-      none.times = again;
-      none.times.total = msSince(start);
-      return {none};
-    }
-    return searchRegions(more, again, max_instances, start);
+  if (found.empty()) {  // the first coarse pass found no region: "not found" unless the second convinces
+    none.times = coarse;
+    found.push_back(none);
   }
   GamlPoseResult& first = found[0];
-  first.coarse_retried = true;
-  if (more.empty()) {
-    addTimes(first.times, again);
-    first.times.total = msSince(start);
-    return found;
-  }
-  std::vector<GamlPoseResult> retried = searchRegions(more, again, max_instances, start);
-  GamlPoseResult& second = retried[0];
-  // Both searches' regions and attempts, and both passes' times, on the answer kept.
-  const int tried_first = static_cast<int>(first.region_attempts.size());
-  std::vector<GamlPoseResult::RegionAttempt> attempts = first.region_attempts;
-  attempts.insert(attempts.end(), second.region_attempts.begin(), second.region_attempts.end());
+  std::vector<GamlPoseResult> retried;
+  if (!more.empty()) retried = searchRegions(more, again, max_instances, start);
+  // Both passes' times and attempts on the answer kept.
   StageTimes times = first.times;
-  addTimes(times, second.times);
-  const int regions_found = first.regions_found + second.regions_found;
-  const int regions_tried = first.regions_tried + second.regions_tried;
-  if (better(second, first)) {
-    second.chosen_region += tried_first;
-    found = std::move(retried);
+  addTimes(times, retried.empty() ? again : retried[0].times);
+  std::vector<GamlPoseResult::RegionAttempt> attempts = first.region_attempts;
+  int regions_found = first.regions_found, regions_tried = first.regions_tried;
+  const int tried_first = static_cast<int>(attempts.size());
+  if (!retried.empty()) {
+    const GamlPoseResult& second = retried[0];
+    attempts.insert(attempts.end(), second.region_attempts.begin(), second.region_attempts.end());
+    regions_found += second.regions_found;
+    regions_tried += second.regions_tried;
+    // The second pass's answer replaces the first only when it is convincing itself: on VGA
+    // validation, taking the better of two unconvincing answers moved as many right ones
+    // away as it brought (DESIGN.md, "Real camera frames").
+    const bool convinces = second.found && second.details.search.starts > 0 &&
+                           second.details.search.score >= config_.coarse_retry_below;
+    if (convinces && better(second, first)) {
+      found = std::move(retried);
+      found[0].chosen_region += tried_first;
+    }
   }
   GamlPoseResult& kept = found[0];
   kept.coarse_retried = true;

@@ -159,6 +159,19 @@ const std::vector<Option>& options() {
       GAML_INT_OPTION("regions", regions.max_regions, 1, "camera frames: candidate regions estimated at most (3)"),
       GAML_INT_OPTION("region_full_searches", region_full_searches, 1,
                       "camera frames: the full search runs on this many of the best-ranked regions (2)"),
+      Option{"coarse_retry", "camera frames: a second coarse pass when the answer is not convincing: 'whole-frame', "
+                             "'resample' or 'off' ('whole-frame')",
+             [](const GamlPoseEstimationConfig& c) {
+               return py::object(py::str(GamlPoseEstimationConfig::coarseRetryName(c.coarse_retry)));
+             },
+             [](GamlPoseEstimationConfig& c, py::handle v) {
+               c.coarse_retry =
+                   GamlPoseEstimationConfig::coarseRetryFromName(valueOf<std::string>(v, "coarse_retry", "a str"));
+             }},
+      GAML_REAL_OPTION("coarse_retry_below", coarse_retry_below, 0,
+                       "camera frames: the score below which coarse_retry runs (0.2)"),
+      GAML_REAL_OPTION("coarse_retry_threshold", coarse_retry_threshold, 0,
+                       "camera frames: object probability of a seed in the second coarse pass (0.3)"),
       GAML_REAL_OPTION("region_accept", region_accept_score, 0,
                        "camera frames: a region scoring this ends the search (0.6)"),
       GAML_REAL_OPTION("region_radius", regions.radius, 1e-9,

@@ -95,6 +95,7 @@ struct DatasetEvaluation {
   /// centre pixel within half its projected diameter of the true centre's), and where the
   /// chosen region did: what the coarse pass found, and what the ranking picked.
   int region_on_object = 0, chosen_region_on_object = 0;
+  int coarse_retried = 0;  ///< targets where a second coarse pass ran (config coarse_retry)
   /// Sums of the FrameRecords' instance counts: precision = correct / found, recall =
   /// correct / ground truth (config.max_instances > 1 makes them interesting).
   int gt_instances = 0, found_instances = 0, correct_instances = 0, located_instances = 0;
@@ -159,6 +160,7 @@ struct TargetOutcome {
   eval::BopResult bop;
   /// Zoomed targets: one of the regions tried lay on the object; the chosen one did.
   bool region_tried = false, region_on_object = false, chosen_region_on_object = false;
+  bool coarse_retried = false;  ///< a second coarse pass ran
 };
 struct ObjectOutcome {
   int obj_id = 0;

@@ -94,13 +94,23 @@ struct GamlPoseEstimationConfig {
   int region_full_searches = 2;
   /// A second coarse pass when the first is not convincing: when the coarse pass found no
   /// region, or the best full answer scores below coarse_retry_below, the coarse pass runs
-  /// again on another sample of seeds (kWholeFrame: over the whole frame, not only the
-  /// object's colours; kResample: among the same pixels), its regions away from those of the
-  /// first are ranked and searched the same way, and the better answer is kept. kOff: one
-  /// coarse pass. A given region or mask never retries.
+  /// again on another sample of seeds at coarse_retry_threshold (kWholeFrame: over the whole
+  /// frame, not only the object's colours; kResample: among the same pixels), its regions a
+  /// diameter or more from the first's are ranked and searched the same way, and its answer
+  /// replaces the first only when it scores coarse_retry_below itself and better. kOff: one
+  /// coarse pass. A given region or mask never retries. On VGA validation (144 targets)
+  /// kWholeFrame at 0.3 placed 2 more targets at the object (110 -> 112; ADD-0.1d 47.4 / 66.7
+  /// -> 48.2 / 66.7; a pose in 141 instead of 139) and changed no other answer, for a second
+  /// pass on about a fifth of the frames; kResample 1 more, and the same pass at 0.5 none
+  /// (DESIGN.md, "Real camera frames").
   enum class CoarseRetry { kOff, kWholeFrame, kResample };
-  CoarseRetry coarse_retry = CoarseRetry::kOff;
+  CoarseRetry coarse_retry = CoarseRetry::kWholeFrame;
   double coarse_retry_below = 0.2;
+  float coarse_retry_threshold = 0.3f;  ///< the retry's coarse_object_threshold
+  /// "off", "whole-frame", "resample" (the CLI's and Python's names); fromName throws
+  /// InvalidInput naming the value for any other.
+  static std::string coarseRetryName(CoarseRetry retry);
+  static CoarseRetry coarseRetryFromName(const std::string& name);
   /// The coarse pass's seeds over the whole frame (0: seeds.num_seeds) and the object
   /// probability above which a seed counts for a region. 4096 seeds over 640 x 480 is about
   /// the training crops' seed density. On the VGA validation objects (DESIGN.md) the answer
