@@ -34,6 +34,17 @@ void toInputPixels(const ZoomedFrame& zoom, pcl::Indices& indices) {
   indices = std::move(out);
 }
 
+/// A box, or a mask with a pixel set, says where to look (an empty mask runs the plain pass,
+/// which reports "segmentation found 0").
+bool givenRegion(const cv::Rect& roi, const cv::Mat& mask) {
+  return !roi.empty() || (!mask.empty() && cv::countNonZero(mask) > 0);
+}
+
+/// Found by the dense search with a score of at least `score`.
+bool convincing(const GamlPoseResult& r, double score) {
+  return r.found && r.details.search.starts > 0 && r.details.search.score >= score;
+}
+
 /// Better answer of two region passes: found beats not found, then the dense search's score.
 bool better(const GamlPoseResult& a, const GamlPoseResult& b) {
   if (a.found != b.found) return a.found;
@@ -153,10 +164,8 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
   const std::vector<ObjectRegion> regions = regionsToSearch(coarse, none);
   std::vector<GamlPoseResult> found;
   if (!regions.empty()) found = searchRegions(regions, coarse, max_instances, start);
-  const bool given = !roi_.empty() || (!gt_mask_.empty() && cv::countNonZero(gt_mask_) > 0);
-  const bool convincing = !found.empty() && found[0].found && found[0].details.search.starts > 0 &&
-                          found[0].details.search.score >= config_.coarse_retry_below;
-  if (given || convincing || config_.coarse_retry == GamlPoseEstimationConfig::CoarseRetry::kOff) {
+  if (givenRegion(roi_, gt_mask_) || (!found.empty() && convincing(found[0], config_.coarse_retry_below)) ||
+      config_.coarse_retry == GamlPoseEstimationConfig::CoarseRetry::kOff) {
     if (found.empty()) {
       none.times.total = msSince(start);
       found.push_back(none);
@@ -193,9 +202,7 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
     // The second pass's answer replaces the first only when it is convincing itself: on VGA
     // validation, taking the better of two unconvincing answers moved as many right ones
     // away as it brought (DESIGN.md, "Real camera frames").
-    const bool convinces = second.found && second.details.search.starts > 0 &&
-                           second.details.search.score >= config_.coarse_retry_below;
-    if (convinces && better(second, first)) {
+    if (convincing(second, config_.coarse_retry_below) && better(second, first)) {
       found = std::move(retried);
       found[0].chosen_region += tried_first;
     }
@@ -212,9 +219,7 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
 
 std::vector<ObjectRegion> GamlPoseEstimation::regionsToSearch(StageTimes& coarse, GamlPoseResult& none,
                                                               int attempt) const {
-  // An empty given mask runs the plain pass, which reports "segmentation found 0".
-  const bool mask_region = !gt_mask_.empty() && cv::countNonZero(gt_mask_) > 0;
-  if (!roi_.empty() || mask_region) {  // a given region or mask says where to look
+  if (givenRegion(roi_, gt_mask_)) {
     const cv::Rect box = roi_.empty() ? cv::boundingRect(gt_mask_) : roi_;
     cv::Mat depth = frame_.depth;
     if (!gt_mask_.empty() && roi_.empty()) {  // the mask's own depth, not its box's background
