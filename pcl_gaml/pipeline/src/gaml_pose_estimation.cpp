@@ -356,7 +356,8 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
   if (zoom_regions != nullptr && config_.coarse_seeds > 0) seeds_config.num_seeds = config_.coarse_seeds;
   // The coarse pass may look only where the object's colours are; such a pass is this
   // object's own, not shared with another's estimator.
-  const bool whole_frame_retry = coarse_attempt > 0 && config_.coarse_retry == GamlPoseEstimationConfig::CoarseRetry::kWholeFrame;
+  const bool whole_frame_retry =
+      coarse_attempt > 0 && config_.coarse_retry == GamlPoseEstimationConfig::CoarseRetry::kWholeFrame;
   const pcl::IndicesConstPtr candidates =
       zoom_regions != nullptr && !whole_frame_retry ? colourCandidates(*t.cloud) : nullptr;
   // A retry's coarse pass draws another sample of seeds.

@@ -101,8 +101,9 @@ struct GamlPoseEstimationConfig {
   /// coarse pass. A given region or mask never retries. On VGA validation (144 targets)
   /// kWholeFrame at 0.3 placed 2 more targets at the object (110 -> 112; ADD-0.1d 47.4 / 66.7
   /// -> 48.2 / 66.7; a pose in 141 instead of 139) and changed no other answer, for a second
-  /// pass on about a fifth of the frames; kResample 1 more, and the same pass at 0.5 none
-  /// (DESIGN.md, "Real camera frames").
+  /// pass on about a fifth of the frames (32 of 144); kResample at 0.3 placed 1 more; at 0.5,
+  /// with the better of the two answers kept, neither placed more (DESIGN.md, "Real camera
+  /// frames").
   enum class CoarseRetry { kOff, kWholeFrame, kResample };
   CoarseRetry coarse_retry = CoarseRetry::kWholeFrame;
   double coarse_retry_below = 0.2;
