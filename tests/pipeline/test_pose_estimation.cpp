@@ -368,6 +368,59 @@ TEST(ModelColours, PaletteMatchingAndTransfer) {
   EXPECT_THROW(transferChromaticity({{0, 0, 0}}, {}, {{0, 0, 0}}, 0.01), InvalidInput);
 }
 
+// "Not here" by colour: every seed is segmented (the untrained network at threshold -1) in a
+// frame painted green outside the object, so the share of segmented seeds with the object's
+// colours is the share of seeds on the object (its visible mask); below absent_colour_below
+// the object is reported not found before decoding, above it the answer is the one without.
+TEST_F(PoseEstimation, TooFewSegmentedSeedsWithTheObjectsColoursMeanNotHere) {
+  GamlPoseEstimationConfig c = est_->config();
+  c.predict.object_threshold = -1.f;
+  c.pose.search.uniform_rotations = 8;  // small: plumbing, not accuracy
+  c.resegment_uniform_rotations = 8;
+  c.pose.min_center_support = 0.0;
+  c.pose.max_relative_spread = 10.0;
+  c.colour_gate_min_kept = 0.0;  // the gate always applies
+  c.absent_colour_below = 0.0;
+  const AnnotatedView target = dataset_->loadView(keys_[4], 1);
+  RgbdFrame painted = target.frame;
+  painted.rgb = target.frame.rgb.clone();
+  painted.rgb.setTo(cv::Scalar(30, 200, 30), target.visible_mask == 0);
+  GamlPoseEstimation est(model_, c);
+  est.setContext(views_, object_);
+  est.setInputFrame(painted);
+  const GamlPoseResult off = est.estimate();
+  ASSERT_TRUE(off.found) << off.reason;
+  int on_object = 0;
+  const int w = target.frame.depth.cols;
+  for (auto i : off.seed_indices) on_object += target.visible_mask.at<uchar>(i / w, i % w) != 0;
+  const double share = static_cast<double>(on_object) / static_cast<double>(off.seed_indices.size());
+  ASSERT_GT(share, 0.1);
+  EXPECT_NEAR(off.colour_match, share, 0.1);
+  // The gate kept the seeds of the object's colours: nearly all on the object.
+  int kept_on_object = 0;
+  for (auto i : off.object_indices) kept_on_object += target.visible_mask.at<uchar>(i / w, i % w) != 0;
+  EXPECT_GT(kept_on_object, 0.9 * off.object_indices.size());
+
+  c.absent_colour_below = off.colour_match + 0.05;
+  est.setConfig(c);
+  est.setContext(views_, object_);
+  const GamlPoseResult absent = est.estimate();
+  EXPECT_FALSE(absent.found);
+  EXPECT_EQ(absent.reason.rfind("not here: ", 0), 0u) << absent.reason;
+  EXPECT_DOUBLE_EQ(absent.colour_match, off.colour_match);
+  EXPECT_TRUE(absent.object_indices.empty());  // nothing decoded
+  EXPECT_FALSE(absent.dense_stage);
+
+  c.absent_colour_below = off.colour_match - 0.05;
+  est.setConfig(c);
+  est.setContext(views_, object_);
+  const GamlPoseResult present = est.estimate();
+  ASSERT_TRUE(present.found) << present.reason;
+  EXPECT_EQ(present.object_indices, off.object_indices);
+  EXPECT_LT(Pose::rotationError(present.pose, off.pose), 1e-12);
+  EXPECT_LT((present.pose.t - off.pose.t).norm(), 1e-12);
+}
+
 // The segmentation a pose implies: at the true pose, the seeds near the posed model are the
 // ones in the visible mask.
 TEST_F(PoseEstimation, SeedsNearThePosedModelAreTheObjectsSeeds) {

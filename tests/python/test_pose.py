@@ -47,6 +47,8 @@ def test_result_fields(estimator, targets):
     assert np.linalg.norm(r.keypoints[8] - centre) < 0.5 * estimator.embedding.diameter
     assert set(r.times) == {"cloud_and_seeds", "network", "voting_and_pose", "total"}
     assert r.times["total"] > 0
+    # The colour check ran: a found object has at least absent_colour_below of its seeds in colour.
+    assert estimator.config["absent_colour_below"] <= r.colour_match <= 1.0
 
 
 def test_same_answer_from_frame_arrays_uint16_and_strided_depth(estimator, dataset, keys, targets):
@@ -123,6 +125,10 @@ def test_config_keywords(model):
         pcl_gaml.Estimator(model, seeds="many")
     with pytest.raises(pcl_gaml.InvalidInput, match="regions must be >= 1"):
         pcl_gaml.Estimator(model, regions=0)
+    assert pcl_gaml.Estimator(model).config["absent_colour_below"] == pytest.approx(0.15)
+    assert pcl_gaml.Estimator(model, absent_colour_below=0).config["absent_colour_below"] == 0
+    with pytest.raises(pcl_gaml.InvalidInput, match="absent_colour_below must be >= 0"):
+        pcl_gaml.Estimator(model, absent_colour_below=-0.1)
     retrying = pcl_gaml.Estimator(model, coarse_retry="resample", coarse_retry_below=0.3).config
     assert retrying["coarse_retry"] == "resample" and retrying["coarse_retry_below"] == pytest.approx(0.3)
     with pytest.raises(pcl_gaml.InvalidInput, match="coarse retry must be off, whole-frame or resample"):

@@ -226,6 +226,7 @@ GamlPoseEstimation::Target GamlPoseEstimation::zoomedTarget(const ObjectRegion& 
   t.image = zoom.frame.rgb;
   t.camera = zoom.frame.camera;
   t.depth = depthOf(*t.cloud);
+  t.zoomed = true;
   if (!gt_mask_.empty()) t.mask = zoomMask(gt_mask_, zoom);
   if (!roi_.empty()) {
     // The region's corners (pixel edges) in virtual pixel coordinates.
@@ -235,12 +236,12 @@ GamlPoseEstimation::Target GamlPoseEstimation::zoomedTarget(const ObjectRegion& 
   return t;
 }
 
-void GamlPoseEstimation::gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const {
+double GamlPoseEstimation::gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const {
   std::vector<Eigen::Vector3f> chroma;
   for (int i : object_indices)
     chroma.push_back(registration::DensePoseSearch::chromaticity(input.rgb(i, 0), input.rgb(i, 1), input.rgb(i, 2)));
-  keepPaletteColours(ColourPalette(model_chroma_), chroma, config_.colour_gate_tolerance, config_.min_object_points,
-                     config_.colour_gate_min_kept, object_indices);
+  return keepPaletteColours(ColourPalette(model_chroma_), chroma, config_.colour_gate_tolerance,
+                            config_.min_object_points, config_.colour_gate_min_kept, object_indices);
 }
 
 pcl::IndicesConstPtr GamlPoseEstimation::colourCandidates(const filters::SeedCloud& cloud) const {
@@ -408,7 +409,13 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
         indices.erase(std::remove_if(indices.begin(), indices.end(),
                                      [&](int i) { return !t.roi.contains(cv::Point2d(input.pixels(i, 0), input.pixels(i, 1))); }),
                       indices.end());
-      if (gate_colours) gateByColour(input, indices);
+      if (gate_colours) {
+        seg.colour_match = gateByColour(input, indices);
+        if (zoom_regions == nullptr && !t.zoomed && seg.colour_match < config_.absent_colour_below) {
+          seg.colours_absent = true;
+          indices.clear();  // not decoded: the object is not here
+        }
+      }
       if (zoom_regions == nullptr) return;
       std::vector<Eigen::Vector3f> xyz;
       for (int i : indices) xyz.push_back(input.xyz.row(i).transpose());
@@ -434,6 +441,14 @@ GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation&
   for (int i : p.object_indices) {
     r.object_indices.push_back(seeds[i]);
     r.mean_object_probability += p.object_probability[i] / p.object_indices.size();
+  }
+  r.colour_match = seg.colour_match;
+  if (seg.colours_absent) {
+    r.reason = "not here: " + std::to_string(static_cast<int>(std::lround(100 * seg.colour_match))) +
+               "% of the segmented seeds have the object's colours (absent_colour_below " +
+               std::to_string(config_.absent_colour_below) + ")";
+    finish();
+    return r;
   }
   if (static_cast<int>(p.object_indices.size()) < config_.min_object_points) {
     r.reason = "segmentation found " + std::to_string(p.object_indices.size()) + " object seeds (need " +

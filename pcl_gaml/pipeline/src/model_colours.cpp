@@ -136,18 +136,20 @@ std::vector<bool> matchesPalette(const std::vector<Eigen::Vector3f>& palette, co
   return ColourPalette(palette).matches(colours, tolerance);
 }
 
-void keepPaletteColours(const ColourPalette& palette, const std::vector<Eigen::Vector3f>& colours, double tolerance,
+double keepPaletteColours(const ColourPalette& palette, const std::vector<Eigen::Vector3f>& colours, double tolerance,
                         int min_kept, double min_fraction, std::vector<int>& indices) {
   if (colours.size() != indices.size())
     throw InvalidInput("keepPaletteColours: " + std::to_string(colours.size()) + " colours for " +
                        std::to_string(indices.size()) + " points");
   const std::vector<bool> keep = palette.matches(colours, tolerance);
   const auto kept = std::count(keep.begin(), keep.end(), true);
-  if (kept < min_kept || kept < min_fraction * static_cast<double>(keep.size())) return;
+  const double share = keep.empty() ? 0.0 : static_cast<double>(kept) / static_cast<double>(keep.size());
+  if (kept < min_kept || kept < min_fraction * static_cast<double>(keep.size())) return share;
   std::vector<int> gated;
   for (size_t j = 0; j < keep.size(); ++j)
     if (keep[j]) gated.push_back(indices[j]);
   indices = std::move(gated);
+  return share;
 }
 
 std::vector<int> pointsNearPosedModel(const std::vector<Eigen::Vector3f>& points,

@@ -133,6 +133,8 @@ const std::vector<Option>& options() {
                        "uniform rotations also at each scene cluster (False)"),
       GAML_REAL_OPTION("resegment_below", resegment_below, 0,
                        "second pass when the search scored below this; 0 off (1.0)"),
+      GAML_REAL_OPTION("absent_colour_below", absent_colour_below, 0,
+                       "'not here' when fewer segmented seeds than this share have the object's colours; 0 off (0.15)"),
       GAML_REAL_OPTION("resegment_distance", relative_resegment_distance, 1e-9,
                        "second pass: seeds within this x diameter of the pose (0.05)"),
       Option{"resegment_search", "rotation starts of the second pass: 'cube' | 'flips' | 'none' ('cube')",
@@ -414,6 +416,8 @@ void bindPipeline(py::module_& m) {
       .def_readonly("resegmented", &GamlPoseResult::resegmented, "The second pass gave the answer.")
       .def_readonly("regions_found", &GamlPoseResult::regions_found, "Candidate regions of the coarse pass.")
       .def_readonly("mean_object_probability", &GamlPoseResult::mean_object_probability)
+      .def_readonly("colour_match", &GamlPoseResult::colour_match,
+                    "Share of the segmented seeds with the object's colours (-1: no colour check).")
       .def("__repr__", [](const GamlPoseResult& r) {
         if (!r.found) return "<pcl_gaml.Result not found: " + r.reason + ">";
         return "<pcl_gaml.Result found, confidence " + std::to_string(r.confidence) + ", t = [" +

@@ -40,6 +40,18 @@ struct GamlPoseEstimationConfig {
   /// 0 turns the gate off.
   double colour_gate_tolerance = 0.05;
   double colour_gate_min_kept = 0.3;
+  /// "Not here": when fewer than this share of the segmented seeds have the object's colours
+  /// (GamlPoseResult::colour_match), the object is reported not found before its keypoints
+  /// are decoded and its pose searched. With several objects in a frame
+  /// (MultiObjectPoseEstimation), an absent one then costs little more than its
+  /// segmentation. Chosen on validation (scripts/absent_objects, DESIGN.md): the right poses
+  /// had at least 0.55 of their segmented seeds in colour on the PBR objects and 0.28 under
+  /// occlusion (an occluder's seeds dilute them); 0.15 turned away 46% of the absent objects
+  /// that reached the search (each PBR target beside 4 absent objects), 0.4 60% but lost
+  /// 12 of 78 right poses under occlusion. Not applied with a given mask, in the coarse pass,
+  /// or in a region zoomed from a camera frame: the segmentation is less precise there, and
+  /// on VGA validation even 0.2 lost a right pose. 0: off.
+  double absent_colour_below = 0.15;
   /// Second pass when the dense search's score is below this: the seeds within
   /// relative_resegment_distance x diameter of the posed model (and of the object's colours)
   /// become the segmentation, and the search runs again on them from the first pose,
@@ -190,6 +202,9 @@ struct GamlPoseResult {
   bool coarse_retried = false;
   /// The network's mean object probability over the segmented seeds (0: none).
   double mean_object_probability = 0;
+  /// The share of the segmented seeds whose colour the context views showed on the object
+  /// (config colour_gate_tolerance; -1: no colour check ran), before the gate dropped the rest.
+  double colour_match = -1;
 };
 
 /// Work on one target that does not depend on the object: the input's cloud and, per pass
@@ -303,6 +318,7 @@ class GamlPoseEstimation {
     std::vector<float> depth;   ///< z per pixel, row-major (0: none)
     cv::Mat mask;               ///< given segmentation, or empty
     cv::Rect2d roi;             ///< only seeds inside can be the object; empty: anywhere
+    bool zoomed = false;        ///< a region of the input zoomed to the training scale
   };
   /// The input as a Target (its cloud computed on first use).
   const Target& inputTarget() const;
@@ -313,6 +329,10 @@ class GamlPoseEstimation {
     learn::FeatureMatrix features;  ///< the backbone's, per seed
     learn::Prediction prediction;
     StageTimes times;
+    /// The colour gate's share of segmented seeds with the object's colours (-1: no gate),
+    /// and whether it was below config absent_colour_below (then nothing was decoded).
+    double colour_match = -1;
+    bool colours_absent = false;
   };
   struct Candidate;
   /// Where to look in a camera frame: the given box or mask as one region, else the coarse
@@ -344,8 +364,9 @@ class GamlPoseEstimation {
   /// The coarse pass's seed candidates: finite pixels of the object's colours, or null (the
   /// whole frame; config coarse_colour_*).
   pcl::IndicesConstPtr colourCandidates(const filters::SeedCloud& cloud) const;
-  /// Drops segmented seeds whose colour the object never showed (config colour_gate_*).
-  void gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;
+  /// Drops segmented seeds whose colour the object never showed (config colour_gate_*);
+  /// returns the share of them that had one it showed.
+  double gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;
   /// A copy of model_search_ with `config`, the object's centre and diameter, and the keypoint
   /// prior of `result`'s voted keypoints (the scene and its evidence still to set).
   registration::DensePoseSearch preparedSearch(const registration::DensePoseSearchConfig& config,

@@ -85,7 +85,8 @@ class PaletteTable {
 /// The colour gate: the entries of `indices` whose colour (`colours`, one per entry) `palette`
 /// matches within `tolerance`. `indices` stays as it is when fewer than `min_kept`, or than
 /// `min_fraction` of them, would be left (a palette the frame's lighting does not reach).
-void keepPaletteColours(const ColourPalette& palette, const std::vector<Eigen::Vector3f>& colours, double tolerance,
+/// Returns the share of the entries that matched (0 when there are none).
+double keepPaletteColours(const ColourPalette& palette, const std::vector<Eigen::Vector3f>& colours, double tolerance,
                         int min_kept, double min_fraction, std::vector<int>& indices);
 
 /// Indices of `points` (camera frame) within `max_distance` of `model_points` posed by
