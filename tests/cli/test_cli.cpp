@@ -78,6 +78,9 @@ TEST(Cli, HelpAndUsageErrors) {
   EXPECT_NE(retry.output.find("--coarse-retry: coarse retry must be off, whole-frame or resample, got 'sometimes'"),
             std::string::npos)
       << retry.output;
+  const CliRun absent = gaml("eval --data x --out y --absent-colour-below 1.5");
+  EXPECT_EQ(absent.code, 2);
+  EXPECT_NE(absent.output.find("--absent-colour-below must be in [0, 1]"), std::string::npos) << absent.output;
   for (const char* cmd : {"synth", "train", "register", "estimate", "eval", "demo", "bench", "keypoints", "track"})
     EXPECT_EQ(gaml(std::string(cmd) + " --help").code, 0) << cmd;
 }
