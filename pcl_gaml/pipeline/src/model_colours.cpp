@@ -137,7 +137,7 @@ std::vector<bool> matchesPalette(const std::vector<Eigen::Vector3f>& palette, co
 }
 
 double keepPaletteColours(const ColourPalette& palette, const std::vector<Eigen::Vector3f>& colours, double tolerance,
-                        int min_kept, double min_fraction, std::vector<int>& indices) {
+                          int min_kept, double min_fraction, std::vector<int>& indices) {
   if (colours.size() != indices.size())
     throw InvalidInput("keepPaletteColours: " + std::to_string(colours.size()) + " colours for " +
                        std::to_string(indices.size()) + " points");

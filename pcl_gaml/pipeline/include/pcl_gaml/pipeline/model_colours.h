@@ -87,7 +87,7 @@ class PaletteTable {
 /// `min_fraction` of them, would be left (a palette the frame's lighting does not reach).
 /// Returns the share of the entries that matched (0 when there are none).
 double keepPaletteColours(const ColourPalette& palette, const std::vector<Eigen::Vector3f>& colours, double tolerance,
-                        int min_kept, double min_fraction, std::vector<int>& indices);
+                          int min_kept, double min_fraction, std::vector<int>& indices);
 
 /// Indices of `points` (camera frame) within `max_distance` of `model_points` posed by
 /// `object_to_camera`: the segmentation a pose implies (the pipeline's second pass).
