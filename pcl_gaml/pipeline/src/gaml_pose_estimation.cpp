@@ -409,7 +409,7 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
         indices.erase(std::remove_if(indices.begin(), indices.end(),
                                      [&](int i) { return !t.roi.contains(cv::Point2d(input.pixels(i, 0), input.pixels(i, 1))); }),
                       indices.end());
-      if (gate_colours) {
+      if (gate_colours && !indices.empty()) {  // no seeds: "segmentation found 0" says why
         seg.colour_match = gateByColour(input, indices);
         if (zoom_regions == nullptr && !t.zoomed && seg.colour_match < config_.absent_colour_below) {
           seg.colours_absent = true;

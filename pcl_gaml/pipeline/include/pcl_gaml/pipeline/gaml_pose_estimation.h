@@ -203,7 +203,8 @@ struct GamlPoseResult {
   /// The network's mean object probability over the segmented seeds (0: none).
   double mean_object_probability = 0;
   /// The share of the segmented seeds whose colour the context views showed on the object
-  /// (config colour_gate_tolerance; -1: no colour check ran), before the gate dropped the rest.
+  /// (config colour_gate_tolerance; -1: no colour check ran, or no seed was segmented), before
+  /// the gate dropped the rest.
   double colour_match = -1;
 };
 
