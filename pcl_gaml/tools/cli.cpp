@@ -3,12 +3,15 @@
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/parallel/communicator.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
 #include <thread>
-#include <algorithm>
+
+#include <unistd.h>
 
 namespace gaml_cli {
 
@@ -169,6 +172,27 @@ int threadsPerProcess(int requested) {
   return pcl_gaml::parallel::launchedByMpi() ? std::min(requested, share) : requested;
 }
 
+namespace {
+
+// The whole line in one write(2): under mpirun a rank's stderr is a pipe that the launcher
+// forwards chunk by chunk, and the launcher's own MPI_Abort notice lands between two chunks
+// of a line written piecewise (seen in CI: "rank 1 of 2<notice>: error: ...").
+void writeLineToStderr(std::string line) {
+  line += '\n';
+  std::cerr.flush();
+  const char* p = line.data();
+  size_t left = line.size();
+  while (left > 0) {
+    const ssize_t n = ::write(STDERR_FILENO, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;  // stderr gone: nothing left to tell
+    p += n;
+    left -= static_cast<size_t>(n);
+  }
+}
+
+}  // namespace
+
 int runGuarded(const std::string& program, const std::function<int()>& body) {
   const pcl_gaml::parallel::Communicator& world = pcl_gaml::parallel::Communicator::world();
   // One of several processes: the message names the rank, and the whole job ends with the
@@ -176,20 +200,22 @@ int runGuarded(const std::string& program, const std::function<int()>& body) {
   const std::string who =
       world.distributed() ? program + ": rank " + std::to_string(world.rank()) + " of " + std::to_string(world.size()) : program;
   int code = kExitOk;
+  std::string line;
   try {
     return body();
   } catch (const UsageError& e) {
     // Args' own messages already start with the program's name; a caller's may not.
     const std::string what = e.what();
-    std::cerr << (what.rfind(program, 0) == 0 ? who + what.substr(program.size()) : who + ": " + what) << std::endl;
+    line = what.rfind(program, 0) == 0 ? who + what.substr(program.size()) : who + ": " + what;
     code = kExitUsage;
   } catch (const pcl_gaml::NotFound& e) {
-    std::cerr << who << ": not found: " << e.what() << std::endl;
+    line = who + ": not found: " + e.what();
     code = kExitNotFound;
   } catch (const std::exception& e) {
-    std::cerr << who << ": error: " << e.what() << std::endl;
+    line = who + ": error: " + e.what();
     code = kExitError;
   }
+  writeLineToStderr(line);
   if (world.distributed()) world.abort(code);
   return code;
 }
