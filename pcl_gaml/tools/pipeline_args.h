@@ -29,6 +29,7 @@ pcl_gaml::RgbdFrame loadFramePair(const std::string& command, const std::string&
 inline void declarePipelineArgs(Args& args) {
   args.option("model", "", "model file (default: the shipped share/models/gaml_pbr_gnn.model)")
       .option("seeds", "1024", "seed points per frame")
+      .option("context-seeds", "0", "seed points per context view when registering an object (0: --seeds)")
       .option("k", "", "keypoint graph neighbours besides itself (default: the model's)")
       .flag("no-refine", "skip the Ceres refinement (report the SVD pose)")
       .flag("dense", "add the dense Ceres stage (model points against the segmented scene)")
@@ -91,6 +92,9 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   if (!args.str("k").empty()) model->setGraphNeighbours(args.integer("k"));
   pcl_gaml::GamlPoseEstimationConfig c;
   c.seeds.num_seeds = args.integer("seeds");
+  c.context_seeds = args.integer("context-seeds");
+  if (c.seeds.num_seeds < 16 || c.context_seeds < 0 || (c.context_seeds > 0 && c.context_seeds < 16))
+    throw UsageError("--seeds must be at least 16 and --context-seeds 0 or at least 16");
   c.pose.refine = !args.on("no-refine");
   c.pose.refinement.dense = args.on("dense");
   const std::string search = args.str("search");

@@ -121,6 +121,26 @@ TEST_F(PoseEstimation, ContextViewsPreparedInParallelGiveTheSameEmbedding) {
   }
 }
 
+// context_seeds sets each context view's seeds: 0 is the targets' count, the same embedding
+// as that count given; another count, another embedding.
+TEST_F(PoseEstimation, ContextSeedsSetTheSeedsOfEachContextView) {
+  auto embeddingWith = [&](int context_seeds) {
+    GamlPoseEstimationConfig c = est_->config();
+    c.context_seeds = context_seeds;
+    GamlPoseEstimation e(model_, c);
+    e.setContext(views_, object_);
+    const std::string path = root_ + "/ctx" + std::to_string(context_seeds) + ".emb";
+    e.objectEmbedding().save(path);
+    std::ifstream f(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(f)), {});
+  };
+  ASSERT_EQ(est_->config().seeds.num_seeds, 256);
+  const std::string same = embeddingWith(0), given = embeddingWith(256), fewer = embeddingWith(128);
+  ASSERT_GT(same.size(), 1000u);
+  EXPECT_EQ(same, given) << "context_seeds 0 is not the targets' seed count";
+  EXPECT_NE(same, fewer) << "context_seeds 128 made the embedding of 256 seeds per view";
+}
+
 TEST_F(PoseEstimation, SavedEmbeddingGivesTheSameAnswerAsTheContext) {
   est_->setContext(views_, object_);
   const std::string path = root_ + "/mug.emb";

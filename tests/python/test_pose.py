@@ -125,6 +125,9 @@ def test_config_keywords(model):
         pcl_gaml.Estimator(model, seeds="many")
     with pytest.raises(pcl_gaml.InvalidInput, match="regions must be >= 1"):
         pcl_gaml.Estimator(model, regions=0)
+    assert pcl_gaml.Estimator(model, context_seeds=256).config["context_seeds"] == 256
+    with pytest.raises(pcl_gaml.InvalidInput, match="context_seeds must be 0 .* or at least 16, got 8"):
+        pcl_gaml.Estimator(model, context_seeds=8)
     assert pcl_gaml.Estimator(model).config["absent_colour_below"] == pytest.approx(0.15)
     assert pcl_gaml.Estimator(model, absent_colour_below=0).config["absent_colour_below"] == 0
     with pytest.raises(pcl_gaml.InvalidInput, match="absent_colour_below must be >= 0"):

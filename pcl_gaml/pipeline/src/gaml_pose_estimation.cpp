@@ -69,6 +69,9 @@ GamlPoseEstimation::GamlPoseEstimation(std::shared_ptr<const learn::GamlModel> m
 }
 
 void GamlPoseEstimation::setConfig(const GamlPoseEstimationConfig& config) {
+  if (config.context_seeds != 0 && config.context_seeds < 16)
+    throw InvalidInput("context_seeds must be 0 (the targets' seeds) or at least 16, got " +
+                       std::to_string(config.context_seeds));
   config_ = config;
   // The seeds must carry what the model's backbone eats.
   config_.seeds.fpfh_features = model_->config().backbone.type == learn::BackboneType::kPrecomputed;
@@ -80,7 +83,9 @@ void GamlPoseEstimation::setContext(const std::vector<AnnotatedView>& views, con
                        std::to_string(object.id) + "; at least " + std::to_string(config_.min_context_views) +
                        " are needed");
   if (!(object.diameter > 0)) throw InvalidInput("setContext: object " + std::to_string(object.id) + " has no diameter");
-  const learn::FrameSeeds seeder(config_.seeds);
+  learn::FrameSeedsConfig context_seeds = config_.seeds;
+  if (config_.context_seeds > 0) context_seeds.num_seeds = config_.context_seeds;
+  const learn::FrameSeeds seeder(context_seeds);
   auto which = [&](size_t i) { return "setContext: view " + std::to_string(i) + " (" + views[i].frame.source + ")"; };
   for (size_t i = 0; i < views.size(); ++i) {
     if (views[i].visible_mask.empty() || cv::countNonZero(views[i].visible_mask) == 0)

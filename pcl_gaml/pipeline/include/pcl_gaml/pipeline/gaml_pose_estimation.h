@@ -73,6 +73,11 @@ struct GamlPoseEstimationConfig {
   double relative_colour_distance = 0.02;
   /// Fewer context views than this is refused (the model was meta-trained on 2..8).
   int min_context_views = 2;
+  /// Seeds per context view in setContext (0: seeds.num_seeds). The backbone and the context
+  /// encoder cost about in proportion: 512 instead of 1024 registers from 8 views 1.6x faster,
+  /// for 5-7 points of cross-category ADD-0.1d on the PBR test sets (DESIGN.md, "Speed of
+  /// the dense search, and tracking"), so the default keeps the targets' count.
+  int context_seeds = 0;
   /// Threads preparing the context views' clouds and seeds in setContext (0: as many as
   /// LibTorch was given, learn::runtimeThreads()). The embedding is the same for any count.
   int context_workers = 0;
