@@ -68,6 +68,16 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
                 "zoomed to the training scale.\n",
                 e.located_targets, e.targets, e.zoomed_targets);
   md << timing;
+  const auto causes = pcl_gaml::notFoundCauses(e.frames);
+  if (!causes.empty()) {
+    int missed = 0;
+    std::string list;
+    for (const auto& [cause, n] : causes) {
+      missed += n;
+      list += (list.empty() ? "" : "; ") + cause + " " + std::to_string(n);
+    }
+    md << "Not found: " << missed << " of " << e.targets << " targets (" << list << "; frames.csv, reason).\n";
+  }
   if (e.zoomed_targets > 0) {
     std::snprintf(timing, sizeof(timing),
                   "Regions: one of those tried lay on the object in %d targets, the chosen one in %d; a second "

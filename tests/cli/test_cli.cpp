@@ -249,7 +249,7 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
   const std::string header(line);
   EXPECT_NE(header.find(",gt_score,"), std::string::npos) << header;
   EXPECT_NE(header.find(",gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,mssd_d,gt_instances,found_instances,"
-                        "correct_instances,located_instances\n"),
+                        "correct_instances,located_instances,reason\n"),
             std::string::npos) << header;  // appended last
   int rows = 0, scored = 0;
   while (std::fgets(line, sizeof(line), f)) {
@@ -439,8 +439,9 @@ TEST(Cli, EvalCountsInstancesAgainstEveryCopyInTheImage) {
     for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
     ASSERT_GE(cells.size(), 4u);
     const size_t n = cells.size();
-    const int g = std::stoi(cells[n - 4]), f = std::stoi(cells[n - 3]), c = std::stoi(cells[n - 2]),
-              l = std::stoi(cells[n - 1]);
+    ASSERT_GE(n, 5u);  // ..., gt, found, correct, located instances, then the reason
+    const int g = std::stoi(cells[n - 5]), f = std::stoi(cells[n - 4]), c = std::stoi(cells[n - 3]),
+              l = std::stoi(cells[n - 2]);
     EXPECT_GE(g, 2);
     EXPECT_LE(g, 3);
     EXPECT_LE(f, 3);

@@ -131,6 +131,7 @@ TEST(DistributedEvaluation, OutcomesRoundTripThroughTheirBytes) {
     t.record.search.pose.t = Eigen::Vector3d(1, 2, 3 + k);
     t.record.search.terms.colour_mismatch_ratio = 0.25;
     t.record.search.keypoint_symmetry = 2;
+    t.record.reason = k == 1 ? "segmentation found 3 object seeds (need 20)" : "";
     t.record.has_ground_truth_score = k == 1;
     t.record.ground_truth_search.score = -0.5;
     t.times.network = 21.5;
@@ -151,6 +152,7 @@ TEST(DistributedEvaluation, OutcomesRoundTripThroughTheirBytes) {
   EXPECT_EQ(t.record.key.im_id, 11);
   EXPECT_EQ(t.record.search.pose.t, Eigen::Vector3d(1, 2, 4));
   EXPECT_EQ(t.record.search.keypoint_symmetry, 2);
+  EXPECT_EQ(t.record.reason, "segmentation found 3 object seeds (need 20)");
   EXPECT_TRUE(t.chosen_region_on_object);
   EXPECT_EQ(back[0].targets[0].bop.object_to_camera.R, o.targets[0].bop.object_to_camera.R);
   EXPECT_TRUE(back[1].targets.empty());

@@ -48,7 +48,7 @@ TEST(ScoreEstimate, SymmetricTurnPassesMssdAndFailsAdd) {
   EXPECT_TRUE(std::isnan(scoreEstimate(box, metric, r, gt, "box", false).mssd));
 }
 
-TEST(FrameRecords, MssdThenTheInstanceCountsAreTheLastColumns) {
+TEST(FrameRecords, MssdTheInstanceCountsThenTheReasonAreTheLastColumns) {
   FrameRecord a, b;
   a.found = true;
   a.add = 0.5;
@@ -60,25 +60,48 @@ TEST(FrameRecords, MssdThenTheInstanceCountsAreTheLastColumns) {
   b.found = true;
   b.has_ground_truth_score = true;
   b.mssd = 0.25;
+  b.found = false;
+  b.reason = "segmentation found 3 object seeds (need 20, \"min\")";  // a comma and quotes: one cell
   const auto path = std::filesystem::temp_directory_path() / ("gaml_frames_" + std::to_string(::getpid()) + ".csv");
   writeFrameRecords(path.string(), {a, b});
   const std::string text = io::readFile(path.string());
   std::filesystem::remove(path);
   const std::string header = text.substr(0, text.find('\n'));
   const std::string tail = ",gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,mssd_d,gt_instances,found_instances,"
-                           "correct_instances,located_instances";
+                           "correct_instances,located_instances,reason";
   EXPECT_EQ(header.rfind(tail), header.size() - tail.size()) << header;
   const size_t second = text.find('\n') + 1, third = text.find('\n', second) + 1;
   const std::string row_a = text.substr(second, third - second - 1), row_b = text.substr(third);
   auto ends = [](const std::string& s, const std::string& end) {
     return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
   };
-  // No ground-truth score, not zoomed (zoom 1, no regions), MSSD, then the instance counts.
-  EXPECT_TRUE(ends(row_a, ",,,,,,,,0,1.000,0,0,0.0123,3,2,1,2")) << row_a;
-  EXPECT_TRUE(ends(row_b, ",0.2500,1,0,0,0\n")) << row_b;
+  // No ground-truth score, not zoomed (zoom 1, no regions), MSSD, the instance counts, then
+  // the reason: none when found, and a plain cell (commas as semicolons, no quotes) when not.
+  EXPECT_TRUE(ends(row_a, ",,,,,,,,0,1.000,0,0,0.0123,3,2,1,2,")) << row_a;
+  EXPECT_TRUE(ends(row_b, ",0.2500,1,0,0,0,segmentation found 3 object seeds (need 20;  min )\n")) << row_b;
   auto commas = [](const std::string& s) { return std::count(s.begin(), s.end(), ','); };
   EXPECT_EQ(commas(row_a), commas(header));
   EXPECT_EQ(commas(row_b), commas(header));
+}
+
+// The report's "Not found" line: causes without their numbers, most frequent first.
+TEST(FrameRecords, NotFoundCausesDropTheNumbersAndCountEachCause) {
+  std::vector<FrameRecord> frames(6);
+  frames[0].reason = "segmentation found 3 object seeds (need 20)";
+  frames[1].reason = "segmentation found 11 object seeds (need 20)";
+  frames[2].reason = "not here: 4% of the segmented seeds have the object's colours";
+  frames[3].reason = "the coarse pass over the whole frame found no region of the object";
+  frames[4].found = true;  // found: not counted, whatever its reason says
+  frames[4].reason = "not here: 90%";
+  frames[5].reason = "";
+  const auto causes = notFoundCauses(frames);
+  ASSERT_EQ(causes.size(), 4u);
+  EXPECT_EQ(causes[0], std::make_pair(std::string("segmentation found"), 2));
+  EXPECT_EQ(causes[1].second, 1);  // ties in alphabetical order
+  EXPECT_EQ(causes[1].first, "no reason given");
+  EXPECT_EQ(causes[2].first, "not here");
+  EXPECT_EQ(causes[3].first, "the coarse pass over the whole frame found no region of the object");
+  EXPECT_TRUE(notFoundCauses({frames[4]}).empty());
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 #include <algorithm>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -58,7 +59,7 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
          "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,see_through_ratio,"
          "keypoint_error,ms,gt_score,gt_inlier_ratio,gt_violation_ratio,gt_colour_mismatch_ratio,gt_see_through_ratio,"
          "gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,mssd_d,gt_instances,found_instances,"
-         "correct_instances,located_instances\n";
+         "correct_instances,located_instances,reason\n";
   for (const FrameRecord& f : frames) {
     char row[512];
     std::snprintf(row, sizeof(row), "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f",
@@ -76,11 +77,30 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
     } else {
       csv << ",,,,,,,";
     }
-    std::snprintf(row, sizeof(row), ",%d,%.3f,%d,%d,%.4f,%d,%d,%d,%d\n", f.zoomed ? 1 : 0, f.zoom, f.regions_found,
+    std::snprintf(row, sizeof(row), ",%d,%.3f,%d,%d,%.4f,%d,%d,%d,%d,", f.zoomed ? 1 : 0, f.zoom, f.regions_found,
                   f.regions_tried, f.mssd, f.gt_instances, f.found_instances, f.correct_instances, f.located_instances);
-    csv << row;
+    // The reason as one plain cell: every row keeps the header's count of commas.
+    std::string reason = f.reason;
+    for (char& c : reason) {
+      if (c == ',') c = ';';
+      if (c == '"' || c == '\n' || c == '\r') c = ' ';
+    }
+    csv << row << reason << '\n';
   }
   io::writeFileAtomically(path, csv.str());
+}
+
+std::vector<std::pair<std::string, int>> notFoundCauses(const std::vector<FrameRecord>& frames) {
+  std::map<std::string, int> counts;
+  for (const FrameRecord& f : frames) {
+    if (f.found) continue;
+    std::string cause = f.reason.substr(0, f.reason.find_first_of("0123456789:"));
+    while (!cause.empty() && (cause.back() == ' ' || cause.back() == '(')) cause.pop_back();
+    ++counts[cause.empty() ? "no reason given" : cause];
+  }
+  std::vector<std::pair<std::string, int>> causes(counts.begin(), counts.end());
+  std::stable_sort(causes.begin(), causes.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  return causes;
 }
 
 FailureAnalysis analyseFailures(const std::vector<FrameRecord>& frames) {
@@ -183,6 +203,7 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
     rec.key = keys[i];
     rec.obj_id = id;
     rec.found = r.found;
+    if (!r.found) rec.reason = r.reason;
     if (r.found) {
       rec.add = t.scored.add / model.diameter;
       rec.adds = t.scored.adds / model.diameter;

@@ -33,7 +33,7 @@ void fields(A& a, TargetOutcome& t) {
   a(f.has_ground_truth_score);
   fields(a, f.ground_truth_search);
   a(f.ground_truth_icp_add, f.ms, f.mssd, f.gt_instances, f.found_instances, f.correct_instances,
-    f.located_instances);
+    f.located_instances, f.reason);
   a(t.times.cloud_and_seeds, t.times.network, t.times.voting_and_pose, t.times.total);
   a(t.has_bop, t.bop.scene_id, t.bop.im_id, t.bop.obj_id, t.bop.score);
   fields(a, t.bop.object_to_camera);

@@ -74,6 +74,8 @@ struct FrameRecord {
   /// symmetric objects; in the order reported), and those matched one-to-one to one whose
   /// centre is within half a diameter (the copy was found, whatever the rotation).
   int gt_instances = 1, found_instances = 0, correct_instances = 0, located_instances = 0;
+  /// Why the object was not found (GamlPoseResult::reason); empty when found.
+  std::string reason;
 };
 
 struct DatasetEvaluation {
@@ -126,6 +128,10 @@ struct FailureAnalysis {
   int truth_drifts = 0;   ///< the ICP from the truth ended 0.1 d or more away from it
 };
 FailureAnalysis analyseFailures(const std::vector<FrameRecord>& frames);
+
+/// The targets not found, counted by cause: each reason up to its first digit or colon (the
+/// counts and thresholds in it dropped), most frequent first, ties in alphabetical order.
+std::vector<std::pair<std::string, int>> notFoundCauses(const std::vector<FrameRecord>& frames);
 
 void segmentationQuality(const GamlPoseResult& result, const cv::Mat& visible_mask, double& precision,
                          double& recall);
