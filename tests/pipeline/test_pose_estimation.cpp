@@ -616,6 +616,21 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
     ASSERT_GE(retried.chosen_region, 0);
     EXPECT_LT(retried.chosen_region, static_cast<int>(retried.region_attempts.size()));
   }
+  // Found by neither pass (no segmentation has a million seeds): the reason tells both.
+  GamlPoseEstimationConfig unfindable = retrying;
+  unfindable.min_object_points = 1000000;
+  est_->setConfig(unfindable);
+  est_->setContext({views[0], views[1], views[2]}, mug.model);
+  const GamlPoseResult neither = est_->estimate();
+  EXPECT_FALSE(neither.found);
+  EXPECT_TRUE(neither.coarse_retried);
+  EXPECT_EQ(neither.reason.rfind("segmentation found ", 0), 0u) << neither.reason;
+  EXPECT_NE(neither.reason.find("; second coarse pass: " + std::to_string(neither.regions_tried - by_colour.regions_tried) +
+                                " region(s), segmentation found "),
+            std::string::npos)
+      << neither.reason;
+  est_->setConfig(retrying);
+  est_->setContext({views[0], views[1], views[2]}, mug.model);
   // A given region never retries.
   est_->setRegionOfInterest(roi);
   EXPECT_FALSE(est_->estimate().coarse_retried);

@@ -3,6 +3,7 @@
 // and further instances of the object. The passes themselves (segmentation, pose) are in
 // gaml_pose_estimation.cpp.
 #include <algorithm>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 
 #include "pcl_gaml/error.h"
@@ -205,6 +206,13 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
     if (convincing(second, config_.coarse_retry_below) && better(second, first)) {
       found = std::move(retried);
       found[0].chosen_region += tried_first;
+    } else if (!first.found) {
+      // Not found either way: the reason says what the second pass's regions gave too.
+      char score[160];
+      std::snprintf(score, sizeof(score), "its best pose scored %.3f, below coarse_retry_below %.2f",
+                    second.details.search.score, config_.coarse_retry_below);
+      first.reason += "; second coarse pass: " + std::to_string(second.regions_tried) + " region(s), " +
+                      (second.found ? std::string(score) : second.reason);
     }
   }
   GamlPoseResult& kept = found[0];
