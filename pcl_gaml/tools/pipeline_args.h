@@ -44,7 +44,6 @@ inline void declarePipelineArgs(Args& args) {
       .option("see-through", "1", "weight of the see-through check (model over farther depth) in the search's score (0: off)")
       .option("colour-gate", "0.05", "drop segmented seeds whose colour is this far from all the object showed (0: off)")
       .option("absent-colour-below", "0.15", "'not here' when fewer than this share of the segmented seeds have the object's colours, in a frame at the training scale (0: off)")
-      .option("explained-above", "0.5", "several objects: 'not here' when this share of an object's segmented seeds lie on an earlier object's pose, in a frame at the training scale (0: off)")
       .option("resegment-below", "1", "search again on the seeds near the first pose when it scored below this (0: off; 1: all but perfect scores)")
       .option("resegment-distance", "0.05", "second pass: seeds within this x diameter of the posed model become the segmentation")
       .option("resegment-search", "cube", "rotation starts of the second pass's search: none|flips|cube")
@@ -144,8 +143,6 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.absent_colour_below = args.real("absent-colour-below");
   if (!(c.absent_colour_below >= 0 && c.absent_colour_below <= 1))
     throw UsageError("--absent-colour-below must be in [0, 1]");
-  c.explained_above = args.real("explained-above");
-  if (!(c.explained_above >= 0 && c.explained_above <= 1)) throw UsageError("--explained-above must be in [0, 1]");
   c.relative_resegment_distance = args.real("resegment-distance");
   if (!(c.relative_resegment_distance > 0)) throw UsageError("--resegment-distance must be > 0");
   c.colour_check = c.pose.search.colour_weight > 0 || c.colour_gate_tolerance > 0;

@@ -81,9 +81,6 @@ TEST(Cli, HelpAndUsageErrors) {
   const CliRun absent = gaml("eval --data x --out y --absent-colour-below 1.5");
   EXPECT_EQ(absent.code, 2);
   EXPECT_NE(absent.output.find("--absent-colour-below must be in [0, 1]"), std::string::npos) << absent.output;
-  const CliRun explained = gaml("estimate --embedding a.emb,b.emb --data x --explained-above 1.5");
-  EXPECT_EQ(explained.code, 2);
-  EXPECT_NE(explained.output.find("--explained-above must be in [0, 1]"), std::string::npos) << explained.output;
   const CliRun context = gaml("register --mesh x.ply --out y.emb --context-seeds 8");
   EXPECT_EQ(context.code, 2);
   EXPECT_NE(context.output.find("--context-seeds 0 or at least 16"), std::string::npos) << context.output;

@@ -677,7 +677,6 @@ TEST_F(PoseEstimation, SeveralObjectsShareTheFrameWorkAndGetTheirOwnAnswers) {
   c.resegment_uniform_rotations = 8;
   c.pose.min_center_support = 0.0;  // random votes still give a pose
   c.pose.max_relative_spread = 10.0;
-  c.explained_above = 0.0;  // each object as alone: no pose of another explains its seeds
   const learn::ObjectEmbedding a = [&] {
     GamlPoseEstimation e(model_, c);
     e.setContext({views_[0], views_[1], views_[2]}, object_);

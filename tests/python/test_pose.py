@@ -126,9 +126,6 @@ def test_config_keywords(model):
     with pytest.raises(pcl_gaml.InvalidInput, match="regions must be >= 1"):
         pcl_gaml.Estimator(model, regions=0)
     assert pcl_gaml.Estimator(model, context_seeds=256).config["context_seeds"] == 256
-    assert pcl_gaml.Estimator(model).config["explained_above"] == pytest.approx(0.5)
-    with pytest.raises(pcl_gaml.InvalidInput, match="explained_above must be >= 0"):
-        pcl_gaml.Estimator(model, explained_above=-1)
     with pytest.raises(pcl_gaml.InvalidInput, match="context_seeds must be 0 .* or at least 16, got 8"):
         pcl_gaml.Estimator(model, context_seeds=8)
     assert pcl_gaml.Estimator(model).config["absent_colour_below"] == pytest.approx(0.15)

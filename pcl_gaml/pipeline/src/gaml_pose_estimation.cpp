@@ -354,7 +354,7 @@ registration::DensePoseSearchResult GamlPoseEstimation::scorePose(const GamlPose
 }
 
 GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t, std::vector<ObjectRegion>* zoom_regions,
-                                                                int coarse_attempt, bool decode) const {
+                                                                int coarse_attempt) const {
   const auto start = Clock::now();
   Segmentation seg;
 
@@ -407,11 +407,8 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
   const bool restrict = !t.roi.empty() && t.mask.empty();
   // Between the segmentation and the decoder: the region of interest, the colour gate, and
   // (in the coarse pass, with zoom_regions) the candidate regions instead of decoding.
-  // Seeds on an earlier object's pose in this frame (config explained_above).
-  const bool check_claims = zoom_regions == nullptr && !t.zoomed && t.mask.empty() && config_.explained_above > 0 &&
-                            shared_ && !shared_->claims.empty() && t.cloud == shared_->cloud;
   learn::ObjectIndicesRefiner refine;
-  if (gate_colours || restrict || zoom_regions != nullptr || check_claims || !decode)
+  if (gate_colours || restrict || zoom_regions != nullptr)
     refine = [&](std::vector<int>& indices) {
       if (restrict)
         indices.erase(std::remove_if(indices.begin(), indices.end(),
@@ -424,11 +421,6 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
           indices.clear();  // not decoded: the object is not here
         }
       }
-      if (!decode) {
-        indices.clear();
-        return;
-      }
-      if (check_claims && !indices.empty()) explainedByClaims(input, indices, seg);
       if (zoom_regions == nullptr) return;
       std::vector<Eigen::Vector3f> xyz;
       for (int i : indices) xyz.push_back(input.xyz.row(i).transpose());
@@ -440,47 +432,6 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
   seg.times.network = msSince(net);
   seg.times.total = msSince(start);
   return seg;
-}
-
-void GamlPoseEstimation::explainedByClaims(const learn::SeedInput& input, std::vector<int>& indices,
-                                           Segmentation& seg) const {
-  std::vector<Eigen::Vector3f> xyz;
-  for (int i : indices) xyz.push_back(input.xyz.row(i).transpose());
-  std::vector<bool> on(indices.size(), false);
-  std::vector<int> by_claim(shared_->claims.size(), 0);
-  for (size_t c = 0; c < shared_->claims.size(); ++c) {
-    const SharedFrameWork::Claim& claim = shared_->claims[c];
-    if (claim.object_id == embedding_.object_id) continue;  // two registrations of one object: both answer
-    for (int k : pointsNearPosedModel(xyz, claim.model_points, claim.pose, claim.radius)) {
-      on[static_cast<size_t>(k)] = true;
-      ++by_claim[c];
-    }
-  }
-  const double share = static_cast<double>(std::count(on.begin(), on.end(), true)) / static_cast<double>(on.size());
-  if (share < config_.explained_above) return;
-  seg.explained_share = share;
-  seg.explained_by = shared_->claims[static_cast<size_t>(
-      std::max_element(by_claim.begin(), by_claim.end()) - by_claim.begin())].object_id;
-  indices.clear();  // not decoded: another object explains its seeds
-}
-
-double GamlPoseEstimation::segmentedColourShare(StageTimes* times) const {
-  if (!has_embedding_) throw InvalidInput("segmentedColourShare: no object (call setContext or setObjectEmbedding)");
-  if (!has_input_) throw InvalidInput("segmentedColourShare: no target (call setInputFrame or setInputCloud)");
-  if (times != nullptr) *times = StageTimes();
-  if (!gt_mask_.empty() || !roi_.empty() || model_chroma_.empty() || config_.colour_gate_tolerance <= 0 ||
-      !(atTrainingScale(frame_.rgb.cols, frame_.rgb.rows, config_.view_scale) || !frame_.camera.valid()))
-    return -1;
-  const auto start = Clock::now();
-  const Target& input = inputTarget();
-  const double cloud_ms = msSince(start);
-  const Segmentation seg = segmentPass(input, nullptr, 0, false);
-  if (times != nullptr) {
-    *times = seg.times;
-    times->cloud_and_seeds += cloud_ms;
-    times->total += cloud_ms;
-  }
-  return seg.colour_match;
 }
 
 GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation& seg, bool quick) const {
@@ -501,13 +452,6 @@ GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation&
     r.reason = "not here: " + std::to_string(static_cast<int>(std::lround(100 * seg.colour_match))) +
                "% of the segmented seeds have the object's colours (absent_colour_below " +
                std::to_string(config_.absent_colour_below) + ")";
-    finish();
-    return r;
-  }
-  if (seg.explained_by >= 0) {
-    r.reason = "not here: " + std::to_string(static_cast<int>(std::lround(100 * seg.explained_share))) +
-               "% of the segmented seeds lie on object " + std::to_string(seg.explained_by) +
-               "'s pose (explained_above " + std::to_string(config_.explained_above) + ")";
     finish();
     return r;
   }

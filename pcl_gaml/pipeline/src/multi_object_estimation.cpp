@@ -1,7 +1,5 @@
 #include "pcl_gaml/pipeline/multi_object_estimation.h"
 
-#include <algorithm>
-
 #include "pcl_gaml/error.h"
 
 namespace pcl_gaml {
@@ -47,37 +45,13 @@ std::vector<std::vector<GamlPoseResult>> MultiObjectPoseEstimation::estimateInst
   if (!has_input_) throw InvalidInput("MultiObjectPoseEstimation::estimate: no target (call setInputFrame)");
   auto work = std::make_shared<SharedFrameWork>();
   work->frame_key = frame_.depth.data;
+  std::vector<std::vector<GamlPoseResult>> results;
   for (auto& est : objects_) {
     est->setInputFrame(frame_);
     est->shareFrameWork(work);
+    results.push_back(est->estimateInstances(max_instances));
+    est->shareFrameWork(nullptr);
   }
-  // The likeliest objects first (most of their segmented seeds in their colours), so that a
-  // present object's pose can explain the seeds an absent one's segmentation took from it
-  // (config explained_above). Without the rule, in the order added.
-  std::vector<StageTimes> first_look(objects_.size());
-  std::vector<size_t> order(objects_.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  if (config_.explained_above > 0 && objects_.size() > 1) {
-    std::vector<double> share;
-    for (size_t i = 0; i < objects_.size(); ++i) share.push_back(objects_[i]->segmentedColourShare(&first_look[i]));
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return share[a] > share[b]; });
-  }
-  std::vector<std::vector<GamlPoseResult>> results(objects_.size());
-  for (size_t i : order) {
-    GamlPoseEstimation& est = *objects_[i];
-    results[i] = est.estimateInstances(max_instances);
-    StageTimes& t = results[i].front().times;  // the look that ordered them is this object's too
-    t.cloud_and_seeds += first_look[i].cloud_and_seeds;
-    t.network += first_look[i].network;
-    t.voting_and_pose += first_look[i].voting_and_pose;
-    t.total += first_look[i].total;
-    const learn::ObjectEmbedding& e = est.objectEmbedding();
-    if (config_.explained_above <= 0 || e.model_points.empty()) continue;
-    for (const GamlPoseResult& r : results[i])
-      if (r.found && !r.zoomed && r.details.search.starts > 0 && r.details.search.score >= config_.instance_min_score)
-        work->claims.push_back({e.object_id, e.model_points, r.pose, config_.instance_exclusion * e.diameter});
-  }
-  for (auto& est : objects_) est->shareFrameWork(nullptr);
   return results;
 }
 

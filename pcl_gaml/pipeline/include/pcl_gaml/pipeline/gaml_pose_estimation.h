@@ -154,14 +154,6 @@ struct GamlPoseEstimationConfig {
   /// diameter or more from the object: so 0.4 (DESIGN.md, "Several objects and instances").
   double instance_exclusion = 0.1;
   double instance_min_score = 0.4;
-  /// Several objects per frame (MultiObjectPoseEstimation, which estimates the objects with
-  /// the most seeds in their colours first): when at least this share of an object's
-  /// segmented seeds lie on an earlier object's pose in the frame (within instance_exclusion
-  /// x its diameter of its posed model; that pose found with a score of instance_min_score),
-  /// the object is "not here", before its keypoints are decoded: an absent object's
-  /// segmentation mostly takes the present one's seeds. In a frame at the training scale
-  /// without a given mask, like absent_colour_below. 0: off.
-  double explained_above = 0.5;
 };
 
 /// Where one estimate's time went, milliseconds.
@@ -236,15 +228,6 @@ struct SharedFrameWork {
     learn::FeatureMatrix features;
   };
   std::vector<Pass> passes;
-  /// Poses already found in this frame that explain the seeds near them
-  /// (GamlPoseEstimationConfig::explained_above).
-  struct Claim {
-    int object_id = 0;
-    std::vector<Eigen::Vector3f> model_points;
-    Pose pose;
-    double radius = 0;  ///< seeds this close to the posed model are explained
-  };
-  std::vector<Claim> claims;
 };
 
 /// Usage:
@@ -295,14 +278,6 @@ class GamlPoseEstimation {
   /// of the same model and seed settings. Set it after setInputFrame, with a fresh one per
   /// frame; null stops sharing.
   void shareFrameWork(std::shared_ptr<SharedFrameWork> work) { shared_ = std::move(work); }
-
-  /// For several objects per frame, before estimate(): the share of this object's segmented
-  /// seeds in the current input that have its colours (the colour gate's), or -1 where no
-  /// colour check runs (a given mask or region, a frame not at the training scale, no context
-  /// colours). MultiObjectPoseEstimation estimates the likeliest objects first. Throws as
-  /// estimate() does without an object or a target. `times`: what it took (the first
-  /// object's call also makes the frame's cloud and backbone features, shared after).
-  double segmentedColourShare(StageTimes* times = nullptr) const;
 
   /// Runs the pipeline. "Not found" is an answer (found == false, reason set); bad input throws.
   /// A target not at the training scale (a VGA camera frame, a close-up) is searched in two
@@ -364,10 +339,6 @@ class GamlPoseEstimation {
     /// and whether it was below config absent_colour_below (then nothing was decoded).
     double colour_match = -1;
     bool colours_absent = false;
-    /// Set when config explained_above made the object "not here": the share of its
-    /// segmented seeds on an earlier object's pose, and that object.
-    double explained_share = 0;
-    int explained_by = -1;
   };
   struct Candidate;
   /// Where to look in a camera frame: the given box or mask as one region, else the coarse
@@ -388,12 +359,7 @@ class GamlPoseEstimation {
   /// Seeds and segmentation (and decoding) of `t`. With `zoom_regions` this is the coarse
   /// pass: it stops after the segmentation and returns the candidate regions there;
   /// `coarse_attempt` > 0 makes it a retry's (another seed sample, config coarse_retry).
-  /// `decode` false: the segmentation and colour gate only (segmentedColourShare).
-  Segmentation segmentPass(const Target& t, std::vector<ObjectRegion>* zoom_regions, int coarse_attempt = 0,
-                           bool decode = true) const;
-  /// config explained_above: when that share of `indices` (object seeds of `input`) lie on
-  /// the frame's claims (SharedFrameWork::claims), records it in `seg` and clears them.
-  void explainedByClaims(const learn::SeedInput& input, std::vector<int>& indices, Segmentation& seg) const;
+  Segmentation segmentPass(const Target& t, std::vector<ObjectRegion>* zoom_regions, int coarse_attempt = 0) const;
   /// Votes, pose and dense search (and the second pass) on a segmentation of `t`. `quick`:
   /// the search without its uniform starts and without the second pass (to rank regions).
   GamlPoseResult posePass(const Target& t, const Segmentation& segmentation, bool quick) const;
