@@ -64,26 +64,19 @@ TEST(Cli, OpenMpWaitsPassivelyUnlessTheEnvironmentSaysOtherwise) {
 TEST(Cli, HelpAndUsageErrors) {
   EXPECT_EQ(gaml("--help").code, 0);
   EXPECT_EQ(gaml("").code, 2);
-  const CliRun unknown = gaml("frobnicate");
-  EXPECT_EQ(unknown.code, 2);
-  EXPECT_NE(unknown.output.find("unknown command 'frobnicate'"), std::string::npos);
-  const CliRun flag = gaml("eval --data x --out y --bogus 1");
-  EXPECT_EQ(flag.code, 2);
-  EXPECT_NE(flag.output.find("unknown option --bogus"), std::string::npos) << flag.output;
-  const CliRun missing = gaml("eval --out y");
-  EXPECT_EQ(missing.code, 2);
-  EXPECT_NE(missing.output.find("--data is required"), std::string::npos) << missing.output;
-  const CliRun retry = gaml("eval --data x --out y --coarse-retry sometimes");
-  EXPECT_EQ(retry.code, 2);
-  EXPECT_NE(retry.output.find("--coarse-retry: coarse retry must be off, whole-frame or resample, got 'sometimes'"),
-            std::string::npos)
-      << retry.output;
-  const CliRun absent = gaml("eval --data x --out y --absent-colour-below 1.5");
-  EXPECT_EQ(absent.code, 2);
-  EXPECT_NE(absent.output.find("--absent-colour-below must be in [0, 1]"), std::string::npos) << absent.output;
-  const CliRun context = gaml("register --mesh x.ply --out y.emb --context-seeds 8");
-  EXPECT_EQ(context.code, 2);
-  EXPECT_NE(context.output.find("--context-seeds 0 or at least 16"), std::string::npos) << context.output;
+  // A usage error exits 2 and says what was wrong.
+  auto usageError = [](const std::string& args, const std::string& message) {
+    const CliRun run = gaml(args);
+    EXPECT_EQ(run.code, 2) << args;
+    EXPECT_NE(run.output.find(message), std::string::npos) << run.output;
+  };
+  usageError("frobnicate", "unknown command 'frobnicate'");
+  usageError("eval --data x --out y --bogus 1", "unknown option --bogus");
+  usageError("eval --out y", "--data is required");
+  usageError("eval --data x --out y --coarse-retry sometimes",
+             "--coarse-retry: coarse retry must be off, whole-frame or resample, got 'sometimes'");
+  usageError("eval --data x --out y --absent-colour-below 1.5", "--absent-colour-below must be in [0, 1]");
+  usageError("register --mesh x.ply --out y.emb --context-seeds 8", "--context-seeds 0 or at least 16");
   for (const char* cmd : {"synth", "train", "register", "estimate", "eval", "demo", "bench", "keypoints", "track"})
     EXPECT_EQ(gaml(std::string(cmd) + " --help").code, 0) << cmd;
 }
@@ -437,7 +430,6 @@ TEST(Cli, EvalCountsInstancesAgainstEveryCopyInTheImage) {
     std::vector<std::string> cells;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    ASSERT_GE(cells.size(), 4u);
     const size_t n = cells.size();
     ASSERT_GE(n, 5u);  // ..., gt, found, correct, located instances, then the reason
     const int g = std::stoi(cells[n - 5]), f = std::stoi(cells[n - 4]), c = std::stoi(cells[n - 3]),

@@ -67,6 +67,14 @@ class PoseEstimation : public ::testing::Test {
     for (int i = 0; i < 3; ++i) views_.push_back(dataset_->loadView(keys_[i], 1));
   }
 
+  /// The bytes of `e`'s embedding file, saved as root_/name.emb.
+  static std::string embeddingBytes(const GamlPoseEstimation& e, const std::string& name) {
+    const std::string path = root_ + "/" + name + ".emb";
+    e.objectEmbedding().save(path);
+    std::ifstream f(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(f)), {});
+  }
+
   static std::string root_;
   static std::shared_ptr<io::BopDataset> dataset_;
   std::shared_ptr<learn::GamlModel> model_;
@@ -104,11 +112,7 @@ TEST_F(PoseEstimation, ContextViewsPreparedInParallelGiveTheSameEmbedding) {
   GamlPoseEstimation a(model_, one), b(model_, three);
   a.setContext(views_, object_);
   b.setContext(views_, object_);
-  const std::string pa = root_ + "/one.emb", pb = root_ + "/three.emb";
-  a.objectEmbedding().save(pa);
-  b.objectEmbedding().save(pb);
-  std::ifstream fa(pa, std::ios::binary), fb(pb, std::ios::binary);
-  const std::string ba((std::istreambuf_iterator<char>(fa)), {}), bb((std::istreambuf_iterator<char>(fb)), {});
+  const std::string ba = embeddingBytes(a, "one"), bb = embeddingBytes(b, "three");
   ASSERT_GT(ba.size(), 1000u);
   EXPECT_EQ(ba, bb) << "the embedding files differ";
   std::vector<AnnotatedView> bad = views_;
@@ -129,10 +133,7 @@ TEST_F(PoseEstimation, ContextSeedsSetTheSeedsOfEachContextView) {
     c.context_seeds = context_seeds;
     GamlPoseEstimation e(model_, c);
     e.setContext(views_, object_);
-    const std::string path = root_ + "/ctx" + std::to_string(context_seeds) + ".emb";
-    e.objectEmbedding().save(path);
-    std::ifstream f(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(f)), {});
+    return embeddingBytes(e, "ctx" + std::to_string(context_seeds));
   };
   ASSERT_EQ(est_->config().seeds.num_seeds, 256);
   const std::string same = embeddingWith(0), given = embeddingWith(256), fewer = embeddingWith(128);
