@@ -129,12 +129,25 @@ MetaNetImpl::MetaNetImpl(const MetaLearnerConfig& cfg, int d) : config(cfg) {
 
 torch::Tensor MetaNetImpl::encode(const torch::Tensor& x, const torch::Tensor& offsets, const torch::Tensor& seg) {
   const int64_t P = x.size(0);
+  if (P == 0) throw InvalidInput("encode: a context view without seeds");
   // First layer split: W [x ⊕ o_u ⊕ s] = W_x x + W_l [o_u ⊕ s], so the 128-d feature is
   // multiplied once per point, not once per point and keypoint.
   const torch::Tensor labels = torch::cat({offsets, seg.reshape({P, 1, 1}).expand({P, 9, 1})}, 2);
-  torch::Tensor r = torch::relu(enc_x(x).unsqueeze(1) + enc_label(labels));
-  r = forwardOrIdentity(enc_rest, r);
-  const torch::Tensor z = std::get<0>(r.max(0));
+  const torch::Tensor hx = enc_x(x);
+  // A point without labels (the background: zero offsets, seg 0) has the same first layer for
+  // every keypoint, since enc_label has no bias: its MLP runs once, not 9 times, and the max
+  // over points is the same. A context view is mostly background, so this halves the work.
+  const torch::Tensor labelled = labels.ne(0).flatten(1).any(1);
+  const torch::Tensor on = labelled.nonzero().squeeze(1), off = labelled.logical_not().nonzero().squeeze(1);
+  torch::Tensor z;
+  if (on.numel() > 0) {
+    torch::Tensor r = torch::relu(hx.index_select(0, on).unsqueeze(1) + enc_label(labels.index_select(0, on)));
+    z = std::get<0>(forwardOrIdentity(enc_rest, r).max(0));  // 9 x L
+  }
+  if (off.numel() > 0) {
+    const torch::Tensor b = std::get<0>(forwardOrIdentity(enc_rest, torch::relu(hx.index_select(0, off))).max(0));
+    z = z.defined() ? torch::maximum(z, b.unsqueeze(0)) : b.unsqueeze(0).expand({9, b.size(0)}).contiguous();
+  }
   return config.context_free ? torch::zeros_like(z) : z;
 }
 
