@@ -48,7 +48,7 @@ include(pcl_gaml/cmake/GamlHelpers.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(MPI COMPONENTS C)  # before PCL: VTK::mpi needs it
-find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search features filters registration sample_consensus)
+find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search features filters registration sample_consensus segmentation)
 find_package(Ceres 2.0 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)

@@ -81,8 +81,8 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
   if (e.zoomed_targets > 0) {
     std::snprintf(timing, sizeof(timing),
                   "Regions: one of those tried lay on the object in %d targets, the chosen one in %d; a second "
-                  "coarse pass ran in %d.\n",
-                  e.region_on_object, e.chosen_region_on_object, e.coarse_retried);
+                  "coarse pass ran in %d, surface regions in %d.\n",
+                  e.region_on_object, e.chosen_region_on_object, e.coarse_retried, e.surface_regions_looked);
     md << timing;
   }
   if (req.config.max_instances > 1) {

@@ -69,6 +69,11 @@ inline void declarePipelineArgs(Args& args) {
                                      "object's colours) | resample (the same pixels) | off")
       .option("coarse-retry-below", "0.2", "camera frames: the score below which --coarse-retry runs")
       .option("coarse-retry-threshold", "0.3", "camera frames: --coarse-threshold of the second coarse pass")
+      .option("surface-regions", "3", "camera frames, with --coarse-retry on: when the answer still scores below "
+                                      "--coarse-retry-below, up to this many more regions from the geometry (the dominant "
+                                      "planes out, clusters of the object's size on them; 0: off)")
+      .option("region-box", "1", "camera frames: a coarse region's object seeds lie in a square of this x its projected "
+                                 "diameter (0: the whole zoomed window)")
       .option("region-radius", "0.5", "camera frames: coarse object seeds within this x diameter form a region")
       .option("symmetries", "off", "on: the dense search treats poses equal up to the object's symmetries as one "
                                    "(better MSSD, worse plain ADD on textured objects); off")
@@ -169,6 +174,10 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   }
   c.coarse_retry_below = args.real("coarse-retry-below");
   c.coarse_retry_threshold = static_cast<float>(args.real("coarse-retry-threshold"));
+  c.surface_regions = args.integer("surface-regions");
+  if (c.surface_regions < 0) throw UsageError("--surface-regions must be >= 0, got " + std::to_string(c.surface_regions));
+  c.region_box = args.real("region-box");
+  if (!(c.region_box >= 0)) throw UsageError("--region-box must be >= 0");
   c.regions.radius = args.real("region-radius");
   if (c.coarse_seeds < 0 || c.regions.max_regions < 1 || !(c.regions.radius > 0))
     throw UsageError("--coarse-seeds must be >= 0, --regions >= 1 and --region-radius > 0");

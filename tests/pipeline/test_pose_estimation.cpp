@@ -570,6 +570,22 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
   const GamlPoseResult coarse = est_->estimate();
   EXPECT_GE(coarse.regions_found, 1);
   EXPECT_GE(coarse.regions_tried, 1);
+  // A coarse region's zoomed pass takes as the object only seeds in a square of region_box x
+  // its projected diameter around its centre (every seed here is "object").
+  GamlPoseEstimationConfig boxed = c;
+  boxed.region_box = 0.5;
+  boxed.coarse_retry = GamlPoseEstimationConfig::CoarseRetry::kOff;
+  est_->setConfig(boxed);
+  est_->setContext({views[0], views[1], views[2]}, mug.model);
+  const GamlPoseResult in_box = est_->estimate();
+  ASSERT_GE(in_box.chosen_region, 0);
+  ASSERT_FALSE(in_box.object_indices.empty());
+  const ObjectRegion& chosen = in_box.region_attempts[static_cast<size_t>(in_box.chosen_region)].region;
+  const double half = 0.25 * chosen.projected_diameter + 1.0;  // + a pixel for the zoom's rounding
+  for (auto i : in_box.object_indices)
+    ASSERT_TRUE(std::abs(i % 640 - chosen.u) <= half && std::abs(i / 640 - chosen.v) <= half)
+        << i % 640 << "," << i / 640 << " outside the box around " << chosen.u << "," << chosen.v;
+  EXPECT_LT(in_box.object_indices.size(), coarse.object_indices.size());
   // With its seeds among the mug's colours (every seed still "object"), the coarse pass's
   // densest region is the mug, not the room's clutter, once the clutter's colours differ
   // from the mug's (here painted green: the room's greys are the mug's too).
@@ -605,6 +621,7 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
   retrying.region_full_searches = 2;
   retrying.coarse_retry = GamlPoseEstimationConfig::CoarseRetry::kWholeFrame;
   retrying.coarse_retry_below = 2.0;
+  retrying.surface_regions = 0;
   est_->setConfig(retrying);
   est_->setContext({views[0], views[1], views[2]}, mug.model);
   const GamlPoseResult retried = est_->estimate();
@@ -617,6 +634,19 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
     ASSERT_GE(retried.chosen_region, 0);
     EXPECT_LT(retried.chosen_region, static_cast<int>(retried.region_attempts.size()));
   }
+  EXPECT_FALSE(retried.surface_regions_looked);
+  // Then regions from the geometry: the mug stands on the room's floor, so some cluster off
+  // its planes is the mug's size; those a diameter from the regions tried are searched, and
+  // their answer, not convincing either, does not replace the first.
+  GamlPoseEstimationConfig surface = retrying;
+  surface.surface_regions = 3;
+  est_->setConfig(surface);
+  est_->setContext({views[0], views[1], views[2]}, mug.model);
+  const GamlPoseResult looked = est_->estimate();
+  EXPECT_TRUE(looked.surface_regions_looked);
+  EXPECT_GE(looked.region_attempts.size(), retried.region_attempts.size());
+  EXPECT_EQ(looked.found, retried.found);
+  EXPECT_LT((looked.pose.R - retried.pose.R).norm() + (looked.pose.t - retried.pose.t).norm(), 1e-12);
   // Found by neither pass (no segmentation has a million seeds): the reason tells both.
   GamlPoseEstimationConfig unfindable = retrying;
   unfindable.min_object_points = 1000000;

@@ -136,6 +136,12 @@ def test_config_keywords(model):
     assert retrying["coarse_retry"] == "resample" and retrying["coarse_retry_below"] == pytest.approx(0.3)
     with pytest.raises(pcl_gaml.InvalidInput, match="coarse retry must be off, whole-frame or resample"):
         pcl_gaml.Estimator(model, coarse_retry="twice")
+    looking = pcl_gaml.Estimator(model).config
+    assert looking["surface_regions"] == 3 and looking["region_box"] == pytest.approx(1.0)
+    off = pcl_gaml.Estimator(model, surface_regions=0, region_box=0).config
+    assert off["surface_regions"] == 0 and off["region_box"] == 0
+    with pytest.raises(pcl_gaml.InvalidInput, match="surface_regions must be >= 0"):
+        pcl_gaml.Estimator(model, surface_regions=-1)
 
 
 def test_register_from_the_mesh_alone(model, obj, targets):

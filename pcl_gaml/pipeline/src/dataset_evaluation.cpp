@@ -233,6 +233,7 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
     rec.regions_found = r.regions_found;
     rec.regions_tried = r.regions_tried;
     t.coarse_retried = r.coarse_retried;
+    t.surface_regions_looked = r.surface_regions_looked;
     if (!r.region_attempts.empty()) {
       const Eigen::Vector2d truth =
           target.frame.camera.project(target.object_to_camera * model.keypoints[kCenterKeypoint].cast<double>());
@@ -286,6 +287,7 @@ DatasetEvaluation combineOutcomes(const std::vector<ObjectOutcome>& objects) {
       out.region_on_object += t.region_on_object;
       out.chosen_region_on_object += t.chosen_region_on_object;
       out.coarse_retried += t.coarse_retried;
+      out.surface_regions_looked += t.surface_regions_looked;
       out.gt_instances += t.record.gt_instances;
       out.found_instances += t.record.found_instances;
       out.correct_instances += t.record.correct_instances;

@@ -37,7 +37,7 @@ void fields(A& a, TargetOutcome& t) {
   a(t.times.cloud_and_seeds, t.times.network, t.times.voting_and_pose, t.times.total);
   a(t.has_bop, t.bop.scene_id, t.bop.im_id, t.bop.obj_id, t.bop.score);
   fields(a, t.bop.object_to_camera);
-  a(t.bop.time, t.region_tried, t.region_on_object, t.chosen_region_on_object, t.coarse_retried);
+  a(t.bop.time, t.region_tried, t.region_on_object, t.chosen_region_on_object, t.coarse_retried, t.surface_regions_looked);
 }
 template <class A>
 void fields(A& a, ObjectOutcome& o) {

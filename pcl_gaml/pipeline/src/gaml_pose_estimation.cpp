@@ -237,6 +237,15 @@ GamlPoseEstimation::Target GamlPoseEstimation::zoomedTarget(const ObjectRegion& 
     // The region's corners (pixel edges) in virtual pixel coordinates.
     const double u0 = (roi_.x - 0.5 - zoom.origin_u) * zoom.scale, v0 = (roi_.y - 0.5 - zoom.origin_v) * zoom.scale;
     t.roi = cv::Rect2d(u0, v0, roi_.width * zoom.scale, roi_.height * zoom.scale);
+  } else if (gt_mask_.empty() && !region.box.empty()) {
+    // A region that knows its pixels: only seeds among them may be the object.
+    t.roi = cv::Rect2d((region.box.x - zoom.origin_u) * zoom.scale, (region.box.y - zoom.origin_v) * zoom.scale,
+                       region.box.width * zoom.scale, region.box.height * zoom.scale);
+  } else if (gt_mask_.empty() && config_.region_box > 0) {
+    // A coarse region: only seeds within region_box x its projected diameter of its centre.
+    const double side = config_.region_box * region.projected_diameter;
+    t.roi = cv::Rect2d((region.u - 0.5 * side - zoom.origin_u) * zoom.scale,
+                       (region.v - 0.5 * side - zoom.origin_v) * zoom.scale, side * zoom.scale, side * zoom.scale);
   }
   return t;
 }

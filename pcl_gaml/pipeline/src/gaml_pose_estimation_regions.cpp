@@ -10,6 +10,7 @@
 #include "pcl_gaml/keypoints.h"
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
 #include "pcl_gaml/pipeline/model_colours.h"
+#include "pcl_gaml/pipeline/surface_regions.h"
 #include "stopwatch.h"
 
 namespace pcl_gaml {
@@ -173,56 +174,88 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
     }
     return found;
   }
-  // Not convincing: a second coarse pass, and its regions away from the first's.
-  StageTimes again;
-  GamlPoseResult none_again;
-  std::vector<ObjectRegion> more;
-  for (const ObjectRegion& x : regionsToSearch(again, none_again, 1)) {
-    bool near = false;
-    for (const ObjectRegion& y : regions) near = near || (x.centre - y.centre).norm() < embedding_.diameter;
-    if (!near) more.push_back(x);
-  }
-  if (found.empty()) {  // the first coarse pass found no region: "not found" unless the second convinces
+  // Not convincing: look again, first with a second coarse pass, then (surface_regions) at the
+  // clusters standing off the frame's planes; each look's regions lie a diameter or more from
+  // those tried before, and its answer replaces the kept one only when it convinces.
+  if (found.empty()) {  // the first coarse pass found no region: "not found" unless a look convinces
     none.times = coarse;
     found.push_back(none);
   }
-  GamlPoseResult& first = found[0];
-  std::vector<GamlPoseResult> retried;
-  if (!more.empty()) retried = searchRegions(more, again, max_instances, start);
-  // Both passes' times and attempts on the answer kept.
-  StageTimes times = first.times;
-  addTimes(times, retried.empty() ? again : retried[0].times);
-  std::vector<GamlPoseResult::RegionAttempt> attempts = first.region_attempts;
-  int regions_found = first.regions_found, regions_tried = first.regions_tried;
-  const int tried_first = static_cast<int>(attempts.size());
-  if (!retried.empty()) {
+  std::vector<ObjectRegion> tried = regions;
+  StageTimes times = found[0].times;
+  std::vector<GamlPoseResult::RegionAttempt> attempts = found[0].region_attempts;
+  int regions_found = found[0].regions_found, regions_tried = found[0].regions_tried;
+  auto lookAgain = [&](const std::vector<ObjectRegion>& proposed, const StageTimes& look_times, int max_new,
+                       const std::string& what) {
+    std::vector<ObjectRegion> more;
+    for (const ObjectRegion& x : proposed) {
+      bool near = false;
+      for (const ObjectRegion& y : tried) near = near || (x.centre - y.centre).norm() < embedding_.diameter;
+      if (!near && static_cast<int>(more.size()) < max_new) more.push_back(x);
+    }
+    tried.insert(tried.end(), more.begin(), more.end());
+    std::vector<GamlPoseResult> retried;
+    if (!more.empty()) retried = searchRegions(more, look_times, max_instances, start);
+    addTimes(times, retried.empty() ? look_times : retried[0].times);
+    if (retried.empty()) return;
     const GamlPoseResult& second = retried[0];
+    const int tried_before = static_cast<int>(attempts.size());
     attempts.insert(attempts.end(), second.region_attempts.begin(), second.region_attempts.end());
     regions_found += second.regions_found;
     regions_tried += second.regions_tried;
-    // The second pass's answer replaces the first only when it is convincing itself: on VGA
+    // A look's answer replaces the kept one only when it is convincing itself: on VGA
     // validation, taking the better of two unconvincing answers moved as many right ones
     // away as it brought (DESIGN.md, "Real camera frames").
-    if (convincing(second, config_.coarse_retry_below) && better(second, first)) {
+    if (convincing(second, config_.coarse_retry_below) && better(second, found[0])) {
       found = std::move(retried);
-      found[0].chosen_region += tried_first;
-    } else if (!first.found) {
-      // Not found either way: the reason says what the second pass's regions gave too.
+      found[0].chosen_region += tried_before;
+    } else if (!found[0].found) {
+      // Not found either way: the reason says what this look's regions gave too.
       char score[160];
       std::snprintf(score, sizeof(score), "its best pose scored %.3f, below coarse_retry_below %.2f",
                     second.details.search.score, config_.coarse_retry_below);
-      first.reason += "; second coarse pass: " + std::to_string(second.regions_tried) + " region(s), " +
-                      (second.found ? std::string(score) : second.reason);
+      found[0].reason += "; " + what + ": " + std::to_string(second.regions_tried) + " region(s), " +
+                         (second.found ? std::string(score) : second.reason);
     }
+  };
+  StageTimes again;
+  GamlPoseResult none_again;
+  lookAgain(regionsToSearch(again, none_again, 1), again, config_.regions.max_regions, "second coarse pass");
+  bool surface_looked = false;
+  if (config_.surface_regions > 0 && !convincing(found[0], config_.coarse_retry_below)) {
+    StageTimes surface_times;
+    const std::vector<ObjectRegion> clusters =
+        surfaceRegions(config_.surface_regions + static_cast<int>(tried.size()), surface_times);
+    surface_looked = !clusters.empty();
+    lookAgain(clusters, surface_times, config_.surface_regions, "surface regions");
   }
   GamlPoseResult& kept = found[0];
   kept.coarse_retried = true;
+  kept.surface_regions_looked = surface_looked;
   kept.region_attempts = std::move(attempts);
   kept.regions_found = regions_found;
   kept.regions_tried = regions_tried;
   kept.times = times;
   kept.times.total = msSince(start);
   return found;
+}
+
+std::vector<ObjectRegion> GamlPoseEstimation::surfaceRegions(int max_regions, StageTimes& times) const {
+  const auto t0 = Clock::now();
+  const Target& input = inputTarget();
+  std::function<bool(const filters::SeedPoint&)> coloured;
+  std::shared_ptr<const PaletteTable> table;
+  if (!model_chroma_.empty() && config_.colour_gate_tolerance > 0) {
+    table = std::make_shared<const PaletteTable>(ColourPalette(model_chroma_), config_.colour_gate_tolerance);
+    coloured = [&table](const filters::SeedPoint& p) { return table->matches(p.r, p.g, p.b); };
+  }
+  SurfaceRegionConfig sc = config_.surface;
+  sc.max_regions = max_regions;
+  sc.centre_depth_offset = config_.regions.centre_depth_offset;
+  std::vector<ObjectRegion> out = findSurfaceRegions(*input.cloud, input.camera, embedding_.diameter, coloured, sc);
+  times.cloud_and_seeds += msSince(t0);
+  times.total += msSince(t0);
+  return out;
 }
 
 std::vector<ObjectRegion> GamlPoseEstimation::regionsToSearch(StageTimes& coarse, GamlPoseResult& none,

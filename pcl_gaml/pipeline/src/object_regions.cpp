@@ -7,9 +7,8 @@
 
 namespace pcl_gaml {
 
-namespace {
-ObjectRegion regionAt(const Eigen::Vector3d& surface_mean, const CameraIntrinsics& camera, double diameter,
-                      const ObjectRegionConfig& config) {
+ObjectRegion regionBehindSurface(const Eigen::Vector3d& surface_mean, const CameraIntrinsics& camera,
+                                 double diameter, const ObjectRegionConfig& config) {
   ObjectRegion r;
   // Behind the visible surface, along the line of sight.
   r.centre = surface_mean + config.centre_depth_offset * diameter * surface_mean.normalized();
@@ -19,7 +18,6 @@ ObjectRegion regionAt(const Eigen::Vector3d& surface_mean, const CameraIntrinsic
   r.projected_diameter = 0.5 * (camera.fx() + camera.fy()) * diameter / r.centre.z();
   return r;
 }
-}  // namespace
 
 std::vector<ObjectRegion> findObjectRegions(const std::vector<Eigen::Vector3f>& points, const CameraIntrinsics& camera,
                                             double diameter, const ObjectRegionConfig& config) {
@@ -44,7 +42,7 @@ std::vector<ObjectRegion> findObjectRegions(const std::vector<Eigen::Vector3f>& 
     for (size_t j = 0; j < points.size(); ++j)
       if (!taken[j] && (points[best] - points[j]).squaredNorm() <= r2) mean += points[j].cast<double>();
     mean /= best_count;
-    ObjectRegion region = regionAt(mean, camera, diameter, config);
+    ObjectRegion region = regionBehindSurface(mean, camera, diameter, config);
     region.support = best_count;
     for (size_t j = 0; j < points.size(); ++j)
       if (!taken[j] && (points[j].cast<double>() - mean).squaredNorm() <= d2) taken[j] = true;
@@ -75,7 +73,7 @@ ObjectRegion regionOfBox(const cv::Rect& box, const cv::Mat& depth, const Camera
   if (z.empty()) throw InvalidInput(where + " holds no depth");
   std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
   const double cu = box.x + 0.5 * (box.width - 1), cv = box.y + 0.5 * (box.height - 1);
-  ObjectRegion region = regionAt(camera.backproject(cu, cv, z[z.size() / 2]), camera, diameter, config);
+  ObjectRegion region = regionBehindSurface(camera.backproject(cu, cv, z[z.size() / 2]), camera, diameter, config);
   // The box says where the object is; keep its centre pixel.
   region.u = cu;
   region.v = cv;

@@ -175,6 +175,12 @@ const std::vector<Option>& options() {
                        "camera frames: the score below which coarse_retry runs (0.2)"),
       GAML_REAL_OPTION("coarse_retry_threshold", coarse_retry_threshold, 0,
                        "camera frames: object probability of a seed in the second coarse pass (0.3)"),
+      GAML_INT_OPTION("surface_regions", surface_regions, 0,
+                      "camera frames, with coarse_retry on: regions from the geometry (clusters standing off the "
+                      "dominant planes) when the answer is still not convincing; 0 = off (3)"),
+      GAML_REAL_OPTION("region_box", region_box, 0,
+                       "camera frames: a coarse region's object seeds lie in a square of this x its projected "
+                       "diameter; 0 = the whole zoomed window (1)"),
       GAML_REAL_OPTION("region_accept", region_accept_score, 0,
                        "camera frames: a region scoring this ends the search (0.6)"),
       GAML_REAL_OPTION("region_radius", regions.radius, 1e-9,

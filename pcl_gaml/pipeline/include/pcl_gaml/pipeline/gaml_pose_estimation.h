@@ -13,6 +13,7 @@
 #include "pcl_gaml/learn/model.h"
 #include "pcl_gaml/pipeline/frame_zoom.h"
 #include "pcl_gaml/pipeline/object_regions.h"
+#include "pcl_gaml/pipeline/surface_regions.h"
 #include "pcl_gaml/registration/keypoint_pose_estimator.h"
 
 namespace pcl_gaml {
@@ -127,6 +128,24 @@ struct GamlPoseEstimationConfig {
   float coarse_retry_threshold = 0.3f;  ///< the retry's coarse_object_threshold
   /// "off", "whole-frame", "resample" (the CLI's and Python's names); fromName throws
   /// InvalidInput naming the value for any other.
+  /// A third look, after the second coarse pass (with coarse_retry on), when the answer is
+  /// still not convincing: up to this many regions from the geometry alone (the frame's
+  /// dominant planes out, the clusters standing on them of the object's size, those with most
+  /// of the object's colours first; surface_regions.h), a diameter or more from every region
+  /// tried, each with its cluster's pixel box as where the object may be, ranked and searched
+  /// the same way; kept only when convincing. The coarse network misses objects far below
+  /// the training scale (on VGA validation it placed 42% of the targets under 80 px at the
+  /// object, 94% of those over 160 px); the geometry does not depend on the scale. On VGA
+  /// validation (288 targets, with region_box 1): ADD-0.1d 50.4 / 66.7 -> 54.0 / 68.3, at the
+  /// object 227 -> 240, for 7% more time per frame (DESIGN.md, "Real camera frames"). 0: off.
+  int surface_regions = 3;
+  SurfaceRegionConfig surface;
+  /// A coarse region's zoomed pass takes as the object only seeds in a square of this x the
+  /// region's projected diameter around its centre, as with a given box (a region from the
+  /// geometry has its own box). On VGA validation 1 placed 227 of 288 targets at the object
+  /// instead of 218 (ADD-0.1d 46.1 / 60.0 -> 50.4 / 66.7); 0.8 gave 231 (49.1 / 68.3), 1.2
+  /// 212; from 1.32 on the square holds the whole zoomed window. 0: the whole window.
+  double region_box = 1.0;
   static std::string coarseRetryName(CoarseRetry retry);
   static CoarseRetry coarseRetryFromName(const std::string& name);
   /// The coarse pass's seeds over the whole frame (0: seeds.num_seeds) and the object
@@ -205,6 +224,9 @@ struct GamlPoseResult {
   /// A second coarse pass ran (config coarse_retry); its regions follow the first's in
   /// region_attempts.
   bool coarse_retried = false;
+  /// Surface regions were searched (config surface_regions); their attempts follow the coarse
+  /// passes'.
+  bool surface_regions_looked = false;
   /// The network's mean object probability over the segmented seeds (0: none).
   double mean_object_probability = 0;
   /// The share of the segmented seeds whose colour the context views showed on the object
@@ -370,6 +392,9 @@ class GamlPoseEstimation {
   /// The coarse pass's seed candidates: finite pixels of the object's colours, or null (the
   /// whole frame; config coarse_colour_*).
   pcl::IndicesConstPtr colourCandidates(const filters::SeedCloud& cloud) const;
+  /// Up to `max_regions` regions of the input from its geometry (config surface_regions,
+  /// surface; findSurfaceRegions). Adds its time.
+  std::vector<ObjectRegion> surfaceRegions(int max_regions, StageTimes& times) const;
   /// Drops segmented seeds whose colour the object never showed (config colour_gate_*);
   /// returns the share of them that had one it showed.
   double gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;

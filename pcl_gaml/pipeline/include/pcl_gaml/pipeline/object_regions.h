@@ -36,6 +36,9 @@ struct ObjectRegion {
   double u = 0, v = 0;                               ///< its pixel
   double projected_diameter = 0;                     ///< f x diameter / centre depth, pixels
   int support = 0;                                   ///< object seeds in the region
+  /// Where the object's pixels are, when known (pixel edges; empty: anywhere in the window).
+  /// A region from the geometry (surface_regions.h) has its cluster's box.
+  cv::Rect2d box;
 };
 
 struct ObjectRegionConfig {
@@ -47,6 +50,12 @@ struct ObjectRegionConfig {
   int min_support = 3;
   int max_regions = 3;
 };
+
+/// The region of an object whose visible surface has `surface_mean` (camera frame): its centre
+/// centre_depth_offset x diameter behind it along the line of sight, that centre's pixel and
+/// projected diameter.
+ObjectRegion regionBehindSurface(const Eigen::Vector3d& surface_mean, const CameraIntrinsics& camera,
+                                 double diameter, const ObjectRegionConfig& config = {});
 
 /// Candidate regions from the coarse pass's object seeds (camera frame), best first: the
 /// seed (of at most ~256, taken at a fixed stride) with the most object seeds within
