@@ -74,7 +74,11 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
     std::string list;
     for (const auto& [cause, n] : causes) {
       missed += n;
-      list += (list.empty() ? "" : "; ") + cause + " " + std::to_string(n);
+      // A cause of several looks ("...; second coarse pass") reads "..., then second coarse pass".
+      std::string said = cause;
+      for (size_t at = said.find("; "); at != std::string::npos; at = said.find("; ", at))
+        said.replace(at, 2, ", then ");
+      list += (list.empty() ? "" : "; ") + said + " " + std::to_string(n);
     }
     md << "Not found: " << missed << " of " << e.targets << " targets (" << list << "; frames.csv, reason).\n";
   }

@@ -537,6 +537,12 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
     views.push_back(a);
   }
   est_->setContext({views[0], views[1], views[2]}, mug.model);
+  // The same context, registered again under another configuration, and the target estimated.
+  auto estimateWith = [&](const GamlPoseEstimationConfig& config) {
+    est_->setConfig(config);
+    est_->setContext({views[0], views[1], views[2]}, mug.model);
+    return est_->estimate();
+  };
   const AnnotatedView& target = views[3];
   est_->setInputFrame(target.frame);
   est_->setSegmentationMask(target.visible_mask);
@@ -575,9 +581,7 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
   GamlPoseEstimationConfig boxed = c;
   boxed.region_box = 0.5;
   boxed.coarse_retry = GamlPoseEstimationConfig::CoarseRetry::kOff;
-  est_->setConfig(boxed);
-  est_->setContext({views[0], views[1], views[2]}, mug.model);
-  const GamlPoseResult in_box = est_->estimate();
+  const GamlPoseResult in_box = estimateWith(boxed);
   ASSERT_GE(in_box.chosen_region, 0);
   ASSERT_FALSE(in_box.object_indices.empty());
   const ObjectRegion& chosen = in_box.region_attempts[static_cast<size_t>(in_box.chosen_region)].region;
@@ -604,9 +608,7 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
   ASSERT_FALSE(by_colour.region_attempts.empty());
   // A full search on a second region can only raise the answer's score.
   coloured.region_full_searches = 1;
-  est_->setConfig(coloured);
-  est_->setContext({views[0], views[1], views[2]}, mug.model);
-  const GamlPoseResult one_full = est_->estimate();
+  const GamlPoseResult one_full = estimateWith(coloured);
   ASSERT_EQ(one_full.found, by_colour.found);
   if (by_colour.found) {
     EXPECT_GE(by_colour.details.search.score, one_full.details.search.score);
@@ -622,9 +624,7 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
   retrying.coarse_retry = GamlPoseEstimationConfig::CoarseRetry::kWholeFrame;
   retrying.coarse_retry_below = 2.0;
   retrying.surface_regions = 0;
-  est_->setConfig(retrying);
-  est_->setContext({views[0], views[1], views[2]}, mug.model);
-  const GamlPoseResult retried = est_->estimate();
+  const GamlPoseResult retried = estimateWith(retrying);
   EXPECT_TRUE(retried.coarse_retried);
   EXPECT_GT(retried.region_attempts.size(), by_colour.region_attempts.size());
   EXPECT_GT(retried.regions_tried, by_colour.regions_tried);
@@ -640,9 +640,7 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
   // their answer, not convincing either, does not replace the first.
   GamlPoseEstimationConfig surface = retrying;
   surface.surface_regions = 3;
-  est_->setConfig(surface);
-  est_->setContext({views[0], views[1], views[2]}, mug.model);
-  const GamlPoseResult looked = est_->estimate();
+  const GamlPoseResult looked = estimateWith(surface);
   EXPECT_TRUE(looked.surface_regions_looked);
   EXPECT_GE(looked.region_attempts.size(), retried.region_attempts.size());
   EXPECT_EQ(looked.found, retried.found);
@@ -650,9 +648,7 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
   // Found by neither pass (no segmentation has a million seeds): the reason tells both.
   GamlPoseEstimationConfig unfindable = retrying;
   unfindable.min_object_points = 1000000;
-  est_->setConfig(unfindable);
-  est_->setContext({views[0], views[1], views[2]}, mug.model);
-  const GamlPoseResult neither = est_->estimate();
+  const GamlPoseResult neither = estimateWith(unfindable);
   EXPECT_FALSE(neither.found);
   EXPECT_TRUE(neither.coarse_retried);
   EXPECT_EQ(neither.reason.rfind("segmentation found ", 0), 0u) << neither.reason;

@@ -98,7 +98,7 @@ struct DatasetEvaluation {
   /// chosen region did: what the coarse pass found, and what the ranking picked.
   int region_on_object = 0, chosen_region_on_object = 0;
   int coarse_retried = 0;  ///< targets where a second coarse pass ran (config coarse_retry)
-  int surface_regions_looked = 0;  ///< targets where surface regions were searched (config surface_regions)
+  int surface_regions_looked = 0;  ///< targets where the geometry proposed regions (config surface_regions)
   /// Sums of the FrameRecords' instance counts: precision = correct / found, recall =
   /// correct / ground truth (config.max_instances > 1 makes them interesting).
   int gt_instances = 0, found_instances = 0, correct_instances = 0, located_instances = 0;
@@ -168,7 +168,7 @@ struct TargetOutcome {
   /// Zoomed targets: one of the regions tried lay on the object; the chosen one did.
   bool region_tried = false, region_on_object = false, chosen_region_on_object = false;
   bool coarse_retried = false;  ///< a second coarse pass ran
-  bool surface_regions_looked = false;  ///< surface regions were searched
+  bool surface_regions_looked = false;  ///< the geometry proposed regions (config surface_regions)
 };
 struct ObjectOutcome {
   int obj_id = 0;

@@ -224,8 +224,8 @@ struct GamlPoseResult {
   /// A second coarse pass ran (config coarse_retry); its regions follow the first's in
   /// region_attempts.
   bool coarse_retried = false;
-  /// Surface regions were searched (config surface_regions); their attempts follow the coarse
-  /// passes'.
+  /// The look at the frame's geometry ran and proposed regions (config surface_regions); those
+  /// searched follow the coarse passes' in region_attempts.
   bool surface_regions_looked = false;
   /// The network's mean object probability over the segmented seeds (0: none).
   double mean_object_probability = 0;
