@@ -34,14 +34,12 @@ std::vector<ObjectRegion> findSurfaceRegions(
   const int stride = std::max(1, config.pixel_stride);
   // The sampled points, and for each the pixel it came from.
   Cloud::Ptr points(new Cloud);
-  std::vector<const filters::SeedPoint*> source;
   std::vector<cv::Point> pixel;
   for (std::uint32_t v = 0; v < cloud.height; v += stride)
     for (std::uint32_t u = 0; u < cloud.width; u += stride) {
       const filters::SeedPoint& p = cloud(u, v);
       if (!std::isfinite(p.z) || !(p.z > 0)) continue;
       points->push_back(pcl::PointXYZ(p.x, p.y, p.z));
-      source.push_back(&p);
       pixel.emplace_back(static_cast<int>(u), static_cast<int>(v));
     }
   if (points->size() < static_cast<size_t>(std::max(3, config.min_points))) return {};
@@ -77,11 +75,12 @@ std::vector<ObjectRegion> findSurfaceRegions(
   for (int i : left) z.push_back((*points)[static_cast<size_t>(i)].z);
   std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
   const double spacing = stride * z[z.size() / 2] / (0.5 * (camera.fx() + camera.fy()));
+  const auto off_planes = std::make_shared<const pcl::Indices>(left.begin(), left.end());
   pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  tree->setInputCloud(points, std::make_shared<const pcl::Indices>(left.begin(), left.end()));
+  tree->setInputCloud(points, off_planes);
   pcl::EuclideanClusterExtraction<pcl::PointXYZ> extract;
   extract.setInputCloud(points);
-  extract.setIndices(std::make_shared<const pcl::Indices>(left.begin(), left.end()));
+  extract.setIndices(off_planes);
   extract.setSearchMethod(tree);
   extract.setClusterTolerance(std::max(config.cluster_tolerance * diameter, 2.5 * spacing));
   extract.setMinClusterSize(config.min_points);
@@ -101,10 +100,11 @@ std::vector<ObjectRegion> findSurfaceRegions(
       u0 = std::min(u0, px.x), v0 = std::min(v0, px.y), u1 = std::max(u1, px.x), v1 = std::max(v1, px.y);
       radius = std::max(radius,
                         ((*points)[static_cast<size_t>(i)].getVector3fMap().cast<double>() - c.mean).norm());
-      coloured += has_object_colour && has_object_colour(*source[static_cast<size_t>(i)]);
+      coloured += has_object_colour && has_object_colour(cloud(px.x, px.y));
     }
     if (radius < config.min_extent * diameter || radius > config.max_extent * diameter) continue;
-    c.box = cv::Rect2d(u0 - stride - 0.5, v0 - stride - 0.5, u1 - u0 + 2 * stride + 1, v1 - v0 + 2 * stride + 1);
+    c.box =
+        cv::Rect2d(u0 - stride - 0.5, v0 - stride - 0.5, u1 - u0 + 2 * stride + 1, v1 - v0 + 2 * stride + 1);
     c.colour_share = has_object_colour ? static_cast<double>(coloured) / c.points : 0.0;
     clusters.push_back(c);
   }

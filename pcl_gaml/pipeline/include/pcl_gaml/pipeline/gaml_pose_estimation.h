@@ -139,6 +139,8 @@ struct GamlPoseEstimationConfig {
   /// validation (288 targets, with region_box 1): ADD-0.1d 50.4 / 66.7 -> 54.0 / 68.3, at the
   /// object 227 -> 240, for 7% more time per frame (DESIGN.md, "Real camera frames"). 0: off.
   int surface_regions = 3;
+  /// How the geometry is read; its max_regions and centre_depth_offset are not used here: the
+  /// pipeline sets them from surface_regions and regions.centre_depth_offset.
   SurfaceRegionConfig surface;
   /// A coarse region's zoomed pass takes as the object only seeds in a square of this x the
   /// region's projected diameter around its centre, as with a given box (a region from the
