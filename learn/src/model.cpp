@@ -47,7 +47,7 @@ torch::Tensor GamlModel::Impl::encodeContext(const std::vector<LabeledFrame>& co
     latents.push_back(meta->encode(features({&f.input}), offsets, seg));
   }
   if (object_points == 0) throw InvalidInput("encode: no context view has a seed on the object");
-  return std::get<0>(torch::stack(latents, 0).max(0));
+  return torch::stack(latents, 0).amax(0);
 }
 
 torch::Tensor GamlModel::Impl::keypointTensor(const Keypoints& kp) const {
@@ -165,7 +165,7 @@ Prediction GamlModel::Impl::predictFrom(const torch::Tensor& x, const SeedInput&
                                         const PredictOptions& options,
                                         const ObjectIndicesRefiner& refine_object_indices) {
   const torch::Tensor z_kp = toTensor(object.z_kp);
-  const torch::Tensor z_seg = std::get<0>(z_kp.max(0));
+  const torch::Tensor z_seg = z_kp.amax(0);
   const torch::Tensor prob = torch::softmax(meta->segment(x, z_seg), 1).select(1, 1).contiguous();
 
   Prediction p;

@@ -90,9 +90,9 @@ torch::Tensor BackboneNetImpl::forward(const SeedTensors& s) {
   const torch::Tensor rel = gather(s.xyz, s.neighbours) - s.xyz.unsqueeze(1);
   const torch::Tensor attributes = torch::cat({s.normals, s.rgb}, 1);
   torch::Tensor f1 = torch::relu(gather(edge1_point(attributes), s.neighbours) + edge1_rel(rel));
-  f1 = post1->forward(std::get<0>(f1.max(1)));
+  f1 = post1->forward(f1.amax(1));
   torch::Tensor f2 = torch::relu(gather(edge2_point(f1), s.neighbours) + edge2_rel(rel));
-  f2 = post2->forward(std::get<0>(f2.max(1)));
+  f2 = post2->forward(f2.amax(1));
   return fusion->forward(torch::cat({torch::cat(appearance, 0), f2}, 1));
 }
 
@@ -142,10 +142,10 @@ torch::Tensor MetaNetImpl::encode(const torch::Tensor& x, const torch::Tensor& o
   torch::Tensor z;
   if (on.numel() > 0) {
     torch::Tensor r = torch::relu(hx.index_select(0, on).unsqueeze(1) + enc_label(labels.index_select(0, on)));
-    z = std::get<0>(forwardOrIdentity(enc_rest, r).max(0));  // 9 x L
+    z = forwardOrIdentity(enc_rest, r).amax(0);  // 9 x L
   }
   if (off.numel() > 0) {
-    const torch::Tensor b = std::get<0>(forwardOrIdentity(enc_rest, torch::relu(hx.index_select(0, off))).max(0));
+    const torch::Tensor b = forwardOrIdentity(enc_rest, torch::relu(hx.index_select(0, off))).amax(0);
     z = z.defined() ? torch::maximum(z, b.unsqueeze(0)) : b.unsqueeze(0).expand({9, b.size(0)}).contiguous();
   }
   return config.context_free ? torch::zeros_like(z) : z;
@@ -171,7 +171,7 @@ torch::Tensor MetaNetImpl::decode(const torch::Tensor& x, const torch::Tensor& z
     hx = hx + dec_rel(relative);
   }
   if (config.global_context) {
-    const torch::Tensor view = std::get<0>(view_net->forward(torch::cat({x, relative}, 1)).max(0, true));  // 1 x l0
+    const torch::Tensor view = view_net->forward(torch::cat({x, relative}, 1)).amax(0, true);  // 1 x l0
     hx = hx + dec_view(view);
   }
   if (config.decoder == KeypointDecoderType::kMlp)
@@ -181,7 +181,7 @@ torch::Tensor MetaNetImpl::decode(const torch::Tensor& x, const torch::Tensor& z
   const torch::Tensor pv = keypoints.index_select(0, g.reshape(-1)).reshape({9, g.size(1), 3});
   const torch::Tensor edge = zv + dec_edge(pv - keypoints.unsqueeze(1));  // 9 x E x l0
   torch::Tensor h = torch::relu(hx.reshape({hx.size(0), 1, 1, hx.size(1)}) + edge.unsqueeze(0));
-  h = std::get<0>(forwardOrIdentity(dec_rest, h).max(2));  // M x 9 x l_last
+  h = forwardOrIdentity(dec_rest, h).amax(2);  // M x 9 x l_last
   return dec_global->forward(h);
 }
 

@@ -36,7 +36,7 @@ struct MetaTrainer::Impl {
     const float scale = model.config.meta.geometry_scale;
     if (task.targets.empty()) throw InvalidInput("training episode: an object has no target view");
     const torch::Tensor z_kp = model.encodeContext(task.context);
-    const torch::Tensor z_seg = std::get<0>(z_kp.max(0));
+    const torch::Tensor z_seg = z_kp.amax(0);
 
     std::vector<const SeedInput*> inputs;
     std::vector<int64_t> labels, chosen;
