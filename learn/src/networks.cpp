@@ -87,12 +87,16 @@ torch::Tensor BackboneNetImpl::forward(const SeedTensors& s) {
     else
       appearance.push_back(sample(map));
   }
-  const torch::Tensor rel = gather(s.xyz, s.neighbours) - s.xyz.unsqueeze(1);
+  // Each edge convolution is max_j relu(P a_j + R (x_j - x_i)) over the neighbours j of i,
+  // computed as relu(max_j (P a_j + R x_j) - R x_i): relu is monotone and R linear, so the
+  // per-point terms are taken once per point and only a gather and a max run per edge.
   const torch::Tensor attributes = torch::cat({s.normals, s.rgb}, 1);
-  torch::Tensor f1 = torch::relu(gather(edge1_point(attributes), s.neighbours) + edge1_rel(rel));
-  f1 = post1->forward(f1.amax(1));
-  torch::Tensor f2 = torch::relu(gather(edge2_point(f1), s.neighbours) + edge2_rel(rel));
-  f2 = post2->forward(f2.amax(1));
+  auto edgeConv = [&](torch::nn::Linear& point, torch::nn::Linear& relative, const torch::Tensor& a) {
+    const torch::Tensor r = relative(s.xyz);
+    return torch::relu(gather(point(a) + r, s.neighbours).amax(1) - r);
+  };
+  const torch::Tensor f1 = post1->forward(edgeConv(edge1_point, edge1_rel, attributes));
+  const torch::Tensor f2 = post2->forward(edgeConv(edge2_point, edge2_rel, f1));
   return fusion->forward(torch::cat({torch::cat(appearance, 0), f2}, 1));
 }
 
