@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <string>
 
 #include <pcl/features/integral_image_normal.h>
 
@@ -36,9 +38,37 @@ void setInvalid(SeedPoint& p) {
 }  // namespace
 
 struct RgbdToCloud::NormalCache {
-  NormalEstimator estimator;
+  NormalEstimator estimator;       // whole clouds
+  NormalEstimator part_estimator;  // given points (its indices stay set)
   pcl::PointCloud<pcl::Normal> normals;
 };
+
+namespace {
+void configure(NormalEstimator& ne, const RgbdToCloud::Config& config, const SeedCloud& cloud) {
+  ne.setNormalEstimationMethod(toPcl(config.normal_method));
+  ne.setNormalSmoothingSize(config.normal_smoothing_size);
+  ne.setMaxDepthChangeFactor(config.max_depth_change_factor);
+  ne.setDepthDependentSmoothing(config.depth_dependent_smoothing);
+  ne.setBorderPolicy(NormalEstimator::BORDER_POLICY_MIRROR);
+  ne.setViewPoint(0.f, 0.f, 0.f);
+  // Non-owning pointer: the estimator only reads the cloud during compute(), so a copy
+  // of a 640x480 cloud per frame would be wasted.
+  ne.setInputCloud(SeedCloud::ConstPtr(&cloud, [](const SeedCloud*) {}));
+}
+
+/// PCL's estimate `n` (NaN: none) of valid point `pos` as the cloud carries it: facing the
+/// camera, the viewing direction where PCL gave none (fill_missing), else false (NaN).
+bool orientNormal(const Eigen::Vector3f& pos, bool fill_missing, Eigen::Vector3f& n, float& curvature) {
+  if (!n.allFinite() || n.squaredNorm() < 1e-12f) {
+    if (!fill_missing) return false;
+    n = -pos;  // viewing direction; the point is valid so z > 0
+    curvature = kNaN;
+  }
+  n.normalize();
+  if (n.dot(pos) > 0.f) n = -n;  // face the camera at the origin
+  return true;
+}
+}  // namespace
 
 int countFinitePoints(const SeedCloud& cloud) {
   int n = 0;
@@ -62,7 +92,7 @@ void RgbdToCloud::compute(SeedCloud& out) {
   if (!(config_.min_depth < config_.max_depth))
     throw InvalidInput(where + ": field 'depth range': min_depth must be < max_depth");
   backProject(out);
-  estimateNormals(out);
+  if (config_.estimate_normals) estimateNormals(out);
 }
 
 void RgbdToCloud::backProject(SeedCloud& out) const {
@@ -102,6 +132,7 @@ void RgbdToCloud::backProject(SeedCloud& out) const {
       p.x = (static_cast<float>(u) - cx) * z * fx_inv;
       p.y = (static_cast<float>(v) - cy) * z * fy_inv;
       p.z = z;
+      p.normal_x = p.normal_y = p.normal_z = p.curvature = kNaN;  // until estimateNormals
     }
   }
 }
@@ -111,41 +142,67 @@ void RgbdToCloud::estimateNormals(SeedCloud& cloud) {
   pcl::PointCloud<pcl::Normal>& normals = cache_->normals;
   normals.clear();
   if (cloud.width >= 2 && cloud.height >= 2) {
-    NormalEstimator& ne = cache_->estimator;
-    ne.setNormalEstimationMethod(toPcl(config_.normal_method));
-    ne.setNormalSmoothingSize(config_.normal_smoothing_size);
-    ne.setMaxDepthChangeFactor(config_.max_depth_change_factor);
-    ne.setDepthDependentSmoothing(config_.depth_dependent_smoothing);
-    ne.setBorderPolicy(NormalEstimator::BORDER_POLICY_MIRROR);
-    ne.setViewPoint(0.f, 0.f, 0.f);
-    // Non-owning pointer: the estimator only reads the cloud during compute(), so a copy
-    // of a 640x480 cloud per frame would be wasted.
-    ne.setInputCloud(SeedCloud::ConstPtr(&cloud, [](const SeedCloud*) {}));
-    ne.compute(normals);
+    configure(cache_->estimator, config_, cloud);
+    cache_->estimator.compute(normals);
   }
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     SeedPoint& p = cloud[i];
     if (!pcl::isFinite(p)) continue;
-    const Eigen::Vector3f pos = p.getVector3fMap();
     Eigen::Vector3f n = Eigen::Vector3f::Constant(kNaN);
     float curvature = kNaN;
     if (i < normals.size() && std::isfinite(normals[i].normal_x)) {
       n = normals[i].getNormalVector3fMap();
       curvature = normals[i].curvature;
     }
-    if (!n.allFinite() || n.squaredNorm() < 1e-12f) {
-      if (!config_.fill_missing_normals) {
-        p.normal_x = p.normal_y = p.normal_z = p.curvature = kNaN;
-        continue;
-      }
-      n = -pos;  // viewing direction; the point is valid so z > 0
-      curvature = kNaN;
+    if (!orientNormal(p.getVector3fMap(), config_.fill_missing_normals, n, curvature)) {
+      p.normal_x = p.normal_y = p.normal_z = p.curvature = kNaN;
+      continue;
     }
-    n.normalize();
-    if (n.dot(pos) > 0.f) n = -n;  // face the camera at the origin
     p.getNormalVector3fMap() = n;
     p.curvature = curvature;
   }
+}
+
+pcl::PointCloud<pcl::Normal> RgbdToCloud::normalsAt(const SeedCloud& cloud, const pcl::Indices& indices) {
+  if (!cloud.isOrganized()) throw InvalidInput("RgbdToCloud::normalsAt: the cloud must be organized");
+  for (const auto i : indices)
+    if (i < 0 || static_cast<std::size_t>(i) >= cloud.size())
+      throw InvalidInput("RgbdToCloud::normalsAt: index " + std::to_string(i) + " is outside the cloud of " +
+                         std::to_string(cloud.size()) + " points");
+  pcl::PointCloud<pcl::Normal> out;
+  out.resize(indices.size());
+  for (auto& n : out) n.normal_x = n.normal_y = n.normal_z = n.curvature = kNaN;
+  if (indices.empty()) return out;
+  if (!cache_) cache_ = std::make_shared<NormalCache>();
+  pcl::PointCloud<pcl::Normal> estimated;
+  if (cloud.width >= 2 && cloud.height >= 2) {
+    NormalEstimator& ne = cache_->part_estimator;
+    configure(ne, config_, cloud);
+    // PCL treats as many indices as points as the whole cloud (in pixel order): a whole
+    // pass then, read at the indices.
+    if (indices.size() < cloud.size()) {
+      ne.setIndices(std::make_shared<pcl::Indices>(indices));
+      ne.compute(estimated);
+    } else {
+      configure(cache_->estimator, config_, cloud);
+      cache_->estimator.compute(cache_->normals);
+      for (std::size_t k = 0; k < indices.size(); ++k) estimated.push_back(cache_->normals[indices[k]]);
+    }
+  }
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const SeedPoint& p = cloud[indices[k]];
+    if (!pcl::isFinite(p)) continue;
+    Eigen::Vector3f n = Eigen::Vector3f::Constant(kNaN);
+    float curvature = kNaN;
+    if (k < estimated.size() && std::isfinite(estimated[k].normal_x)) {
+      n = estimated[k].getNormalVector3fMap();
+      curvature = estimated[k].curvature;
+    }
+    if (!orientNormal(p.getVector3fMap(), config_.fill_missing_normals, n, curvature)) continue;
+    out[k].getNormalVector3fMap() = n;
+    out[k].curvature = curvature;
+  }
+  return out;
 }
 
 }  // namespace pcl_gaml::filters

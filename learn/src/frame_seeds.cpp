@@ -9,8 +9,11 @@
 namespace pcl_gaml::learn {
 
 SeedInput FrameSeeds::fromCloud(const filters::SeedCloud& organized, const pcl::Indices& seeds,
-                                const cv::Mat& image) const {
+                                const cv::Mat& image, const pcl::PointCloud<pcl::Normal>* seed_normals) const {
   if (seeds.empty()) throw InvalidInput("FrameSeeds: no seed indices");
+  if (seed_normals != nullptr && seed_normals->size() != seeds.size())
+    throw InvalidInput("FrameSeeds: " + std::to_string(seed_normals->size()) + " seed normals for " +
+                       std::to_string(seeds.size()) + " seeds");
   if (organized.height <= 1) throw InvalidInput("FrameSeeds: the cloud must be organized (one point per pixel)");
   const int n = static_cast<int>(seeds.size());
   SeedInput in;
@@ -28,7 +31,8 @@ SeedInput FrameSeeds::fromCloud(const filters::SeedCloud& organized, const pcl::
     if (!std::isfinite(p.x)) throw InvalidInput("FrameSeeds: seed " + std::to_string(i) + " is not a valid point");
     in.xyz.row(i) << p.x, p.y, p.z;
     // A normal PCL could not estimate (NaN) becomes the viewing direction's opposite.
-    if (std::isfinite(p.normal_x)) in.normals.row(i) << p.normal_x, p.normal_y, p.normal_z;
+    const float* n = seed_normals != nullptr ? (*seed_normals)[i].normal : p.normal;
+    if (std::isfinite(n[0])) in.normals.row(i) << n[0], n[1], n[2];
     else in.normals.row(i) << 0.f, 0.f, -1.f;
     in.rgb.row(i) << p.r / 255.f, p.g / 255.f, p.b / 255.f;
     in.pixels.row(i) << static_cast<int>(idx % organized.width), static_cast<int>(idx / organized.width);
@@ -80,11 +84,15 @@ pcl::Indices FrameSeeds::sampleSeeds(const filters::SeedCloud::ConstPtr& cloud, 
 SeedInput FrameSeeds::compute(const RgbdFrame& frame, unsigned seed, pcl::Indices* seeds_out,
                               filters::SeedCloud::Ptr* cloud_out) const {
   filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
-  filters::RgbdToCloud to_cloud;
+  filters::RgbdToCloud::Config cloud_config;
+  cloud_config.estimate_normals = !normalsAtSeeds();  // the seeds are drawn by xyz alone
+  filters::RgbdToCloud to_cloud(cloud_config);
   to_cloud.setInputFrame(frame);
   to_cloud.compute(*cloud);
   const pcl::Indices seeds = sampleSeeds(cloud, seed);
-  SeedInput in = fromCloud(*cloud, seeds, frame.rgb);
+  pcl::PointCloud<pcl::Normal> normals;
+  if (normalsAtSeeds()) normals = to_cloud.normalsAt(*cloud, seeds);
+  SeedInput in = fromCloud(*cloud, seeds, frame.rgb, normalsAtSeeds() ? &normals : nullptr);
   if (seeds_out) *seeds_out = seeds;
   if (cloud_out) *cloud_out = cloud;
   return in;

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/filters/rgbd_to_cloud.h"
@@ -188,4 +189,79 @@ TEST(RgbdToCloud, ReusedConverterFollowsTheNewFrame) {
     ASSERT_FLOAT_EQ(p.z, 0.5f);
     ASSERT_LT(test::angleDeg(p.getNormalVector3fMap().cast<double>(), {0, 0, -1}), 1.0);
   }
+}
+
+namespace {
+// A sphere before a tilted plane, with a hole: depth edges, borders, invalid pixels.
+RgbdFrame sphereBeforePlane() {
+  const auto cam = CameraIntrinsics::mcmsDefault();
+  RgbdFrame frame = test::sphereFrame(cam, {0.02, -0.01, 0.6}, 0.1);
+  for (int v = 0; v < frame.depth.rows; ++v)
+    for (int u = 0; u < frame.depth.cols; ++u) {
+      float& z = frame.depth.at<float>(v, u);
+      if (z <= 0.f) z = 0.9f + 0.001f * static_cast<float>(u) - 0.0005f * static_cast<float>(v);
+      if (u > 20 && u < 40 && v > 180 && v < 200) z = 0.f;
+    }
+  return frame;
+}
+
+bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0; }
+}  // namespace
+
+TEST(RgbdToCloud, NormalsAtPointsAreTheWholeFramesBitForBit) {
+  const RgbdFrame frame = sphereBeforePlane();
+  pcl::Indices indices;
+  for (int i = 0; i < frame.depth.rows * frame.depth.cols; i += 7) indices.push_back(i);
+  for (int u = 0; u < frame.depth.cols; ++u) indices.push_back(u);  // the first row: the border
+  indices.push_back(indices.front());                               // a point twice
+  for (auto method : {RgbdToCloud::NormalMethod::kAverage3DGradient, RgbdToCloud::NormalMethod::kCovarianceMatrix,
+                      RgbdToCloud::NormalMethod::kAverageDepthChange})
+    for (bool fill : {true, false})
+      for (bool depth_dependent : {false, true}) {
+        RgbdToCloud::Config config;
+        config.normal_method = method;
+        config.fill_missing_normals = fill;
+        config.depth_dependent_smoothing = depth_dependent;
+        const SeedCloud whole = convert(frame, config);
+        config.estimate_normals = false;
+        RgbdToCloud to_cloud(config);
+        to_cloud.setInputFrame(frame);
+        SeedCloud bare;
+        to_cloud.compute(bare);
+        const pcl::PointCloud<pcl::Normal> at = to_cloud.normalsAt(bare, indices);
+        ASSERT_EQ(at.size(), indices.size());
+        int finite = 0, nan = 0;
+        for (std::size_t k = 0; k < indices.size(); ++k) {
+          const SeedPoint& w = whole[indices[k]];
+          const SeedPoint& b = bare[indices[k]];
+          ASSERT_TRUE(sameBits(w.z, b.z));
+          EXPECT_TRUE(std::isnan(b.normal_x));  // the bare cloud has none
+          for (int c = 0; c < 3; ++c) ASSERT_TRUE(sameBits(w.normal[c], at[k].normal[c])) << "point " << indices[k];
+          ASSERT_TRUE(sameBits(w.curvature, at[k].curvature) || (std::isnan(w.curvature) && std::isnan(at[k].curvature)));
+          (std::isfinite(at[k].normal_x) ? finite : nan) += 1;
+        }
+        EXPECT_GT(finite, 1000);
+        EXPECT_GT(nan, 0);  // the hole, and without fill the depth edges
+      }
+}
+
+TEST(RgbdToCloud, NormalsAtEveryPointAndAtNone) {
+  const RgbdFrame frame = sphereBeforePlane();
+  RgbdToCloud to_cloud;
+  to_cloud.setInputFrame(frame);
+  SeedCloud cloud;
+  to_cloud.compute(cloud);
+  pcl::Indices all(cloud.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(all.size() - 1 - i);  // reversed
+  const pcl::PointCloud<pcl::Normal> at = to_cloud.normalsAt(cloud, all);
+  ASSERT_EQ(at.size(), all.size());
+  for (std::size_t k = 0; k < all.size(); k += 13)
+    for (int c = 0; c < 3; ++c) ASSERT_TRUE(sameBits(cloud[all[k]].normal[c], at[k].normal[c]));
+  EXPECT_TRUE(to_cloud.normalsAt(cloud, {}).empty());
+  EXPECT_THROW(to_cloud.normalsAt(cloud, {static_cast<int>(cloud.size())}), InvalidInput);
+  EXPECT_THROW(to_cloud.normalsAt(cloud, {-1}), InvalidInput);
+  SeedCloud flat = cloud;
+  flat.width = static_cast<std::uint32_t>(cloud.size());
+  flat.height = 1;
+  EXPECT_THROW(to_cloud.normalsAt(flat, {0}), InvalidInput);
 }

@@ -21,9 +21,13 @@ namespace {
 using detail::Clock;
 using detail::msSince;
 
-filters::SeedCloud::Ptr cloudOf(const RgbdFrame& frame) {
+/// The frame's cloud; its normals only when `with_normals` (otherwise each pass estimates
+/// them at its seeds, the same values at a tenth of the cost).
+filters::SeedCloud::Ptr cloudOf(const RgbdFrame& frame, bool with_normals) {
   filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
-  filters::RgbdToCloud to_cloud;
+  filters::RgbdToCloud::Config config;
+  config.estimate_normals = with_normals;
+  filters::RgbdToCloud to_cloud(config);
   to_cloud.setInputFrame(frame);
   to_cloud.compute(*cloud);
   return cloud;
@@ -196,6 +200,7 @@ void GamlPoseEstimation::setInputCloud(const filters::SeedCloud::ConstPtr& cloud
   if (!cloud->isOrganized()) throw InvalidInput("setInputCloud: the cloud must be organized (one point per pixel)");
   input_ = Target();
   input_.cloud = cloud;
+  input_.normals_in_cloud = true;
   input_.image = learn::FrameSeeds::imageOf(*cloud);
   input_.camera = fitIntrinsics(*cloud);
   input_.depth = depthOf(*cloud);
@@ -211,11 +216,17 @@ void GamlPoseEstimation::setInputCloud(const filters::SeedCloud::ConstPtr& cloud
 const GamlPoseEstimation::Target& GamlPoseEstimation::inputTarget() const {
   if (!input_.cloud) {
     const bool share = shared_ && shared_->frame_key == static_cast<const void*>(frame_.depth.data);
-    if (share && shared_->cloud) {
+    const bool with_normals = !learn::FrameSeeds(config_.seeds).normalsAtSeeds();
+    if (share && shared_->cloud && (shared_->cloud_has_normals || !with_normals)) {
       input_.cloud = shared_->cloud;
+      input_.normals_in_cloud = shared_->cloud_has_normals;
     } else {
-      input_.cloud = cloudOf(frame_);
-      if (share) shared_->cloud = input_.cloud;
+      input_.cloud = cloudOf(frame_, with_normals);
+      input_.normals_in_cloud = with_normals;
+      if (share) {
+        shared_->cloud = input_.cloud;
+        shared_->cloud_has_normals = with_normals;
+      }
     }
     input_.depth = depthOf(*input_.cloud);
   }
@@ -227,7 +238,8 @@ const GamlPoseEstimation::Target& GamlPoseEstimation::inputTarget() const {
 GamlPoseEstimation::Target GamlPoseEstimation::zoomedTarget(const ObjectRegion& region, ZoomedFrame& zoom) const {
   zoom = zoomFrame(frame_, region.u, region.v, zoomWindow(region, config_.view_scale), config_.view_scale.size);
   Target t;
-  t.cloud = cloudOf(zoom.frame);
+  t.normals_in_cloud = !learn::FrameSeeds(config_.seeds).normalsAtSeeds();
+  t.cloud = cloudOf(zoom.frame, t.normals_in_cloud);
   t.image = zoom.frame.rgb;
   t.camera = zoom.frame.camera;
   t.depth = depthOf(*t.cloud);
@@ -391,7 +403,12 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
     seg.input = done->input;
   } else {
     seg.seeds = seeder.sampleSeeds(t.cloud, sample_seed, candidates);
-    seg.input = seeder.fromCloud(*t.cloud, seg.seeds, t.image);
+    if (t.normals_in_cloud || !seeder.normalsAtSeeds()) {
+      seg.input = seeder.fromCloud(*t.cloud, seg.seeds, t.image);
+    } else {
+      const pcl::PointCloud<pcl::Normal> normals = filters::RgbdToCloud().normalsAt(*t.cloud, seg.seeds);
+      seg.input = seeder.fromCloud(*t.cloud, seg.seeds, t.image, &normals);
+    }
   }
   const learn::SeedInput& input = seg.input;
   seg.times.cloud_and_seeds = msSince(start);

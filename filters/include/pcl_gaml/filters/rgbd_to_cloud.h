@@ -61,6 +61,9 @@ class RgbdToCloud {
     bool depth_dependent_smoothing = false;
     /// Give valid points without an estimated normal the viewing direction (see above).
     bool fill_missing_normals = true;
+    /// false: compute() gives points and colours only (NaN normals), for a pipeline that
+    /// needs normals at a few points: normalsAt() then gives them there.
+    bool estimate_normals = true;
   };
 
   RgbdToCloud() = default;
@@ -84,6 +87,20 @@ class RgbdToCloud {
   /// range is empty. Not const: the normal estimator and its integral images are kept
   /// between calls, which halves the cost per frame at 640x480.
   void compute(SeedCloud& out);
+
+  /// The normals of points `indices` of a cloud compute() made from a frame of this config
+  /// (with or without its normals), in that order: the values compute() with its normals
+  /// gives those points, bit for bit (curvature included; NaN where the point is not
+  /// finite), at a fraction of the cost (1024 points of a 240x240 frame: 0.4 ms against 3.9;
+  /// 640x480: 2.2 against 25.7). Throws InvalidInput on an index outside the cloud or a
+  /// cloud that is not organized.
+  ///
+  ///   config.estimate_normals = false;
+  ///   RgbdToCloud to_cloud(config);
+  ///   to_cloud.setInputFrame(frame);
+  ///   to_cloud.compute(cloud);
+  ///   pcl::PointCloud<pcl::Normal> at_seeds = to_cloud.normalsAt(cloud, seeds);
+  pcl::PointCloud<pcl::Normal> normalsAt(const SeedCloud& cloud, const pcl::Indices& indices);
 
  private:
   struct NormalCache;

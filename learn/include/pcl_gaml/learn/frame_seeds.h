@@ -34,7 +34,8 @@ class FrameSeeds {
   const FrameSeedsConfig& config() const { return config_; }
 
   /// Backbone input of a frame. Optionally returns the seed indices (into the organized
-  /// cloud, so idx = v * width + u) and the cloud. Throws InvalidInput on a bad frame.
+  /// cloud, so idx = v * width + u) and the cloud, whose normals are estimated at the seeds
+  /// alone (NaN elsewhere; all of them with fpfh_features). Throws InvalidInput on a bad frame.
   SeedInput compute(const RgbdFrame& frame, unsigned seed, pcl::Indices* seeds = nullptr,
                     filters::SeedCloud::Ptr* cloud = nullptr) const;
   /// The seed indices of an organized cloud (SeedSampler with this config's count and method),
@@ -44,7 +45,13 @@ class FrameSeeds {
   /// Backbone input plus labels of an annotated view.
   LabeledFrame computeLabeled(const AnnotatedView& view, const Keypoints& keypoints, unsigned seed) const;
   /// Backbone input from an organized cloud and its seeds (the PCL-pipeline entry point).
-  SeedInput fromCloud(const filters::SeedCloud& organized, const pcl::Indices& seeds, const cv::Mat& image) const;
+  /// The seeds' normals are the cloud's, or `seed_normals` (one per seed, in their order:
+  /// RgbdToCloud::normalsAt) when given.
+  SeedInput fromCloud(const filters::SeedCloud& organized, const pcl::Indices& seeds, const cv::Mat& image,
+                      const pcl::PointCloud<pcl::Normal>* seed_normals = nullptr) const;
+  /// Whether this config's seeds may take their normals from RgbdToCloud::normalsAt rather
+  /// than the whole cloud's (all but the FPFH backbone, whose features read the cloud).
+  bool normalsAtSeeds() const { return !config_.fpfh_features; }
   /// The colours of an organized cloud as a BGR image (NaN points keep their colour).
   static cv::Mat imageOf(const filters::SeedCloud& organized);
 

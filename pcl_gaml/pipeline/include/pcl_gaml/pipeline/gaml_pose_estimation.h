@@ -244,6 +244,7 @@ struct GamlPoseResult {
 struct SharedFrameWork {
   const void* frame_key = nullptr;  ///< the input frame's depth data
   filters::SeedCloud::ConstPtr cloud;
+  bool cloud_has_normals = false;  ///< (otherwise each pass estimates them at its seeds)
   struct Pass {
     int num_seeds = 0;
     unsigned seed = 0;
@@ -349,6 +350,9 @@ class GamlPoseEstimation {
     cv::Mat mask;               ///< given segmentation, or empty
     cv::Rect2d roi;             ///< only seeds inside can be the object; empty: anywhere
     bool zoomed = false;        ///< a region of the input zoomed to the training scale
+    /// The cloud carries its normals (a given cloud); otherwise they are estimated at the
+    /// seeds of each pass (RgbdToCloud::normalsAt).
+    bool normals_in_cloud = false;
   };
   /// The input as a Target (its cloud computed on first use).
   const Target& inputTarget() const;
