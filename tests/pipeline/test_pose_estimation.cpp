@@ -253,6 +253,30 @@ TEST_F(PoseEstimation, BadInputIsRefusedWithAClearMessage) {
   EXPECT_THROW(other.estimate(), InvalidInput);
 }
 
+// FrameSeeds estimates the normals at its seeds alone: the seeds and their inputs are those
+// of the whole frame's cloud with its normals.
+TEST_F(PoseEstimation, SeedNormalsAreTheWholeFramesNormals) {
+  const learn::FrameSeeds seeder;
+  pcl::Indices seeds;
+  filters::SeedCloud::Ptr bare;
+  const learn::SeedInput in = seeder.compute(views_[0].frame, 7, &seeds, &bare);
+  filters::SeedCloud::Ptr whole(new filters::SeedCloud);
+  filters::RgbdToCloud to_cloud;
+  to_cloud.setInputFrame(views_[0].frame);
+  to_cloud.compute(*whole);
+  EXPECT_EQ(seeder.sampleSeeds(whole, 7), seeds);
+  const learn::SeedInput ref = seeder.fromCloud(*whole, seeds, views_[0].frame.rgb);
+  ASSERT_EQ(in.size(), ref.size());
+  EXPECT_TRUE(in.xyz == ref.xyz);
+  EXPECT_TRUE(in.normals == ref.normals);
+  EXPECT_TRUE(in.neighbours == ref.neighbours);
+  int away = 0;  // the whole cloud has normals the seeds' cloud left out
+  for (size_t i = 0; i < whole->size(); ++i) away += std::isfinite((*whole)[i].normal_x) && !std::isfinite((*bare)[i].normal_x);
+  EXPECT_GT(away, 1000);
+  pcl::PointCloud<pcl::Normal> wrong(3, 1);
+  EXPECT_THROW(seeder.fromCloud(*whole, seeds, views_[0].frame.rgb, &wrong), InvalidInput);
+}
+
 TEST_F(PoseEstimation, BackbonesWorkAsPclFeatures) {
   filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
   filters::RgbdToCloud to_cloud;
