@@ -87,11 +87,18 @@ torch::Tensor BackboneNetImpl::forward(const SeedTensors& s) {
     else
       appearance.push_back(sample(map));
   }
-  // Each edge convolution is max_j relu(P a_j + R (x_j - x_i)) over the neighbours j of i,
-  // computed as relu(max_j (P a_j + R x_j) - R x_i): relu is monotone and R linear, so the
-  // per-point terms are taken once per point and only a gather and a max run per edge.
+  // Each edge convolution is max_j relu(P a_j + R (x_j - x_i)) over the neighbours j of i.
+  // Without gradients it is computed as relu(max_j (P a_j + R x_j) - R x_i) (relu is monotone
+  // and R linear): the per-point terms once per point, and only a gather and a max per edge.
+  // Training keeps the direct form: there R's gradient sums the small x_j - x_i, where the
+  // fast form's would be the difference of two large sums over x_j and x_i (camera
+  // coordinates), whose rounding Adam's normalised steps amplify (Training tests: the tiny
+  // episode's offset error after 150 steps 0.024 m direct, 0.038 m fast).
   const torch::Tensor attributes = torch::cat({s.normals, s.rgb}, 1);
+  const bool training = torch::GradMode::is_enabled();
+  const torch::Tensor rel = training ? gather(s.xyz, s.neighbours) - s.xyz.unsqueeze(1) : torch::Tensor();
   auto edgeConv = [&](torch::nn::Linear& point, torch::nn::Linear& relative, const torch::Tensor& a) {
+    if (training) return torch::relu(gather(point(a), s.neighbours) + relative(rel)).amax(1);
     const torch::Tensor r = relative(s.xyz);
     return torch::relu(gather(point(a) + r, s.neighbours).amax(1) - r);
   };
