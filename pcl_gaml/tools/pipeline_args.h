@@ -63,7 +63,7 @@ inline void declarePipelineArgs(Args& args) {
       .option("coarse-colours", "on", "camera frames: on: the coarse pass's seeds are drawn among the object's colours; off: anywhere")
       .option("regions", "3", "camera frames: candidate regions estimated at most")
       .option("region-accept", "0.6", "camera frames: a region whose dense-search score reaches this ends the search")
-      .option("region-full-searches", "2", "camera frames: the full search runs on this many of the best-ranked regions, the next while the best scores below --region-accept")
+      .option("region-full-searches", "3", "camera frames: the full search runs on this many of the best-ranked regions, the next while the best scores below --region-accept")
       .option("coarse-retry", "whole-frame", "camera frames: when the coarse pass finds no region or the best answer scores below "
                                      "--coarse-retry-below, a second coarse pass on other seeds: whole-frame (not only the "
                                      "object's colours) | resample (the same pixels) | off")
@@ -74,6 +74,8 @@ inline void declarePipelineArgs(Args& args) {
                                       "planes out, clusters of the object's size on them; 0: off)")
       .option("region-box", "1", "camera frames: a coarse region's object seeds lie in a square of this x its projected "
                                  "diameter (0: the whole zoomed window)")
+      .option("region-snap", "on", "camera frames: on: a coarse region lying in a cluster of the frame's geometry "
+                                    "(off the dominant planes, of the object's size) takes the cluster's box; off")
       .option("region-radius", "0.5", "camera frames: coarse object seeds within this x diameter form a region")
       .option("symmetries", "off", "on: the dense search treats poses equal up to the object's symmetries as one "
                                    "(better MSSD, worse plain ADD on textured objects); off")
@@ -151,17 +153,16 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.relative_resegment_distance = args.real("resegment-distance");
   if (!(c.relative_resegment_distance > 0)) throw UsageError("--resegment-distance must be > 0");
   c.colour_check = c.pose.search.colour_weight > 0 || c.colour_gate_tolerance > 0;
-  if (args.str("symmetries") != "on" && args.str("symmetries") != "off")
-    throw UsageError("--symmetries must be on or off, got '" + args.str("symmetries") + "'");
-  c.use_symmetries = args.str("symmetries") == "on";
-  if (args.str("zoom") != "on" && args.str("zoom") != "off")
-    throw UsageError("--zoom must be on or off, got '" + args.str("zoom") + "'");
-  c.view_scale.enabled = args.str("zoom") == "on";
+  auto onOff = [&args](const std::string& name) {
+    const std::string v = args.str(name);
+    if (v != "on" && v != "off") throw UsageError("--" + name + " must be on or off, got '" + v + "'");
+    return v == "on";
+  };
+  c.use_symmetries = onOff("symmetries");
+  c.view_scale.enabled = onOff("zoom");
   c.coarse_seeds = args.integer("coarse-seeds");
   c.coarse_object_threshold = static_cast<float>(args.real("coarse-threshold"));
-  if (args.str("coarse-colours") != "on" && args.str("coarse-colours") != "off")
-    throw UsageError("--coarse-colours must be on or off, got '" + args.str("coarse-colours") + "'");
-  c.coarse_colour_seeds = args.str("coarse-colours") == "on";
+  c.coarse_colour_seeds = onOff("coarse-colours");
   c.regions.max_regions = args.integer("regions");
   c.region_accept_score = args.real("region-accept");
   c.region_full_searches = args.integer("region-full-searches");
@@ -178,6 +179,7 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   if (c.surface_regions < 0) throw UsageError("--surface-regions must be >= 0, got " + std::to_string(c.surface_regions));
   c.region_box = args.real("region-box");
   if (!(c.region_box >= 0)) throw UsageError("--region-box must be >= 0");
+  c.region_snap = onOff("region-snap");
   c.regions.radius = args.real("region-radius");
   if (c.coarse_seeds < 0 || c.regions.max_regions < 1 || !(c.regions.radius > 0))
     throw UsageError("--coarse-seeds must be >= 0, --regions >= 1 and --region-radius > 0");

@@ -604,6 +604,7 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
   // its projected diameter around its centre (every seed here is "object").
   GamlPoseEstimationConfig boxed = c;
   boxed.region_box = 0.5;
+  boxed.region_snap = false;  // (a region in a cluster would take the cluster's box)
   boxed.coarse_retry = GamlPoseEstimationConfig::CoarseRetry::kOff;
   const GamlPoseResult in_box = estimateWith(boxed);
   ASSERT_GE(in_box.chosen_region, 0);
@@ -638,6 +639,33 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
     EXPECT_GE(by_colour.details.search.score, one_full.details.search.score);
     ASSERT_GE(by_colour.chosen_region, 0);
     EXPECT_LT(by_colour.chosen_region, static_cast<int>(by_colour.region_attempts.size()));
+  }
+  // region_snap: the mug stands on the room's floor, so the coarse region on it lies in a
+  // cluster off the floor's plane and takes that cluster's box, the mug's outline (not a
+  // square around the region's centre); the chosen region's object seeds lie in its box.
+  GamlPoseEstimationConfig snapping = coloured;
+  snapping.region_snap = true;
+  const GamlPoseResult snapped = estimateWith(snapping);
+  const Eigen::Vector2d mug_px =
+      target.frame.camera.project(target.object_to_camera * mug.model.keypoints[kCenterKeypoint].cast<double>());
+  int on_mug = 0;
+  for (const auto& a : snapped.region_attempts) {
+    if ((Eigen::Vector2d(a.region.u, a.region.v) - mug_px).norm() > 0.5 * a.region.projected_diameter) continue;
+    ++on_mug;
+    ASSERT_FALSE(a.region.box.empty());
+    // The cluster lies on the mug and holds most of it (its bottom went with the floor).
+    const double overlap = (a.region.box & cv::Rect2d(box)).area();
+    EXPECT_GT(overlap, 0.8 * a.region.box.area()) << a.region.box << " mask box " << box;
+    EXPECT_GT(overlap, 0.5 * box.area()) << a.region.box << " mask box " << box;
+    EXPECT_TRUE(a.region.box.contains(cv::Point2d(mug_px.x(), mug_px.y())));
+  }
+  EXPECT_GE(on_mug, 1);
+  ASSERT_GE(snapped.chosen_region, 0);
+  const cv::Rect2d b = snapped.region_attempts[static_cast<size_t>(snapped.chosen_region)].region.box;
+  const cv::Rect2d grown(b.x - 1, b.y - 1, b.width + 2, b.height + 2);  // a pixel for the zoom's rounding
+  if (!b.empty()) {
+    for (auto i : snapped.object_indices)
+      ASSERT_TRUE(grown.contains(cv::Point2d(i % 640, i / 640))) << i % 640 << "," << i / 640;
   }
   // A second coarse pass over the whole frame when the answer is not convincing (here always:
   // no score reaches 2): its regions (the clutter's: every seed is "object") follow the

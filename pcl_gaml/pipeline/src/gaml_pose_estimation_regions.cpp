@@ -4,6 +4,7 @@
 // gaml_pose_estimation.cpp.
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "pcl_gaml/error.h"
@@ -163,7 +164,18 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
   }
   StageTimes coarse;
   GamlPoseResult none;
-  const std::vector<ObjectRegion> regions = regionsToSearch(coarse, none);
+  std::vector<ObjectRegion> regions = regionsToSearch(coarse, none);
+  // The frame's clusters off its planes, found once: for the coarse regions' boxes
+  // (region_snap) and for the look at the geometry.
+  std::vector<ObjectRegion> clusters;
+  bool clusters_found = false;
+  auto surfaceClusters = [&](StageTimes& times) -> const std::vector<ObjectRegion>& {
+    if (!clusters_found) clusters = surfaceRegions(std::numeric_limits<int>::max(), times);
+    clusters_found = true;
+    return clusters;
+  };
+  if (config_.region_snap && !givenRegion(roi_, gt_mask_) && !regions.empty())
+    snapToClusters(regions, surfaceClusters(coarse));
   std::vector<GamlPoseResult> found;
   if (!regions.empty()) found = searchRegions(regions, coarse, max_instances, start);
   if (givenRegion(roi_, gt_mask_) || (!found.empty() && convincing(found[0], config_.coarse_retry_below)) ||
@@ -224,10 +236,11 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
   bool surface_looked = false;
   if (config_.surface_regions > 0 && !convincing(found[0], config_.coarse_retry_below)) {
     StageTimes surface_times;
-    const std::vector<ObjectRegion> clusters =
-        surfaceRegions(config_.surface_regions + static_cast<int>(tried.size()), surface_times);
-    surface_looked = !clusters.empty();
-    lookAgain(clusters, surface_times, config_.surface_regions, "surface regions");
+    const std::vector<ObjectRegion>& all = surfaceClusters(surface_times);
+    const std::vector<ObjectRegion> best(
+        all.begin(), all.begin() + std::min(all.size(), static_cast<size_t>(config_.surface_regions) + tried.size()));
+    surface_looked = !best.empty();
+    lookAgain(best, surface_times, config_.surface_regions, "surface regions");
   }
   GamlPoseResult& kept = found[0];
   kept.coarse_retried = true;
@@ -256,6 +269,24 @@ std::vector<ObjectRegion> GamlPoseEstimation::surfaceRegions(int max_regions, St
   times.cloud_and_seeds += msSince(t0);
   times.total += msSince(t0);
   return out;
+}
+
+void GamlPoseEstimation::snapToClusters(std::vector<ObjectRegion>& regions,
+                                        const std::vector<ObjectRegion>& clusters) const {
+  const double d = embedding_.diameter;
+  for (ObjectRegion& r : regions) {
+    if (!r.box.empty()) continue;
+    // The clusters it lies in, with those a diameter from it whose boxes meet theirs: an
+    // object can fall apart into clusters (a band without depth, a handle).
+    auto near = [&](const ObjectRegion& c) { return (c.centre - r.centre).norm() < d; };
+    cv::Rect2d in;
+    for (const ObjectRegion& c : clusters)
+      if (near(c) && c.box.contains(cv::Point2d(r.u, r.v))) in = in.empty() ? c.box : (in | c.box);
+    if (in.empty()) continue;
+    r.box = in;
+    for (const ObjectRegion& c : clusters)
+      if (near(c) && (c.box & in).area() > 0) r.box |= c.box;
+  }
 }
 
 std::vector<ObjectRegion> GamlPoseEstimation::regionsToSearch(StageTimes& coarse, GamlPoseResult& none,

@@ -161,7 +161,7 @@ const std::vector<Option>& options() {
                        "camera frames: the coarse pass's seeds are drawn among the object's colours (True)"),
       GAML_INT_OPTION("regions", regions.max_regions, 1, "camera frames: candidate regions estimated at most (3)"),
       GAML_INT_OPTION("region_full_searches", region_full_searches, 1,
-                      "camera frames: the full search runs on this many of the best-ranked regions (2)"),
+                      "camera frames: the full search runs on this many of the best-ranked regions (3)"),
       Option{"coarse_retry", "camera frames: a second coarse pass when the answer is not convincing: 'whole-frame', "
                              "'resample' or 'off' ('whole-frame')",
              [](const GamlPoseEstimationConfig& c) {
@@ -181,6 +181,9 @@ const std::vector<Option>& options() {
       GAML_REAL_OPTION("region_box", region_box, 0,
                        "camera frames: a coarse region's object seeds lie in a square of this x its projected "
                        "diameter; 0 = the whole zoomed window (1)"),
+      GAML_BOOL_OPTION("region_snap", region_snap,
+                       "camera frames: a coarse region lying in a cluster of the frame's geometry takes the "
+                       "cluster's box (True)"),
       GAML_REAL_OPTION("region_accept", region_accept_score, 0,
                        "camera frames: a region scoring this ends the search (0.6)"),
       GAML_REAL_OPTION("region_radius", regions.radius, 1e-9,

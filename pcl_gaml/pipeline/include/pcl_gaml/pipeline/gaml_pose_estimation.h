@@ -108,8 +108,10 @@ struct GamlPoseEstimationConfig {
   /// only while the best full answer scores below region_accept_score; the best full answer
   /// is kept (1: the quick ranking alone decides). On VGA validation 2 placed 4 more of 144
   /// targets at the object than 1 (ADD-0.1d 44.7 / 60.0 -> 47.4 / 66.7), for about 1.3x the
-  /// pose stage's time; 3 gave the same ADD-0.1d (DESIGN.md, "Real camera frames").
-  int region_full_searches = 2;
+  /// pose stage's time; 3 gave the same ADD-0.1d then (DESIGN.md, "Real camera frames"), but
+  /// with region_snap (session 17, 288 targets) 3 placed 246 at the object instead of 241
+  /// (57.5 / 70.0 against 55.7 / 70.0) for 13% more time per frame.
+  int region_full_searches = 3;
   /// A second coarse pass when the first is not convincing: when the coarse pass found no
   /// region, or the best full answer scores below coarse_retry_below, the coarse pass runs
   /// again on another sample of seeds at coarse_retry_threshold (kWholeFrame: over the whole
@@ -148,6 +150,14 @@ struct GamlPoseEstimationConfig {
   /// instead of 218 (ADD-0.1d 46.1 / 60.0 -> 50.4 / 66.7); 0.8 gave 231 (49.1 / 68.3), 1.2
   /// 212; from 1.32 on the square holds the whole zoomed window. 0: the whole window.
   double region_box = 1.0;
+  /// A coarse region that lies in a cluster of the frame's geometry (surface_regions.h: what
+  /// stands off the dominant planes, of the object's size; the region's pixel inside the
+  /// cluster's box, its centre within a diameter of the cluster's) takes the pixel box of that
+  /// cluster and of those a diameter from the region whose boxes meet it (an object can fall
+  /// apart into clusters) as where the object may be, instead of the region_box square: the
+  /// object's own outline, whatever its distance. On VGA validation (288 targets): ADD-0.1d 54.0 / 68.3 ->
+  /// 55.7 / 70.0, and 10% less time per frame (fewer second looks). false: the square.
+  bool region_snap = true;
   static std::string coarseRetryName(CoarseRetry retry);
   static CoarseRetry coarseRetryFromName(const std::string& name);
   /// The coarse pass's seeds over the whole frame (0: seeds.num_seeds) and the object
@@ -401,6 +411,10 @@ class GamlPoseEstimation {
   /// Up to `max_regions` regions of the input from its geometry (config surface_regions,
   /// surface; findSurfaceRegions). Adds its time.
   std::vector<ObjectRegion> surfaceRegions(int max_regions, StageTimes& times) const;
+  /// Each region without a box that lies in one of `clusters` (its pixel inside the cluster's
+  /// box, its centre within a diameter of the cluster's) takes the box around those clusters
+  /// and the ones within a diameter whose boxes meet theirs.
+  void snapToClusters(std::vector<ObjectRegion>& regions, const std::vector<ObjectRegion>& clusters) const;
   /// Drops segmented seeds whose colour the object never showed (config colour_gate_*);
   /// returns the share of them that had one it showed.
   double gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;
