@@ -56,17 +56,26 @@ void configure(NormalEstimator& ne, const RgbdToCloud::Config& config, const See
   ne.setInputCloud(SeedCloud::ConstPtr(&cloud, [](const SeedCloud*) {}));
 }
 
-/// PCL's estimate `n` (NaN: none) of valid point `pos` as the cloud carries it: facing the
-/// camera, the viewing direction where PCL gave none (fill_missing), else false (NaN).
-bool orientNormal(const Eigen::Vector3f& pos, bool fill_missing, Eigen::Vector3f& n, float& curvature) {
+/// The normal valid point `pos` carries, from PCL's `estimate` (null or NaN: none): facing
+/// the camera; where PCL gave none, the viewing direction when `fill_missing`, else NaN.
+void carriedNormal(const Eigen::Vector3f& pos, const pcl::Normal* estimate, bool fill_missing, pcl::Normal& out) {
+  Eigen::Vector3f n = Eigen::Vector3f::Constant(kNaN);
+  out.curvature = kNaN;
+  if (estimate != nullptr && std::isfinite(estimate->normal_x)) {
+    n = estimate->getNormalVector3fMap();
+    out.curvature = estimate->curvature;
+  }
   if (!n.allFinite() || n.squaredNorm() < 1e-12f) {
-    if (!fill_missing) return false;
+    out.curvature = kNaN;
+    if (!fill_missing) {
+      out.normal_x = out.normal_y = out.normal_z = kNaN;
+      return;
+    }
     n = -pos;  // viewing direction; the point is valid so z > 0
-    curvature = kNaN;
   }
   n.normalize();
   if (n.dot(pos) > 0.f) n = -n;  // face the camera at the origin
-  return true;
+  out.getNormalVector3fMap() = n;
 }
 }  // namespace
 
@@ -148,18 +157,10 @@ void RgbdToCloud::estimateNormals(SeedCloud& cloud) {
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     SeedPoint& p = cloud[i];
     if (!pcl::isFinite(p)) continue;
-    Eigen::Vector3f n = Eigen::Vector3f::Constant(kNaN);
-    float curvature = kNaN;
-    if (i < normals.size() && std::isfinite(normals[i].normal_x)) {
-      n = normals[i].getNormalVector3fMap();
-      curvature = normals[i].curvature;
-    }
-    if (!orientNormal(p.getVector3fMap(), config_.fill_missing_normals, n, curvature)) {
-      p.normal_x = p.normal_y = p.normal_z = p.curvature = kNaN;
-      continue;
-    }
-    p.getNormalVector3fMap() = n;
-    p.curvature = curvature;
+    pcl::Normal n;
+    carriedNormal(p.getVector3fMap(), i < normals.size() ? &normals[i] : nullptr, config_.fill_missing_normals, n);
+    p.getNormalVector3fMap() = n.getNormalVector3fMap();
+    p.curvature = n.curvature;
   }
 }
 
@@ -191,16 +192,9 @@ pcl::PointCloud<pcl::Normal> RgbdToCloud::normalsAt(const SeedCloud& cloud, cons
   }
   for (std::size_t k = 0; k < indices.size(); ++k) {
     const SeedPoint& p = cloud[indices[k]];
-    if (!pcl::isFinite(p)) continue;
-    Eigen::Vector3f n = Eigen::Vector3f::Constant(kNaN);
-    float curvature = kNaN;
-    if (k < estimated.size() && std::isfinite(estimated[k].normal_x)) {
-      n = estimated[k].getNormalVector3fMap();
-      curvature = estimated[k].curvature;
-    }
-    if (!orientNormal(p.getVector3fMap(), config_.fill_missing_normals, n, curvature)) continue;
-    out[k].getNormalVector3fMap() = n;
-    out[k].curvature = curvature;
+    if (pcl::isFinite(p))
+      carriedNormal(p.getVector3fMap(), k < estimated.size() ? &estimated[k] : nullptr, config_.fill_missing_normals,
+                    out[k]);
   }
   return out;
 }
