@@ -21,8 +21,14 @@ namespace {
 using detail::Clock;
 using detail::msSince;
 
-/// The frame's cloud; its normals only when `with_normals` (otherwise each pass estimates
-/// them at its seeds, the same values at a tenth of the cost).
+/// Whether the pipeline's own clouds need the whole frame's normals (the FPFH backbone reads
+/// them); otherwise each pass estimates them at its seeds, the same values at a tenth of the
+/// cost.
+bool cloudsNeedNormals(const GamlPoseEstimationConfig& config) {
+  return !learn::FrameSeeds(config.seeds).normalsAtSeeds();
+}
+
+/// The frame's cloud, with its normals only when `with_normals`.
 filters::SeedCloud::Ptr cloudOf(const RgbdFrame& frame, bool with_normals) {
   filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
   filters::RgbdToCloud::Config config;
@@ -216,7 +222,7 @@ void GamlPoseEstimation::setInputCloud(const filters::SeedCloud::ConstPtr& cloud
 const GamlPoseEstimation::Target& GamlPoseEstimation::inputTarget() const {
   if (!input_.cloud) {
     const bool share = shared_ && shared_->frame_key == static_cast<const void*>(frame_.depth.data);
-    const bool with_normals = !learn::FrameSeeds(config_.seeds).normalsAtSeeds();
+    const bool with_normals = cloudsNeedNormals(config_);
     if (share && shared_->cloud && (shared_->cloud_has_normals || !with_normals)) {
       input_.cloud = shared_->cloud;
       input_.normals_in_cloud = shared_->cloud_has_normals;
@@ -238,7 +244,7 @@ const GamlPoseEstimation::Target& GamlPoseEstimation::inputTarget() const {
 GamlPoseEstimation::Target GamlPoseEstimation::zoomedTarget(const ObjectRegion& region, ZoomedFrame& zoom) const {
   zoom = zoomFrame(frame_, region.u, region.v, zoomWindow(region, config_.view_scale), config_.view_scale.size);
   Target t;
-  t.normals_in_cloud = !learn::FrameSeeds(config_.seeds).normalsAtSeeds();
+  t.normals_in_cloud = cloudsNeedNormals(config_);
   t.cloud = cloudOf(zoom.frame, t.normals_in_cloud);
   t.image = zoom.frame.rgb;
   t.camera = zoom.frame.camera;
