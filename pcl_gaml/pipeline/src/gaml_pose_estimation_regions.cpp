@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 
 #include "pcl_gaml/error.h"
@@ -167,12 +168,10 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
   std::vector<ObjectRegion> regions = regionsToSearch(coarse, none);
   // The frame's clusters off its planes, found once: for the coarse regions' boxes
   // (region_snap) and for the look at the geometry.
-  std::vector<ObjectRegion> clusters;
-  bool clusters_found = false;
+  std::optional<std::vector<ObjectRegion>> clusters;
   auto surfaceClusters = [&](StageTimes& times) -> const std::vector<ObjectRegion>& {
-    if (!clusters_found) clusters = surfaceRegions(std::numeric_limits<int>::max(), times);
-    clusters_found = true;
-    return clusters;
+    if (!clusters) clusters = surfaceRegions(times);
+    return *clusters;
   };
   if (config_.region_snap && !givenRegion(roi_, gt_mask_) && !regions.empty())
     snapToClusters(regions, surfaceClusters(coarse));
@@ -253,7 +252,7 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
   return found;
 }
 
-std::vector<ObjectRegion> GamlPoseEstimation::surfaceRegions(int max_regions, StageTimes& times) const {
+std::vector<ObjectRegion> GamlPoseEstimation::surfaceRegions(StageTimes& times) const {
   const auto t0 = Clock::now();
   const Target& input = inputTarget();
   std::function<bool(const filters::SeedPoint&)> coloured;
@@ -263,7 +262,7 @@ std::vector<ObjectRegion> GamlPoseEstimation::surfaceRegions(int max_regions, St
     coloured = [&table](const filters::SeedPoint& p) { return table->matches(p.r, p.g, p.b); };
   }
   SurfaceRegionConfig sc = config_.surface;
-  sc.max_regions = max_regions;
+  sc.max_regions = std::numeric_limits<int>::max();
   sc.centre_depth_offset = config_.regions.centre_depth_offset;
   std::vector<ObjectRegion> out = findSurfaceRegions(*input.cloud, input.camera, embedding_.diameter, coloured, sc);
   times.cloud_and_seeds += msSince(t0);

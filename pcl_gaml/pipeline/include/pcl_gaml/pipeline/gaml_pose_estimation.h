@@ -142,7 +142,8 @@ struct GamlPoseEstimationConfig {
   /// object 227 -> 240, for 7% more time per frame (DESIGN.md, "Real camera frames"). 0: off.
   int surface_regions = 3;
   /// How the geometry is read; its max_regions and centre_depth_offset are not used here: the
-  /// pipeline sets them from surface_regions and regions.centre_depth_offset.
+  /// pipeline takes every cluster (the look searches surface_regions of them) and
+  /// regions.centre_depth_offset.
   SurfaceRegionConfig surface;
   /// A coarse region's zoomed pass takes as the object only seeds in a square of this x the
   /// region's projected diameter around its centre, as with a given box (a region from the
@@ -410,9 +411,9 @@ class GamlPoseEstimation {
   /// The coarse pass's seed candidates: finite pixels of the object's colours, or null (the
   /// whole frame; config coarse_colour_*).
   pcl::IndicesConstPtr colourCandidates(const filters::SeedCloud& cloud) const;
-  /// Up to `max_regions` regions of the input from its geometry (config surface_regions,
-  /// surface; findSurfaceRegions). Adds its time.
-  std::vector<ObjectRegion> surfaceRegions(int max_regions, StageTimes& times) const;
+  /// Every region of the input from its geometry, best first (config surface;
+  /// findSurfaceRegions). Adds its time.
+  std::vector<ObjectRegion> surfaceRegions(StageTimes& times) const;
   /// Each region without a box that lies in one of `clusters` (its pixel inside the cluster's
   /// box, its centre within a diameter of the cluster's) takes the box around those clusters
   /// and the ones within a diameter whose boxes meet theirs.
