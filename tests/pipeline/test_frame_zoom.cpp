@@ -174,3 +174,24 @@ TEST(ObjectRegions, BoxRegionAndTrainingScale) {
   EXPECT_THROW(regionOfBox(cv::Rect(600, 400, 80, 10), r.frame.depth, r.frame.camera, 0.1), InvalidInput);
   EXPECT_THROW(regionOfBox(cv::Rect(0, 0, 5, 5), r.frame.depth, r.frame.camera, 0.1), InvalidInput);  // no depth
 }
+
+// An annotated pose's region: its centre's pixel and projected diameter, zoomed so that the
+// object lands in the middle at the training fill; a centre behind the camera is refused.
+TEST(ObjectRegions, RegionOfAKnownCentre) {
+  const Rendered r = renderMug({-0.15, 0.08, 1.1});
+  const Eigen::Vector3d centre = r.pose * r.object.model.bbox.center().cast<double>();
+  const double d = r.object.model.diameter;
+  const ObjectRegion region = regionOfCentre(centre, r.frame.camera, d);
+  const Eigen::Vector2d uv = r.frame.camera.project(centre);
+  EXPECT_NEAR(region.u, uv.x(), 1e-9);
+  EXPECT_NEAR(region.v, uv.y(), 1e-9);
+  EXPECT_NEAR(region.projected_diameter, 0.5 * (572.41 + 573.57) * d / 1.1, 0.02 * 572.0 * d);
+  const ViewScaleConfig scale;
+  const ZoomedFrame z = zoomFrame(r.frame, region.u, region.v, zoomWindow(region, scale), scale.size);
+  const Eigen::Vector2d zuv = z.frame.camera.project(centre);
+  EXPECT_NEAR(zuv.x(), 119.5, 1e-6);
+  EXPECT_NEAR(zuv.y(), 119.5, 1e-6);
+  EXPECT_NEAR(0.5 * (z.frame.camera.fx() + z.frame.camera.fy()) * d / centre.z(), scale.fill * 240, 1e-6);
+  EXPECT_THROW(regionOfCentre({0.1, 0.0, -0.5}, r.frame.camera, d), InvalidInput);
+  EXPECT_THROW(regionOfCentre({0.1, 0.0, 0.0}, r.frame.camera, d), InvalidInput);
+}

@@ -183,12 +183,7 @@ void GamlPoseEstimation::setObjectEmbedding(const std::string& path, const Objec
 AnnotatedView GamlPoseEstimation::contextViewAtScale(const AnnotatedView& view, const ObjectModel& object) const {
   const Eigen::Vector3d centre = view.object_to_camera * object.keypoints[kCenterKeypoint].cast<double>();
   if (atTrainingScale(view.frame.rgb.cols, view.frame.rgb.rows, config_.view_scale) || !(centre.z() > 0)) return view;
-  ObjectRegion region;
-  region.centre = centre;
-  const Eigen::Vector2d uv = view.frame.camera.project(centre);
-  region.u = uv.x();
-  region.v = uv.y();
-  region.projected_diameter = 0.5 * (view.frame.camera.fx() + view.frame.camera.fy()) * object.diameter / centre.z();
+  const ObjectRegion region = regionOfCentre(centre, view.frame.camera, object.diameter);
   return zoomView(view, region.u, region.v, zoomWindow(region, config_.view_scale), config_.view_scale.size);
 }
 

@@ -81,6 +81,19 @@ ObjectRegion regionOfBox(const cv::Rect& box, const cv::Mat& depth, const Camera
   return region;
 }
 
+ObjectRegion regionOfCentre(const Eigen::Vector3d& centre, const CameraIntrinsics& camera, double diameter) {
+  if (!(centre.z() > 0) || !centre.allFinite())
+    throw InvalidInput("regionOfCentre: the object's centre is not in front of the camera (z " +
+                       std::to_string(centre.z()) + ")");
+  ObjectRegion region;
+  region.centre = centre;
+  const Eigen::Vector2d uv = camera.project(centre);
+  region.u = uv.x();
+  region.v = uv.y();
+  region.projected_diameter = 0.5 * (camera.fx() + camera.fy()) * diameter / centre.z();
+  return region;
+}
+
 double zoomWindow(const ObjectRegion& region, const ViewScaleConfig& scale) {
   return region.projected_diameter / scale.fill;
 }

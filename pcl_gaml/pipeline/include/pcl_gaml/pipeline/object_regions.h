@@ -76,6 +76,14 @@ std::vector<ObjectRegion> findObjectRegions(const std::vector<Eigen::Vector3f>& 
 ObjectRegion regionOfBox(const cv::Rect& box, const cv::Mat& depth, const CameraIntrinsics& camera, double diameter,
                          const ObjectRegionConfig& config = {});
 
+/// The region of an object whose centre (camera frame) is known, as from an annotated pose:
+/// that centre, its pixel and its projected diameter (the mean focal length x diameter /
+/// depth). Throws InvalidInput when the centre is not in front of the camera.
+///
+///   const ObjectRegion r = regionOfCentre(view.object_to_camera * centre_keypoint, camera, diameter);
+///   const ZoomedFrame z = zoomFrame(frame, r.u, r.v, zoomWindow(r, scale), scale.size);
+ObjectRegion regionOfCentre(const Eigen::Vector3d& centre, const CameraIntrinsics& camera, double diameter);
+
 /// The window (source pixels, square side) that shows `region` at the training scale.
 double zoomWindow(const ObjectRegion& region, const ViewScaleConfig& scale);
 
