@@ -15,7 +15,7 @@ target_link_libraries(gaml PRIVATE gaml_cli gaml_passive_openmp pcl_gaml_core pc
 if(TARGET pcl_gaml_learn)
   # The learned commands exist only in a build with LibTorch.
   target_sources(gaml PRIVATE cmd_train.cpp cmd_register.cpp cmd_estimate.cpp cmd_eval.cpp cmd_demo.cpp
-                              cmd_bench.cpp cmd_track.cpp eval_report.cpp pipeline_args.cpp mesh_view_args.cpp)
+                              cmd_bench.cpp cmd_track.cpp cmd_crops.cpp eval_report.cpp pipeline_args.cpp mesh_view_args.cpp)
   target_link_libraries(gaml PRIVATE pcl_gaml_learn pcl_gaml_pipeline)
   target_compile_definitions(gaml PRIVATE GAML_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(gaml PRIVATE GAML_WITH_LEARN=1)

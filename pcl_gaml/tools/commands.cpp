@@ -14,6 +14,7 @@ const std::vector<Command>& commands() {
       {"track", "follow a registered object through a sequence of frames (a BOP scene in image order)", runTrack},
       {"eval", "few-shot evaluation on a split: ADD/ADD-S tables, CSV, bar chart, overlays", runEval, true},
       {"bench", "speed of the pipeline by stage, against a baseline measured in the same run", runBench},
+      {"crops", "training-scale crops cut from camera frames, as the pipeline zooms a found region", runCrops},
       {"train", "meta-train a GAML (gnn) or Vanilla-ML (mlp) model on a BOP dataset", runTrain, true},
 #endif
       {"version", "print the version and the libraries it was built with", runVersion},

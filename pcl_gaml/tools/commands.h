@@ -14,4 +14,5 @@ int runDemo(const std::vector<std::string>& args);
 int runBench(const std::vector<std::string>& args);
 int runTrack(const std::vector<std::string>& args);
 int runSynth(const std::vector<std::string>& args);
+int runCrops(const std::vector<std::string>& args);
 }  // namespace gaml_cli
