@@ -75,7 +75,10 @@ inline void declarePipelineArgs(Args& args) {
       .option("region-box", "1", "camera frames: a coarse region's object seeds lie in a square of this x its projected "
                                  "diameter (0: the whole zoomed window)")
       .option("region-snap", "on", "camera frames: on: a coarse region lying in a cluster of the frame's geometry "
-                                    "(off the dominant planes, of the object's size) takes the cluster's box; off")
+                                    "(off the dominant planes, of the object's size) takes the cluster's box; first: "
+                                    "the first coarse pass's regions only; off")
+      .option("surface-stride", "6", "camera frames: the clusters of the frame's geometry (--region-snap, "
+                                     "--surface-regions) use every this-many-th pixel in both directions")
       .option("region-radius", "0.5", "camera frames: coarse object seeds within this x diameter form a region")
       .option("symmetries", "off", "on: the dense search treats poses equal up to the object's symmetries as one "
                                    "(better MSSD, worse plain ADD on textured objects); off")
@@ -179,7 +182,13 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   if (c.surface_regions < 0) throw UsageError("--surface-regions must be >= 0, got " + std::to_string(c.surface_regions));
   c.region_box = args.real("region-box");
   if (!(c.region_box >= 0)) throw UsageError("--region-box must be >= 0");
-  c.region_snap = onOff("region-snap");
+  const std::string snap = args.str("region-snap");
+  if (snap != "on" && snap != "first" && snap != "off")
+    throw UsageError("--region-snap must be on, first or off, got '" + snap + "'");
+  c.region_snap = snap != "off";
+  c.region_snap_retry = snap == "on";
+  c.surface.pixel_stride = args.integer("surface-stride");
+  if (c.surface.pixel_stride < 1) throw UsageError("--surface-stride must be at least 1");
   c.regions.radius = args.real("region-radius");
   if (c.coarse_seeds < 0 || c.regions.max_regions < 1 || !(c.regions.radius > 0))
     throw UsageError("--coarse-seeds must be >= 0, --regions >= 1 and --region-radius > 0");

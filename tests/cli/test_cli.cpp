@@ -16,6 +16,7 @@
 
 #include "pcl_gaml/eval/bop_results.h"
 #include "pcl_gaml/io/bop.h"
+#include "pcl_gaml/io/dataset.h"
 #include "pcl_gaml/io/image.h"
 #include "pcl_gaml/io/ply.h"
 #include "pcl_gaml/keypoints.h"
@@ -77,7 +78,10 @@ TEST(Cli, HelpAndUsageErrors) {
              "--coarse-retry: coarse retry must be off, whole-frame or resample, got 'sometimes'");
   usageError("eval --data x --out y --absent-colour-below 1.5", "--absent-colour-below must be in [0, 1]");
   usageError("register --mesh x.ply --out y.emb --context-seeds 8", "--context-seeds 0 or at least 16");
-  for (const char* cmd : {"synth", "train", "register", "estimate", "eval", "demo", "bench", "keypoints", "track"})
+  usageError("eval --data x --out y --region-snap second", "--region-snap must be on, first or off, got 'second'");
+  usageError("eval --data x --out y --surface-stride 0", "--surface-stride must be at least 1");
+  usageError("crops --data x --out y --size 4", "--size must be at least 8");
+  for (const char* cmd : {"synth", "train", "register", "estimate", "eval", "demo", "bench", "keypoints", "track", "crops"})
     EXPECT_EQ(gaml(std::string(cmd) + " --help").code, 0) << cmd;
 }
 
@@ -510,4 +514,71 @@ TEST(Cli, TrackFollowsAGeneratedSequence) {
   EXPECT_EQ(missing.code, 1) << missing.output;
   EXPECT_NE(missing.output.find("depth/000007.png: missing"), std::string::npos) << missing.output;
   fs::remove_all(dir);
+}
+
+// gaml crops: every annotated view of a camera-frame dataset becomes a training-scale crop
+// with the object's centre in the middle at the training fill (no jitter), the same pose and
+// a mask on the object; with jitter, the same seed gives the same files; a finished scene is
+// skipped; a missing dataset exits 1 naming it.
+TEST(Cli, CropsCutCameraFramesToTheTrainingScale) {
+  const std::string dir = tempDir("crops");
+  ASSERT_EQ(gaml("synth --preset pbr --camera linemod --categories mug --objects-per-category 1 --images-per-object 3 "
+                 "--split train --seed 4 --threads 1 --out " + dir + "/vga").code, 0);
+  const CliRun run = gaml("crops --data " + dir + "/vga --out " + dir + "/exact --centre-jitter 0 --scale-jitter 0 "
+                          "--scene-offset 100");
+  ASSERT_EQ(run.code, 0) << run.output;
+  const auto source = pcl_gaml::io::openDataset(dir + "/vga", "train");
+  const auto crops = pcl_gaml::io::openDataset(dir + "/exact", "train");
+  ASSERT_EQ(crops->images().size(), source->images().size());
+  const pcl_gaml::ObjectModel model = crops->loadModel(1);
+  for (const auto& key : source->images()) {
+    const auto gt = source->groundTruth(key);
+    ASSERT_EQ(gt.size(), 1u);
+    const pcl_gaml::io::ImageKey out{key.scene_id + 100, key.im_id};
+    const auto cgt = crops->groundTruth(out);
+    ASSERT_EQ(cgt.size(), 1u);
+    EXPECT_TRUE(cgt[0].object_to_camera.R.isApprox(gt[0].object_to_camera.R, 1e-6));
+    EXPECT_TRUE(cgt[0].object_to_camera.t.isApprox(gt[0].object_to_camera.t, 1e-6));
+    const pcl_gaml::RgbdFrame frame = crops->loadFrame(out);
+    ASSERT_EQ(frame.rgb.cols, 240);
+    ASSERT_EQ(frame.rgb.rows, 240);
+    const Eigen::Vector3d centre = cgt[0].object_to_camera * model.keypoints[pcl_gaml::kCenterKeypoint].cast<double>();
+    const Eigen::Vector2d uv = frame.camera.project(centre);
+    EXPECT_NEAR(uv.x(), 119.5, 0.05);
+    EXPECT_NEAR(uv.y(), 119.5, 0.05);
+    EXPECT_NEAR(0.5 * (frame.camera.fx() + frame.camera.fy()) * model.diameter / centre.z(), 0.76 * 240, 0.5);
+    // The mask covers the object's pixels, and they have the object's depth.
+    const cv::Mat mask = crops->loadVisibleMask(out, 0);
+    ASSERT_GT(cv::countNonZero(mask), 1000);
+    const cv::Moments m = cv::moments(mask, true);
+    EXPECT_NEAR(m.m10 / m.m00, 119.5, 40.0);
+    EXPECT_NEAR(m.m01 / m.m00, 119.5, 40.0);
+    int near = 0, depth = 0;
+    for (int v = 0; v < 240; ++v)
+      for (int u = 0; u < 240; ++u)
+        if (mask.at<uchar>(v, u) && frame.depth.at<float>(v, u) > 0) {
+          ++depth;
+          near += std::abs(frame.depth.at<float>(v, u) - centre.z()) < model.diameter;
+        }
+    EXPECT_GT(near, 0.95 * depth);
+  }
+  // Jitter: the same seed, the same files; another seed moves the windows.
+  const std::string crop = "crops --data " + dir + "/vga --out ";
+  ASSERT_EQ(gaml(crop + dir + "/a --seed 3").code, 0);
+  ASSERT_EQ(gaml(crop + dir + "/b --seed 3").code, 0);
+  ASSERT_EQ(gaml(crop + dir + "/c --seed 4").code, 0);
+  auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string cam = "/train/000001/scene_camera.json";
+  EXPECT_EQ(bytes(dir + "/a" + cam), bytes(dir + "/b" + cam));
+  EXPECT_EQ(bytes(dir + "/a/train/000001/rgb/000000.png"), bytes(dir + "/b/train/000001/rgb/000000.png"));
+  EXPECT_NE(bytes(dir + "/a" + cam), bytes(dir + "/c" + cam));
+  const CliRun again = gaml(crop + dir + "/a --seed 3");
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_NE(again.output.find("0 scenes written, 1 already complete"), std::string::npos) << again.output;
+  const CliRun missing = gaml(crop + dir + "/d --data " + dir + "/nowhere");
+  EXPECT_EQ(missing.code, 1) << missing.output;
+  EXPECT_NE(missing.output.find("nowhere"), std::string::npos) << missing.output;
 }

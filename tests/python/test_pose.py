@@ -139,6 +139,7 @@ def test_config_keywords(model):
     looking = pcl_gaml.Estimator(model).config
     assert looking["surface_regions"] == 3 and looking["region_box"] == pytest.approx(1.0)
     assert looking["region_snap"] is True and looking["region_full_searches"] == 3
+    assert looking["region_snap_retry"] is True and looking["surface_stride"] == 6
     off = pcl_gaml.Estimator(model, surface_regions=0, region_box=0, region_snap=False).config
     assert off["surface_regions"] == 0 and off["region_box"] == 0 and off["region_snap"] is False
     with pytest.raises(pcl_gaml.InvalidInput, match="surface_regions must be >= 0"):

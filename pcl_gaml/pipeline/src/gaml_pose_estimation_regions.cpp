@@ -231,7 +231,9 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
   };
   StageTimes again;
   GamlPoseResult none_again;
-  lookAgain(regionsToSearch(again, none_again, 1), again, config_.regions.max_regions, "second coarse pass");
+  std::vector<ObjectRegion> second = regionsToSearch(again, none_again, 1);
+  if (config_.region_snap && config_.region_snap_retry && !second.empty()) snapToClusters(second, surfaceClusters(again));
+  lookAgain(second, again, config_.regions.max_regions, "second coarse pass");
   bool surface_looked = false;
   if (config_.surface_regions > 0 && !convincing(found[0], config_.coarse_retry_below)) {
     StageTimes surface_times;

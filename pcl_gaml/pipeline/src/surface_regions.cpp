@@ -1,5 +1,6 @@
 #include "pcl_gaml/pipeline/surface_regions.h"
 
+#include <pcl/console/print.h>
 #include <pcl/sample_consensus/ransac.h>
 #include <pcl/sample_consensus/sac_model_plane.h>
 #include <pcl/search/kdtree.h>
@@ -15,6 +16,19 @@ namespace pcl_gaml {
 
 namespace {
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+/// PCL's plane model reports every collinear sample RANSAC draws as an error on stderr; on a
+/// strided pixel grid (whose rows are lines) that is routine, not a failure.
+class QuietPcl {
+ public:
+  QuietPcl() : level_(pcl::console::getVerbosityLevel()) { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
+  ~QuietPcl() { pcl::console::setVerbosityLevel(level_); }
+  QuietPcl(const QuietPcl&) = delete;
+  QuietPcl& operator=(const QuietPcl&) = delete;
+
+ private:
+  pcl::console::VERBOSITY_LEVEL level_;
+};
 
 struct Cluster {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -46,6 +60,7 @@ std::vector<ObjectRegion> findSurfaceRegions(
   // The dominant planes out, largest first.
   std::vector<int> left(points->size());
   for (size_t i = 0; i < left.size(); ++i) left[i] = static_cast<int>(i);
+  const QuietPcl quiet;
   for (int k = 0; k < config.max_planes && left.size() >= 3; ++k) {
     // Deterministic: the model's own generator with its fixed seed (random = false).
     pcl::SampleConsensusModelPlane<pcl::PointXYZ>::Ptr model(

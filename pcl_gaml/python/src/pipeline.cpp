@@ -184,6 +184,10 @@ const std::vector<Option>& options() {
       GAML_BOOL_OPTION("region_snap", region_snap,
                        "camera frames: a coarse region lying in a cluster of the frame's geometry takes the "
                        "cluster's box (True)"),
+      GAML_BOOL_OPTION("region_snap_retry", region_snap_retry,
+                       "camera frames, with region_snap: the second coarse pass's regions snap too (True)"),
+      GAML_INT_OPTION("surface_stride", surface.pixel_stride, 1,
+                      "camera frames: the clusters of the frame's geometry use every this-many-th pixel (6)"),
       GAML_REAL_OPTION("region_accept", region_accept_score, 0,
                        "camera frames: a region scoring this ends the search (0.6)"),
       GAML_REAL_OPTION("region_radius", regions.radius, 1e-9,

@@ -151,16 +151,21 @@ struct GamlPoseEstimationConfig {
   /// instead of 218 (ADD-0.1d 46.1 / 60.0 -> 50.4 / 66.7); 0.8 gave 231 (49.1 / 68.3), 1.2
   /// 212; from 1.32 on the square holds the whole zoomed window. 0: the whole window.
   double region_box = 1.0;
-  /// A region of the first coarse pass that lies in a cluster of the frame's geometry
+  /// A region of a coarse pass that lies in a cluster of the frame's geometry
   /// (surface_regions.h: what stands off the dominant planes, of the object's size; the
   /// region's pixel inside the cluster's box, its centre within a diameter of the cluster's)
   /// takes the pixel box of that cluster and of those a diameter from the region whose boxes
   /// meet it (an object can fall apart into clusters) as where the object may be, instead of
-  /// the region_box square: the object's own outline, whatever its distance. The second
-  /// coarse pass's regions keep the square (not measured). On VGA validation (288 targets):
-  /// ADD-0.1d 54.0 / 68.3 -> 55.7 / 70.0 with the nearest cluster's box, and 10% less time per
-  /// frame (fewer second looks); 57.9 / 70.0 merged and with 3 full searches. false: the square.
+  /// the region_box square: the object's own outline, whatever its distance. On VGA
+  /// validation (288 targets): ADD-0.1d 54.0 / 68.3 -> 55.7 / 70.0 with the nearest cluster's
+  /// box, and 10% less time per frame (fewer second looks); 57.9 / 70.0 merged and with 3 full
+  /// searches (session 17, the first coarse pass only); 60.1 / 70.0 with the second coarse
+  /// pass's regions snapped too and the clusters at surface.pixel_stride 6 (session 18).
+  /// false: the square.
   bool region_snap = true;
+  /// With region_snap: the second coarse pass's regions snap too (false: the first pass's
+  /// only, session 17's pipeline).
+  bool region_snap_retry = true;
   static std::string coarseRetryName(CoarseRetry retry);
   static CoarseRetry coarseRetryFromName(const std::string& name);
   /// The coarse pass's seeds over the whole frame (0: seeds.num_seeds) and the object

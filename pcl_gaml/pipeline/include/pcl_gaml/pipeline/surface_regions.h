@@ -16,8 +16,11 @@
 namespace pcl_gaml {
 
 struct SurfaceRegionConfig {
-  /// Every pixel_stride-th pixel of the organized cloud, in both directions, is used.
-  int pixel_stride = 4;
+  /// Every pixel_stride-th pixel of the organized cloud, in both directions, is used. 6 on a
+  /// VGA frame: about 8 500 points, 9 samples across an object of 60 px. Chosen on the VGA
+  /// validation objects in session 18 (with the second coarse pass's regions snapped too):
+  /// 4 took 6.6 ms more per frame and found no more (DESIGN.md, "Real camera frames").
+  int pixel_stride = 6;
   /// Planes taken out, largest first, while one holds min_plane_share of all the points.
   int max_planes = 3;
   double min_plane_share = 0.1;
