@@ -10,8 +10,8 @@ namespace {
 // Cells per model box diagonal, and the margin around the box (x its diagonal). The ICP's
 // correspondence gate starts at 0.3 diameter (at most 0.3 box diagonal), so a query
 // outside the grid gets no correspondence in the default configuration; it falls back to
-// the tree anyway. Building takes one kd-tree query per cell (about 55 000 cells for a
-// round object).
+// the tree anyway. Each cell takes one kd-tree query, when first asked (about 55 000 cells
+// for a round object).
 constexpr float kCellsPerDiagonal = 32.f;
 constexpr float kRelativeMargin = 0.3f;
 }  // namespace
@@ -55,38 +55,38 @@ void ModelPointIndex::buildGrid() const {
     dims_[c] = static_cast<int>(std::ceil((hi[c] - lo[c] + 2 * margin) / cell_));
   }
   const size_t cells = static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2];
-  std::vector<float> centres(3 * cells);
-  size_t k = 0;
-  for (int z = 0; z < dims_[2]; ++z)
-    for (int y = 0; y < dims_[1]; ++y)
-      for (int x = 0; x < dims_[0]; ++x, ++k) {
-        centres[3 * k] = origin_[0] + (x + 0.5f) * cell_;
-        centres[3 * k + 1] = origin_[1] + (y + 0.5f) * cell_;
-        centres[3 * k + 2] = origin_[2] + (z + 0.5f) * cell_;
-      }
+  if (size() <= 65536)
+    candidates16_.assign(kCandidates * cells, 0);
+  else
+    candidates32_.assign(kCandidates * cells, 0);
+  filled_.reset(new std::atomic<uint8_t>[cells]);
+  for (size_t c = 0; c < cells; ++c) filled_[c].store(0, std::memory_order_relaxed);
+  inverse_cell_ = 1.f / cell_;
+}
+
+void ModelPointIndex::fillCell(size_t c) const {
+  std::lock_guard<std::mutex> lock(fill_locks_[c % kFillLocks]);
+  if (filled_[c].load(std::memory_order_acquire) != 0) return;
+  const size_t x = c % dims_[0], y = (c / dims_[0]) % dims_[1], z = c / (static_cast<size_t>(dims_[0]) * dims_[1]);
+  float centre[3] = {origin_[0] + (static_cast<int>(x) + 0.5f) * cell_, origin_[1] + (static_cast<int>(y) + 0.5f) * cell_,
+                     origin_[2] + (static_cast<int>(z) + 0.5f) * cell_};
   const int m = std::min<int>(kCandidates, static_cast<int>(size()));
-  std::vector<int> nn(m * cells);
-  std::vector<float> d2(m * cells);
-  flann::Matrix<int> i(nn.data(), cells, m);
-  flann::Matrix<float> d(d2.data(), cells, m);
+  int nn[kCandidates];
+  float d2[kCandidates];
+  flann::Matrix<int> i(nn, 1, m);
+  flann::Matrix<float> d(d2, 1, m);
   flann::SearchParams params(-1, 0.f, false);
   params.cores = 1;
-  tree_->knnSearch(flann::Matrix<float>(centres.data(), cells, 3), i, d, m, params);
+  tree_->knnSearch(flann::Matrix<float>(centre, 1, 3), i, d, m, params);
   // Fewer model points than kCandidates: repeat the last, so queries need no bounds check.
-  const bool small = size() <= 65536;
-  if (small)
-    candidates16_.resize(kCandidates * cells);
-  else
-    candidates32_.resize(kCandidates * cells);
-  for (size_t c = 0; c < cells; ++c)
-    for (int j = 0; j < kCandidates; ++j) {
-      const int k = nn[m * c + std::min(j, m - 1)];
-      if (small)
-        candidates16_[kCandidates * c + j] = static_cast<uint16_t>(k);
-      else
-        candidates32_[kCandidates * c + j] = k;
-    }
-  inverse_cell_ = 1.f / cell_;
+  for (int j = 0; j < kCandidates; ++j) {
+    const int k = nn[std::min(j, m - 1)];
+    if (!candidates16_.empty())
+      candidates16_[kCandidates * c + j] = static_cast<uint16_t>(k);
+    else
+      candidates32_[kCandidates * c + j] = k;
+  }
+  filled_[c].store(1, std::memory_order_release);
 }
 
 float ModelPointIndex::gridMargin() const {
@@ -132,8 +132,9 @@ void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const 
       outside_at.push_back(q);
       continue;
     }
-    const Index* cand =
-        &candidates[kCandidates * ((static_cast<size_t>(cell[2]) * dims_[1] + cell[1]) * dims_[0] + cell[0])];
+    const size_t c = (static_cast<size_t>(cell[2]) * dims_[1] + cell[1]) * dims_[0] + cell[0];
+    if (filled_[c].load(std::memory_order_acquire) == 0) fillCell(c);
+    const Index* cand = &candidates[kCandidates * c];
     int best = cand[0];
     float best_d2 = distance2(p, best);
     for (int j = 1; j < kCandidates; ++j) {

@@ -1,5 +1,6 @@
 #pragma once
 // Nearest model point queries for the dense pose search (private to registration/).
+#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -16,8 +17,10 @@ namespace registration {
 ///    query at a time through pcl::KdTreeFLANN enters an OpenMP region per point, which
 ///    cost 3 us a query here);
 ///  - nearestFast(): a voxel grid around the model whose cells hold the few model points
-///    nearest their centre, built on first use. ICP asks it for each correspondence (tens
-///    of thousands of queries per frame); a query outside the grid falls back to the tree.
+///    nearest their centre, laid out on first use and each cell filled when a query first
+///    lands in it (most of the 55 000 cells of a round object are never asked: filling them
+///    all took about 60 ms per object). ICP asks it for each correspondence (tens of
+///    thousands of queries per frame); a query outside the grid falls back to the tree.
 class ModelPointIndex {
  public:
   /// `xyz`: n x 3, row-major.
@@ -46,6 +49,8 @@ class ModelPointIndex {
 
  private:
   void buildGrid() const;
+  /// The candidates of cell `c` (x fastest), once: the first query in it fills them.
+  void fillCell(size_t c) const;
   float distance2(const float* q, int i) const {
     const float dx = q[0] - data_[3 * i], dy = q[1] - data_[3 * i + 1], dz = q[2] - data_[3 * i + 2];
     return dx * dx + dy * dy + dz * dz;
@@ -64,6 +69,12 @@ class ModelPointIndex {
   /// its reads were most of a query's time), 32-bit ones otherwise.
   mutable std::vector<uint16_t> candidates16_;
   mutable std::vector<int> candidates32_;
+  /// Per cell: 1 once its candidates are written (release; a reader acquires). Fills are
+  /// serialised by one of kFillLocks mutexes (by cell), so copies of a search may query
+  /// from several threads.
+  mutable std::unique_ptr<std::atomic<uint8_t>[]> filled_;
+  static constexpr int kFillLocks = 16;
+  mutable std::mutex fill_locks_[kFillLocks];
   template <typename Index>
   void nearestInGrid(const std::vector<Index>& candidates, const std::vector<float>& queries, std::vector<int>& index,
                      std::vector<float>& d2, float beyond) const;

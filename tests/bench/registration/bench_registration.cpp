@@ -109,6 +109,33 @@ BENCHMARK(BM_DenseRefinement)->Args({10, 0})->Args({30, 0})->Args({10, 1})->Args
 
 }  // namespace
 
+// A new object's first search: the voxel grid of the ICP's correspondences is built on first
+// use (one 8-nearest query per cell, about 55 000 cells for a round object), then one start
+// with one ICP round. Against BM_DensePoseSearch's whole search in the same run.
+void BM_FirstSearchOfAnObject(benchmark::State& state) {
+  std::mt19937 rng(7);
+  const test::SyntheticObject obj = test::makeObject(rng, 2256);
+  const std::vector<Eigen::Vector3f> model(obj.points.begin(), obj.points.begin() + 2000);
+  DensePoseSearch::Cloud::Ptr scene(new DensePoseSearch::Cloud);
+  for (size_t i = 2000; i < obj.points.size(); ++i)
+    scene->push_back(pcl::PointXYZ(obj.points[i].x(), obj.points[i].y(), obj.points[i].z()));
+  DensePoseSearchConfig config;
+  config.hypotheses = RotationHypotheses::kNone;
+  config.uniform_rotations = 0;
+  config.iterations = 1;
+  config.relative_cluster_tolerance = 0.0;
+  DensePoseSearchResult r;
+  for (auto _ : state) {
+    DensePoseSearch search;
+    search.setConfig(config);
+    search.setModelPoints(model);
+    search.setScene(scene);
+    search.setDiameter(obj.diameter);
+    benchmark::DoNotOptimize(r = search.search(Pose()));
+  }
+}
+BENCHMARK(BM_FirstSearchOfAnObject)->Unit(benchmark::kMillisecond);
+
 BENCHMARK_MAIN();
 
 // DensePoseSearch of a 2000-point model against 256 scene points (a partial view of the
