@@ -109,9 +109,11 @@ BENCHMARK(BM_DenseRefinement)->Args({10, 0})->Args({30, 0})->Args({10, 1})->Args
 
 }  // namespace
 
-// A new object's first search: the voxel grid of the ICP's correspondences is built on first
-// use (one 8-nearest query per cell, about 55 000 cells for a round object), then one start
-// with one ICP round. Against BM_DensePoseSearch's whole search in the same run.
+// A new object's first search: the cells of the ICP's correspondence grid are filled as the
+// queries reach them (one 8-nearest query per cell, about 55 000 cells for a round object).
+// arg 0: one start with one ICP round; arg 1: the default search (24 cube turns and 144
+// uniform rotations, 30 rounds), against BM_SearchAgain, the same search on an object whose
+// grid is filled.
 void BM_FirstSearchOfAnObject(benchmark::State& state) {
   std::mt19937 rng(7);
   const test::SyntheticObject obj = test::makeObject(rng, 2256);
@@ -120,12 +122,24 @@ void BM_FirstSearchOfAnObject(benchmark::State& state) {
   for (size_t i = 2000; i < obj.points.size(); ++i)
     scene->push_back(pcl::PointXYZ(obj.points[i].x(), obj.points[i].y(), obj.points[i].z()));
   DensePoseSearchConfig config;
-  config.hypotheses = RotationHypotheses::kNone;
-  config.uniform_rotations = 0;
-  config.iterations = 1;
+  if (state.range(0) == 0) {
+    config.hypotheses = RotationHypotheses::kNone;
+    config.uniform_rotations = 0;
+    config.iterations = 1;
+  }
   config.relative_cluster_tolerance = 0.0;
-  DensePoseSearchResult r;
+  const bool again = state.range(1) != 0;
+  DensePoseSearch prepared;
+  prepared.setConfig(config);
+  prepared.setModelPoints(model);
+  prepared.setScene(scene);
+  prepared.setDiameter(obj.diameter);
+  DensePoseSearchResult r = prepared.search(Pose());
   for (auto _ : state) {
+    if (again) {
+      benchmark::DoNotOptimize(r = prepared.search(Pose()));
+      continue;
+    }
     DensePoseSearch search;
     search.setConfig(config);
     search.setModelPoints(model);
@@ -134,7 +148,7 @@ void BM_FirstSearchOfAnObject(benchmark::State& state) {
     benchmark::DoNotOptimize(r = search.search(Pose()));
   }
 }
-BENCHMARK(BM_FirstSearchOfAnObject)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FirstSearchOfAnObject)->Args({0, 0})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
 
