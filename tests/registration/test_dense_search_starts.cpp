@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <random>
+#include <thread>
 
 #include "../../registration/src/model_point_index.h"  // test-only: the private index
 #include "dense_search_scene.h"
@@ -218,4 +219,51 @@ TEST(DenseSearchStarts, GridCorrespondencesGiveTheKdTreesPose) {
   EXPECT_LT(add(f.model, fast.pose, f.truth), 0.01 * kDiameter);
   EXPECT_LT(add(f.model, fast.pose, exact.pose), 0.005 * kDiameter);
   EXPECT_NEAR(fast.score, exact.score, 0.01);
+}
+
+// The grid's cells are filled as queries reach them: an index's answers do not depend on
+// which queries came first, and fresh indexes shared by several threads, each asking at
+// once (as copies of a search do), answer as one thread alone.
+TEST(DenseSearchStarts, GridCellsFilledOnFirstQueryAnswerTheSameInAnyOrderAndThread) {
+  Fixture f;
+  std::vector<float> xyz;
+  for (const auto& p : f.model) xyz.insert(xyz.end(), p.data(), p.data() + 3);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> anywhere(-0.2f, 0.2f);
+  std::vector<float> queries;
+  for (int k = 0; k < 6000; ++k)
+    for (int c = 0; c < 3; ++c) queries.push_back(anywhere(rng));
+  std::vector<int> ref_i;
+  std::vector<float> ref_d2;
+  ModelPointIndex(xyz).nearestFast(queries, ref_i, ref_d2);
+  // The same queries in reverse, in halves, on another fresh index.
+  {
+    const ModelPointIndex index(xyz);
+    const size_t n = queries.size() / 3;
+    std::vector<float> back;
+    for (size_t q = n; q-- > 0;) back.insert(back.end(), &queries[3 * q], &queries[3 * q] + 3);
+    std::vector<int> i1, i2;
+    std::vector<float> d1, d2;
+    index.nearestFast(std::vector<float>(back.begin() + back.size() / 2, back.end()), i2, d2);
+    index.nearestFast(std::vector<float>(back.begin(), back.begin() + back.size() / 2), i1, d1);
+    i1.insert(i1.end(), i2.begin(), i2.end());
+    d1.insert(d1.end(), d2.begin(), d2.end());
+    for (size_t q = 0; q < n; ++q) {
+      ASSERT_EQ(i1[n - 1 - q], ref_i[q]) << q;
+      ASSERT_EQ(d1[n - 1 - q], ref_d2[q]) << q;
+    }
+  }
+  for (int round = 0; round < 3; ++round) {
+    const ModelPointIndex index(xyz);
+    std::vector<std::vector<int>> got_i(4);
+    std::vector<std::vector<float>> got_d2(4);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t)
+      threads.emplace_back([&, t] { index.nearestFast(queries, got_i[t], got_d2[t]); });
+    for (auto& t : threads) t.join();
+    for (int t = 0; t < 4; ++t) {
+      EXPECT_EQ(got_i[t], ref_i) << "thread " << t;
+      EXPECT_EQ(got_d2[t], ref_d2) << "thread " << t;
+    }
+  }
 }
