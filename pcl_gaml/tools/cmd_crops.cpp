@@ -39,8 +39,9 @@ int runCrops(const std::vector<std::string>& argv) {
             "zooms a region it found in a camera frame: a square window of side projected diameter /\n"
             "fill around the object's centre, resampled to SIZE x SIZE (colour bilinear, depth bilinear\n"
             "only where it is smooth), the camera's intrinsics scaled with it. The window's centre and\n"
-            "side are jittered like a coarse pass's region. Writes a BOP dataset (the same models);\n"
-            "its scenes can join a crop dataset's for training (--scene-offset).");
+            "side are jittered like a coarse pass's region. Writes a BOP dataset (the same models; each\n"
+            "crop keeps its view's pose and visible fraction, and its images are numbered from 0 in\n"
+            "each scene); its scenes can join a crop dataset's for training (--scene-offset).");
   args.required("data", "BOP dataset root of camera frames (e.g. gaml synth --camera linemod)")
       .option("split", "train", "split folder to read")
       .required("out", "output dataset root")
@@ -91,14 +92,15 @@ int runCrops(const std::vector<std::string>& argv) {
         if (!models.count(gt.obj_id)) models.emplace(gt.obj_id, data->loadModel(gt.obj_id));
         const pcl_gaml::ObjectModel& model = models.at(gt.obj_id);
         const pcl_gaml::AnnotatedView view = data->loadView(key, gt.obj_id);
+        // Drawn for every view, so each view's jitter depends on its scene's seed and order only.
+        const double ju = rng.normal(), jv = rng.normal(), js = rng.normal();
         const Eigen::Vector3d centre =
             view.object_to_camera * model.keypoints[pcl_gaml::kCenterKeypoint].cast<double>();
         if (!(centre.z() > 0)) continue;  // behind the camera: nothing to crop
         const pcl_gaml::ObjectRegion region = pcl_gaml::regionOfCentre(centre, view.frame.camera, model.diameter);
-        // Drawn for every view, so each view's jitter depends on its scene's seed and order only.
-        const double du = rng.normal() * centre_jitter * region.projected_diameter;
-        const double dv = rng.normal() * centre_jitter * region.projected_diameter;
-        const double side = pcl_gaml::zoomWindow(region, scale) * std::exp(rng.normal() * scale_jitter);
+        const double du = ju * centre_jitter * region.projected_diameter;
+        const double dv = jv * centre_jitter * region.projected_diameter;
+        const double side = pcl_gaml::zoomWindow(region, scale) * std::exp(js * scale_jitter);
         const pcl_gaml::AnnotatedView crop = pcl_gaml::zoomView(view, region.u + du, region.v + dv, side, size);
         pcl_gaml::io::BopImageRecord r;
         r.im_id = static_cast<int>(records.size());
