@@ -106,6 +106,27 @@ double validationAdd(const GamlModel& model, const io::PoseDataset& data, unsign
   return evaluateDataset(data, estimator, c).summary.overall().add_s_01d;
 }
 
+// Fresh weights from `seed`, or (fine-tuning) the weights of the model file `init`, whose
+// architecture must be `config`: UsageError naming the file and the first line of the
+// config that differs.
+GamlModel initialModel(const std::string& init, const ModelConfig& config, unsigned seed) {
+  if (init.empty()) return GamlModel(config, seed);
+  GamlModel model = GamlModel::load(init);
+  const std::string have = toJson(model.config()), want = toJson(config);
+  if (have == want) return model;
+  std::istringstream h(have), w(want);
+  std::string hl, wl;
+  while (std::getline(h, hl) && std::getline(w, wl) && hl == wl) {
+  }
+  auto trim = [](std::string s) {
+    s.erase(0, s.find_first_not_of(' '));
+    if (!s.empty() && s.back() == ',') s.pop_back();
+    return s;
+  };
+  throw UsageError("gaml train: --init-model " + init + " is another architecture than the flags ask for: it has " +
+                   trim(hl) + " where they give " + trim(wl));
+}
+
 }  // namespace
 
 int runTrain(const std::vector<std::string>& argv) {
@@ -136,6 +157,8 @@ int runTrain(const std::vector<std::string>& argv) {
       .option("clip", "5", "gradient norm clip")
       .option("checkpoint-every", "100", "write a checkpoint (and validate) every N iterations")
       .flag("resume", "continue from OUT.ckpt")
+      .option("init-model", "", "fine-tune: start from this model's weights (a fresh optimiser and learning-rate\n"
+                                "cycle); its architecture must be the one the flags give. Empty: fresh weights from --seed")
       .option("seed", "0", "seed of initialisation and sampling")
       .option("threads", "2", "LibTorch threads (under mpirun at most the cores / ranks on this machine)");
   if (!args.parse(argv)) return kExitOk;
@@ -203,7 +226,9 @@ int runTrain(const std::vector<std::string>& argv) {
   // Rank 0 alone writes these, so it alone cleans them (another rank may run elsewhere).
   if (world.root())
     for (const std::string& f : {out, ckpt, log, curve}) io::removeStaleTemporaries(f);
-  GamlModel model(mc, seed);
+  GamlModel model = initialModel(args.str("init-model"), mc, seed);
+  if (!args.str("init-model").empty() && world.root() && !args.on("resume"))
+    std::cerr << "train: starting from the weights of " << args.str("init-model") << "\n";
   MetaTrainer trainer(model, tc);
   std::vector<LogRow> rows;
   if (args.on("resume")) {

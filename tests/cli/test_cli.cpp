@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "pcl_gaml/eval/bop_results.h"
+#include "pcl_gaml/io/atomic_file.h"
 #include "pcl_gaml/io/bop.h"
 #include "pcl_gaml/io/dataset.h"
 #include "pcl_gaml/io/image.h"
@@ -581,4 +582,51 @@ TEST(Cli, CropsCutCameraFramesToTheTrainingScale) {
   const CliRun missing = gaml(crop + dir + "/d --data " + dir + "/nowhere");
   EXPECT_EQ(missing.code, 1) << missing.output;
   EXPECT_NE(missing.output.find("nowhere"), std::string::npos) << missing.output;
+}
+
+// gaml train --init-model: the weights come from the file (no iterations: the same model,
+// byte for byte; a fresh model is another), training goes on from them (its first episode's
+// loss is not a fresh model's), and a file of another architecture, or none, is refused.
+TEST(Cli, TrainFineTunesFromAModelOfTheSameArchitecture) {
+  const std::string dir = tempDir("finetune");
+  ASSERT_EQ(gaml("synth --preset toy --categories mug,laptop --objects-per-category 2 --images-per-object 4 "
+                 "--split train --seed 1 --threads 1 --out " + dir + "/data").code, 0);
+  const std::string train = "train --data " + dir + "/data --objects 2 --images 3 --min-context 1 --max-context 2 "
+                            "--seeds 64 --half-cycle 3 --threads 1 --seed 2 ";
+  const std::string base = dir + "/base.gaml";
+  CliRun run = gaml(train + "--iterations 3 --out " + base);
+  ASSERT_EQ(run.code, 0) << run.output;
+  run = gaml(train + "--iterations 0 --init-model " + base + " --out " + dir + "/zero.gaml");
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find("starting from the weights of " + base), std::string::npos) << run.output;
+  const std::string base_bytes = pcl_gaml::io::readFile(base);
+  EXPECT_TRUE(pcl_gaml::io::readFile(dir + "/zero.gaml") == base_bytes);
+  ASSERT_EQ(gaml(train + "--iterations 0 --out " + dir + "/fresh0.gaml").code, 0);
+  EXPECT_FALSE(pcl_gaml::io::readFile(dir + "/fresh0.gaml") == base_bytes);
+
+  ASSERT_EQ(gaml(train + "--iterations 2 --init-model " + base + " --out " + dir + "/tuned.gaml").code, 0);
+  ASSERT_EQ(gaml(train + "--iterations 2 --out " + dir + "/fresh.gaml").code, 0);
+  EXPECT_FALSE(pcl_gaml::io::readFile(dir + "/tuned.gaml") == base_bytes);
+  auto firstLoss = [](const std::string& log) {
+    std::istringstream in(pcl_gaml::io::readFile(log));
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    return row.substr(0, row.find(',', row.find(',') + 1));  // "iteration,loss"
+  };
+  EXPECT_EQ(firstLoss(dir + "/tuned.gaml.csv").substr(0, 2), "0,");
+  EXPECT_NE(firstLoss(dir + "/tuned.gaml.csv"), firstLoss(dir + "/fresh.gaml.csv"));
+
+  run = gaml(train + "--iterations 0 --decoder mlp --init-model " + base + " --out " + dir + "/x.gaml");
+  EXPECT_EQ(run.code, 2) << run.output;
+  EXPECT_NE(run.output.find(base + " is another architecture"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("\"decoder\": \"gnn\" where they give \"decoder\": \"mlp\""), std::string::npos) << run.output;
+  run = gaml(train + "--iterations 0 --init-model " + dir + "/data/categories.json --out " + dir + "/x.gaml");
+  EXPECT_EQ(run.code, 1) << run.output;
+  EXPECT_NE(run.output.find(dir + "/data/categories.json"), std::string::npos) << run.output;
+  run = gaml(train + "--iterations 0 --init-model " + dir + "/none.gaml --out " + dir + "/x.gaml");
+  EXPECT_EQ(run.code, 1) << run.output;
+  EXPECT_NE(run.output.find(dir + "/none.gaml"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(dir + "/x.gaml"));
+  fs::remove_all(dir);
 }
