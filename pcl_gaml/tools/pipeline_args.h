@@ -38,6 +38,7 @@ inline void declarePipelineArgs(Args& args) {
       .option("refined-starts", "", "refine only this many of each position's rotated starts, the best after a short ICP (default: all)")
       .option("icp-iterations", "30", "rounds of each of the search's ICP refinements")
       .option("icp-points", "256", "scene points each of the search's ICP refinements uses at most")
+      .option("search-threads", "0", "threads of the dense search, the same answer on any count (0: --threads)")
       .flag("exact-correspondences", "the search's ICP uses the kd-tree, not the voxel grid (slower)")
       .option("colour-weight", "1", "weight of the context colours in the search's score (0: geometry only)")
       .option("colour-tolerance", "0.12", "chromaticity difference (L1) counted as a colour mismatch")
@@ -129,6 +130,8 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.pose.search.max_scene_points = args.integer("icp-points");
   if (c.pose.search.iterations < 1 || c.pose.search.max_scene_points < 3)
     throw UsageError("--icp-iterations must be >= 1 and --icp-points >= 3");
+  c.search_threads = args.integer("search-threads");
+  if (c.search_threads < 0) throw UsageError("--search-threads must be >= 0");
   if (!args.str("refined-starts").empty()) c.pose.search.refined_starts = args.integer("refined-starts");
   c.line_of_sight_shifts.clear();
   if (args.str("line-of-sight") != "none")

@@ -275,9 +275,25 @@ std::vector<Pose> DensePoseSearch::starts(const Pose& start, bool with_uniform, 
 Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations, double abandon_below,
                           bool* abandoned) const {
   if (abandoned) *abandoned = false;
+  IcpRun run;
+  run.pose = start;
+  // A start that explains far less of the scene than the best so far, this far into its
+  // rounds, will not catch up: most turned starts are hopeless, and this stops them.
+  if (abandoned && abandon_below >= 0.0) {
+    icpRounds(run, scene, iterations, true);
+    if (!run.finished && run.check_inliers < abandon_below * static_cast<double>(scene.size())) {
+      *abandoned = true;
+      return run.pose;
+    }
+  }
+  icpRounds(run, scene, iterations, false);
+  return run.pose;
+}
+
+void DensePoseSearch::icpRounds(IcpRun& run, const Cloud& scene, int iterations, bool stop_at_check) const {
+  if (run.finished) return;
   const double inlier_distance = config_.relative_inlier_distance * diameter_;
   const int check_round = config_.abandon_check_round;
-  Pose pose = start;
   const int n = std::max(1, iterations);
   const double huber = config_.relative_huber * diameter_;
   // Scene points farther from the model than the widest gate and the inlier distance are
@@ -288,11 +304,11 @@ Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations,
   std::vector<int> nn;
   // The gate shrinks over all the rounds: shrinking it over the first 2/3 and stopping once
   // converged lost the turned start of the unit test.
-  for (int it = 0; it < n; ++it) {
+  for (int it = run.next_round; it < n; ++it) {
     const double f = n == 1 ? 1.0 : static_cast<double>(it) / (n - 1);
     const double gate = diameter_ * config_.relative_initial_gate *
                         std::pow(config_.relative_final_gate / config_.relative_initial_gate, f);
-    toObject(scene, pose.inverse(), queries);
+    toObject(scene, run.pose.inverse(), queries);
     if (config_.fast_correspondences)
       model_index_->nearestFast(queries, nn, d2, beyond);
     else
@@ -306,15 +322,16 @@ Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations,
       sums.add((*model_)[nn[j]].getVector3fMap().cast<double>(), scene[j].getVector3fMap().cast<double>(),
                d <= huber ? 1.0 : huber / d);
     }
-    // A start that explains far less of the scene than the best so far, this far into its
-    // rounds, will not catch up: most turned starts are hopeless, and this stops them.
-    if (it == check_round && abandoned && inliers < abandon_below * static_cast<double>(scene.size())) {
-      *abandoned = true;
-      return pose;
+    if (stop_at_check && it == check_round) {
+      // Resumed, this round's correspondences are found again (the same ones) and fitted.
+      run.next_round = it;
+      run.check_inliers = inliers;
+      return;
     }
-    if (!sums.fit(pose)) break;  // too few or collinear correspondences: keep the last pose
+    run.next_round = it + 1;
+    if (!sums.fit(run.pose)) break;  // too few or collinear correspondences: keep the last pose
   }
-  return pose;
+  run.finished = true;
 }
 
 Eigen::Vector3f DensePoseSearch::chromaticity(float r, float g, float b) {
@@ -422,37 +439,43 @@ void DensePoseSearch::searchPosition(const std::vector<Pose>& turned, const Eige
     std::sort(refine.begin(), refine.end());
   }
   best.starts += static_cast<int>(poses.size());
+  if (config_.threads > 1 && refine.size() >= 8) {  // fewer: not worth starting threads
+    refineInParallel(poses, refine, first, fine, stop_at, best);
+    return;
+  }
   for (size_t j : refine) {
     if (best.score >= stop_at) return;
     const size_t i = first + j;
     bool abandoned = false;
-    const double abandon_below = i == 0 || config_.abandon_margin <= 0.0 ? -1.0
-                                                                        : best.terms.inlier_ratio - config_.abandon_margin;
-    const Pose refined = icp(poses[j], fine, config_.iterations, abandon_below, &abandoned);
+    const Pose refined = icp(poses[j], fine, config_.iterations, abandonBelow(i, best), &abandoned);
     if (abandoned) {
       ++best.abandoned;
       continue;
     }
-    // The see-through term only lowers the score, so it is only worth computing for a start
-    // that wins without it (most of the cost of a score on a 240 x 240 frame).
-    auto wins = [&](double value) {
-      return i == 0 || (value > best.score && value > best.start_score + config_.switch_margin);
-    };
-    bool below = false;
-    DensePoseScore terms = score(refined, *scene_, true, false,
-                                 i == 0 ? -std::numeric_limits<double>::infinity()
-                                        : std::max(best.score, best.start_score + config_.switch_margin),
-                                 &below);
-    if (below || !wins(terms.value(config_))) continue;
-    if (!depth_.empty()) terms.see_through_ratio = seeThrough(refined);
-    const double value = terms.value(config_);
-    if (wins(value)) {
-      best.pose = refined;
-      best.score = value;
-      best.terms = terms;
-      best.chosen = static_cast<int>(i);
-      if (i == 0) best.start_score = value;
-    }
+    consider(refined, i, best);
+  }
+}
+
+void DensePoseSearch::consider(const Pose& refined, size_t i, DensePoseSearchResult& best) const {
+  // The see-through term only lowers the score, so it is only worth computing for a start
+  // that wins without it (most of the cost of a score on a 240 x 240 frame).
+  auto wins = [&](double value) {
+    return i == 0 || (value > best.score && value > best.start_score + config_.switch_margin);
+  };
+  bool below = false;
+  DensePoseScore terms = score(refined, *scene_, true, false,
+                               i == 0 ? -std::numeric_limits<double>::infinity()
+                                      : std::max(best.score, best.start_score + config_.switch_margin),
+                               &below);
+  if (below || !wins(terms.value(config_))) return;
+  if (!depth_.empty()) terms.see_through_ratio = seeThrough(refined);
+  const double value = terms.value(config_);
+  if (wins(value)) {
+    best.pose = refined;
+    best.score = value;
+    best.terms = terms;
+    best.chosen = static_cast<int>(i);
+    if (i == 0) best.start_score = value;
   }
 }
 

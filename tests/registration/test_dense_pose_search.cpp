@@ -248,3 +248,54 @@ TEST(DensePoseSearch, LineOfSightShiftsRecoverAPoseTooFarAway) {
   EXPECT_LT(add(f.model, r.pose, f.truth), 0.02 * kDiameter);
   EXPECT_GT(r.score, far.score + f.search.config().switch_margin);
 }
+
+// DensePoseSearchConfig::threads: the same answer, bit for bit, on 1, 2 and 3 threads, from
+// starts the search keeps, abandons (most turned starts) and moves onto another cluster.
+TEST(DensePoseSearch, ThreadsGiveTheOneThreadAnswerBitForBit) {
+  Fixture f;
+  DensePoseSearch::Cloud::Ptr scene(new DensePoseSearch::Cloud(*visibleScene(f.object, f.truth)));
+  const size_t object_points = scene->size();
+  std::mt19937 rng(9);
+  std::normal_distribution<float> g(0.f, 1.f);
+  const Eigen::Vector3f blob = (f.truth.t - 0.8 * f.truth.t.normalized() * kDiameter).cast<float>();
+  while (scene->size() < object_points * 4 / 3) {
+    const Eigen::Vector3f n = Eigen::Vector3f(g(rng), g(rng), g(rng)).normalized();
+    if (n.dot(blob) < 0) scene->push_back(pcl::PointXYZ(blob.x() + 0.04f * n.x(), blob.y() + 0.04f * n.y(), blob.z() + 0.04f * n.z()));
+  }
+  std::vector<Pose> starts = {test::perturb(f.truth, 10.0 * M_PI / 180.0, 0.01, f.rng),
+                              test::perturb(f.truth, M_PI / 2, 0.02, f.rng), Pose{f.truth.R, blob.cast<double>()}};
+  for (int k = 0; k < 3; ++k) starts.push_back(test::perturb(f.truth, M_PI, 0.03, f.rng));
+  DensePoseSearchConfig uniform = f.search.config();
+  uniform.uniform_rotations = 48;
+  f.search.setConfig(uniform);
+  for (const bool with_blob : {false, true}) {
+    if (with_blob) f.search.setScene(scene);
+    int abandoned = 0, turned_wins = 0;
+    for (size_t s = 0; s < starts.size(); ++s) {
+      DensePoseSearchConfig c = f.search.config();
+      c.threads = 1;
+      f.search.setConfig(c);
+      const DensePoseSearchResult one = f.search.search(starts[s]);
+      abandoned += one.abandoned;
+      turned_wins += one.chosen != 0;
+      for (int threads : {2, 3}) {
+        c.threads = threads;
+        f.search.setConfig(c);
+        const DensePoseSearchResult r = f.search.search(starts[s]);
+        const std::string where = "start " + std::to_string(s) + (with_blob ? " with the blob" : "") + ", " +
+                                  std::to_string(threads) + " threads";
+        EXPECT_TRUE(r.pose.R == one.pose.R && r.pose.t == one.pose.t) << where;
+        EXPECT_EQ(r.score, one.score) << where;
+        EXPECT_EQ(r.start_score, one.start_score) << where;
+        EXPECT_EQ(r.chosen, one.chosen) << where;
+        EXPECT_EQ(r.abandoned, one.abandoned) << where;
+        EXPECT_EQ(r.starts, one.starts) << where;
+        EXPECT_EQ(r.clusters, one.clusters) << where;
+        EXPECT_EQ(r.terms.inlier_ratio, one.terms.inlier_ratio) << where;
+      }
+    }
+    // The cases the threads must agree on happened: starts abandoned, turned starts winning.
+    EXPECT_GT(abandoned, 0);
+    EXPECT_GT(turned_wins, 0);
+  }
+}

@@ -301,6 +301,10 @@ registration::DensePoseSearch GamlPoseEstimation::preparedSearch(const registrat
   return search;
 }
 
+int GamlPoseEstimation::searchThreads() const {
+  return config_.search_threads > 0 ? config_.search_threads : learn::runtimeThreads();
+}
+
 registration::DensePoseSearch GamlPoseEstimation::objectSearch(const registration::DensePoseSearchConfig& config) const {
   if (model_points_.empty()) throw InvalidInput("objectSearch: no object model (register the object with its mesh or a full embedding)");
   return preparedSearch(config, GamlPoseResult());
@@ -493,6 +497,7 @@ GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation&
   // and without the second pass.
   registration::KeypointPoseEstimatorConfig pose_config = config_.pose;
   if (quick) pose_config.search.uniform_rotations = 0;
+  pose_config.search.threads = searchThreads();
   if (!poseFromPrediction(t, input, p, pose_config, r)) {
     finish();
     return r;
@@ -510,6 +515,7 @@ GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation&
     if (!model_chroma_.empty() && config_.colour_gate_tolerance > 0) gateByColour(input, near);
     if (static_cast<int>(near.size()) >= config_.min_object_points) {
       registration::DensePoseSearchConfig search_config = config_.pose.search;
+      search_config.threads = searchThreads();
       search_config.hypotheses = config_.resegment_hypotheses;
       search_config.uniform_rotations = config_.resegment_uniform_rotations;
       registration::DensePoseSearch search = preparedSearch(search_config, r);

@@ -122,6 +122,12 @@ struct DensePoseSearchConfig {
   /// centre's position, is dropped before any ICP runs (pose_symmetry.h).
   double symmetry_merge_angle_deg = 5.0;
   double relative_symmetry_merge_distance = 0.05;
+  /// Threads refining the starts of a position. The answer is the same for any count, bit
+  /// for bit: every start's first abandon_check_round rounds run side by side; then the
+  /// starts are taken in their order, each kept or abandoned against the best so far as
+  /// with one thread, while another thread finishes ahead of it the refinements of starts
+  /// that look likely to be kept (search_threads.cpp). 1: all on the calling thread.
+  int threads = 1;
 };
 
 /// The terms of a pose's score; value() combines them with the config's weights.
@@ -257,6 +263,26 @@ class DensePoseSearch {
   /// `abandon_below` of the scene points are inliers, and says so.
   Pose icp(const Pose& start, const Cloud& scene, int iterations, double abandon_below = -1.0,
            bool* abandoned = nullptr) const;
+  /// An ICP run that can stop and resume: icpRounds() from round `next_round` up to
+  /// `iterations`, or (stop_at_check) up to the abandon check, stopping before that round's
+  /// fit with its inlier count. Resumed, it continues as if it had never stopped.
+  struct IcpRun {
+    Pose pose;
+    int next_round = 0;
+    bool finished = false;   ///< all rounds done, or a fit failed (the pose is final)
+    int check_inliers = -1;  ///< inliers at the check round (-1: not reached)
+  };
+  void icpRounds(IcpRun& run, const Cloud& scene, int iterations, bool stop_at_check) const;
+  /// searchPosition's refinements on config().threads threads (search_threads.cpp).
+  void refineInParallel(const std::vector<Pose>& poses, const std::vector<size_t>& refine, size_t first,
+                        const Cloud& fine, double stop_at, DensePoseSearchResult& best) const;
+  /// The inlier ratio below which start `i` is abandoned at the check, given the best so far
+  /// (negative: never).
+  double abandonBelow(size_t i, const DensePoseSearchResult& best) const {
+    return i == 0 || config_.abandon_margin <= 0.0 ? -1.0 : best.terms.inlier_ratio - config_.abandon_margin;
+  }
+  /// What searchPosition does with start `i`'s finished refinement: score it against the best.
+  void consider(const Pose& refined, size_t i, DensePoseSearchResult& best) const;
   /// Refines the turned starts moved by `shift` (start indices from `first`) into `best`,
   /// stopping once best.score reaches `stop_at`.
   void searchPosition(const std::vector<Pose>& turned, const Eigen::Vector3d& shift, size_t first, const Cloud& fine,

@@ -82,6 +82,10 @@ struct GamlPoseEstimationConfig {
   /// Threads preparing the context views' clouds and seeds in setContext (0: as many as
   /// LibTorch was given, learn::runtimeThreads()). The embedding is the same for any count.
   int context_workers = 0;
+  /// Threads of the dense search, first and second pass (pose.search.threads is replaced by
+  /// this; 0: as many as LibTorch was given). The answer is the same for any count
+  /// (DensePoseSearchConfig::threads).
+  int search_threads = 0;
   /// Seed of seed sampling (and of the object-point subsample): same seed, same answer.
   unsigned seed = 0;
   /// The object's symmetries (ObjectModel::symmetry: detected from its mesh, or BOP's
@@ -428,6 +432,8 @@ class GamlPoseEstimation {
   double gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;
   /// A copy of model_search_ with `config`, the object's centre and diameter, and the keypoint
   /// prior of `result`'s voted keypoints (the scene and its evidence still to set).
+  /// config().search_threads resolved (0: LibTorch's thread count).
+  int searchThreads() const;
   registration::DensePoseSearch preparedSearch(const registration::DensePoseSearchConfig& config,
                                                const GamlPoseResult& result) const;
   /// The scene cloud of `scene_indices` (into the target cloud); sets the search's colours
