@@ -81,6 +81,7 @@ TEST(Cli, HelpAndUsageErrors) {
   usageError("register --mesh x.ply --out y.emb --context-seeds 8", "--context-seeds 0 or at least 16");
   usageError("eval --data x --out y --region-snap second", "--region-snap must be on, first or off, got 'second'");
   usageError("eval --data x --out y --surface-stride 0", "--surface-stride must be at least 1");
+  usageError("eval --data x --out y --search-threads -1", "--search-threads must be >= 0");
   usageError("crops --data x --out y --size 4", "--size must be at least 8");
   for (const char* cmd : {"synth", "train", "register", "estimate", "eval", "demo", "bench", "keypoints", "track", "crops"})
     EXPECT_EQ(gaml(std::string(cmd) + " --help").code, 0) << cmd;
