@@ -84,8 +84,11 @@ struct GamlPoseEstimationConfig {
   int context_workers = 0;
   /// Threads of the dense search, first and second pass (pose.search.threads is replaced by
   /// this; 0: as many as LibTorch was given). The answer is the same for any count
-  /// (DensePoseSearchConfig::threads).
-  int search_threads = 0;
+  /// (DensePoseSearchConfig::threads). On an idle 2-core machine 2 threads took a crop's
+  /// pose stage from 64-68 to 51-54 ms, but beside a CPU-bound process on each core the
+  /// frame took 229-239 ms instead of 198-209 (the network slowed, the search did not gain):
+  /// the default is the one that survives load (DESIGN.md, "Speed").
+  int search_threads = 1;
   /// Seed of seed sampling (and of the object-point subsample): same seed, same answer.
   unsigned seed = 0;
   /// The object's symmetries (ObjectModel::symmetry: detected from its mesh, or BOP's
