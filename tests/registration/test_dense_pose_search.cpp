@@ -103,23 +103,33 @@ TEST(DensePoseSearch, MissingOrBadInputIsRejected) {
   EXPECT_THROW(f.search.search(f.truth), InvalidInput);
 }
 
+namespace {
+// `scene` and the hemisphere of a 4 cm ball at `centre` facing the camera, `fraction` x as
+// many points as the scene has (random, seeded).
+DensePoseSearch::Cloud::Ptr withBallInFront(const DensePoseSearch::Cloud& scene, const Eigen::Vector3f& centre,
+                                            double fraction, unsigned seed) {
+  DensePoseSearch::Cloud::Ptr out(new DensePoseSearch::Cloud(scene));
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> g(0.f, 1.f);
+  while (out->size() < scene.size() + static_cast<size_t>(fraction * scene.size())) {
+    const Eigen::Vector3f n = Eigen::Vector3f(g(rng), g(rng), g(rng)).normalized();
+    if (n.dot(centre) > 0) continue;
+    const Eigen::Vector3f p = centre + 0.04f * n;
+    out->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  }
+  return out;
+}
+
+}  // namespace
+
 // An occluder the segmentation also took: the votes put the object on it. The start moved
 // onto the scene's other cluster gets back to the object (within 0.15 d: the occluder's
 // points still pull the fit a little); with cluster starts off it stays on the occluder.
 TEST(DensePoseSearch, ClusterStartsRecoverAPoseVotedOntoAnOccluder) {
   Fixture f;
-  DensePoseSearch::Cloud::Ptr scene(new DensePoseSearch::Cloud(*visibleScene(f.object, f.truth)));
-  const size_t object_points = scene->size();
-  std::mt19937 rng(5);
-  std::normal_distribution<float> g(0.f, 1.f);
   // 0.8 diameter in front of the object centre, its back 7 cm clear of the object's front.
   const Eigen::Vector3f occluder_centre = (f.truth.t - 0.8 * f.truth.t.normalized() * kDiameter).cast<float>();
-  while (scene->size() < object_points * 3 / 2) {  // the hemisphere of a 4 cm ball facing the camera
-    const Eigen::Vector3f n = Eigen::Vector3f(g(rng), g(rng), g(rng)).normalized();
-    if (n.dot(occluder_centre) > 0) continue;
-    const Eigen::Vector3f p = occluder_centre + 0.04f * n;
-    scene->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-  }
+  const DensePoseSearch::Cloud::Ptr scene = withBallInFront(*visibleScene(f.object, f.truth), occluder_centre, 0.5, 5);
   f.search.setScene(scene);
   const Pose on_occluder{f.truth.R, occluder_centre.cast<double>()};
   ASSERT_GT(add(f.model, on_occluder, f.truth), 0.5 * kDiameter);
@@ -253,15 +263,8 @@ TEST(DensePoseSearch, LineOfSightShiftsRecoverAPoseTooFarAway) {
 // starts the search keeps, abandons (most turned starts) and moves onto another cluster.
 TEST(DensePoseSearch, ThreadsGiveTheOneThreadAnswerBitForBit) {
   Fixture f;
-  DensePoseSearch::Cloud::Ptr scene(new DensePoseSearch::Cloud(*visibleScene(f.object, f.truth)));
-  const size_t object_points = scene->size();
-  std::mt19937 rng(9);
-  std::normal_distribution<float> g(0.f, 1.f);
   const Eigen::Vector3f blob = (f.truth.t - 0.8 * f.truth.t.normalized() * kDiameter).cast<float>();
-  while (scene->size() < object_points * 4 / 3) {
-    const Eigen::Vector3f n = Eigen::Vector3f(g(rng), g(rng), g(rng)).normalized();
-    if (n.dot(blob) < 0) scene->push_back(pcl::PointXYZ(blob.x() + 0.04f * n.x(), blob.y() + 0.04f * n.y(), blob.z() + 0.04f * n.z()));
-  }
+  const DensePoseSearch::Cloud::Ptr scene = withBallInFront(*visibleScene(f.object, f.truth), blob, 1.0 / 3.0, 9);
   std::vector<Pose> starts = {test::perturb(f.truth, 10.0 * M_PI / 180.0, 0.01, f.rng),
                               test::perturb(f.truth, M_PI / 2, 0.02, f.rng), Pose{f.truth.R, blob.cast<double>()}};
   for (int k = 0; k < 3; ++k) starts.push_back(test::perturb(f.truth, M_PI, 0.03, f.rng));

@@ -150,57 +150,38 @@ void BM_FirstSearchOfAnObject(benchmark::State& state) {
 }
 BENCHMARK(BM_FirstSearchOfAnObject)->Args({0, 0})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond);
 
-// The default search (24 cube turns, 144 uniform rotations, 30 rounds) of a 2000-point
-// model against a partial view, from a start turned by 90 degrees, on arg threads
-// (DensePoseSearchConfig::threads: the same answer on any count). Real time: the threads'
-// CPU time is not the wait.
-void BM_DensePoseSearchThreads(benchmark::State& state) {
-  std::mt19937 rng(7);
-  const test::SyntheticObject obj = test::makeObject(rng, 4000);
-  const Pose truth = test::randomPose(rng);
-  const std::vector<Eigen::Vector3f> model(obj.points.begin(), obj.points.begin() + 2000);
+namespace {
+// At most `count` of `obj`'s points past the first 2000 (a model's), posed by `truth`, on the
+// side facing the camera (an ellipsoid: the radius faces out).
+DensePoseSearch::Cloud::Ptr partialView(const test::SyntheticObject& obj, const Pose& truth, size_t count) {
   DensePoseSearch::Cloud::Ptr scene(new DensePoseSearch::Cloud);
-  for (size_t i = 2000; i < obj.points.size() && scene->size() < 600; ++i) {
+  for (size_t i = 2000; i < obj.points.size() && scene->size() < count; ++i) {
     const Eigen::Vector3d x = truth * obj.points[i].cast<double>();
     if ((truth.R * obj.points[i].cast<double>()).dot(-x) > 0)
       scene->push_back(pcl::PointXYZ(static_cast<float>(x.x()), static_cast<float>(x.y()), static_cast<float>(x.z())));
   }
-  DensePoseSearchConfig config;
-  config.threads = static_cast<int>(state.range(0));
-  DensePoseSearch search;
-  search.setConfig(config);
-  search.setModelPoints(model);
-  search.setScene(scene);
-  search.setDiameter(obj.diameter);
-  const Pose start = test::perturb(truth, M_PI / 2, 0.01, rng);
-  DensePoseSearchResult r = search.search(start);  // fills the correspondence grid
-  for (auto _ : state) benchmark::DoNotOptimize(r = search.search(start));
-  state.counters["starts"] = r.starts;
-  state.counters["abandoned"] = r.abandoned;
+  return scene;
 }
-BENCHMARK(BM_DensePoseSearchThreads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+}  // namespace
 
 BENCHMARK_MAIN();
 
 // DensePoseSearch of a 2000-point model against 256 scene points (a partial view of the
 // posed ellipsoid), from a start turned by 90 degrees: args = hypotheses (0 none, 1 flips,
-// 2 cube), ICP correspondences (0 kd-tree, 1 voxel grid), uniform rotations. Compare with
-// BM_MeanVotesPlusSvd in the same run.
+// 2 cube), ICP correspondences (0 kd-tree, 1 voxel grid), uniform rotations, threads
+// (DensePoseSearchConfig::threads: the same answer on any count). Compare with
+// BM_MeanVotesPlusSvd in the same run. Real time: with threads, the wait is what counts.
 void BM_DensePoseSearch(benchmark::State& state) {
   std::mt19937 rng(7);
   const test::SyntheticObject obj = test::makeObject(rng, 4000);
   const Pose truth = test::randomPose(rng);
   const std::vector<Eigen::Vector3f> model(obj.points.begin(), obj.points.begin() + 2000);
-  DensePoseSearch::Cloud::Ptr scene(new DensePoseSearch::Cloud);
-  for (size_t i = 2000; i < obj.points.size() && scene->size() < 256; ++i) {
-    const Eigen::Vector3d x = truth * obj.points[i].cast<double>();
-    if ((truth.R * obj.points[i].cast<double>()).dot(-x) > 0)  // ellipsoid: the radius faces out
-      scene->push_back(pcl::PointXYZ(static_cast<float>(x.x()), static_cast<float>(x.y()), static_cast<float>(x.z())));
-  }
+  const DensePoseSearch::Cloud::Ptr scene = partialView(obj, truth, 256);
   DensePoseSearchConfig config;
   config.hypotheses = static_cast<RotationHypotheses>(state.range(0));
   config.fast_correspondences = state.range(1) != 0;
   config.uniform_rotations = static_cast<int>(state.range(2));
+  config.threads = static_cast<int>(state.range(3));
   DensePoseSearch search;
   search.setConfig(config);
   search.setModelPoints(model);
@@ -210,11 +191,15 @@ void BM_DensePoseSearch(benchmark::State& state) {
   DensePoseSearchResult r;
   for (auto _ : state) benchmark::DoNotOptimize(r = search.search(start));
   state.counters["starts"] = r.starts;
+  state.counters["abandoned"] = r.abandoned;
 }
 BENCHMARK(BM_DensePoseSearch)
-    ->Args({0, 1, 0})
-    ->Args({1, 1, 0})
-    ->Args({2, 0, 0})
-    ->Args({2, 1, 0})
-    ->Args({2, 1, 48})
-    ->Unit(benchmark::kMillisecond);
+    ->Args({0, 1, 0, 1})
+    ->Args({1, 1, 0, 1})
+    ->Args({2, 0, 0, 1})
+    ->Args({2, 1, 0, 1})
+    ->Args({2, 1, 48, 1})
+    ->Args({2, 1, 144, 1})
+    ->Args({2, 1, 144, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
