@@ -38,8 +38,8 @@ inline void declarePipelineArgs(Args& args) {
       .option("refined-starts", "", "refine only this many of each position's rotated starts, the best after a short ICP (default: all)")
       .option("icp-iterations", "30", "rounds of each of the search's ICP refinements")
       .option("icp-points", "256", "scene points each of the search's ICP refinements uses at most")
-      .option("search-threads", "1", "threads of the dense search, the same answer on any count (0: --threads; "
-                                     "more is faster on an idle machine, slower on a busy one)")
+      .option("search-threads", "0", "threads of the dense search, the same answer on any count (0: up to --threads, "
+                                     "as many as other processes leave cores free)")
       .flag("exact-correspondences", "the search's ICP uses the kd-tree, not the voxel grid (slower)")
       .option("colour-weight", "1", "weight of the context colours in the search's score (0: geometry only)")
       .option("colour-tolerance", "0.12", "chromaticity difference (L1) counted as a colour mismatch")

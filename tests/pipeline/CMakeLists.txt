@@ -1,4 +1,5 @@
 gaml_add_test(test_pipeline SOURCES test_pose_estimation.cpp test_frame_zoom.cpp test_surface_regions.cpp test_scoring.cpp
+  test_machine_load.cpp
   LIBS pcl_gaml_pipeline pcl_gaml_synth opencv_imgproc)
 # With the shipped model: what needs a trained network (instances, registration from a mesh, tracking).
 gaml_add_test(test_pipeline_trained SOURCES test_instances.cpp test_tracking.cpp LIBS pcl_gaml_pipeline pcl_gaml_synth)

@@ -144,7 +144,7 @@ def test_config_keywords(model):
     assert off["surface_regions"] == 0 and off["region_box"] == 0 and off["region_snap"] is False
     with pytest.raises(pcl_gaml.InvalidInput, match="surface_regions must be >= 0"):
         pcl_gaml.Estimator(model, surface_regions=-1)
-    assert looking["search_threads"] == 1 and pcl_gaml.Estimator(model, search_threads=2).config["search_threads"] == 2
+    assert looking["search_threads"] == 0 and pcl_gaml.Estimator(model, search_threads=2).config["search_threads"] == 2
     with pytest.raises(pcl_gaml.InvalidInput, match="search_threads must be >= 0"):
         pcl_gaml.Estimator(model, search_threads=-1)
 

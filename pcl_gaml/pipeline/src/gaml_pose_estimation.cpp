@@ -1,4 +1,5 @@
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
+#include "pcl_gaml/pipeline/machine_load.h"
 
 #include <algorithm>
 #include <exception>
@@ -302,7 +303,7 @@ registration::DensePoseSearch GamlPoseEstimation::preparedSearch(const registrat
 }
 
 int GamlPoseEstimation::searchThreads() const {
-  return config_.search_threads > 0 ? config_.search_threads : learn::runtimeThreads();
+  return config_.search_threads > 0 ? config_.search_threads : threadsForCurrentLoad(learn::runtimeThreads());
 }
 
 registration::DensePoseSearch GamlPoseEstimation::objectSearch(const registration::DensePoseSearchConfig& config) const {

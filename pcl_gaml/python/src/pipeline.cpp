@@ -95,8 +95,8 @@ const std::vector<Option>& options() {
       GAML_INT_OPTION("seeds", seeds.num_seeds, 16, "seed points per frame (1024)"),
       GAML_INT_OPTION("context_seeds", context_seeds, 0, "seed points per context view; 0 = seeds (0)"),
       GAML_INT_OPTION("search_threads", search_threads, 0,
-                      "threads of the dense search, the same answer on any count; 0 = LibTorch's threads; "
-                      "more is faster on an idle machine, slower on a busy one (1)"),
+                      "threads of the dense search, the same answer on any count; 0 = up to LibTorch's threads, "
+                      "as many as other processes leave cores free (0)"),
       GAML_INT_OPTION("seed", seed, 0, "seed of seed sampling: same seed, same answer (0)"),
       GAML_BOOL_OPTION("refine", pose.refine, "Ceres refinement after the SVD fit (True)"),
       GAML_BOOL_OPTION("dense", pose.refinement.dense, "add the dense Ceres stage (False)"),

@@ -83,12 +83,13 @@ struct GamlPoseEstimationConfig {
   /// LibTorch was given, learn::runtimeThreads()). The embedding is the same for any count.
   int context_workers = 0;
   /// Threads of the dense search, first and second pass (pose.search.threads is replaced by
-  /// this; 0: as many as LibTorch was given). The answer is the same for any count
-  /// (DensePoseSearchConfig::threads). On an idle 2-core machine 2 threads took a crop's
-  /// pose stage from 64-68 to 51-54 ms, but beside a CPU-bound process on each core the
-  /// frame took 229-239 ms instead of 198-209 (the network slowed, the search did not gain):
-  /// the default is the one that survives load (DESIGN.md, "Speed").
-  int search_threads = 1;
+  /// this). The answer is the same for any count (DensePoseSearchConfig::threads). 0: as
+  /// many of LibTorch's threads as other processes leave cores free, measured as the frames
+  /// go (threadsForCurrentLoad, machine_load.h). On an idle 2-core machine 2 threads took a
+  /// crop's pose stage from 64-68 to 51-54 ms; beside a CPU-bound process on each core, 2
+  /// threads made the frame slower (229-239 ms against 198-209: the network slowed more than
+  /// the search gained), so the default takes the second core only when it is free.
+  int search_threads = 0;
   /// Seed of seed sampling (and of the object-point subsample): same seed, same answer.
   unsigned seed = 0;
   /// The object's symmetries (ObjectModel::symmetry: detected from its mesh, or BOP's
@@ -435,7 +436,7 @@ class GamlPoseEstimation {
   double gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;
   /// A copy of model_search_ with `config`, the object's centre and diameter, and the keypoint
   /// prior of `result`'s voted keypoints (the scene and its evidence still to set).
-  /// config().search_threads resolved (0: LibTorch's thread count).
+  /// config().search_threads resolved (0: by the machine's load, up to LibTorch's threads).
   int searchThreads() const;
   registration::DensePoseSearch preparedSearch(const registration::DensePoseSearchConfig& config,
                                                const GamlPoseResult& result) const;
