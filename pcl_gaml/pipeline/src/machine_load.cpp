@@ -56,6 +56,7 @@ int threadsForLoad(double others_busy, int cores, int max_threads) {
 }
 
 int threadsForCurrentLoad(int max_threads) {
+  if (max_threads <= 1) return 1;  // nothing to decide: no /proc/stat read
   static std::mutex mutex;
   static OtherProcessesLoad load;
   double others;
