@@ -37,6 +37,9 @@ TEST(MachineLoad, ThreadsAreTheFreeCoresRounded) {
   EXPECT_EQ(threadsForLoad(3.2, 8, 8), 5);
   EXPECT_EQ(threadsForLoad(-1.0, 2, 2), 1);  // unknown: one
   EXPECT_EQ(threadsForLoad(0.0, 2, 1), 1);
+  EXPECT_EQ(threadsForCurrentLoad(1), 1);
+  const int now = threadsForCurrentLoad(2);
+  EXPECT_TRUE(now == 1 || now == 2) << now;
 }
 
 // A child process spinning on a core for 0.6 s is at least half a core of others' work.
