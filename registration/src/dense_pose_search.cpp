@@ -281,7 +281,7 @@ Pose DensePoseSearch::icp(const Pose& start, const Cloud& scene, int iterations,
   // rounds, will not catch up: most turned starts are hopeless, and this stops them.
   if (abandoned && abandon_below >= 0.0) {
     icpRounds(run, scene, iterations, true);
-    if (!run.finished && run.check_inliers < abandon_below * static_cast<double>(scene.size())) {
+    if (abandonedAtCheck(run, abandon_below, scene.size())) {
       *abandoned = true;
       return run.pose;
     }

@@ -61,12 +61,8 @@ void DensePoseSearch::refineInParallel(const std::vector<Pose>& poses, const std
   std::mutex mutex;
   std::condition_variable finished;
   std::atomic<size_t> decided{0};  // the calling thread's position: starts before it need nothing
-  std::atomic<double> keep_above{-1.0};  // abandonBelow of the best so far, for the guesses
+  std::atomic<double> guess_below{-1.0};  // abandonBelow of the best so far, for the guesses
   std::atomic<bool> stop{false};
-  const double points = static_cast<double>(fine.size());
-  auto kept = [&](const IcpRun& r, double below) {
-    return r.finished || below < 0.0 || !(r.check_inliers < below * points);
-  };
   auto claim = [&](size_t k) {
     std::lock_guard<std::mutex> lock(mutex);
     if (state[k] != 0) return false;
@@ -86,7 +82,7 @@ void DensePoseSearch::refineInParallel(const std::vector<Pose>& poses, const std
   auto ahead = [&] {
     for (size_t k = 1; k < n && !stop.load(); ++k) {
       if (k <= decided.load() || runs[k].finished) continue;
-      if (!kept(runs[k], keep_above.load())) continue;  // a guess: the best may still change
+      if (abandonedAtCheck(runs[k], guess_below.load(), fine.size())) continue;  // a guess: the best may change
       if (claim(k)) finish(k);
     }
   };
@@ -97,7 +93,7 @@ void DensePoseSearch::refineInParallel(const std::vector<Pose>& poses, const std
     decided.store(k);
     if (best.score >= stop_at) break;
     const size_t i = first + refine[k];
-    if (!kept(runs[k], abandonBelow(i, best))) {
+    if (abandonedAtCheck(runs[k], abandonBelow(i, best), fine.size())) {
       ++best.abandoned;
       continue;
     }
@@ -110,7 +106,7 @@ void DensePoseSearch::refineInParallel(const std::vector<Pose>& poses, const std
       finished.wait(lock, [&] { return state[k] == 2; });
     }
     consider(refined[k], i, best);
-    keep_above.store(abandonBelow(i + 1, best));
+    guess_below.store(abandonBelow(i + 1, best));
   }
   stop.store(true);
   for (std::thread& h : helpers) h.join();

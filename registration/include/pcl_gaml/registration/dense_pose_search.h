@@ -273,6 +273,11 @@ class DensePoseSearch {
     int check_inliers = -1;  ///< inliers at the check round (-1: not reached)
   };
   void icpRounds(IcpRun& run, const Cloud& scene, int iterations, bool stop_at_check) const;
+  /// A run stopped at the check is abandoned when it explains fewer than `abandon_below` of
+  /// the scene's `points` (negative: never; a run that already finished: never).
+  static bool abandonedAtCheck(const IcpRun& run, double abandon_below, size_t points) {
+    return abandon_below >= 0.0 && !run.finished && run.check_inliers < abandon_below * static_cast<double>(points);
+  }
   /// searchPosition's refinements on config().threads threads (search_threads.cpp).
   void refineInParallel(const std::vector<Pose>& poses, const std::vector<size_t>& refine, size_t first,
                         const Cloud& fine, double stop_at, DensePoseSearchResult& best) const;

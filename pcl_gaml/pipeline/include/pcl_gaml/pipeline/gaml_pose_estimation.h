@@ -434,10 +434,10 @@ class GamlPoseEstimation {
   /// Drops segmented seeds whose colour the object never showed (config colour_gate_*);
   /// returns the share of them that had one it showed.
   double gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;
-  /// A copy of model_search_ with `config`, the object's centre and diameter, and the keypoint
-  /// prior of `result`'s voted keypoints (the scene and its evidence still to set).
   /// config().search_threads resolved (0: by the machine's load, up to LibTorch's threads).
   int searchThreads() const;
+  /// A copy of model_search_ with `config`, the object's centre and diameter, and the keypoint
+  /// prior of `result`'s voted keypoints (the scene and its evidence still to set).
   registration::DensePoseSearch preparedSearch(const registration::DensePoseSearchConfig& config,
                                                const GamlPoseResult& result) const;
   /// The scene cloud of `scene_indices` (into the target cloud); sets the search's colours
