@@ -81,6 +81,14 @@ inline void declarePipelineArgs(Args& args) {
                                     "the first coarse pass's regions only; off")
       .option("surface-stride", "6", "camera frames: the clusters of the frame's geometry (--region-snap, "
                                      "--surface-regions) use every this-many-th pixel in both directions")
+      .option("refocus", "better", "camera frames: the answer looked at again in a window of its own (zoomed on its "
+                                 "centre, seeds inside its projected box): better (kept when it scores higher) | always "
+                                 "(kept when found) | off")
+      .option("region-support-weight", "0.1", "camera frames: regions are ranked by their answers' scores plus this x "
+                                            "their share of the largest support (object seeds that proposed them); 0: "
+                                            "the scores alone")
+      .option("refocus-margin", "0.1", "camera frames, --refocus: the answer's box grows by this x its projected diameter "
+                                       "on each side")
       .option("region-radius", "0.5", "camera frames: coarse object seeds within this x diameter form a region")
       .option("symmetries", "off", "on: the dense search treats poses equal up to the object's symmetries as one "
                                    "(better MSSD, worse plain ADD on textured objects); off")
@@ -191,6 +199,14 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
     throw UsageError("--region-snap must be on, first or off, got '" + snap + "'");
   c.region_snap = snap != "off";
   c.region_snap_retry = snap == "on";
+  try {
+    c.refocus = pcl_gaml::GamlPoseEstimationConfig::refocusFromName(args.str("refocus"));
+  } catch (const pcl_gaml::InvalidInput& e) {
+    throw UsageError(std::string("--refocus: ") + e.what());
+  }
+  c.refocus_margin = args.real("refocus-margin");
+  c.region_support_weight = args.real("region-support-weight");
+  if (!(c.refocus_margin >= 0)) throw UsageError("--refocus-margin must be >= 0");
   c.surface.pixel_stride = args.integer("surface-stride");
   if (c.surface.pixel_stride < 1) throw UsageError("--surface-stride must be at least 1");
   c.regions.radius = args.real("region-radius");

@@ -195,3 +195,15 @@ TEST(ObjectRegions, RegionOfAKnownCentre) {
   EXPECT_THROW(regionOfCentre({0.1, 0.0, -0.5}, r.frame.camera, d), InvalidInput);
   EXPECT_THROW(regionOfCentre({0.1, 0.0, 0.0}, r.frame.camera, d), InvalidInput);
 }
+
+// A look's regions ranked by score plus the support share: support breaks near ties, not
+// clear wins; weight 0 is the score alone; an impossible largest support is refused.
+TEST(ObjectRegions, RegionRankAddsTheSupportShare) {
+  EXPECT_GT(regionRank(0.50, 100, 100, 0.1), regionRank(0.55, 40, 100, 0.1));  // 0.60 against 0.59
+  EXPECT_LT(regionRank(0.50, 100, 100, 0.1), regionRank(0.70, 40, 100, 0.1));  // 0.60 against 0.74
+  EXPECT_LT(regionRank(0.50, 100, 100, 0.0), regionRank(0.55, 40, 100, 0.0));
+  EXPECT_DOUBLE_EQ(regionRank(0.37, 12, 50, 0.0), 0.37);
+  EXPECT_DOUBLE_EQ(regionRank(-0.2, 25, 50, 0.1), -0.15);
+  EXPECT_THROW(regionRank(0.5, 60, 50, 0.1), InvalidInput);
+  EXPECT_THROW(regionRank(0.5, 0, 0, 0.1), InvalidInput);
+}

@@ -59,7 +59,7 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
          "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,see_through_ratio,"
          "keypoint_error,ms,gt_score,gt_inlier_ratio,gt_violation_ratio,gt_colour_mismatch_ratio,gt_see_through_ratio,"
          "gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,mssd_d,gt_instances,found_instances,"
-         "correct_instances,located_instances,reason\n";
+         "correct_instances,located_instances,refocused,reason\n";
   for (const FrameRecord& f : frames) {
     char row[512];
     std::snprintf(row, sizeof(row), "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f",
@@ -77,8 +77,9 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
     } else {
       csv << ",,,,,,,";
     }
-    std::snprintf(row, sizeof(row), ",%d,%.3f,%d,%d,%.4f,%d,%d,%d,%d,", f.zoomed ? 1 : 0, f.zoom, f.regions_found,
-                  f.regions_tried, f.mssd, f.gt_instances, f.found_instances, f.correct_instances, f.located_instances);
+    std::snprintf(row, sizeof(row), ",%d,%.3f,%d,%d,%.4f,%d,%d,%d,%d,%d,", f.zoomed ? 1 : 0, f.zoom, f.regions_found,
+                  f.regions_tried, f.mssd, f.gt_instances, f.found_instances, f.correct_instances, f.located_instances,
+                  f.refocused ? 1 : 0);
     // The reason as one plain cell: every row keeps the header's count of commas.
     std::string reason = f.reason;
     for (char& c : reason) {
@@ -232,6 +233,7 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
     rec.zoom = r.zoom;
     rec.regions_found = r.regions_found;
     rec.regions_tried = r.regions_tried;
+    rec.refocused = r.refocused;
     t.coarse_retried = r.coarse_retried;
     t.surface_regions_looked = r.surface_regions_looked;
     if (!r.region_attempts.empty()) {
@@ -287,6 +289,7 @@ DatasetEvaluation combineOutcomes(const std::vector<ObjectOutcome>& objects) {
       out.region_on_object += t.region_on_object;
       out.chosen_region_on_object += t.chosen_region_on_object;
       out.coarse_retried += t.coarse_retried;
+      out.refocused += t.record.refocused;
       out.surface_regions_looked += t.surface_regions_looked;
       out.gt_instances += t.record.gt_instances;
       out.found_instances += t.record.found_instances;

@@ -28,7 +28,7 @@ void fields(A& a, TargetOutcome& t) {
   a(i.obj_id, i.category, i.novel_category, i.add, i.adds, i.diameter, i.symmetric, i.found, i.mssd);
   FrameRecord& f = t.record;
   a(f.key.scene_id, f.key.im_id, f.obj_id, f.found, f.add, f.adds, f.segmentation_precision, f.segmentation_recall,
-    f.translation_error, f.zoomed, f.zoom, f.regions_found, f.regions_tried);
+    f.translation_error, f.zoomed, f.zoom, f.regions_found, f.regions_tried, f.refocused);
   fields(a, f.search);
   a(f.has_ground_truth_score);
   fields(a, f.ground_truth_search);

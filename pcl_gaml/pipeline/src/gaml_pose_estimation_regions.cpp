@@ -12,6 +12,7 @@
 #include "pcl_gaml/keypoints.h"
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
 #include "pcl_gaml/pipeline/model_colours.h"
+#include "pcl_gaml/pipeline/object_regions.h"
 #include "pcl_gaml/pipeline/surface_regions.h"
 #include "stopwatch.h"
 
@@ -177,13 +178,20 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
     snapToClusters(regions, surfaceClusters(coarse));
   std::vector<GamlPoseResult> found;
   if (!regions.empty()) found = searchRegions(regions, coarse, max_instances, start);
+  // The answers, each looked at again in its own window (config refocus).
+  auto refocused = [&](std::vector<GamlPoseResult>& answers) {
+    if (config_.refocus != GamlPoseEstimationConfig::Refocus::kOff && !givenRegion(roi_, gt_mask_))
+      for (GamlPoseResult& a : answers) refocus(a);
+    for (GamlPoseResult& a : answers) a.times.total = msSince(start);
+    return std::move(answers);
+  };
   if (givenRegion(roi_, gt_mask_) || (!found.empty() && convincing(found[0], config_.coarse_retry_below)) ||
       config_.coarse_retry == GamlPoseEstimationConfig::CoarseRetry::kOff) {
     if (found.empty()) {
       none.times.total = msSince(start);
       found.push_back(none);
     }
-    return found;
+    return refocused(found);
   }
   // Not convincing: look again, first with a second coarse pass, then (surface_regions) at the
   // clusters standing off the frame's planes; each look's regions lie a diameter or more from
@@ -250,8 +258,76 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
   kept.regions_found = regions_found;
   kept.regions_tried = regions_tried;
   kept.times = times;
-  kept.times.total = msSince(start);
-  return found;
+  return refocused(found);
+}
+
+std::string GamlPoseEstimationConfig::refocusName(Refocus refocus) {
+  switch (refocus) {
+    case Refocus::kBetter:
+      return "better";
+    case Refocus::kAlways:
+      return "always";
+    case Refocus::kOff:
+      break;
+  }
+  return "off";
+}
+
+GamlPoseEstimationConfig::Refocus GamlPoseEstimationConfig::refocusFromName(const std::string& name) {
+  for (Refocus r : {Refocus::kOff, Refocus::kBetter, Refocus::kAlways})
+    if (refocusName(r) == name) return r;
+  throw InvalidInput("refocus must be off, better or always, got '" + name + "'");
+}
+
+void GamlPoseEstimation::refocus(GamlPoseResult& r) const {
+  if (!r.found || !r.zoomed || r.details.search.starts == 0 || model_points_.empty()) return;
+  const CameraIntrinsics& camera = frame_.camera;
+  const Eigen::Vector3d centre = r.pose * embedding_.keypoints[kCenterKeypoint].cast<double>();
+  if (!(centre.z() > 0) || !centre.allFinite()) return;
+  ObjectRegion region = regionOfCentre(centre, camera, embedding_.diameter);
+  // The posed model's pixels (centres), then their box in pixel edges, grown and kept in the frame.
+  double u0 = std::numeric_limits<double>::infinity(), v0 = u0, u1 = -u0, v1 = -u0;
+  for (const Eigen::Vector3f& p : model_points_) {
+    const Eigen::Vector3d q = r.pose * p.cast<double>();
+    if (!(q.z() > 0)) continue;
+    const Eigen::Vector2d uv = camera.project(q);
+    u0 = std::min(u0, uv.x()), u1 = std::max(u1, uv.x());
+    v0 = std::min(v0, uv.y()), v1 = std::max(v1, uv.y());
+  }
+  if (!(u1 >= u0 && v1 >= v0)) return;
+  const double grow = config_.refocus_margin * region.projected_diameter;
+  const cv::Rect2d frame_box(-0.5, -0.5, frame_.rgb.cols, frame_.rgb.rows);
+  region.box = cv::Rect2d(u0 - 0.5 - grow, v0 - 0.5 - grow, u1 - u0 + 1 + 2 * grow, v1 - v0 + 1 + 2 * grow) & frame_box;
+  if (region.box.empty()) return;
+  const auto t0 = Clock::now();
+  Candidate c;
+  c.target = zoomedTarget(region, c.zoom);
+  const double zoom_ms = msSince(t0);
+  c.segmentation = segmentPass(c.target, nullptr);
+  GamlPoseResult x = posePass(c.target, c.segmentation, false);
+  StageTimes spent = c.segmentation.times;
+  spent.cloud_and_seeds += zoom_ms;
+  spent.voting_and_pose += x.times.voting_and_pose;
+  const bool take = x.found && x.details.search.starts > 0 &&
+                    (config_.refocus == GamlPoseEstimationConfig::Refocus::kAlways || better(x, r));
+  if (take) {
+    toInputPixels(c.zoom, x.object_indices);
+    toInputPixels(c.zoom, x.seed_indices);
+    x.zoomed = true;
+    x.window = c.zoom.window();
+    x.zoom = c.zoom.scale;
+    x.refocused = true;
+    // Where the first answer came from stays told.
+    x.regions_found = r.regions_found;
+    x.regions_tried = r.regions_tried;
+    x.region_attempts = std::move(r.region_attempts);
+    x.chosen_region = r.chosen_region;
+    x.coarse_retried = r.coarse_retried;
+    x.surface_regions_looked = r.surface_regions_looked;
+    x.times = r.times;
+    r = std::move(x);
+  }
+  addTimes(r.times, spent);
 }
 
 std::vector<ObjectRegion> GamlPoseEstimation::surfaceRegions(StageTimes& times) const {
@@ -330,6 +406,19 @@ std::vector<GamlPoseResult> GamlPoseEstimation::searchRegions(
   // search to rank them.
   std::vector<Candidate> candidates;
   StageTimes sum = coarse;
+  // Regions are compared by their answers' scores, plus (region_support_weight) their share of
+  // the object seeds that proposed them.
+  int most_support = 1;
+  for (const ObjectRegion& region : regions) most_support = std::max(most_support, region.support);
+  auto rankBetter = [&](const GamlPoseResult& a, int ia, const GamlPoseResult& b, int ib) {
+    if (a.found != b.found) return a.found;
+    if (!a.found) return false;
+    auto rank = [&](const GamlPoseResult& x, int i) {
+      return regionRank(x.details.search.score, std::max(0, regions[static_cast<size_t>(i)].support), most_support,
+                        config_.region_support_weight);
+    };
+    return rank(a, ia) > rank(b, ib);
+  };
   std::vector<GamlPoseResult::RegionAttempt> attempts;
   int best = -1;
   for (const ObjectRegion& region : regions) {
@@ -350,7 +439,7 @@ std::vector<GamlPoseResult> GamlPoseEstimation::searchRegions(
                         static_cast<int>(q.object_indices.size()), q.mean_object_probability});
     candidates.push_back(std::move(c));
     const int i = static_cast<int>(candidates.size()) - 1;
-    if (best < 0 || better(candidates[i].quick, candidates[best].quick)) best = i;
+    if (best < 0 || rankBetter(candidates[i].quick, i, candidates[best].quick, best)) best = i;
     if (candidates[best].quick.found &&
         candidates[best].quick.details.search.score >= config_.region_accept_score)
       break;
@@ -359,7 +448,7 @@ std::vector<GamlPoseResult> GamlPoseEstimation::searchRegions(
   std::vector<int> order(candidates.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return better(candidates[a].quick, candidates[b].quick); });
+                   [&](int a, int b) { return rankBetter(candidates[a].quick, a, candidates[b].quick, b); });
   std::swap(*std::find(order.begin(), order.end(), best), order.front());  // ties: the first best
   const size_t full = std::min(order.size(), static_cast<size_t>(std::max(1, config_.region_full_searches)));
   GamlPoseResult r;
@@ -370,7 +459,7 @@ std::vector<GamlPoseResult> GamlPoseEstimation::searchRegions(
       break;
     GamlPoseResult x = posePass(c.target, c.segmentation, false);
     sum.voting_and_pose += x.times.voting_and_pose;
-    if (k == 0 || better(x, r)) {
+    if (k == 0 || rankBetter(x, order[k], r, best)) {
       r = std::move(x);
       best = order[k];
     }

@@ -94,6 +94,13 @@ ObjectRegion regionOfCentre(const Eigen::Vector3d& centre, const CameraIntrinsic
   return region;
 }
 
+double regionRank(double score, int support, int most_support, double support_weight) {
+  if (most_support < 1 || support > most_support)
+    throw InvalidInput("regionRank: the largest support (" + std::to_string(most_support) +
+                       ") must be at least 1 and at least the region's (" + std::to_string(support) + ")");
+  return score + support_weight * support / most_support;
+}
+
 double zoomWindow(const ObjectRegion& region, const ViewScaleConfig& scale) {
   return region.projected_diameter / scale.fill;
 }

@@ -189,6 +189,18 @@ const std::vector<Option>& options() {
                        "cluster's box (True)"),
       GAML_BOOL_OPTION("region_snap_retry", region_snap_retry,
                        "camera frames, with region_snap: the second coarse pass's regions snap too (True)"),
+      Option{"refocus", "camera frames: the answer looked at again in a window of its own: 'better' (kept when it "
+                        "scores higher), 'always' (kept when found) or 'off' ('better')",
+             [](const GamlPoseEstimationConfig& c) {
+               return py::object(py::str(GamlPoseEstimationConfig::refocusName(c.refocus)));
+             },
+             [](GamlPoseEstimationConfig& c, py::handle v) {
+               c.refocus = GamlPoseEstimationConfig::refocusFromName(valueOf<std::string>(v, "refocus", "a str"));
+             }},
+      GAML_REAL_OPTION("region_support_weight", region_support_weight, 0,
+                       "camera frames: regions rank by their answers' scores plus this x their support share (0.1)"),
+      GAML_REAL_OPTION("refocus_margin", refocus_margin, 0,
+                       "camera frames, with refocus: the answer's box grows by this x its projected diameter (0.1)"),
       GAML_INT_OPTION("surface_stride", surface.pixel_stride, 1,
                       "camera frames: the clusters of the frame's geometry use every this-many-th pixel (6)"),
       GAML_REAL_OPTION("region_accept", region_accept_score, 0,

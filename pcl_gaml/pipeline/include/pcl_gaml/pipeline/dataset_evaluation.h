@@ -61,6 +61,7 @@ struct FrameRecord {
   bool zoomed = false;           ///< estimated in a frame zoomed to the training scale
   double zoom = 1.0;             ///< its virtual pixels per input pixel
   int regions_found = 0, regions_tried = 0;  ///< the coarse pass's candidate regions
+  bool refocused = false;  ///< the answer came from a window around the first (config refocus)
   registration::DensePoseSearchResult search;  ///< search.starts == 0: no search ran
   /// With score_ground_truth, when found: the search's ICP from the ground truth and its
   /// score, and that pose's ADD in diameters (its distance from the truth after ICP).
@@ -98,6 +99,7 @@ struct DatasetEvaluation {
   /// chosen region did: what the coarse pass found, and what the ranking picked.
   int region_on_object = 0, chosen_region_on_object = 0;
   int coarse_retried = 0;  ///< targets where a second coarse pass ran (config coarse_retry)
+  int refocused = 0;  ///< targets whose answer came from its own window (config refocus)
   int surface_regions_looked = 0;  ///< targets where the geometry proposed regions (config surface_regions)
   /// Sums of the FrameRecords' instance counts: precision = correct / found, recall =
   /// correct / ground truth (config.max_instances > 1 makes them interesting).

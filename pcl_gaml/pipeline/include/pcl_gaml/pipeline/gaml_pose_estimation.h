@@ -174,6 +174,29 @@ struct GamlPoseEstimationConfig {
   /// With region_snap: the second coarse pass's regions snap too (false: the first pass's
   /// only, session 17's pipeline).
   bool region_snap_retry = true;
+  /// The regions of one look (a coarse pass, the geometry's) are ranked, and their full
+  /// answers compared, by regionRank: the dense search's score plus this x the region's
+  /// support (the object seeds that proposed it) over the look's largest support. On VGA
+  /// validation (session 20, 288 targets) the answer lay at the object in 254, 256 and 250
+  /// targets at 0.05, 0.1 and 0.25 (249 at 0: the scores alone); ADD-0.1d 60.1 / 70.0,
+  /// 60.5 / 70.0, 58.8 / 70.0 (60.1 / 70.0).
+  double region_support_weight = 0.1;
+  /// A camera frame's answer looked at again in a window of its own: the frame zoomed around
+  /// the answer's centre at its depth, the object's seeds only inside the answer's projected
+  /// box (grown by refocus_margin x its projected diameter on each side), a network pass and
+  /// the full search there. A coarse region's window is centred and scaled from the coarse
+  /// seeds (or a cluster of the geometry); the answer's is the object's as a given box would
+  /// be. kBetter: the new answer replaces the first when the dense search scores it higher;
+  /// kAlways: whenever it is found; kOff: no second window. A given box or mask is not
+  /// refocused. On VGA validation (session 20, 288 targets, ADD-0.1d intra / cross): 60.1 /
+  /// 70.0 off, 61.0 / 71.7 kBetter (12 answers gained, 9 lost), 57.0 / 70.0 kAlways; with
+  /// region_support_weight 0.1, 60.5 / 70.0 off and 61.8 / 73.3 kBetter (the default). It
+  /// costs a network pass and a full search per found answer: about 22% per VGA frame.
+  enum class Refocus { kOff, kBetter, kAlways };
+  Refocus refocus = Refocus::kBetter;
+  double refocus_margin = 0.1;
+  static std::string refocusName(Refocus refocus);
+  static Refocus refocusFromName(const std::string& name);
   static std::string coarseRetryName(CoarseRetry retry);
   static CoarseRetry coarseRetryFromName(const std::string& name);
   /// The coarse pass's seeds over the whole frame (0: seeds.num_seeds) and the object
@@ -239,6 +262,8 @@ struct GamlPoseResult {
   /// Candidate regions of the coarse pass, and how many were estimated (0: none zoomed).
   int regions_found = 0;
   int regions_tried = 0;
+  /// The answer came from a second window around the first answer (config refocus).
+  bool refocused = false;
   /// What each estimated region gave, in the order tried.
   struct RegionAttempt {
     ObjectRegion region;
@@ -395,6 +420,9 @@ class GamlPoseEstimation {
     bool colours_absent = false;
   };
   struct Candidate;
+  /// config refocus: `r` (found in a camera frame) looked at again in its own window; the
+  /// time spent is added to r.times.
+  void refocus(GamlPoseResult& r) const;
   /// Where to look in a camera frame: the given box or mask as one region, else the coarse
   /// pass's regions (its times in `coarse`). None: `none` says why.
   /// `attempt` > 0: the coarse pass of a retry (config coarse_retry).

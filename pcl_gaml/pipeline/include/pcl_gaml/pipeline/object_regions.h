@@ -84,6 +84,15 @@ ObjectRegion regionOfBox(const cv::Rect& box, const cv::Mat& depth, const Camera
 ///   const ZoomedFrame z = zoomFrame(frame, r.u, r.v, zoomWindow(r, scale), scale.size);
 ObjectRegion regionOfCentre(const Eigen::Vector3d& centre, const CameraIntrinsics& camera, double diameter);
 
+/// What a look's regions are ranked by (GamlPoseEstimationConfig::region_support_weight): the
+/// dense-search score of the region's answer plus `support_weight` x the region's support over
+/// the largest support among the look's regions. Throws InvalidInput when `most_support` is
+/// below `support` or below 1.
+///
+///   // a region of 100 seeds scoring 0.50 outranks one of 40 scoring 0.55 at weight 0.1
+///   regionRank(0.50, 100, 100, 0.1) > regionRank(0.55, 40, 100, 0.1)  // 0.60 > 0.59
+double regionRank(double score, int support, int most_support, double support_weight);
+
 /// The window (source pixels, square side) that shows `region` at the training scale.
 double zoomWindow(const ObjectRegion& region, const ViewScaleConfig& scale);
 

@@ -1,0 +1,99 @@
+// A camera frame's answer looked at again in a window of its own (config refocus), with the
+// shipped model: a mug of about 100 px in a LineMOD-sized frame.
+#include <gtest/gtest.h>
+
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/keypoints.h"
+#include "pcl_gaml/learn/runtime.h"
+#include "pcl_gaml/pipeline/gaml_pose_estimation.h"
+#include "pcl_gaml/synth/categories.h"
+#include "pcl_gaml/synth/mesh_views.h"
+#include "pcl_gaml/synth/renderer.h"
+#include "pose_error.h"
+
+using namespace pcl_gaml;
+using pcl_gaml::test::addInDiameters;
+
+TEST(Refocus, TheSecondWindowIsTheAnswersOwnAndKeepsTheTruePose) {
+  learn::configureRuntime(1);
+  auto model = std::make_shared<learn::GamlModel>(learn::GamlModel::load(GAML_SHIPPED_MODEL));
+  const synth::SynthObject mug = synth::generateObject("mug", 21, 1);
+  const double d = mug.model.diameter;
+  const CameraIntrinsics cam = CameraIntrinsics::linemod();
+  synth::MeshViewsConfig views;
+  views.seed = 1;
+
+  // The mug right of the image centre, about 100 px across, turned and seen from above.
+  const double z = 0.5 * (cam.fx() + cam.fy()) * d / 100.0;
+  const Pose truth(Eigen::AngleAxisd(2.0, Eigen::Vector3d(0.3, 1.0, 0.2).normalized()).toRotationMatrix(),
+                   Eigen::Vector3d(0.25 * z, -0.1 * z, z));
+  synth::Renderer renderer(cam);
+  const synth::RenderOutput out = renderer.render({{mug.render_mesh, truth}});
+  RgbdFrame frame;
+  frame.rgb = out.rgb;
+  frame.depth = out.depth;
+  frame.camera = cam;
+  frame.source = "a mug at VGA";
+  ASSERT_GT(cv::countNonZero(out.mask(0)), 2000);
+
+  auto estimateWith = [&](GamlPoseEstimationConfig::Refocus refocus) {
+    GamlPoseEstimationConfig c;
+    c.refocus = refocus;
+    GamlPoseEstimation est(model, c);
+    est.setContext(synth::renderMeshViews(mug.model, views), mug.model);
+    est.setInputFrame(frame);
+    return est.estimate();
+  };
+  const GamlPoseResult first = estimateWith(GamlPoseEstimationConfig::Refocus::kOff);
+  ASSERT_TRUE(first.found) << first.reason;
+  ASSERT_TRUE(first.zoomed);
+  EXPECT_FALSE(first.refocused);
+  EXPECT_LT(addInDiameters(mug.model, first.pose, truth), 0.1);
+
+  // Always: the answer comes from a window centred on the first answer's centre, at the scale
+  // of its depth, and the object's seeds lie in the first answer's projected box.
+  const GamlPoseResult again = estimateWith(GamlPoseEstimationConfig::Refocus::kAlways);
+  ASSERT_TRUE(again.found) << again.reason;
+  EXPECT_TRUE(again.refocused);
+  EXPECT_LT(addInDiameters(mug.model, again.pose, truth), 0.1);
+  const Eigen::Vector3d centre = first.pose * mug.model.keypoints[kCenterKeypoint].cast<double>();
+  const Eigen::Vector2d uv = cam.project(centre);
+  const double projected = 0.5 * (cam.fx() + cam.fy()) * d / centre.z();
+  EXPECT_NEAR(again.window.x + 0.5 * again.window.width, uv.x(), 1e-6);
+  EXPECT_NEAR(again.window.y + 0.5 * again.window.height, uv.y(), 1e-6);
+  EXPECT_NEAR(again.window.width, projected / GamlPoseEstimationConfig().view_scale.fill, 1e-6);
+  double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
+  for (const Eigen::Vector3f& p : mug.model.mesh.vertices) {
+    const Eigen::Vector2d q = cam.project(first.pose * p.cast<double>());
+    u0 = std::min(u0, q.x()), u1 = std::max(u1, q.x()), v0 = std::min(v0, q.y()), v1 = std::max(v1, q.y());
+  }
+  // The answer's object seeds are its second pass's (within 0.05 d of its own posed model, which
+  // lies within 0.1 d of the first): the box grown by that too, and the zoom's rounding.
+  const double grow = (GamlPoseEstimationConfig().refocus_margin + 0.15) * projected + 1.5;
+  ASSERT_GE(again.object_indices.size(), 20u);
+  for (auto i : again.object_indices) {
+    const int u = i % cam.width, v = i / cam.width;
+    ASSERT_TRUE(u >= u0 - grow && u <= u1 + grow && v >= v0 - grow && v <= v1 + grow) << u << "," << v;
+  }
+  // The first answer's regions are still told.
+  EXPECT_EQ(again.regions_tried, first.regions_tried);
+  EXPECT_EQ(again.region_attempts.size(), first.region_attempts.size());
+  EXPECT_EQ(again.chosen_region, first.chosen_region);
+
+  // Better: the second window's answer only when it scores higher; otherwise the first answer.
+  const GamlPoseResult better = estimateWith(GamlPoseEstimationConfig::Refocus::kBetter);
+  ASSERT_TRUE(better.found);
+  if (again.details.search.score > first.details.search.score) {
+    EXPECT_TRUE(better.refocused);
+    EXPECT_LT(addInDiameters(mug.model, better.pose, again.pose), 1e-12);
+  } else {
+    EXPECT_FALSE(better.refocused);
+    EXPECT_LT(addInDiameters(mug.model, better.pose, first.pose), 1e-12);
+  }
+
+  // Names, both ways.
+  for (auto r : {GamlPoseEstimationConfig::Refocus::kOff, GamlPoseEstimationConfig::Refocus::kBetter,
+                 GamlPoseEstimationConfig::Refocus::kAlways})
+    EXPECT_EQ(GamlPoseEstimationConfig::refocusFromName(GamlPoseEstimationConfig::refocusName(r)), r);
+  EXPECT_THROW(GamlPoseEstimationConfig::refocusFromName("twice"), InvalidInput);
+}
