@@ -206,6 +206,7 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   }
   c.refocus_margin = args.real("refocus-margin");
   c.region_support_weight = args.real("region-support-weight");
+  if (!(c.region_support_weight >= 0)) throw UsageError("--region-support-weight must be >= 0");
   if (!(c.refocus_margin >= 0)) throw UsageError("--refocus-margin must be >= 0");
   c.surface.pixel_stride = args.integer("surface-stride");
   if (c.surface.pixel_stride < 1) throw UsageError("--surface-stride must be at least 1");

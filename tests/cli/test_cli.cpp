@@ -80,6 +80,9 @@ TEST(Cli, HelpAndUsageErrors) {
   usageError("eval --data x --out y --absent-colour-below 1.5", "--absent-colour-below must be in [0, 1]");
   usageError("register --mesh x.ply --out y.emb --context-seeds 8", "--context-seeds 0 or at least 16");
   usageError("eval --data x --out y --region-snap second", "--region-snap must be on, first or off, got 'second'");
+  usageError("eval --data x --out y --refocus twice", "--refocus: refocus must be off, better or always, got 'twice'");
+  usageError("eval --data x --out y --refocus-margin -1", "--refocus-margin must be >= 0");
+  usageError("eval --data x --out y --region-support-weight -0.5", "--region-support-weight must be >= 0");
   usageError("eval --data x --out y --surface-stride 0", "--surface-stride must be at least 1");
   usageError("eval --data x --out y --search-threads -1", "--search-threads must be >= 0");
   usageError("crops --data x --out y --size 4", "--size must be at least 8");

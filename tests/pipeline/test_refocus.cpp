@@ -97,3 +97,56 @@ TEST(Refocus, TheSecondWindowIsTheAnswersOwnAndKeepsTheTruePose) {
     EXPECT_EQ(GamlPoseEstimationConfig::refocusFromName(GamlPoseEstimationConfig::refocusName(r)), r);
   EXPECT_THROW(GamlPoseEstimationConfig::refocusFromName("twice"), InvalidInput);
 }
+
+// Two copies of the mug in one camera frame, one nearer: the coarse pass proposes a region on
+// each, the nearer with more object seeds. With a support weight no score difference can
+// beat, the answer is the region of the most support.
+TEST(Refocus, RegionsRankByTheirSupportWhenItIsWeighted) {
+  learn::configureRuntime(1);
+  auto model = std::make_shared<learn::GamlModel>(learn::GamlModel::load(GAML_SHIPPED_MODEL));
+  const synth::SynthObject mug = synth::generateObject("mug", 21, 1);
+  const double d = mug.model.diameter;
+  const CameraIntrinsics cam = CameraIntrinsics::linemod();
+  synth::MeshViewsConfig views;
+  views.seed = 1;
+  const double f = 0.5 * (cam.fx() + cam.fy());
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(2.0, Eigen::Vector3d(0.3, 1.0, 0.2).normalized()).toRotationMatrix();
+  const double z_near = f * d / 110.0, z_far = f * d / 75.0;
+  const Pose near(R, Eigen::Vector3d(-0.25 * z_near, 0.05 * z_near, z_near));
+  const Pose far(R, Eigen::Vector3d(0.3 * z_far, -0.1 * z_far, z_far));
+  synth::Renderer renderer(cam);
+  const synth::RenderOutput out = renderer.render({{mug.render_mesh, near}, {mug.render_mesh, far}});
+  RgbdFrame frame;
+  frame.rgb = out.rgb;
+  frame.depth = out.depth;
+  frame.camera = cam;
+  frame.source = "two mugs at VGA";
+  auto estimateWith = [&](double weight) {
+    GamlPoseEstimationConfig c;
+    c.region_support_weight = weight;
+    c.region_accept_score = 2.0;  // every region ranked and the full search on both
+    GamlPoseEstimation est(model, c);
+    est.setContext(synth::renderMeshViews(mug.model, views), mug.model);
+    est.setInputFrame(frame);
+    return est.estimate();
+  };
+  auto mostSupported = [](const GamlPoseResult& r) {
+    int most = -1;
+    for (size_t k = 0; k < r.region_attempts.size(); ++k)
+      if (r.region_attempts[k].found &&
+          (most < 0 || r.region_attempts[k].region.support > r.region_attempts[static_cast<size_t>(most)].region.support))
+        most = static_cast<int>(k);
+    return most;
+  };
+  const GamlPoseResult weighted = estimateWith(100.0);
+  ASSERT_TRUE(weighted.found) << weighted.reason;
+  ASSERT_GE(weighted.region_attempts.size(), 2u);
+  EXPECT_EQ(weighted.chosen_region, mostSupported(weighted));
+  const GamlPoseResult scores = estimateWith(0.0);
+  ASSERT_TRUE(scores.found) << scores.reason;
+  // Either way the answer is one of the copies at its true pose (here the nearer copy both
+  // scores higher and has more support, so the two rankings agree; regionRank's own test has
+  // the cases where they differ).
+  for (const GamlPoseResult* r : {&weighted, &scores})
+    EXPECT_LT(std::min(addInDiameters(mug.model, r->pose, near), addInDiameters(mug.model, r->pose, far)), 0.1);
+}

@@ -147,6 +147,14 @@ def test_config_keywords(model):
     assert looking["search_threads"] == 0 and pcl_gaml.Estimator(model, search_threads=2).config["search_threads"] == 2
     with pytest.raises(pcl_gaml.InvalidInput, match="search_threads must be >= 0"):
         pcl_gaml.Estimator(model, search_threads=-1)
+    assert looking["refocus"] == "better" and looking["region_support_weight"] == pytest.approx(0.1)
+    assert looking["refocus_margin"] == pytest.approx(0.1)
+    plain = pcl_gaml.Estimator(model, refocus="off", region_support_weight=0).config
+    assert plain["refocus"] == "off" and plain["region_support_weight"] == 0
+    with pytest.raises(pcl_gaml.InvalidInput, match="refocus must be off, better or always"):
+        pcl_gaml.Estimator(model, refocus="twice")
+    with pytest.raises(pcl_gaml.InvalidInput, match="region_support_weight must be >= 0"):
+        pcl_gaml.Estimator(model, region_support_weight=-1)
 
 
 def test_register_from_the_mesh_alone(model, obj, targets):
