@@ -14,35 +14,55 @@
 using namespace pcl_gaml;
 using pcl_gaml::test::addInDiameters;
 
-TEST(Refocus, TheSecondWindowIsTheAnswersOwnAndKeepsTheTruePose) {
-  learn::configureRuntime(1);
-  auto model = std::make_shared<learn::GamlModel>(learn::GamlModel::load(GAML_SHIPPED_MODEL));
-  const synth::SynthObject mug = synth::generateObject("mug", 21, 1);
-  const double d = mug.model.diameter;
-  const CameraIntrinsics cam = CameraIntrinsics::linemod();
-  synth::MeshViewsConfig views;
-  views.seed = 1;
-
-  // The mug right of the image centre, about 100 px across, turned and seen from above.
-  const double z = 0.5 * (cam.fx() + cam.fy()) * d / 100.0;
-  const Pose truth(Eigen::AngleAxisd(2.0, Eigen::Vector3d(0.3, 1.0, 0.2).normalized()).toRotationMatrix(),
-                   Eigen::Vector3d(0.25 * z, -0.1 * z, z));
-  synth::Renderer renderer(cam);
-  const synth::RenderOutput out = renderer.render({{mug.render_mesh, truth}});
-  RgbdFrame frame;
-  frame.rgb = out.rgb;
-  frame.depth = out.depth;
-  frame.camera = cam;
-  frame.source = "a mug at VGA";
-  ASSERT_GT(cv::countNonZero(out.mask(0)), 2000);
-
-  auto estimateWith = [&](GamlPoseEstimationConfig::Refocus refocus) {
-    GamlPoseEstimationConfig c;
-    c.refocus = refocus;
+namespace {
+/// The shipped model, a mug registered from its mesh, and LineMOD's camera.
+class Refocus : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    learn::configureRuntime(1);
+    model = std::make_shared<learn::GamlModel>(learn::GamlModel::load(GAML_SHIPPED_MODEL));
+    views.seed = 1;
+  }
+  /// The mug at each of `poses`, rendered in one frame.
+  RgbdFrame frameOf(const std::vector<Pose>& poses, const std::string& source) const {
+    std::vector<synth::RenderItem> scene;
+    for (const Pose& p : poses) scene.push_back({mug.render_mesh, p});
+    const synth::RenderOutput out = synth::Renderer(cam).render(scene);
+    RgbdFrame frame;
+    frame.rgb = out.rgb;
+    frame.depth = out.depth;
+    frame.camera = cam;
+    frame.source = source;
+    return frame;
+  }
+  /// The estimate of `frame` under `c`, the mug registered from 8 views of its mesh.
+  GamlPoseResult estimate(const GamlPoseEstimationConfig& c, const RgbdFrame& frame) const {
     GamlPoseEstimation est(model, c);
     est.setContext(synth::renderMeshViews(mug.model, views), mug.model);
     est.setInputFrame(frame);
     return est.estimate();
+  }
+  std::shared_ptr<learn::GamlModel> model;
+  const synth::SynthObject mug = synth::generateObject("mug", 21, 1);
+  const double d = mug.model.diameter;
+  const CameraIntrinsics cam = CameraIntrinsics::linemod();
+  const double f = 0.5 * (cam.fx() + cam.fy());
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(2.0, Eigen::Vector3d(0.3, 1.0, 0.2).normalized()).toRotationMatrix();
+  synth::MeshViewsConfig views;
+};
+}  // namespace
+
+TEST_F(Refocus, TheSecondWindowIsTheAnswersOwnAndKeepsTheTruePose) {
+  // The mug right of the image centre, about 100 px across, turned and seen from above.
+  const double z = f * d / 100.0;
+  const Pose truth(turn, Eigen::Vector3d(0.25 * z, -0.1 * z, z));
+  const RgbdFrame frame = frameOf({truth}, "a mug at VGA");
+  ASSERT_GT(cv::countNonZero(frame.depth > 0.f), 2000);
+
+  auto estimateWith = [&](GamlPoseEstimationConfig::Refocus refocus) {
+    GamlPoseEstimationConfig c;
+    c.refocus = refocus;
+    return estimate(c, frame);
   };
   const GamlPoseResult first = estimateWith(GamlPoseEstimationConfig::Refocus::kOff);
   ASSERT_TRUE(first.found) << first.reason;
@@ -58,7 +78,7 @@ TEST(Refocus, TheSecondWindowIsTheAnswersOwnAndKeepsTheTruePose) {
   EXPECT_LT(addInDiameters(mug.model, again.pose, truth), 0.1);
   const Eigen::Vector3d centre = first.pose * mug.model.keypoints[kCenterKeypoint].cast<double>();
   const Eigen::Vector2d uv = cam.project(centre);
-  const double projected = 0.5 * (cam.fx() + cam.fy()) * d / centre.z();
+  const double projected = f * d / centre.z();
   EXPECT_NEAR(again.window.x + 0.5 * again.window.width, uv.x(), 1e-6);
   EXPECT_NEAR(again.window.y + 0.5 * again.window.height, uv.y(), 1e-6);
   EXPECT_NEAR(again.window.width, projected / GamlPoseEstimationConfig().view_scale.fill, 1e-6);
@@ -101,34 +121,16 @@ TEST(Refocus, TheSecondWindowIsTheAnswersOwnAndKeepsTheTruePose) {
 // Two copies of the mug in one camera frame, one nearer: the coarse pass proposes a region on
 // each, the nearer with more object seeds. With a support weight no score difference can
 // beat, the answer is the region of the most support.
-TEST(Refocus, RegionsRankByTheirSupportWhenItIsWeighted) {
-  learn::configureRuntime(1);
-  auto model = std::make_shared<learn::GamlModel>(learn::GamlModel::load(GAML_SHIPPED_MODEL));
-  const synth::SynthObject mug = synth::generateObject("mug", 21, 1);
-  const double d = mug.model.diameter;
-  const CameraIntrinsics cam = CameraIntrinsics::linemod();
-  synth::MeshViewsConfig views;
-  views.seed = 1;
-  const double f = 0.5 * (cam.fx() + cam.fy());
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(2.0, Eigen::Vector3d(0.3, 1.0, 0.2).normalized()).toRotationMatrix();
+TEST_F(Refocus, RegionsRankByTheirSupportWhenItIsWeighted) {
   const double z_near = f * d / 110.0, z_far = f * d / 75.0;
-  const Pose near(R, Eigen::Vector3d(-0.25 * z_near, 0.05 * z_near, z_near));
-  const Pose far(R, Eigen::Vector3d(0.3 * z_far, -0.1 * z_far, z_far));
-  synth::Renderer renderer(cam);
-  const synth::RenderOutput out = renderer.render({{mug.render_mesh, near}, {mug.render_mesh, far}});
-  RgbdFrame frame;
-  frame.rgb = out.rgb;
-  frame.depth = out.depth;
-  frame.camera = cam;
-  frame.source = "two mugs at VGA";
+  const Pose near(turn, Eigen::Vector3d(-0.25 * z_near, 0.05 * z_near, z_near));
+  const Pose far(turn, Eigen::Vector3d(0.3 * z_far, -0.1 * z_far, z_far));
+  const RgbdFrame frame = frameOf({near, far}, "two mugs at VGA");
   auto estimateWith = [&](double weight) {
     GamlPoseEstimationConfig c;
     c.region_support_weight = weight;
     c.region_accept_score = 2.0;  // every region ranked and the full search on both
-    GamlPoseEstimation est(model, c);
-    est.setContext(synth::renderMeshViews(mug.model, views), mug.model);
-    est.setInputFrame(frame);
-    return est.estimate();
+    return estimate(c, frame);
   };
   auto mostSupported = [](const GamlPoseResult& r) {
     int most = -1;
