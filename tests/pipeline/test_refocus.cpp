@@ -152,3 +152,32 @@ TEST_F(Refocus, RegionsRankByTheirSupportWhenItIsWeighted) {
   for (const GamlPoseResult* r : {&weighted, &scores})
     EXPECT_LT(std::min(addInDiameters(mug.model, r->pose, near), addInDiameters(mug.model, r->pose, far)), 0.1);
 }
+
+// Instances are looked at again too, each in its own window: the two copies stay two
+// instances, each at its own copy, none reported twice.
+TEST_F(Refocus, EachInstanceKeepsItsOwnCopy) {
+  const double z_near = f * d / 110.0, z_far = f * d / 90.0;
+  const Pose near(turn, Eigen::Vector3d(-0.25 * z_near, 0.05 * z_near, z_near));
+  const Pose far(turn, Eigen::Vector3d(0.3 * z_far, -0.1 * z_far, z_far));
+  const RgbdFrame frame = frameOf({near, far}, "two mugs at VGA");
+  GamlPoseEstimationConfig c;
+  c.refocus = GamlPoseEstimationConfig::Refocus::kAlways;
+  GamlPoseEstimation est(model, c);
+  est.setContext(synth::renderMeshViews(mug.model, views), mug.model);
+  est.setInputFrame(frame);
+  const std::vector<GamlPoseResult> found = est.estimateInstances(3);
+  ASSERT_EQ(found.size(), 2u) << found[0].reason;
+  std::vector<bool> matched(2, false);
+  for (const GamlPoseResult& r : found) {
+    ASSERT_TRUE(r.found);
+    EXPECT_TRUE(r.refocused);
+    // Located: the centre within a quarter diameter of a copy's (the mug's near-symmetric
+    // turns are not what this checks).
+    const Eigen::Vector3d c0 = mug.model.keypoints[kCenterKeypoint].cast<double>();
+    const double e_near = (r.pose * c0 - near * c0).norm() / d, e_far = (r.pose * c0 - far * c0).norm() / d;
+    const int k = e_near < e_far ? 0 : 1;
+    EXPECT_LT(std::min(e_near, e_far), 0.25) << "instance near copy " << k;
+    EXPECT_FALSE(matched[static_cast<size_t>(k)]) << "copy " << k << " reported twice";
+    matched[static_cast<size_t>(k)] = true;
+  }
+}

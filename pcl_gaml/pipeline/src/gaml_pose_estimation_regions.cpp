@@ -178,10 +178,17 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
     snapToClusters(regions, surfaceClusters(coarse));
   std::vector<GamlPoseResult> found;
   if (!regions.empty()) found = searchRegions(regions, coarse, max_instances, start);
-  // The answers, each looked at again in its own window (config refocus).
+  // The answers, each looked at again in its own window (config refocus); a further instance
+  // that moved onto an earlier one is dropped.
   auto refocused = [&](std::vector<GamlPoseResult>& answers) {
-    if (config_.refocus != GamlPoseEstimationConfig::Refocus::kOff && !givenRegion(roi_, gt_mask_))
-      for (GamlPoseResult& a : answers) refocus(a);
+    if (config_.refocus != GamlPoseEstimationConfig::Refocus::kOff && !givenRegion(roi_, gt_mask_)) {
+      std::vector<GamlPoseResult> kept;
+      for (GamlPoseResult& a : answers) {
+        refocus(a);
+        if (kept.empty() || isNewInstance(a, kept)) kept.push_back(std::move(a));
+      }
+      answers = std::move(kept);
+    }
     for (GamlPoseResult& a : answers) a.times.total = msSince(start);
     return std::move(answers);
   };
