@@ -1,7 +1,6 @@
 // Symmetry detection on meshes whose symmetries are known exactly.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 
 #include "pcl_gaml/error.h"
@@ -227,17 +226,27 @@ TEST(ObjectSymmetry, ExpandAndValidate) {
   EXPECT_THROW(s.validate("obj"), InvalidInput);
 }
 
-TEST(SymmetryDetection, TakesWellUnderFiftyMillisecondsOnACube) {
-  // The most expensive of the shapes above (23 accepted transforms, group closure).
+// The most expensive of the shapes above (23 accepted transforms, group closure): each one
+// maps every corner of the cube onto a corner, and no two are the same. Its time is
+// bench_core's BM_DetectSymmetriesCube.
+TEST(SymmetryDetection, ACubeHasItsTwentyThreeTurnsEachMappingCornersOntoCorners) {
   const TriangleMesh cube = makeBox({-0.05f, -0.05f, -0.05f}, {0.05f, 0.05f, 0.05f});
-  const auto t0 = std::chrono::steady_clock::now();
   const ObjectSymmetry s = detectSymmetries(cube, cube.diameter());
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_EQ(s.discrete.size(), 23u);
-  std::printf("detectSymmetries(cube): %.1f ms\n", ms);
-#ifndef __SANITIZE_ADDRESS__  // instrumented (scripts/test --sanitize) it is several times slower
-  EXPECT_LT(ms, 250.0);  // generous for a loaded 2-core machine; typically a few ms
-#endif
+  ASSERT_EQ(s.discrete.size(), 23u);
+  EXPECT_TRUE(s.continuous.empty());
+  std::vector<Eigen::Vector3d> corners;
+  for (int k = 0; k < 8; ++k) corners.emplace_back(k & 1 ? 0.05 : -0.05, k & 2 ? 0.05 : -0.05, k & 4 ? 0.05 : -0.05);
+  for (size_t i = 0; i < s.discrete.size(); ++i) {
+    const Eigen::Isometry3d& T = s.discrete[i];
+    EXPECT_GT((T.linear() - Eigen::Matrix3d::Identity()).norm(), 1e-3) << "transform " << i << " is the identity";
+    for (const Eigen::Vector3d& c : corners) {
+      double nearest = 1e9;
+      for (const Eigen::Vector3d& d : corners) nearest = std::min(nearest, (T * c - d).norm());
+      EXPECT_LT(nearest, 1e-3) << "transform " << i << " moves corner " << c.transpose() << " off the cube";
+    }
+    for (size_t j = 0; j < i; ++j)
+      EXPECT_GT((T.linear() - s.discrete[j].linear()).norm(), 1e-3) << "transforms " << i << " and " << j;
+  }
 }
 
 TEST(ObjectModelSymmetry, DetectAndSetKeepTheFlagConsistent) {

@@ -1,7 +1,6 @@
 // Procedural categories: valid meshes, diameters in range, instances and categories differ.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -79,24 +78,22 @@ TEST(Categories, ObjectsCarryTheirDetectedSymmetry) {
   EXPECT_TRUE(mug.model.symmetry.empty()) << mug.model.symmetry.describe();
 }
 
-TEST(Categories, SymmetryDetectionCost) {
-  // The cost generateObject pays for detectSymmetries: 3 instances of every category.
-  double total = 0.0, worst = 0.0;
+TEST(Categories, SymmetryDetectionAgreesWithTheGeneratedModels) {
+  // detectSymmetries on each category's mesh (3 instances of each) finds what generateObject
+  // recorded, and some categories are symmetric. Its cost is bench_synth's
+  // BM_DetectSymmetriesProcedural.
   int n = 0, symmetric = 0;
   for (const CategoryInfo& c : proceduralCategories())
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       const SynthObject obj = generateObject(c.name, seed, 1, false);
-      const auto t0 = std::chrono::steady_clock::now();
       const ObjectSymmetry s = detectSymmetries(obj.model.mesh, obj.model.diameter);
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      total += ms, worst = std::max(worst, ms), ++n, symmetric += !s.empty();
+      ++n, symmetric += !s.empty();
       EXPECT_EQ(s.empty(), obj.model.symmetry.empty()) << c.name;
+      EXPECT_EQ(s.discrete.size(), obj.model.symmetry.discrete.size()) << c.name;
+      EXPECT_EQ(s.continuous.size(), obj.model.symmetry.continuous.size()) << c.name;
     }
-  std::printf("detectSymmetries over %d procedural objects: mean %.1f ms, worst %.1f ms; %d symmetric\n", n,
-              total / n, worst, symmetric);
-#ifndef __SANITIZE_ADDRESS__  // instrumented (scripts/test --sanitize) it is several times slower
-  EXPECT_LT(total / n, 50.0);  // typically 6-7 ms on a 2-core VM
-#endif
+  EXPECT_GT(symmetric, 0);
+  EXPECT_LT(symmetric, n);
 }
 
 }  // namespace

@@ -3,7 +3,9 @@
 #include <benchmark/benchmark.h>
 
 #include "pcl_gaml/synth/renderer.h"
+#include "pcl_gaml/synth/categories.h"
 #include "pcl_gaml/synth/scene.h"
+#include "pcl_gaml/symmetry.h"
 
 namespace {
 using namespace pcl_gaml::synth;
@@ -49,6 +51,19 @@ BENCHMARK(BM_PbrImage)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PbrImage)->Threads(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OcclusionImage)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DepthOnlyFiveObjects)->Unit(benchmark::kMillisecond);
+}  // namespace
+
+namespace {
+// What generateObject pays for detectSymmetries: 3 instances of every procedural category.
+void BM_DetectSymmetriesProcedural(benchmark::State& state) {
+  std::vector<SynthObject> objects;
+  for (const CategoryInfo& c : proceduralCategories())
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) objects.push_back(generateObject(c.name, seed, 1, false));
+  for (auto _ : state)
+    for (const SynthObject& o : objects) benchmark::DoNotOptimize(pcl_gaml::detectSymmetries(o.model.mesh, o.model.diameter));
+  state.SetLabel(std::to_string(objects.size()) + " objects per iteration");
+}
+BENCHMARK(BM_DetectSymmetriesProcedural)->Unit(benchmark::kMillisecond);
 }  // namespace
 
 BENCHMARK_MAIN();
