@@ -39,6 +39,15 @@ void toInputPixels(const ZoomedFrame& zoom, pcl::Indices& indices) {
   indices = std::move(out);
 }
 
+/// A result estimated in `zoom` told in the input's pixels, with the window it came from.
+void toInputFrame(const ZoomedFrame& zoom, GamlPoseResult& x) {
+  toInputPixels(zoom, x.object_indices);
+  toInputPixels(zoom, x.seed_indices);
+  x.zoomed = true;
+  x.window = zoom.window();
+  x.zoom = zoom.scale;
+}
+
 /// A box, or a mask with a pixel set, says where to look (an empty mask runs the plain pass,
 /// which reports "segmentation found 0").
 bool givenRegion(const cv::Rect& roi, const cv::Mat& mask) {
@@ -318,11 +327,7 @@ void GamlPoseEstimation::refocus(GamlPoseResult& r) const {
   const bool take = x.found && x.details.search.starts > 0 &&
                     (config_.refocus == GamlPoseEstimationConfig::Refocus::kAlways || better(x, r));
   if (take) {
-    toInputPixels(c.zoom, x.object_indices);
-    toInputPixels(c.zoom, x.seed_indices);
-    x.zoomed = true;
-    x.window = c.zoom.window();
-    x.zoom = c.zoom.scale;
+    toInputFrame(c.zoom, x);
     x.refocused = true;
     // Where the first answer came from stays told.
     x.regions_found = r.regions_found;
@@ -473,11 +478,7 @@ std::vector<GamlPoseResult> GamlPoseEstimation::searchRegions(
   }
   Candidate& chosen = candidates[best];
   auto inInput = [&](const Candidate& c, GamlPoseResult& x) {
-    toInputPixels(c.zoom, x.object_indices);
-    toInputPixels(c.zoom, x.seed_indices);
-    x.zoomed = true;
-    x.window = c.zoom.window();
-    x.zoom = c.zoom.scale;
+    toInputFrame(c.zoom, x);
     x.regions_found = static_cast<int>(regions.size());
   };
   inInput(chosen, r);
