@@ -250,8 +250,9 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
   ASSERT_NE(std::fgets(line, sizeof(line), f), nullptr);
   const std::string header(line);
   EXPECT_NE(header.find(",gt_score,"), std::string::npos) << header;
-  EXPECT_NE(header.find(",gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,mssd_d,gt_instances,found_instances,"
-                        "correct_instances,located_instances,refocused,reason\n"),
+  EXPECT_NE(header.find(",gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,region_on_object,"
+                        "chosen_region_on_object,mssd_d,gt_instances,found_instances,correct_instances,located_instances,refocused,"
+                        "reason\n"),
             std::string::npos) << header;  // appended last
   int rows = 0, scored = 0;
   while (std::fgets(line, sizeof(line), f)) {

@@ -138,7 +138,8 @@ TEST(DistributedEvaluation, OutcomesRoundTripThroughTheirBytes) {
     t.has_bop = k == 0;
     t.bop.score = 0.9;
     t.bop.object_to_camera.R = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
-    t.chosen_region_on_object = k == 1;
+    t.record.region_tried = k == 1;
+    t.record.chosen_region_on_object = k == 1;
     o.targets.push_back(t);
   }
   const std::string bytes = serializeOutcomes({o, ObjectOutcome{}});
@@ -153,7 +154,7 @@ TEST(DistributedEvaluation, OutcomesRoundTripThroughTheirBytes) {
   EXPECT_EQ(t.record.search.pose.t, Eigen::Vector3d(1, 2, 4));
   EXPECT_EQ(t.record.search.keypoint_symmetry, 2);
   EXPECT_EQ(t.record.reason, "segmentation found 3 object seeds (need 20)");
-  EXPECT_TRUE(t.chosen_region_on_object);
+  EXPECT_TRUE(t.record.chosen_region_on_object);
   EXPECT_EQ(back[0].targets[0].bop.object_to_camera.R, o.targets[0].bop.object_to_camera.R);
   EXPECT_TRUE(back[1].targets.empty());
   EXPECT_THROW(deserializeOutcomes(bytes.substr(0, bytes.size() - 1)), std::runtime_error);

@@ -58,7 +58,7 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
   csv << "scene_id,im_id,obj_id,found,add_d,adds_d,t_err_d,seg_precision,seg_recall,search_starts,search_chosen,"
          "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,see_through_ratio,"
          "keypoint_error,ms,gt_score,gt_inlier_ratio,gt_violation_ratio,gt_colour_mismatch_ratio,gt_see_through_ratio,"
-         "gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,mssd_d,gt_instances,found_instances,"
+         "gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,region_on_object,chosen_region_on_object,mssd_d,gt_instances,found_instances,"
          "correct_instances,located_instances,refocused,reason\n";
   for (const FrameRecord& f : frames) {
     char row[512];
@@ -77,9 +77,12 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
     } else {
       csv << ",,,,,,,";
     }
-    std::snprintf(row, sizeof(row), ",%d,%.3f,%d,%d,%.4f,%d,%d,%d,%d,%d,", f.zoomed ? 1 : 0, f.zoom, f.regions_found,
-                  f.regions_tried, f.mssd, f.gt_instances, f.found_instances, f.correct_instances, f.located_instances,
-                  f.refocused ? 1 : 0);
+    std::snprintf(row, sizeof(row), ",%d,%.3f,%d,%d,", f.zoomed ? 1 : 0, f.zoom, f.regions_found, f.regions_tried);
+    csv << row;
+    if (f.region_tried) csv << (f.region_on_object ? 1 : 0) << ',' << (f.chosen_region_on_object ? 1 : 0);
+    else csv << ',';  // no region was tried: both cells empty
+    std::snprintf(row, sizeof(row), ",%.4f,%d,%d,%d,%d,%d,", f.mssd, f.gt_instances, f.found_instances,
+                  f.correct_instances, f.located_instances, f.refocused ? 1 : 0);
     // The reason as one plain cell: every row keeps the header's count of commas.
     std::string reason = f.reason;
     for (char& c : reason) {
@@ -242,9 +245,9 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
       auto on = [&](const GamlPoseResult::RegionAttempt& a) {
         return (Eigen::Vector2d(a.region.u, a.region.v) - truth).norm() < 0.5 * a.region.projected_diameter;
       };
-      t.region_tried = true;
-      t.region_on_object = std::any_of(r.region_attempts.begin(), r.region_attempts.end(), on);
-      t.chosen_region_on_object = r.chosen_region >= 0 && on(r.region_attempts[r.chosen_region]);
+      rec.region_tried = true;
+      rec.region_on_object = std::any_of(r.region_attempts.begin(), r.region_attempts.end(), on);
+      rec.chosen_region_on_object = r.chosen_region >= 0 && on(r.region_attempts[r.chosen_region]);
     }
     rec.search = r.details.search;
     rec.ms = r.times.total;
@@ -286,8 +289,8 @@ DatasetEvaluation combineOutcomes(const std::vector<ObjectOutcome>& objects) {
       out.summary.add(t.scored);
       out.zoomed_targets += t.record.zoomed;
       out.located_targets += t.record.found && t.record.translation_error < 1.0;
-      out.region_on_object += t.region_on_object;
-      out.chosen_region_on_object += t.chosen_region_on_object;
+      out.region_on_object += t.record.region_on_object;
+      out.chosen_region_on_object += t.record.chosen_region_on_object;
       out.coarse_retried += t.coarse_retried;
       out.refocused += t.record.refocused;
       out.surface_regions_looked += t.surface_regions_looked;

@@ -28,7 +28,8 @@ void fields(A& a, TargetOutcome& t) {
   a(i.obj_id, i.category, i.novel_category, i.add, i.adds, i.diameter, i.symmetric, i.found, i.mssd);
   FrameRecord& f = t.record;
   a(f.key.scene_id, f.key.im_id, f.obj_id, f.found, f.add, f.adds, f.segmentation_precision, f.segmentation_recall,
-    f.translation_error, f.zoomed, f.zoom, f.regions_found, f.regions_tried, f.refocused);
+    f.translation_error, f.zoomed, f.zoom, f.regions_found, f.regions_tried, f.region_tried, f.region_on_object,
+    f.chosen_region_on_object, f.refocused);
   fields(a, f.search);
   a(f.has_ground_truth_score);
   fields(a, f.ground_truth_search);
@@ -37,7 +38,7 @@ void fields(A& a, TargetOutcome& t) {
   a(t.times.cloud_and_seeds, t.times.network, t.times.voting_and_pose, t.times.total);
   a(t.has_bop, t.bop.scene_id, t.bop.im_id, t.bop.obj_id, t.bop.score);
   fields(a, t.bop.object_to_camera);
-  a(t.bop.time, t.region_tried, t.region_on_object, t.chosen_region_on_object, t.coarse_retried, t.surface_regions_looked);
+  a(t.bop.time, t.coarse_retried, t.surface_regions_looked);
 }
 template <class A>
 void fields(A& a, ObjectOutcome& o) {

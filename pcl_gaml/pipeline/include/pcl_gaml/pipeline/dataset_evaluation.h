@@ -61,6 +61,9 @@ struct FrameRecord {
   bool zoomed = false;           ///< estimated in a frame zoomed to the training scale
   double zoom = 1.0;             ///< its virtual pixels per input pixel
   int regions_found = 0, regions_tried = 0;  ///< the coarse pass's candidate regions
+  /// Zoomed targets: a region was tried; one of those tried lay on the object (its centre
+  /// within half a projected diameter of the truth's); the chosen one did.
+  bool region_tried = false, region_on_object = false, chosen_region_on_object = false;
   bool refocused = false;  ///< the answer came from a window around the first (config refocus)
   registration::DensePoseSearchResult search;  ///< search.starts == 0: no search ran
   /// With score_ground_truth, when found: the search's ICP from the ground truth and its
@@ -167,8 +170,6 @@ struct TargetOutcome {
   StageTimes times;
   bool has_bop = false;  ///< found: `bop` is its results row
   eval::BopResult bop;
-  /// Zoomed targets: one of the regions tried lay on the object; the chosen one did.
-  bool region_tried = false, region_on_object = false, chosen_region_on_object = false;
   bool coarse_retried = false;  ///< a second coarse pass ran
   bool surface_regions_looked = false;  ///< the geometry proposed regions (config surface_regions)
 };
