@@ -89,6 +89,8 @@ inline void declarePipelineArgs(Args& args) {
                                             "the scores alone")
       .option("refocus-margin", "0.1", "camera frames, --refocus: the answer's box grows by this x its projected diameter "
                                        "on each side")
+      .option("refocus-below", "inf", "camera frames, --refocus: only an answer scoring below this is looked at "
+                                      "again (inf: every answer)")
       .option("region-radius", "0.5", "camera frames: coarse object seeds within this x diameter form a region")
       .option("symmetries", "off", "on: the dense search treats poses equal up to the object's symmetries as one "
                                    "(better MSSD, worse plain ADD on textured objects); off")
@@ -208,6 +210,9 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.region_support_weight = args.real("region-support-weight");
   if (!(c.region_support_weight >= 0)) throw UsageError("--region-support-weight must be >= 0");
   if (!(c.refocus_margin >= 0)) throw UsageError("--refocus-margin must be >= 0");
+  c.refocus_below = args.str("refocus-below") == "inf" ? std::numeric_limits<double>::infinity()
+                                                       : args.real("refocus-below");
+  if (std::isnan(c.refocus_below)) throw UsageError("--refocus-below must be a number or inf");
   c.surface.pixel_stride = args.integer("surface-stride");
   if (c.surface.pixel_stride < 1) throw UsageError("--surface-stride must be at least 1");
   c.regions.radius = args.real("region-radius");

@@ -100,6 +100,20 @@ TEST_F(Refocus, TheSecondWindowIsTheAnswersOwnAndKeepsTheTruePose) {
   EXPECT_EQ(again.region_attempts.size(), first.region_attempts.size());
   EXPECT_EQ(again.chosen_region, first.chosen_region);
 
+  // An answer scoring refocus_below or more is not looked at again; one scoring less is.
+  auto alwaysBelow = [&](double below) {
+    GamlPoseEstimationConfig c;
+    c.refocus = GamlPoseEstimationConfig::Refocus::kAlways;
+    c.refocus_below = below;
+    return estimate(c, frame);
+  };
+  const GamlPoseResult high = alwaysBelow(first.details.search.score);
+  EXPECT_FALSE(high.refocused);
+  EXPECT_LT(addInDiameters(mug.model, high.pose, first.pose), 1e-12);
+  const GamlPoseResult low = alwaysBelow(first.details.search.score + 1e-9);
+  EXPECT_TRUE(low.refocused);
+  EXPECT_LT(addInDiameters(mug.model, low.pose, again.pose), 1e-12);
+
   // Better: the second window's answer only when it scores higher; otherwise the first answer.
   const GamlPoseResult better = estimateWith(GamlPoseEstimationConfig::Refocus::kBetter);
   ASSERT_TRUE(better.found);

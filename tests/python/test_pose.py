@@ -148,7 +148,10 @@ def test_config_keywords(model):
     with pytest.raises(pcl_gaml.InvalidInput, match="search_threads must be >= 0"):
         pcl_gaml.Estimator(model, search_threads=-1)
     assert looking["refocus"] == "better" and looking["region_support_weight"] == pytest.approx(0.1)
-    assert looking["refocus_margin"] == pytest.approx(0.1)
+    assert looking["refocus_margin"] == pytest.approx(0.1) and looking["refocus_below"] == float("inf")
+    assert pcl_gaml.Estimator(model, refocus_below=0.6).config["refocus_below"] == pytest.approx(0.6)
+    with pytest.raises(pcl_gaml.InvalidInput, match="refocus_below must be"):
+        pcl_gaml.Estimator(model, refocus_below=float("nan"))
     plain = pcl_gaml.Estimator(model, refocus="off", region_support_weight=0).config
     assert plain["refocus"] == "off" and plain["region_support_weight"] == 0
     with pytest.raises(pcl_gaml.InvalidInput, match="refocus must be off, better or always"):

@@ -296,7 +296,9 @@ GamlPoseEstimationConfig::Refocus GamlPoseEstimationConfig::refocusFromName(cons
 }
 
 void GamlPoseEstimation::refocus(GamlPoseResult& r) const {
-  if (!r.found || !r.zoomed || r.details.search.starts == 0 || model_points_.empty()) return;
+  if (!r.found || !r.zoomed || r.details.search.starts == 0 || model_points_.empty() ||
+      r.details.search.score >= config_.refocus_below)
+    return;
   const CameraIntrinsics& camera = frame_.camera;
   const Eigen::Vector3d centre = r.pose * embedding_.keypoints[kCenterKeypoint].cast<double>();
   if (!(centre.z() > 0) || !centre.allFinite()) return;

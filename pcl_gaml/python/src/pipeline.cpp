@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <functional>
+#include <limits>
 #include <mutex>
 #include <optional>
 
@@ -201,6 +202,8 @@ const std::vector<Option>& options() {
                        "camera frames: regions rank by their answers' scores plus this x their support share (0.1)"),
       GAML_REAL_OPTION("refocus_margin", refocus_margin, 0,
                        "camera frames, with refocus: the answer's box grows by this x its projected diameter (0.1)"),
+      GAML_REAL_OPTION("refocus_below", refocus_below, -std::numeric_limits<double>::infinity(),
+                       "camera frames, with refocus: only an answer scoring below this is looked at again (inf)"),
       GAML_INT_OPTION("surface_stride", surface.pixel_stride, 1,
                       "camera frames: the clusters of the frame's geometry use every this-many-th pixel (6)"),
       GAML_REAL_OPTION("region_accept", region_accept_score, 0,

@@ -3,6 +3,7 @@
 /// The whole GAML pipeline in the PCL idiom: context (or a saved object embedding) + target
 /// frame or organized cloud -> pose, confidence, segmented indices and voted keypoints.
 #include <chrono>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -195,6 +196,9 @@ struct GamlPoseEstimationConfig {
   enum class Refocus { kOff, kBetter, kAlways };
   Refocus refocus = Refocus::kBetter;
   double refocus_margin = 0.1;
+  /// With refocus: only an answer whose dense-search score is below this is looked at again
+  /// (infinity: every answer).
+  double refocus_below = std::numeric_limits<double>::infinity();
   static std::string refocusName(Refocus refocus);
   static Refocus refocusFromName(const std::string& name);
   static std::string coarseRetryName(CoarseRetry retry);
