@@ -197,7 +197,8 @@ struct GamlPoseEstimationConfig {
   Refocus refocus = Refocus::kBetter;
   double refocus_margin = 0.1;
   /// With refocus: only an answer whose dense-search score is below this is looked at again
-  /// (infinity: every answer).
+  /// (infinity: every answer). 0.6 (session 21): VGA val 62.3 / 71.7 against 61.8 / 73.3,
+  /// VGA test 59.6 / 88.3 against 60.5 / 86.7, 3% less time per VGA frame in `gaml bench`.
   double refocus_below = std::numeric_limits<double>::infinity();
   static std::string refocusName(Refocus refocus);
   static Refocus refocusFromName(const std::string& name);
