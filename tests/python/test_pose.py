@@ -49,6 +49,11 @@ def test_result_fields(estimator, targets):
     assert r.times["total"] > 0
     # The colour check ran: a found object has at least absent_colour_below of its seeds in colour.
     assert estimator.config["absent_colour_below"] <= r.colour_match <= 1.0
+    # The votes agreed on a centre (the pipeline's "not found" needs a centre support of 0.2)
+    # and their inliers lie within the bandwidth of their modes.
+    assert set(r.votes) == {"centre_support", "mean_support", "mean_spread"}
+    assert 0.2 <= r.votes["centre_support"] <= 1.0 and 0.0 < r.votes["mean_support"] <= 1.0
+    assert 0.0 < r.votes["mean_spread"] < 1.0
 
 
 def test_same_answer_from_frame_arrays_uint16_and_strided_depth(estimator, dataset, keys, targets):

@@ -66,6 +66,20 @@ T valueOf(py::handle v, const char* key, const char* expected) {
   }
 }
 
+/// The vote clusters of a result as a dict (Result.votes).
+py::dict votesDict(const registration::VoteClusteringResult& c) {
+  double support = 0, spread = 0;
+  for (const auto& k : c.keypoints) {
+    support += k.support;
+    if (c.bandwidth > 0) spread += k.spread / c.bandwidth;
+  }
+  py::dict d;
+  d["centre_support"] = c.keypoints[kCenterKeypoint].support;
+  d["mean_support"] = support / kNumKeypoints;
+  d["mean_spread"] = spread / kNumKeypoints;
+  return d;
+}
+
 template <typename T>
 void atLeast(T value, T min, const char* key) {
   if (!(value >= min))
@@ -450,6 +464,11 @@ void bindPipeline(py::module_& m) {
       .def_readonly("mean_object_probability", &GamlPoseResult::mean_object_probability)
       .def_readonly("colour_match", &GamlPoseResult::colour_match,
                     "Share of the segmented seeds with the object's colours (-1: no colour check).")
+      .def_property_readonly(
+          "votes", [](const GamlPoseResult& r) { return votesDict(r.details.clustering); },
+          "The keypoint votes' clusters: centre_support and mean_support (inlier shares, in [0, 1]),\n"
+          "mean_spread (RMS distance of the inliers to their mode, in bandwidths); zeros when\n"
+          "no vote was clustered.")
       .def("__repr__", [](const GamlPoseResult& r) {
         if (!r.found) return "<pcl_gaml.Result not found: " + r.reason + ">";
         return "<pcl_gaml.Result found, confidence " + std::to_string(r.confidence) + ", t = [" +
