@@ -30,11 +30,15 @@ KeypointPoseResult KeypointPoseEstimator::estimate() const {
                                 " voting points (min_points " +
                                 std::to_string(config_.min_points) + ")");
 
-  KeypointVoteClustering clustering;
-  clustering.setConfig(config_.clustering);
-  clustering.setDiameter(diameter_);
-  clustering.setVotes(votes_);
-  result.clustering = clustering.compute();
+  if (clustering_) {
+    result.clustering = *clustering_;
+  } else {
+    KeypointVoteClustering clustering;
+    clustering.setConfig(config_.clustering);
+    clustering.setDiameter(diameter_);
+    clustering.setVotes(votes_);
+    result.clustering = clustering.compute();
+  }
   const VoteClusteringResult& c = result.clustering;
 
   const double center_support = c.keypoints[kCenterKeypoint].support;

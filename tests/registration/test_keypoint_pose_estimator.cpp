@@ -121,3 +121,39 @@ TEST(KeypointPoseEstimator, TooFewOrTooDiffuseVotesAreNotFound) {
   EXPECT_FALSE(noise.found);
   EXPECT_NE(noise.reason.find("centre"), std::string::npos) << noise.reason;
 }
+
+// Clusters given from an earlier estimate on the same votes give the same answer bit for bit;
+// clusters of other votes are taken as they are (the votes are not clustered again).
+TEST(KeypointPoseEstimator, GivenClustersAreUsedInsteadOfClusteringAgain) {
+  std::mt19937 rng(11);
+  const auto obj = test::makeObject(rng);
+  const Pose truth = test::randomPose(rng);
+  const KeypointVotes votes = test::makeVotes(obj, truth, 200, 0.002, 0.2, rng);
+  KeypointPoseEstimator est;
+  est.setCanonicalKeypoints(obj.keypoints);
+  est.setDiameter(obj.diameter);
+  est.setVotes(votes);
+  const KeypointPoseResult first = est.estimate();
+  ASSERT_TRUE(first.found) << first.reason;
+  est.setClustering(first.clustering);
+  const KeypointPoseResult again = est.estimate();
+  ASSERT_TRUE(again.found);
+  EXPECT_TRUE(again.pose.R == first.pose.R && again.pose.t == first.pose.t);
+  EXPECT_EQ(again.confidence, first.confidence);
+  for (int k = 0; k < kNumKeypoints; ++k)
+    EXPECT_EQ(again.clustering.keypoints[k].position, first.clustering.keypoints[k].position);
+
+  // The clusters of the object moved by 5 cm along x: the pose follows them, not the votes.
+  VoteClusteringResult moved = first.clustering;
+  for (KeypointCluster& k : moved.keypoints) k.position.x() += 0.05f;
+  est.setClustering(moved);
+  const KeypointPoseResult shifted = est.estimate();
+  ASSERT_TRUE(shifted.found);
+  EXPECT_NEAR(shifted.svd_pose.t.x() - first.svd_pose.t.x(), 0.05, 1e-5);
+  EXPECT_LT(Pose::rotationError(shifted.svd_pose, first.svd_pose), 1e-5);
+
+  // Cleared: the votes are clustered again.
+  est.clearClustering();
+  const KeypointPoseResult fresh = est.estimate();
+  EXPECT_TRUE(fresh.pose.R == first.pose.R && fresh.pose.t == first.pose.t);
+}

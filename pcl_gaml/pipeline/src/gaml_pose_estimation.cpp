@@ -330,7 +330,7 @@ registration::DensePoseSearch::Cloud::Ptr GamlPoseEstimation::setSearchEvidence(
 bool GamlPoseEstimation::poseFromPrediction(const Target& t, const learn::SeedInput& input,
                                             const learn::Prediction& p,
                                             const registration::KeypointPoseEstimatorConfig& config,
-                                            GamlPoseResult& r) const {
+                                            GamlPoseResult& r, VoteCache* cache) const {
   registration::KeypointVotes votes;
   votes.resize(static_cast<int>(p.object_indices.size()));
   for (size_t j = 0; j < p.object_indices.size(); ++j) {
@@ -342,6 +342,9 @@ bool GamlPoseEstimation::poseFromPrediction(const Target& t, const learn::SeedIn
   pose.setCanonicalKeypoints(embedding_.keypoints);
   pose.setDiameter(embedding_.diameter);
   pose.setVotes(votes);
+  const bool reuse = cache != nullptr && cache->valid && cache->votes.size() == votes.size() &&
+                     cache->votes.points == votes.points && cache->votes.offsets == votes.offsets;
+  if (reuse) pose.setClustering(cache->clustering);
   const bool dense = (config.refinement.dense || config.dense_search) && !model_points_.empty() && !r.object_indices.empty();
   if (dense) {
     pose.setModelPoints(model_points_);
@@ -354,6 +357,12 @@ bool GamlPoseEstimation::poseFromPrediction(const Target& t, const learn::SeedIn
     // Degenerate votes from a real frame (all on one line, collapsed) mean no object here.
     r.reason = std::string("votes are degenerate: ") + e.what();
     return false;
+  }
+  // Fewer votes than min_points are not clustered: nothing to keep.
+  if (cache != nullptr && !reuse && votes.size() >= config.min_points) {
+    cache->votes = std::move(votes);
+    cache->clustering = r.details.clustering;
+    cache->valid = true;
   }
   r.found = r.details.found;
   r.reason = r.details.reason;
@@ -466,7 +475,8 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
   return seg;
 }
 
-GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation& seg, bool quick) const {
+GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation& seg, bool quick,
+                                            VoteCache* cache) const {
   const auto start = Clock::now();
   GamlPoseResult r;
   r.times = seg.times;
@@ -499,7 +509,7 @@ GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation&
   registration::KeypointPoseEstimatorConfig pose_config = config_.pose;
   if (quick) pose_config.search.uniform_rotations = 0;
   pose_config.search.threads = searchThreads();
-  if (!poseFromPrediction(t, input, p, pose_config, r)) {
+  if (!poseFromPrediction(t, input, p, pose_config, r, cache)) {
     finish();
     return r;
   }

@@ -73,6 +73,7 @@ struct GamlPoseEstimation::Candidate {
   Target target;
   Segmentation segmentation;
   GamlPoseResult quick;
+  VoteCache votes;  ///< the quick search's clustered votes, for the full search
 };
 
 std::string GamlPoseEstimationConfig::coarseRetryName(CoarseRetry retry) {
@@ -445,7 +446,7 @@ std::vector<GamlPoseResult> GamlPoseEstimation::searchRegions(
     c.segmentation.times.total += zoom_ms;
     addTimes(sum, c.segmentation.times);
     if (regions.size() > 1) {
-      c.quick = posePass(c.target, c.segmentation, true);
+      c.quick = posePass(c.target, c.segmentation, true, &c.votes);
       sum.voting_and_pose += c.quick.times.voting_and_pose;
     }
     const GamlPoseResult& q = c.quick;
@@ -467,11 +468,11 @@ std::vector<GamlPoseResult> GamlPoseEstimation::searchRegions(
   const size_t full = std::min(order.size(), static_cast<size_t>(std::max(1, config_.region_full_searches)));
   GamlPoseResult r;
   for (size_t k = 0; k < full; ++k) {
-    const Candidate& c = candidates[order[k]];
+    Candidate& c = candidates[order[k]];
     // A further region only while the best full answer is not convincing.
     if (k > 0 && (!c.quick.found || (r.found && r.details.search.score >= config_.region_accept_score)))
       break;
-    GamlPoseResult x = posePass(c.target, c.segmentation, false);
+    GamlPoseResult x = posePass(c.target, c.segmentation, false, &c.votes);
     sum.voting_and_pose += x.times.voting_and_pose;
     if (k == 0 || rankBetter(x, order[k], r, best)) {
       r = std::move(x);
@@ -511,8 +512,8 @@ std::vector<GamlPoseResult> GamlPoseEstimation::searchRegions(
       fresh.target = zoomedTarget(regions[k], fresh.zoom);
       fresh.segmentation = segmentPass(fresh.target, nullptr);
     }
-    const Candidate& c = k < candidates.size() ? candidates[k] : fresh;
-    GamlPoseResult x = posePass(c.target, c.segmentation, false);
+    Candidate& c = k < candidates.size() ? candidates[k] : fresh;
+    GamlPoseResult x = posePass(c.target, c.segmentation, false, &c.votes);
     if (!isNewInstance(x, found)) continue;
     inInput(c, x);
     found.push_back(std::move(x));

@@ -2,6 +2,7 @@
 /// \file keypoint_pose_estimator.h
 /// Votes -> 9 keypoints (MeanShift) -> pose (weighted SVD) -> refined pose (Ceres).
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,18 @@ class KeypointPoseEstimator {
   void setCanonicalKeypoints(const Keypoints& keypoints) { canonical_ = keypoints; }
   void setDiameter(double diameter) { diameter_ = diameter; }
   void setVotes(const KeypointVotes& votes) { votes_ = votes; }
+  /// The votes' clusters from an earlier estimate() on the same votes, diameter and
+  /// clustering config (its KeypointPoseResult::clustering): estimate() takes them instead of
+  /// clustering again, and gives what it gave then. MeanShift over every vote is most of the
+  /// stage's time when the search is cheap (a quick search of a candidate region, then the
+  /// full search of the same region). The caller vouches that they belong to these votes.
+  ///
+  ///   KeypointPoseResult quick = est.estimate();       // clusters the votes
+  ///   est.setConfig(full_config);                       // a wider search, same clustering
+  ///   est.setClustering(quick.clustering);
+  ///   KeypointPoseResult full = est.estimate();        // clusters nothing
+  void setClustering(const VoteClusteringResult& clustering) { clustering_ = clustering; }
+  void clearClustering() { clustering_.reset(); }
   /// Optional dense refinement input: model points (object coords) and segmented scene.
   void setModelPoints(std::vector<Eigen::Vector3f> points) { model_points_ = std::move(points); }
   void setScene(CeresPoseRefinement::Cloud::ConstPtr scene,
@@ -88,6 +101,7 @@ class KeypointPoseEstimator {
   Keypoints canonical_{};
   double diameter_ = 0.0;
   KeypointVotes votes_;
+  std::optional<VoteClusteringResult> clustering_;
   std::vector<Eigen::Vector3f> model_points_;
   CeresPoseRefinement::Cloud::ConstPtr scene_;
   CeresPoseRefinement::Normals::ConstPtr normals_;

@@ -447,9 +447,19 @@ class GamlPoseEstimation {
   /// pass: it stops after the segmentation and returns the candidate regions there;
   /// `coarse_attempt` > 0 makes it a retry's (another seed sample, config coarse_retry).
   Segmentation segmentPass(const Target& t, std::vector<ObjectRegion>* zoom_regions, int coarse_attempt = 0) const;
+  /// A pass's votes and their clusters, for a later pass on the same segmentation (a region's
+  /// quick search, then its full search): the same votes are not clustered twice.
+  struct VoteCache {
+    registration::KeypointVotes votes;
+    registration::VoteClusteringResult clustering;
+    bool valid = false;
+  };
   /// Votes, pose and dense search (and the second pass) on a segmentation of `t`. `quick`:
   /// the search without its uniform starts and without the second pass (to rank regions).
-  GamlPoseResult posePass(const Target& t, const Segmentation& segmentation, bool quick) const;
+  /// `cache`: clusters from an earlier pass on the same votes are taken from it, or it gets
+  /// this pass's.
+  GamlPoseResult posePass(const Target& t, const Segmentation& segmentation, bool quick,
+                          VoteCache* cache = nullptr) const;
   /// `region` of the input at the training scale; `zoom` gets the map back.
   Target zoomedTarget(const ObjectRegion& region, ZoomedFrame& zoom) const;
   /// The context view as the network should see it (zoomed when not at the training scale).
@@ -480,7 +490,8 @@ class GamlPoseEstimation {
   /// Votes -> keypoint pose -> dense search for the object points of `p` (r.object_indices
   /// set); false with r.reason on degenerate votes.
   bool poseFromPrediction(const Target& t, const learn::SeedInput& input, const learn::Prediction& p,
-                          const registration::KeypointPoseEstimatorConfig& config, GamlPoseResult& r) const;
+                          const registration::KeypointPoseEstimatorConfig& config, GamlPoseResult& r,
+                          VoteCache* cache) const;
 
   std::shared_ptr<const learn::GamlModel> model_;
   GamlPoseEstimationConfig config_;
