@@ -38,6 +38,7 @@ inline void declarePipelineArgs(Args& args) {
       .option("refined-starts", "", "refine only this many of each position's rotated starts, the best after a short ICP (default: all)")
       .option("icp-iterations", "30", "rounds of each of the search's ICP refinements")
       .option("icp-points", "256", "scene points each of the search's ICP refinements uses at most")
+      .option("vote-starts", "32", "votes shifted to a mode by each keypoint's MeanShift, strided over all (0: every vote)")
       .option("search-threads", "0", "threads of the dense search, the same answer on any count (0: up to --threads, "
                                      "as many as other processes leave cores free)")
       .flag("exact-correspondences", "the search's ICP uses the kd-tree, not the voxel grid (slower)")
@@ -139,6 +140,8 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
 
   c.pose.search.iterations = args.integer("icp-iterations");
   c.pose.search.max_scene_points = args.integer("icp-points");
+  c.pose.clustering.mean_shift.max_starts = args.integer("vote-starts");
+  if (c.pose.clustering.mean_shift.max_starts < 0) throw UsageError("--vote-starts must be >= 0 (0: every vote)");
   if (c.pose.search.iterations < 1 || c.pose.search.max_scene_points < 3)
     throw UsageError("--icp-iterations must be >= 1 and --icp-points >= 3");
   c.search_threads = args.integer("search-threads");

@@ -32,6 +32,9 @@ void GaussianMeanShift::setConfig(const MeanShiftConfig& config) {
                        std::to_string(config.bandwidth));
   if (!(config.support_radius >= 1.0))
     throw InvalidInput("MeanShiftConfig: field 'support_radius': must be >= 1 bandwidth");
+  if (config.max_starts < 0)
+    throw InvalidInput("MeanShiftConfig: field 'max_starts': must be >= 0 (0: every vote), got " +
+                       std::to_string(config.max_starts));
   config_ = config;
 }
 
@@ -58,7 +61,14 @@ MeanShiftResult GaussianMeanShift::compute() const {
   const double query_radius = radius + margin;
   const double radius2 = radius * radius;
   std::vector<Eigen::Vector3f> shifted = votes_;
-  std::vector<char> converged(votes_.size(), 0);
+  const std::size_t max_starts = static_cast<std::size_t>(config_.max_starts);
+  if (max_starts > 0 && votes_.size() > max_starts) {  // evenly strided starts
+    std::vector<Eigen::Vector3f> strided;
+    strided.reserve(max_starts);
+    for (std::size_t i = 0; i < max_starts; ++i) strided.push_back(votes_[i * votes_.size() / max_starts]);
+    shifted = std::move(strided);
+  }
+  std::vector<char> converged(shifted.size(), 0);
   pcl::Indices nbrs;
   std::vector<float> d2;
   long iterations = 0;

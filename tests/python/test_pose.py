@@ -155,6 +155,9 @@ def test_config_keywords(model):
     assert looking["refocus"] == "better" and looking["region_support_weight"] == pytest.approx(0.1)
     assert looking["refocus_margin"] == pytest.approx(0.1) and looking["refocus_below"] == float("inf")
     assert pcl_gaml.Estimator(model, refocus_below=0.6).config["refocus_below"] == pytest.approx(0.6)
+    assert looking["vote_starts"] == 32 and pcl_gaml.Estimator(model, vote_starts=0).config["vote_starts"] == 0
+    with pytest.raises(pcl_gaml.InvalidInput, match="vote_starts must be >= 0"):
+        pcl_gaml.Estimator(model, vote_starts=-1)
     with pytest.raises(pcl_gaml.InvalidInput, match="refocus_below must be"):
         pcl_gaml.Estimator(model, refocus_below=float("nan"))
     plain = pcl_gaml.Estimator(model, refocus="off", region_support_weight=0).config

@@ -32,6 +32,7 @@ TEST(GaussianMeanShift, PicksTheDenserOfTwoClusters) {
   GaussianMeanShift ms;
   MeanShiftConfig cfg;
   cfg.bandwidth = 0.02;
+  cfg.max_starts = 0;  // every vote shifted
   ms.setConfig(cfg);
   ms.setInput(votes);
   const MeanShiftResult r = ms.compute();
@@ -42,12 +43,46 @@ TEST(GaussianMeanShift, PicksTheDenserOfTwoClusters) {
   // RMS radius of an isotropic 3D Gaussian is sqrt(3) sigma.
   EXPECT_NEAR(r.spread, std::sqrt(3.0) * 0.002, 0.0006);
   EXPECT_EQ(r.converged, 200);
+
+  // Strided starts (12 of the 20 in the denser blob): the same mode to the tolerance, the
+  // same inliers among all the votes; only the starts were shifted.
+  for (int starts : {20, 32}) {
+    cfg.max_starts = starts;
+    ms.setConfig(cfg);
+    const MeanShiftResult s = ms.compute();
+    EXPECT_LT((s.mode - r.mode).norm(), 3 * cfg.tolerance * cfg.bandwidth) << starts;
+    EXPECT_EQ(s.inliers.size(), 120u);
+    EXPECT_NEAR(s.spread, r.spread, 1e-6);
+    EXPECT_EQ(s.converged, starts);
+    EXPECT_LT(s.iterations, r.iterations);
+  }
+  // As many starts as votes or more: every vote, bit for bit.
+  cfg.max_starts = 200;
+  ms.setConfig(cfg);
+  EXPECT_EQ(ms.compute().mode, r.mode);
+  // Strided starts can only find a mode some start lies near: starts 0 and 100 (both in the
+  // denser blob) find it; one start at the minor blob (the input reordered, its votes first)
+  // finds the minor mode, with its 80 inliers.
+  cfg.max_starts = 2;
+  ms.setConfig(cfg);
+  EXPECT_LT((ms.compute().mode - a).norm(), 0.001);
+  std::vector<Eigen::Vector3f> reordered(votes.begin() + 120, votes.end());
+  reordered.insert(reordered.end(), votes.begin(), votes.begin() + 120);
+  cfg.max_starts = 1;
+  ms.setConfig(cfg);
+  ms.setInput(reordered);
+  const MeanShiftResult minor_mode = ms.compute();
+  EXPECT_LT((minor_mode.mode - b).norm(), 0.001);
+  EXPECT_EQ(minor_mode.inliers.size(), 80u);
 }
 
 TEST(GaussianMeanShift, RejectsBadInput) {
   GaussianMeanShift ms;
   MeanShiftConfig cfg;
   cfg.bandwidth = 0.0;
+  EXPECT_THROW(ms.setConfig(cfg), InvalidInput);
+  cfg.bandwidth = 0.02;
+  cfg.max_starts = -1;
   EXPECT_THROW(ms.setConfig(cfg), InvalidInput);
   EXPECT_THROW(ms.compute(), InvalidInput);  // empty
   ms.setInput({Eigen::Vector3f(std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f)});
