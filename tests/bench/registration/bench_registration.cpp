@@ -46,15 +46,19 @@ void BM_MeanVotesPlusSvd(benchmark::State& state) {
 }
 BENCHMARK(BM_MeanVotesPlusSvd)->Unit(benchmark::kMillisecond);
 
-// MeanShift over 9 keypoints x N votes, centre filter on.
+// MeanShift over 9 keypoints x N votes, centre filter on; range(1): votes shifted at most
+// (MeanShiftConfig::max_starts; 0: every vote, the default before session 21).
 void BM_VoteClustering(benchmark::State& state) {
   const Scenario s = makeScenario(static_cast<int>(state.range(0)), 0.3);
   KeypointVoteClustering c;
+  VoteClusteringConfig cfg;
+  cfg.mean_shift.max_starts = static_cast<int>(state.range(1));
+  c.setConfig(cfg);
   c.setDiameter(s.obj.diameter);
   c.setVotes(s.votes);
   for (auto _ : state) benchmark::DoNotOptimize(c.compute());
 }
-BENCHMARK(BM_VoteClustering)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoteClustering)->Args({200, 0})->Args({200, 32})->Args({1000, 0})->Args({1000, 32})->Unit(benchmark::kMillisecond);
 
 // Full stage: voting + SVD (+ Ceres keypoint refinement when range(1) == 1).
 void BM_VotingSvdCeres(benchmark::State& state) {

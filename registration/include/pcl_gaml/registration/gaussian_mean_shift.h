@@ -26,7 +26,7 @@ struct MeanShiftConfig {
   /// the same fixed point from any start in its basin, found to the tolerance. On the
   /// validation sets (session 21: PBR, occlusion and VGA val, 864 targets) 32 gave every
   /// pose as every vote did, to the last digit written, for a fifth of the time per run at 200
-  /// votes (bench_registration BM_VoteClustering/200: 10.4 -> 2.3 ms).
+  /// votes (bench_registration BM_VoteClustering/200/0 against /200/32: 10.4 -> 2.3 ms).
   int max_starts = 32;
 };
 

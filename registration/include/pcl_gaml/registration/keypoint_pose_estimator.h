@@ -67,9 +67,8 @@ class KeypointPoseEstimator {
   void setVotes(const KeypointVotes& votes) { votes_ = votes; }
   /// The votes' clusters from an earlier estimate() on the same votes, diameter and
   /// clustering config (its KeypointPoseResult::clustering): estimate() takes them instead of
-  /// clustering again, and gives what it gave then. MeanShift over every vote is most of the
-  /// stage's time when the search is cheap (a quick search of a candidate region, then the
-  /// full search of the same region). The caller vouches that they belong to these votes.
+  /// clustering again, and gives what it gave then: for a second search on the same votes (a
+  /// quick search of a candidate region, then the full search of the same region). The caller vouches that they belong to these votes.
   ///
   ///   KeypointPoseResult quick = est.estimate();       // clusters the votes
   ///   est.setConfig(full_config);                       // a wider search, same clustering
