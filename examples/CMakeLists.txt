@@ -13,7 +13,8 @@ add_library(gaml_example_common STATIC common/example_common.cpp)
 target_include_directories(gaml_example_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(gaml_example_common PUBLIC gaml_cli pcl_gaml_pipeline pcl_gaml_io pcl_gaml_learn)
 target_compile_definitions(gaml_example_common PRIVATE
-  GAML_EXAMPLES_DEFAULT_MODEL="${CMAKE_SOURCE_DIR}/share/models/gaml_pbr_gnn.model")
+  GAML_EXAMPLES_DEFAULT_MODEL="${CMAKE_SOURCE_DIR}/share/models/gaml_pbr_gnn.model"
+  GAML_EXAMPLES_DEFAULT_FRAME_MODEL="${CMAKE_SOURCE_DIR}/share/models/gaml_pbr_gnn_frames.model")
 target_compile_options(gaml_example_common PRIVATE ${GAML_WARNINGS})
 
 add_library(gaml_example_linemod STATIC linemod_fewshot/linemod_fewshot.cpp)

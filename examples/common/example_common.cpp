@@ -19,7 +19,12 @@ std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const std::string& m
     throw pcl_gaml::IoError(path, "no such model file (train one with `gaml train`, or pass --model)");
   pcl_gaml::learn::configureRuntime(2);
   auto model = std::make_shared<pcl_gaml::learn::GamlModel>(pcl_gaml::learn::GamlModel::load(path));
-  return std::make_shared<pcl_gaml::GamlPoseEstimation>(model, config);
+  auto estimator = std::make_shared<pcl_gaml::GamlPoseEstimation>(model, config);
+  // The shipped model comes with its camera-frame model; a model of one's own serves every frame.
+  if (model_path.empty() && std::filesystem::is_regular_file(GAML_EXAMPLES_DEFAULT_FRAME_MODEL))
+    estimator->setCameraFrameModel(std::make_shared<pcl_gaml::learn::GamlModel>(
+        pcl_gaml::learn::GamlModel::load(GAML_EXAMPLES_DEFAULT_FRAME_MODEL)));
+  return estimator;
 }
 
 void requireObject(const pcl_gaml::io::PoseDataset& dataset, int obj_id, const std::string& what) {

@@ -39,8 +39,10 @@ inline int runMain(const std::string& program, const std::function<int()>& body)
 /// The shipped model (share/models/gaml_pbr_gnn.model in the source tree).
 std::string defaultModelPath();
 
-/// Loads `model_path` (empty = defaultModelPath()) and builds the estimator. Throws IoError
-/// naming the file when it does not exist (a clearer message than the loader's).
+/// Loads `model_path` (empty = defaultModelPath(), with the shipped camera-frame model
+/// share/models/gaml_pbr_gnn_frames.model for frames larger than the training crops) and
+/// builds the estimator. Throws IoError naming the file when it does not exist (a clearer
+/// message than the loader's).
 std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const std::string& model_path,
                                                             const pcl_gaml::GamlPoseEstimationConfig& config = {});
 

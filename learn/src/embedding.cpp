@@ -38,6 +38,14 @@ void ObjectEmbedding::save(const std::string& path) const {
     for (const auto& p : model_points) pts.insert(pts.end(), p.data(), p.data() + 3);
     j["model_points_m"] = pts;
   }
+  if (!camera_frames.model_id.empty()) {
+    const Latents& c = camera_frames;
+    if (c.z_kp.rows() != 9 || c.z_kp.cols() != c.z_seg.size() || c.z_seg.size() == 0)
+      throw InvalidInput("ObjectEmbedding::save: the camera-frame latents are not 9 x latent_dim and latent_dim");
+    j["camera_frames"] = {{"model_id", c.model_id},
+                          {"z_kp", std::vector<float>(c.z_kp.data(), c.z_kp.data() + c.z_kp.size())},
+                          {"z_seg", std::vector<float>(c.z_seg.data(), c.z_seg.data() + c.z_seg.size())}};
+  }
   detail::writeContainer(path, detail::FileKind::kEmbedding, {j.dump(), ""});
 }
 
@@ -97,9 +105,37 @@ ObjectEmbedding ObjectEmbedding::load(const std::string& path) {
         if (!e.model_points.back().allFinite()) throw FormatError(path, field, "a point is not finite");
       }
     }
+    // Optional (files written before session 22, or registered without a camera-frame model).
+    field = "camera_frames";
+    if (j.contains(field)) {
+      const json& c = j.at(field);
+      field = "camera_frames.model_id";
+      e.camera_frames.model_id = c.at("model_id").get<std::string>();
+      if (e.camera_frames.model_id.empty()) throw FormatError(path, field, "empty");
+      field = "camera_frames.z_seg";
+      const auto cz_seg = c.at("z_seg").get<std::vector<float>>();
+      if (cz_seg.empty()) throw FormatError(path, field, "expected latent_dim numbers");
+      field = "camera_frames.z_kp";
+      const auto cz_kp = c.at("z_kp").get<std::vector<float>>();
+      if (cz_kp.size() != 9 * cz_seg.size()) throw FormatError(path, field, "expected 9 x the length of z_seg numbers");
+      e.camera_frames.z_seg = Eigen::Map<const Eigen::VectorXf>(cz_seg.data(), static_cast<Eigen::Index>(cz_seg.size()));
+      e.camera_frames.z_kp = Eigen::Map<const FeatureMatrix>(cz_kp.data(), 9, static_cast<Eigen::Index>(cz_seg.size()));
+    }
   } catch (const json::exception& ex) {
     throw FormatError(path, field, ex.what());
   }
+  return e;
+}
+
+ObjectEmbedding ObjectEmbedding::forCameraFrames() const {
+  if (camera_frames.model_id.empty())
+    throw InvalidInput("ObjectEmbedding::forCameraFrames: object " + std::to_string(object_id) +
+                       " has no camera-frame latents (registered without a camera-frame model)");
+  ObjectEmbedding e = *this;
+  e.z_kp = camera_frames.z_kp;
+  e.z_seg = camera_frames.z_seg;
+  e.model_id = camera_frames.model_id;
+  e.camera_frames = Latents();
   return e;
 }
 

@@ -26,4 +26,18 @@ void configureRuntime(int threads) {
 #endif
 }
 
+int intraOpThreads() { return torch::get_num_threads(); }
+
+IntraOpThreads::IntraOpThreads(int threads) {
+  if (threads < 1) return;
+  const int current = torch::get_num_threads();
+  if (current == threads) return;
+  torch::set_num_threads(threads);
+  previous_ = current;
+}
+
+IntraOpThreads::~IntraOpThreads() {
+  if (previous_ > 0) torch::set_num_threads(previous_);
+}
+
 }  // namespace pcl_gaml::learn

@@ -147,6 +147,7 @@ void printLoaded(const BenchSet& idle, const BenchSet& loaded, int competitors) 
 void benchSeveralObjects(const pcl_gaml::GamlPoseEstimation& prototype, const std::string& out, int views, int frames) {
   const auto data = benchSet(out, {}, {"mug", "laptop", "camera"}, views, frames, 8);
   pcl_gaml::MultiObjectPoseEstimation multi(prototype.model(), prototype.config());
+  multi.setCameraFrameModel(prototype.cameraFrameModel());
   std::vector<std::unique_ptr<pcl_gaml::GamlPoseEstimation>> alone;
   std::vector<pcl_gaml::ObjectModel> models;
   const std::vector<int> ids = data->objectIds();
@@ -156,6 +157,7 @@ void benchSeveralObjects(const pcl_gaml::GamlPoseEstimation& prototype, const st
     std::vector<pcl_gaml::AnnotatedView> context;
     for (int i = 0; i < views; ++i) context.push_back(data->loadView(keys[static_cast<size_t>(i)], ids[k]));
     alone.push_back(std::make_unique<pcl_gaml::GamlPoseEstimation>(prototype.model(), prototype.config()));
+    alone.back()->setCameraFrameModel(prototype.cameraFrameModel());
     alone.back()->setContext(context, models[k]);
     multi.addObject(alone.back()->objectEmbedding(), &models[k]);
   }

@@ -80,6 +80,7 @@ int runEstimate(const std::vector<std::string>& argv) {
   if ((!args.str("roi").empty() || !args.str("mask").empty()) && embeddings.size() > 1)
     throw UsageError("gaml estimate: --roi and --mask hold one object: give one --embedding with them");
   pcl_gaml::MultiObjectPoseEstimation multi(est->model(), est->config());
+  multi.setCameraFrameModel(est->cameraFrameModel());
   const int instances = args.integer("instances");
   if (instances < 1) throw UsageError("gaml estimate: --instances must be at least 1");
 

@@ -12,9 +12,13 @@
 
 namespace gaml_cli {
 
-std::string defaultModelPath() {
+std::string defaultModelPath() { return shippedModelPath("gaml_pbr_gnn.model"); }
+
+std::string defaultCameraFrameModelPath() { return shippedModelPath("gaml_pbr_gnn_frames.model"); }
+
+std::string shippedModelPath(const std::string& file) {
   namespace fs = std::filesystem;
-  const std::string name = "models/gaml_pbr_gnn.model";
+  const std::string name = "models/" + file;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   // Build tree: <src>/build/pcl_gaml/tools/gaml -> <src>/share; install: <prefix>/bin/gaml.

@@ -13,8 +13,12 @@
 
 namespace gaml_cli {
 
-/// The shipped model, found beside the binary's share/ (build tree or install prefix).
+/// share/models/`file`, found beside the binary's share/ (build tree or install prefix).
+std::string shippedModelPath(const std::string& file);
+/// The shipped model (share/models/gaml_pbr_gnn.model)...
 std::string defaultModelPath();
+/// ...and the shipped model for camera frames (share/models/gaml_pbr_gnn_frames.model).
+std::string defaultCameraFrameModelPath();
 
 /// The camera of --K "fx,fy,cx,cy" for images of `rgb`'s size (file `rgb_path`) with depth in
 /// units of `depth_scale` mm: UsageError naming `command` on a malformed --K, InvalidInput on
@@ -28,6 +32,12 @@ pcl_gaml::RgbdFrame loadFramePair(const std::string& command, const std::string&
 
 inline void declarePipelineArgs(Args& args) {
   args.option("model", "", "model file (default: the shipped share/models/gaml_pbr_gnn.model)")
+      .option("frame-model", "", "model file for camera frames (frames larger than the training crops), or none: "
+                                 "--model for every frame (default: the shipped share/models/gaml_pbr_gnn_frames.model "
+                                 "when --model is not given, else none)")
+      .option("frame-model-passes", "coarse,regions",
+              "camera frames, with a --frame-model: the passes that use it (coarse: over the whole frame; regions: "
+              "the regions found, zoomed; given: a given box or mask, zoomed), a comma list or none")
       .option("seeds", "1024", "seed points per frame")
       .option("context-seeds", "0", "seed points per context view when registering an object (0: --seeds)")
       .option("k", "", "keypoint graph neighbours besides itself (default: the model's)")
@@ -41,6 +51,8 @@ inline void declarePipelineArgs(Args& args) {
       .option("vote-starts", "32", "votes shifted to a mode by each keypoint's MeanShift, strided over all (0: every vote)")
       .option("search-threads", "0", "threads of the dense search, the same answer on any count (0: up to --threads, "
                                      "as many as other processes leave cores free)")
+      .option("network-threads", "0", "LibTorch threads of the network passes, the same answer on any count "
+                                      "(0: up to --threads, as many as other processes leave cores free)")
       .flag("exact-correspondences", "the search's ICP uses the kd-tree, not the voxel grid (slower)")
       .option("colour-weight", "1", "weight of the context colours in the search's score (0: geometry only)")
       .option("colour-tolerance", "0.12", "chromaticity difference (L1) counted as a colour mismatch")
@@ -146,6 +158,8 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
     throw UsageError("--icp-iterations must be >= 1 and --icp-points >= 3");
   c.search_threads = args.integer("search-threads");
   if (c.search_threads < 0) throw UsageError("--search-threads must be >= 0");
+  c.network_threads = args.integer("network-threads");
+  if (c.network_threads < 0) throw UsageError("--network-threads must be >= 0");
   if (!args.str("refined-starts").empty()) c.pose.search.refined_starts = args.integer("refined-starts");
   c.line_of_sight_shifts.clear();
   if (args.str("line-of-sight") != "none")
@@ -221,8 +235,25 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.regions.radius = args.real("region-radius");
   if (c.coarse_seeds < 0 || c.regions.max_regions < 1 || !(c.regions.radius > 0))
     throw UsageError("--coarse-seeds must be >= 0, --regions >= 1 and --region-radius > 0");
+  try {
+    c.frame_model_passes = pcl_gaml::GamlPoseEstimationConfig::frameModelPassesFromName(args.str("frame-model-passes"));
+  } catch (const pcl_gaml::InvalidInput& e) {
+    throw UsageError(std::string("--frame-model-passes: ") + e.what());
+  }
   c.seed = static_cast<unsigned>(args.integer("seed"));
-  return std::make_shared<pcl_gaml::GamlPoseEstimation>(model, c);
+  auto estimator = std::make_shared<pcl_gaml::GamlPoseEstimation>(model, c);
+  std::string frames = args.str("frame-model");
+  if (frames.empty()) frames = args.str("model").empty() ? defaultCameraFrameModelPath() : "none";
+  if (frames != "none") {
+    auto frame_model = std::make_shared<pcl_gaml::learn::GamlModel>(pcl_gaml::learn::GamlModel::load(frames));
+    if (!args.str("k").empty()) frame_model->setGraphNeighbours(args.integer("k"));
+    try {
+      estimator->setCameraFrameModel(frame_model);
+    } catch (const pcl_gaml::InvalidInput& e) {
+      throw pcl_gaml::InvalidInput(frames + ": " + e.what());
+    }
+  }
+  return estimator;
 }
 
 }  // namespace gaml_cli

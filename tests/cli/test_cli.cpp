@@ -88,6 +88,7 @@ TEST(Cli, HelpAndUsageErrors) {
   usageError("eval --data x --out y --region-support-weight -0.5", "--region-support-weight must be >= 0");
   usageError("eval --data x --out y --surface-stride 0", "--surface-stride must be at least 1");
   usageError("eval --data x --out y --search-threads -1", "--search-threads must be >= 0");
+  usageError("eval --data x --out y --network-threads -1", "--network-threads must be >= 0");
   usageError("crops --data x --out y --size 4", "--size must be at least 8");
   for (const char* cmd : {"synth", "train", "register", "estimate", "eval", "demo", "bench", "keypoints", "track", "crops"})
     EXPECT_EQ(gaml(std::string(cmd) + " --help").code, 0) << cmd;

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "../../learn/src/container.h"  // test-only: to forge a file with a mismatched config
 #include "synthetic_frames.h"
@@ -124,5 +125,46 @@ TEST(ModelFile, WeightsThatDoNotMatchTheConfigAreRejected) {
   pcl_gaml::learn::detail::writeContainer(path, pcl_gaml::learn::detail::FileKind::kModel, c);
   const std::string msg = messageOf([&] { GamlModel::load(path); });
   EXPECT_NE(msg.find("weights"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+}
+
+TEST(ModelFile, CameraFrameLatentsRoundTripAndAreChecked) {
+  GamlModel model(smallConfig(), 35), frames(smallConfig(), 36);
+  const ObjectTask task = makeTask(3, 35, 2, 1);
+  ObjectEmbedding e = model.encode(task.context, task.keypoints);
+  EXPECT_THROW(e.forCameraFrames(), InvalidInput);  // registered without a camera-frame model
+  const ObjectEmbedding f = frames.encode(task.context, task.keypoints);
+  ASSERT_NE(f.model_id, e.model_id);
+  e.object_id = 4;
+  e.diameter = 0.2;
+  e.camera_frames = {f.z_kp, f.z_seg, f.model_id};
+  const std::string path = tempPath("frames.emb");
+  e.save(path);
+  const ObjectEmbedding r = ObjectEmbedding::load(path);
+  EXPECT_EQ(r.z_kp, e.z_kp);
+  EXPECT_EQ(r.model_id, model.modelId());
+  EXPECT_EQ(r.camera_frames.z_kp, f.z_kp);
+  EXPECT_EQ(r.camera_frames.z_seg, f.z_seg);
+  EXPECT_EQ(r.camera_frames.model_id, frames.modelId());
+  // What the camera-frame model decodes with: its own latents, the object's keypoints and size.
+  const ObjectEmbedding c = r.forCameraFrames();
+  EXPECT_EQ(c.model_id, frames.modelId());
+  EXPECT_TRUE(c.camera_frames.model_id.empty());
+  EXPECT_EQ(c.object_id, 4);
+  EXPECT_DOUBLE_EQ(c.diameter, 0.2);
+  PredictOptions opt;
+  opt.object_threshold = 0.f;
+  EXPECT_EQ(frames.predict(task.targets[0].input, c, opt).offsets, frames.predict(task.targets[0].input, f, opt).offsets);
+  EXPECT_THROW(model.predict(task.targets[0].input, c, opt), InvalidInput);  // the other model's latents
+
+  // A file whose camera-frame latents do not fit is refused with the field named.
+  auto container = pcl_gaml::learn::detail::readContainer(path, pcl_gaml::learn::detail::FileKind::kEmbedding);
+  nlohmann::json j = nlohmann::json::parse(container.json);
+  ASSERT_TRUE(j.contains("camera_frames"));
+  j["camera_frames"]["z_kp"] = std::vector<float>{1.f, 2.f};
+  container.json = j.dump();
+  pcl_gaml::learn::detail::writeContainer(path, pcl_gaml::learn::detail::FileKind::kEmbedding, container);
+  const std::string msg = messageOf([&] { ObjectEmbedding::load(path); });
+  EXPECT_NE(msg.find("camera_frames.z_kp"), std::string::npos) << msg;
   EXPECT_NE(msg.find(path), std::string::npos) << msg;
 }

@@ -155,3 +155,7 @@ def test_everything_has_a_docstring():
     for method in ("register", "estimate", "save_embedding", "load_embedding"):
         assert len(getattr(pcl_gaml.Estimator, method).__doc__) > 60, method
     assert os.path.exists(pcl_gaml.default_model_path())
+    # The shipped model comes with its camera-frame model; a model file of one's own serves every frame.
+    shipped = pcl_gaml.Model.load()
+    assert shipped.frame_model_path is not None and os.path.exists(shipped.frame_model_path)
+    assert pcl_gaml.Model.load(pcl_gaml.default_model_path()).frame_model_path is None

@@ -152,6 +152,13 @@ def test_config_keywords(model):
     assert looking["search_threads"] == 0 and pcl_gaml.Estimator(model, search_threads=2).config["search_threads"] == 2
     with pytest.raises(pcl_gaml.InvalidInput, match="search_threads must be >= 0"):
         pcl_gaml.Estimator(model, search_threads=-1)
+    assert looking["frame_model_passes"] == "coarse,regions"
+    assert pcl_gaml.Estimator(model, frame_model_passes="none").config["frame_model_passes"] == "none"
+    with pytest.raises(pcl_gaml.InvalidInput, match="comma list of coarse, regions and given"):
+        pcl_gaml.Estimator(model, frame_model_passes="coarse,everything")
+    assert looking["network_threads"] == 0 and pcl_gaml.Estimator(model, network_threads=1).config["network_threads"] == 1
+    with pytest.raises(pcl_gaml.InvalidInput, match="network_threads must be >= 0"):
+        pcl_gaml.Estimator(model, network_threads=-1)
     assert looking["refocus"] == "better" and looking["region_support_weight"] == pytest.approx(0.1)
     assert looking["refocus_margin"] == pytest.approx(0.1) and looking["refocus_below"] == float("inf")
     assert pcl_gaml.Estimator(model, refocus_below=0.6).config["refocus_below"] == pytest.approx(0.6)

@@ -140,10 +140,14 @@ void GamlPoseEstimation::setContext(const std::vector<AnnotatedView>& views, con
                          std::to_string(on) + " object seeds lie farther than 0.75 diameter from the posed centre)");
     context.push_back(std::move(f));
   }
-  learn::ObjectEmbedding e = model_->encode(context, object.keypoints);
+  learn::ObjectEmbedding e = [&] {
+    const learn::IntraOpThreads network(networkThreads());
+    return model_->encode(context, object.keypoints);
+  }();
   e.object_id = object.id;
   e.diameter = object.diameter;
   setObjectEmbedding(e, &object);
+  context_ = std::move(context);  // for the camera-frame model, when one is needed
   if (model_points_.empty()) return;
   // The appearance goes into the embedding too, so a saved one checks colours as well.
   const std::vector<Eigen::Vector3f> chroma =
@@ -160,6 +164,8 @@ void GamlPoseEstimation::setObjectEmbedding(const learn::ObjectEmbedding& embedd
   if (!(embedding.diameter > 0)) throw InvalidInput("object embedding has no diameter");
   embedding_ = embedding;
   has_embedding_ = true;
+  context_.clear();
+  frame_embedding_ready_ = false;
   model_points_.clear();
   model_chroma_.clear();
   model_search_ = registration::DensePoseSearch();
@@ -179,6 +185,83 @@ void GamlPoseEstimation::setObjectEmbedding(const learn::ObjectEmbedding& embedd
 
 void GamlPoseEstimation::setObjectEmbedding(const std::string& path, const ObjectModel* object) {
   setObjectEmbedding(learn::ObjectEmbedding::load(path), object);
+}
+
+void GamlPoseEstimation::setCameraFrameModel(std::shared_ptr<const learn::GamlModel> model) {
+  if (model && model->config().backbone.type != model_->config().backbone.type)
+    throw InvalidInput("setCameraFrameModel: its backbone differs from the first model's; the seeds carry one kind");
+  if (model && model->modelId() == model_->modelId()) model = nullptr;  // one model for all
+  frame_model_ = std::move(model);
+  frame_embedding_ready_ = false;
+}
+
+bool GamlPoseEstimation::cameraFrame() const {
+  return has_input_ && !atTrainingScale(frame_.rgb.cols, frame_.rgb.rows, config_.view_scale) && frame_.camera.valid();
+}
+
+const learn::ObjectEmbedding* GamlPoseEstimation::cameraFrameEmbedding() const {
+  if (!frame_model_ || !has_embedding_) return nullptr;
+  if (frame_embedding_ready_) return &frame_embedding_;
+  const std::string& id = embedding_.camera_frames.model_id;
+  if (id == frame_model_->modelId()) {
+    frame_embedding_ = embedding_.forCameraFrames();
+  } else if (!id.empty()) {
+    throw InvalidInput("the embedding of object " + std::to_string(embedding_.object_id) +
+                       " has camera-frame latents of model " + id + ", the camera-frame model is " +
+                       frame_model_->modelId() + "; register the object again with these models");
+  } else if (!context_.empty()) {
+    const learn::IntraOpThreads network(networkThreads());
+    learn::ObjectEmbedding e = frame_model_->encode(context_, embedding_.keypoints);
+    frame_embedding_ = embedding_;
+    frame_embedding_.z_kp = std::move(e.z_kp);
+    frame_embedding_.z_seg = std::move(e.z_seg);
+    frame_embedding_.model_id = e.model_id;
+  } else {
+    return nullptr;  // an embedding without them: camera frames use the first model
+  }
+  frame_embedding_ready_ = true;
+  return &frame_embedding_;
+}
+
+GamlPoseEstimation::Network GamlPoseEstimation::network(const Target& t, bool coarse) const {
+  const GamlPoseEstimationConfig::FrameModelPasses& use = config_.frame_model_passes;
+  const bool given = !roi_.empty() || !gt_mask_.empty();
+  if (frame_model_ && cameraFrame() && (coarse ? use.coarse : t.zoomed && (given ? use.given : use.regions)))
+    if (const learn::ObjectEmbedding* e = cameraFrameEmbedding()) return {frame_model_.get(), e};
+  return {model_.get(), &embedding_};
+}
+
+std::string GamlPoseEstimationConfig::frameModelPassesName(const FrameModelPasses& passes) {
+  std::string out;
+  for (const auto& [on, name] : {std::make_pair(passes.coarse, "coarse"), std::make_pair(passes.regions, "regions"),
+                                 std::make_pair(passes.given, "given")})
+    if (on) out += (out.empty() ? "" : ",") + std::string(name);
+  return out.empty() ? "none" : out;
+}
+
+GamlPoseEstimationConfig::FrameModelPasses GamlPoseEstimationConfig::frameModelPassesFromName(const std::string& name) {
+  FrameModelPasses passes{false, false, false};
+  if (name == "none") return passes;
+  size_t start = 0;
+  while (start <= name.size()) {
+    const size_t end = std::min(name.find(',', start), name.size());
+    const std::string word = name.substr(start, end - start);
+    if (word == "coarse") passes.coarse = true;
+    else if (word == "regions") passes.regions = true;
+    else if (word == "given") passes.given = true;
+    else
+      throw InvalidInput("camera-frame model passes must be none or a comma list of coarse, regions and given, got '" +
+                         name + "'");
+    start = end + 1;
+  }
+  return passes;
+}
+
+learn::ObjectEmbedding GamlPoseEstimation::objectEmbedding() const {
+  learn::ObjectEmbedding e = embedding_;
+  if (e.camera_frames.model_id.empty())
+    if (const learn::ObjectEmbedding* f = cameraFrameEmbedding()) e.camera_frames = {f->z_kp, f->z_seg, f->model_id};
+  return e;
 }
 
 AnnotatedView GamlPoseEstimation::contextViewAtScale(const AnnotatedView& view, const ObjectModel& object) const {
@@ -306,6 +389,10 @@ int GamlPoseEstimation::searchThreads() const {
   return config_.search_threads > 0 ? config_.search_threads : threadsForCurrentLoad(learn::runtimeThreads());
 }
 
+int GamlPoseEstimation::networkThreads() const {
+  return config_.network_threads > 0 ? config_.network_threads : threadsForCurrentLoad(learn::runtimeThreads());
+}
+
 registration::DensePoseSearch GamlPoseEstimation::objectSearch(const registration::DensePoseSearchConfig& config) const {
   if (model_points_.empty()) throw InvalidInput("objectSearch: no object model (register the object with its mesh or a full embedding)");
   return preparedSearch(config, GamlPoseResult());
@@ -408,11 +495,12 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
     seeds_config.num_seeds = std::min(seeds_config.num_seeds, static_cast<int>(candidates->size()));
   const learn::FrameSeeds seeder(seeds_config);
   // Another object's estimator may have done this pass on the same input already.
+  const Network net = network(t, zoom_regions != nullptr);
   const bool share = shared_ && shared_->cloud && t.cloud == shared_->cloud && !candidates;
   const SharedFrameWork::Pass* done = nullptr;
   if (share)
     for (const auto& pass : shared_->passes)
-      if (pass.num_seeds == seeds_config.num_seeds && pass.seed == sample_seed) done = &pass;
+      if (pass.model == net.model && pass.num_seeds == seeds_config.num_seeds && pass.seed == sample_seed) done = &pass;
   if (done != nullptr) {
     seg.seeds = done->seeds;
     seg.input = done->input;
@@ -428,12 +516,13 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
   const learn::SeedInput& input = seg.input;
   seg.times.cloud_and_seeds = msSince(start);
 
-  const auto net = Clock::now();
+  const auto net_start = Clock::now();
   if (done != nullptr) {
     seg.features = done->features;
   } else {
-    seg.features = model_->features(input);
-    if (share) shared_->passes.push_back({seeds_config.num_seeds, sample_seed, seg.seeds, seg.input, seg.features});
+    seg.features = net.model->features(input);
+    if (share)
+      shared_->passes.push_back({net.model, seeds_config.num_seeds, sample_seed, seg.seeds, seg.input, seg.features});
   }
   learn::PredictOptions opt = config_.predict;
   opt.seed = config_.seed;
@@ -469,8 +558,8 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
       indices.clear();  // no decoding here: the regions are estimated at the training scale
     };
   if (opt.given_object_indices != std::vector<int>{-1})
-    seg.prediction = model_->predict(input, seg.features, embedding_, opt, refine);
-  seg.times.network = msSince(net);
+    seg.prediction = net.model->predict(input, seg.features, *net.embedding, opt, refine);
+  seg.times.network = msSince(net_start);
   seg.times.total = msSince(start);
   return seg;
 }

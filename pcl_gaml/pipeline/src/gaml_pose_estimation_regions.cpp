@@ -10,6 +10,7 @@
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/keypoints.h"
+#include "pcl_gaml/learn/runtime.h"
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
 #include "pcl_gaml/pipeline/model_colours.h"
 #include "pcl_gaml/pipeline/object_regions.h"
@@ -132,7 +133,8 @@ void GamlPoseEstimation::moreInstances(const Target& t, const Segmentation& seg,
     learn::PredictOptions opt = config_.predict;
     opt.seed = config_.seed;
     opt.given_object_indices = rest;
-    next.prediction = model_->predict(input, seg.features, embedding_, opt);
+    const Network net = network(t, false);
+    next.prediction = net.model->predict(input, seg.features, *net.embedding, opt);
     next.prediction.object_probability = seg.prediction.object_probability;
     GamlPoseResult r = posePass(t, next, false);
     if (!isNewInstance(r, found)) return;
@@ -162,8 +164,10 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
                        " target");
   if (roi_.width < 0 || roi_.height < 0 || (roi_.empty() && (roi_.width != 0 || roi_.height != 0)))
     throw InvalidInput("region of interest: its width and height must both be positive");
+  // The network's threads for this frame (config network_threads); the answer is the same.
+  const learn::IntraOpThreads network(networkThreads());
   // A camera frame (larger than the training crops) is searched at the training scale.
-  if (atTrainingScale(width, height, config_.view_scale) || !frame_.camera.valid()) {
+  if (!cameraFrame()) {
     const auto t0 = Clock::now();
     const Target& input = inputTarget();
     const double cloud_ms = msSince(t0);

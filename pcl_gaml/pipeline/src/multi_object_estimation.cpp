@@ -16,6 +16,7 @@ int MultiObjectPoseEstimation::addObject(const learn::ObjectEmbedding& embedding
                        " was made by model " + embedding.model_id + ", this is model " + model_->modelId() +
                        "; register the object again with this model");
   auto est = std::make_unique<GamlPoseEstimation>(model_, config_);
+  est->setCameraFrameModel(frame_model_);
   est->setObjectEmbedding(embedding, object);
   objects_.push_back(std::move(est));
   return size() - 1;
@@ -23,9 +24,15 @@ int MultiObjectPoseEstimation::addObject(const learn::ObjectEmbedding& embedding
 
 int MultiObjectPoseEstimation::addObject(const std::vector<AnnotatedView>& views, const ObjectModel& object) {
   auto est = std::make_unique<GamlPoseEstimation>(model_, config_);
+  est->setCameraFrameModel(frame_model_);
   est->setContext(views, object);
   objects_.push_back(std::move(est));
   return size() - 1;
+}
+
+void MultiObjectPoseEstimation::setCameraFrameModel(std::shared_ptr<const learn::GamlModel> model) {
+  for (auto& est : objects_) est->setCameraFrameModel(model);
+  frame_model_ = std::move(model);
 }
 
 void MultiObjectPoseEstimation::setInputFrame(const RgbdFrame& frame) {

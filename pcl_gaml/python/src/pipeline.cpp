@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <mutex>
@@ -23,6 +24,10 @@ namespace {
 struct Model {
   std::shared_ptr<const learn::GamlModel> model;
   std::string path;
+  /// The shipped model's camera-frame model (GamlPoseEstimation::setCameraFrameModel), loaded
+  /// with it; null for a model of one's own.
+  std::shared_ptr<const learn::GamlModel> frame_model;
+  std::string frame_path;
 };
 
 registration::RotationHypotheses hypothesesFrom(const std::string& name, const std::string& key) {
@@ -112,6 +117,9 @@ const std::vector<Option>& options() {
       GAML_INT_OPTION("search_threads", search_threads, 0,
                       "threads of the dense search, the same answer on any count; 0 = up to LibTorch's threads, "
                       "as many as other processes leave cores free (0)"),
+      GAML_INT_OPTION("network_threads", network_threads, 0,
+                      "LibTorch threads of the network passes, the same answer on any count; 0 = up to LibTorch's "
+                      "threads, as many as other processes leave cores free (0)"),
       GAML_INT_OPTION("seed", seed, 0, "seed of seed sampling: same seed, same answer (0)"),
       GAML_BOOL_OPTION("refine", pose.refine, "Ceres refinement after the SVD fit (True)"),
       GAML_BOOL_OPTION("dense", pose.refinement.dense, "add the dense Ceres stage (False)"),
@@ -214,6 +222,16 @@ const std::vector<Option>& options() {
              [](GamlPoseEstimationConfig& c, py::handle v) {
                c.refocus = GamlPoseEstimationConfig::refocusFromName(valueOf<std::string>(v, "refocus", "a str"));
              }},
+      Option{"frame_model_passes",
+             "camera frames, with the shipped model's camera-frame model: the passes that use it, a comma list of "
+             "'coarse', 'regions' and 'given' (a given box or mask), or 'none' ('coarse,regions')",
+             [](const GamlPoseEstimationConfig& c) {
+               return py::object(py::str(GamlPoseEstimationConfig::frameModelPassesName(c.frame_model_passes)));
+             },
+             [](GamlPoseEstimationConfig& c, py::handle v) {
+               c.frame_model_passes = GamlPoseEstimationConfig::frameModelPassesFromName(
+                   valueOf<std::string>(v, "frame_model_passes", "a str"));
+             }},
       GAML_REAL_OPTION("region_support_weight", region_support_weight, 0,
                        "camera frames: regions rank by their answers' scores plus this x their support share (0.1)"),
       GAML_REAL_OPTION("refocus_margin", refocus_margin, 0,
@@ -298,7 +316,9 @@ std::vector<int> intsFrom(py::handle value) {
 class Estimator {
  public:
   Estimator(std::shared_ptr<Model> model, const GamlPoseEstimationConfig& config)
-      : model_(std::move(model)), est_(model_->model, config) {}
+      : model_(std::move(model)), est_(model_->model, config) {
+    est_.setCameraFrameModel(model_->frame_model);
+  }
   ~Estimator() { Py_XDECREF(kept_); }  // pybind11 deallocates with the GIL held
   Estimator(const Estimator&) = delete;
   Estimator& operator=(const Estimator&) = delete;
@@ -371,8 +391,11 @@ py::array indicesArray(const pcl::Indices& indices) {
 std::shared_ptr<Model> loadModel(py::handle path) {
   auto m = std::make_shared<Model>();
   m->path = path.is_none() ? defaultModelPath() : pathFrom(path, "Model.load: path");
+  if (path.is_none())
+    m->frame_path = (std::filesystem::path(m->path).parent_path() / "gaml_pbr_gnn_frames.model").string();
   py::gil_scoped_release release;
   m->model = std::make_shared<learn::GamlModel>(learn::GamlModel::load(m->path));
+  if (!m->frame_path.empty()) m->frame_model = std::make_shared<learn::GamlModel>(learn::GamlModel::load(m->frame_path));
   return m;
 }
 
@@ -383,7 +406,9 @@ std::shared_ptr<Model> loadModel(py::handle path) {
 class MultiEstimator {
  public:
   MultiEstimator(std::shared_ptr<Model> model, const GamlPoseEstimationConfig& config)
-      : model_(std::move(model)), multi_(model_->model, config) {}
+      : model_(std::move(model)), multi_(model_->model, config) {
+    multi_.setCameraFrameModel(model_->frame_model);
+  }
   template <typename F>
   auto run(F&& body) {
     py::gil_scoped_release release;
@@ -405,9 +430,14 @@ void bindPipeline(py::module_& m) {
       .def_static("load", &loadModel, py::arg("path") = py::none(),
                   "load(path=None) -> Model\n\n"
                   "Reads a model file; None loads the shipped share/models/gaml_pbr_gnn.model\n"
-                  "(default_model_path()). Raises IoError when missing, FormatError on a wrong magic,\n"
+                  "(default_model_path()) with its model for camera frames (frames larger than the\n"
+                  "training crops), share/models/gaml_pbr_gnn_frames.model; a file of one's own serves\n"
+                  "every frame. Raises IoError when missing, FormatError on a wrong magic,\n"
                   "version, checksum or shape, naming the file.")
       .def_readonly("path", &Model::path, "The file it was loaded from.")
+      .def_property_readonly(
+          "frame_model_path", [](const Model& mo) { return mo.frame_model ? py::object(py::str(mo.frame_path)) : py::object(py::none()); },
+          "The camera-frame model's file (the shipped model's), or None: this model serves every frame.")
       .def_property_readonly(
           "model_id", [](const Model& mo) { return mo.model->modelId(); },
           "A hash of config and weights; embeddings made with another model are refused.")

@@ -15,4 +15,28 @@ void configureRuntime(int threads);
 /// per-view work may use too.
 int runtimeThreads();
 
+/// LibTorch's intra-op threads now (configureRuntime's, or an IntraOpThreads scope's).
+int intraOpThreads();
+
+/// LibTorch's intra-op threads set to `threads` for the life of this object (a network pass
+/// that should not wait for a core another process holds), then back to what they were.
+/// Nothing changes when they already are `threads`, or when `threads` < 1. The pipeline's
+/// network gives bit-identical outputs on 1 and 2 threads (tests/pipeline: NetworkThreads),
+/// so a count that follows the machine's load does not change answers.
+///
+///   {
+///     pcl_gaml::learn::IntraOpThreads one(1);
+///     prediction = model.predict(seeds, embedding);
+///   }  // LibTorch's threads as before
+class IntraOpThreads {
+ public:
+  explicit IntraOpThreads(int threads);
+  ~IntraOpThreads();
+  IntraOpThreads(const IntraOpThreads&) = delete;
+  IntraOpThreads& operator=(const IntraOpThreads&) = delete;
+
+ private:
+  int previous_ = 0;  ///< 0: nothing to restore
+};
+
 }  // namespace pcl_gaml::learn

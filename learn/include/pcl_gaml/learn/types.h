@@ -59,6 +59,18 @@ struct ObjectEmbedding {
   /// embedding alone gives the whole pipeline (dense search and refinement), no mesh needed.
   /// Empty in files written before session 7 (the dense stage then needs the object's mesh).
   std::vector<Eigen::Vector3f> model_points;
+  /// Optional: the same context encoded by a second model, the one for camera frames
+  /// (GamlPoseEstimation::setCameraFrameModel): its latents and its identity. Empty
+  /// (model_id "") when the object was registered without one.
+  struct Latents {
+    FeatureMatrix z_kp;
+    Eigen::VectorXf z_seg;
+    std::string model_id;
+  };
+  Latents camera_frames;
+  /// This embedding with camera_frames' latents and model id in place of its own (camera_frames
+  /// itself then empty): what that model decodes with. Throws InvalidInput when there are none.
+  ObjectEmbedding forCameraFrames() const;
 
   /// Writes atomically; see load() for the checks on reading.
   void save(const std::string& path) const;

@@ -91,6 +91,14 @@ struct GamlPoseEstimationConfig {
   /// threads made the frame slower (229-239 ms against 198-209: the network slowed more than
   /// the search gained), so the default takes the second core only when it is free.
   int search_threads = 0;
+  /// LibTorch threads of the network passes in estimate() and setContext() (the backbone,
+  /// segmentation, decoder and context encoder). The outputs are bit-identical on any count
+  /// (tested on 1 and 2), so the answer is too. 0: as many of learn::runtimeThreads() as other
+  /// processes leave cores free (threadsForCurrentLoad), as search_threads: beside a
+  /// CPU-bound process on each core of this 2-core machine a team of 2 waits for the core it
+  /// does not get (the network 77-116 ms instead of 26 idle, session 21), while 1 thread
+  /// keeps going. n > 0: n threads, whatever the load.
+  int network_threads = 0;
   /// Seed of seed sampling (and of the object-point subsample): same seed, same answer.
   unsigned seed = 0;
   /// The object's symmetries (ObjectModel::symmetry: detected from its mesh, or BOP's
@@ -204,6 +212,23 @@ struct GamlPoseEstimationConfig {
   static Refocus refocusFromName(const std::string& name);
   static std::string coarseRetryName(CoarseRetry retry);
   static CoarseRetry coarseRetryFromName(const std::string& name);
+  /// With a camera-frame model (GamlPoseEstimation::setCameraFrameModel): which passes over a
+  /// camera frame use it (the others, and every pass over a crop, use the first model):
+  /// the coarse passes over the whole frame, the zoomed passes of the regions found (and the
+  /// answer's own window), and the zoomed pass of a given box or mask. On the VGA validation
+  /// objects (session 22, ADD-0.1d intra / cross): the shipped camera-frame model everywhere
+  /// 67.1 / 71.7, for the coarse passes only 63.2 / 71.7, the crop model everywhere 61.8 /
+  /// 73.3; with the ground-truth mask the crop model 71.1 / 86.7 and the camera-frame model
+  /// 68.0 / 80.0, with the ground-truth box 65.4 / 86.7 and 68.0 / 81.7. So a given box or
+  /// mask, where nothing is to be found, keeps the crop model.
+  struct FrameModelPasses {
+    bool coarse = true, regions = true, given = false;
+  };
+  FrameModelPasses frame_model_passes;
+  /// "coarse,regions,given" (any of them, comma-separated) or "none"; fromName throws
+  /// InvalidInput naming the value for any other word.
+  static std::string frameModelPassesName(const FrameModelPasses& passes);
+  static FrameModelPasses frameModelPassesFromName(const std::string& name);
   /// The coarse pass's seeds over the whole frame (0: seeds.num_seeds) and the object
   /// probability above which a seed counts for a region. 4096 seeds over 640 x 480 is about
   /// the training crops' seed density. On the VGA validation objects (DESIGN.md) the answer
@@ -302,6 +327,7 @@ struct SharedFrameWork {
   filters::SeedCloud::ConstPtr cloud;
   bool cloud_has_normals = false;  ///< (otherwise each pass estimates them at its seeds)
   struct Pass {
+    const void* model = nullptr;  ///< the network that computed `features`
     int num_seeds = 0;
     unsigned seed = 0;
     pcl::Indices seeds;
@@ -329,6 +355,24 @@ class GamlPoseEstimation {
   const GamlPoseEstimationConfig& config() const { return config_; }
   const std::shared_ptr<const learn::GamlModel>& model() const { return model_; }
 
+  /// A second model for camera frames: every network pass of a target that is not at the
+  /// training scale (the coarse pass over the frame, the regions zoomed to the training scale,
+  /// the answer's own window) uses it, and crops keep the first. The shipped one
+  /// (share/models/gaml_pbr_gnn_frames.model, session 22) was trained on the crops and, for a
+  /// sixth of each object's images, on VGA frames zoomed the way the pipeline zooms them: on
+  /// the VGA validation objects ADD-0.1d 67.1 / 71.7 against 61.8 / 73.3 with the crop model,
+  /// while on crops it is worse than the crop model (DESIGN.md, "Real camera frames"). The
+  /// object's context is encoded with it on first use (a camera frame, or objectEmbedding()),
+  /// so registering an object costs no more until a camera frame comes; an embedding set by
+  /// setObjectEmbedding without its camera-frame latents makes camera frames use the first
+  /// model. Null (the default): the first model for every frame. Throws InvalidInput when
+  /// its backbone differs from the first model's.
+  ///
+  ///   auto frames = std::make_shared<learn::GamlModel>(learn::GamlModel::load("gaml_pbr_gnn_frames.model"));
+  ///   est.setCameraFrameModel(frames);
+  void setCameraFrameModel(std::shared_ptr<const learn::GamlModel> model);
+  const std::shared_ptr<const learn::GamlModel>& cameraFrameModel() const { return frame_model_; }
+
   /// Registers the object from annotated views (no fine-tuning): seeds, labels, CNP encoding.
   /// Throws InvalidInput naming the view when there are too few views, a mask is empty, or
   /// a pose does not fit its view (most object seeds farther than 0.75 diameter from the
@@ -339,7 +383,9 @@ class GamlPoseEstimation {
   /// neither, the answer is the keypoint pose (GamlPoseResult::dense_stage false).
   void setObjectEmbedding(const learn::ObjectEmbedding& embedding, const ObjectModel* object = nullptr);
   void setObjectEmbedding(const std::string& path, const ObjectModel* object = nullptr);
-  const learn::ObjectEmbedding& objectEmbedding() const { return embedding_; }
+  /// The registered object; with a camera-frame model, its latents from that model too
+  /// (ObjectEmbedding::camera_frames, encoded now if setContext's views are still to encode).
+  learn::ObjectEmbedding objectEmbedding() const;
 
   /// The target as an RGB-D frame...
   void setInputFrame(const RgbdFrame& frame);
@@ -425,6 +471,20 @@ class GamlPoseEstimation {
     bool colours_absent = false;
   };
   struct Candidate;
+  /// The model and embedding of the current input's network passes: the camera-frame model's
+  /// for a camera frame (when set and the object has its latents), otherwise the first's.
+  struct Network {
+    const learn::GamlModel* model;
+    const learn::ObjectEmbedding* embedding;
+  };
+  /// `coarse`: a coarse pass over the whole input; otherwise a pass over `t`.
+  Network network(const Target& t, bool coarse) const;
+  /// The input is a camera frame: larger than the training crops, with a camera (estimate()
+  /// searches it by regions at the training scale).
+  bool cameraFrame() const;
+  /// The object's embedding for the camera-frame model, encoded from context_ on first use;
+  /// null when there are no latents for it (an embedding from a file without them).
+  const learn::ObjectEmbedding* cameraFrameEmbedding() const;
   /// config refocus: `r` (found in a camera frame) looked at again in its own window; the
   /// time spent is added to r.times.
   void refocus(GamlPoseResult& r) const;
@@ -479,6 +539,8 @@ class GamlPoseEstimation {
   double gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const;
   /// config().search_threads resolved (0: by the machine's load, up to LibTorch's threads).
   int searchThreads() const;
+  /// config().network_threads resolved the same way.
+  int networkThreads() const;
   /// A copy of model_search_ with `config`, the object's centre and diameter, and the keypoint
   /// prior of `result`'s voted keypoints (the scene and its evidence still to set).
   registration::DensePoseSearch preparedSearch(const registration::DensePoseSearchConfig& config,
@@ -494,8 +556,13 @@ class GamlPoseEstimation {
                           VoteCache* cache) const;
 
   std::shared_ptr<const learn::GamlModel> model_;
+  std::shared_ptr<const learn::GamlModel> frame_model_;  ///< null: model_ for every frame
   GamlPoseEstimationConfig config_;
   learn::ObjectEmbedding embedding_;
+  /// setContext's labeled views, kept to encode with frame_model_ when first needed.
+  std::vector<learn::LabeledFrame> context_;
+  mutable learn::ObjectEmbedding frame_embedding_;  ///< embedding_ with frame_model_'s latents
+  mutable bool frame_embedding_ready_ = false;
   bool has_embedding_ = false;
   std::vector<Eigen::Vector3f> model_points_;
   /// A search with the object's model points set: copies share its model index, built once

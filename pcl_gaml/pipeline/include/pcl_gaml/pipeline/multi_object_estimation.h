@@ -30,6 +30,9 @@ class MultiObjectPoseEstimation {
   int addObject(const learn::ObjectEmbedding& embedding, const ObjectModel* object = nullptr);
   /// Registers an object from annotated views (GamlPoseEstimation::setContext); its index.
   int addObject(const std::vector<AnnotatedView>& views, const ObjectModel& object);
+  /// The model for camera frames of every object, added or to add
+  /// (GamlPoseEstimation::setCameraFrameModel); null: the first model for every frame.
+  void setCameraFrameModel(std::shared_ptr<const learn::GamlModel> model);
   int size() const { return static_cast<int>(objects_.size()); }
   /// The estimator of object `i` (its embedding, config, scorePose).
   GamlPoseEstimation& object(int i) { return *objects_.at(static_cast<size_t>(i)); }
@@ -45,7 +48,7 @@ class MultiObjectPoseEstimation {
   std::vector<std::vector<GamlPoseResult>> estimateInstances(int max_instances);
 
  private:
-  std::shared_ptr<const learn::GamlModel> model_;
+  std::shared_ptr<const learn::GamlModel> model_, frame_model_;
   GamlPoseEstimationConfig config_;
   std::vector<std::unique_ptr<GamlPoseEstimation>> objects_;
   RgbdFrame frame_;

@@ -1,0 +1,137 @@
+// A second model for camera frames (GamlPoseEstimation::setCameraFrameModel), with the two
+// shipped models: crops keep the first model, a LineMOD-sized frame is searched with the second
+// exactly as an estimator built on it alone would, and its latents travel with the embedding.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <unistd.h>
+
+#include "pcl_gaml/error.h"
+#include "pcl_gaml/learn/runtime.h"
+#include "pcl_gaml/pipeline/gaml_pose_estimation.h"
+#include "pcl_gaml/pipeline/multi_object_estimation.h"
+#include "pcl_gaml/synth/categories.h"
+#include "pcl_gaml/synth/mesh_views.h"
+#include "pcl_gaml/synth/renderer.h"
+#include "pose_error.h"
+
+using namespace pcl_gaml;
+using pcl_gaml::test::addInDiameters;
+
+namespace {
+
+class CameraFrameModel : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    learn::configureRuntime(1);
+    crops = std::make_shared<learn::GamlModel>(learn::GamlModel::load(GAML_SHIPPED_MODEL));
+    frames = std::make_shared<learn::GamlModel>(learn::GamlModel::load(GAML_SHIPPED_FRAME_MODEL));
+    views.seed = 1;
+    context = synth::renderMeshViews(mug.model, views);
+  }
+  RgbdFrame frameOf(const CameraIntrinsics& cam, const Pose& pose, const std::string& source) const {
+    const synth::RenderOutput out = synth::Renderer(cam).render({{mug.render_mesh, pose}});
+    RgbdFrame frame;
+    frame.rgb = out.rgb;
+    frame.depth = out.depth;
+    frame.camera = cam;
+    frame.source = source;
+    return frame;
+  }
+  /// An estimator on `model` (with `frame_model` for camera frames), the mug registered.
+  std::unique_ptr<GamlPoseEstimation> registered(std::shared_ptr<learn::GamlModel> model,
+                                                 std::shared_ptr<learn::GamlModel> frame_model) const {
+    auto est = std::make_unique<GamlPoseEstimation>(model);
+    est->setCameraFrameModel(frame_model);
+    est->setContext(context, mug.model);
+    return est;
+  }
+  static GamlPoseResult estimateOn(GamlPoseEstimation& est, const RgbdFrame& frame) {
+    est.setInputFrame(frame);
+    return est.estimate();
+  }
+  static void expectIdentical(const GamlPoseResult& a, const GamlPoseResult& b) {
+    ASSERT_EQ(a.found, b.found) << a.reason << " / " << b.reason;
+    EXPECT_EQ(a.pose.R, b.pose.R);
+    EXPECT_EQ(a.pose.t, b.pose.t);
+    EXPECT_EQ(a.confidence, b.confidence);
+    EXPECT_EQ(a.object_indices, b.object_indices);
+  }
+  std::shared_ptr<learn::GamlModel> crops, frames;
+  const synth::SynthObject mug = synth::generateObject("mug", 21, 1);
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(2.0, Eigen::Vector3d(0.3, 1.0, 0.2).normalized()).toRotationMatrix();
+  synth::MeshViewsConfig views;
+  std::vector<AnnotatedView> context;
+  const CameraIntrinsics vga = CameraIntrinsics::linemod();
+};
+
+}  // namespace
+
+TEST_F(CameraFrameModel, CropsKeepTheFirstModelAndCameraFramesUseTheSecond) {
+  ASSERT_NE(crops->modelId(), frames->modelId());
+  const double d = mug.model.diameter;
+  const Pose at_crop(turn, Eigen::Vector3d(0.02, -0.01, 2.2 * d));
+  const double z = 0.5 * (vga.fx() + vga.fy()) * d / 100.0;  // about 100 px across
+  const Pose at_vga(turn, Eigen::Vector3d(0.25 * z, -0.1 * z, z));
+  const RgbdFrame crop = frameOf(CameraIntrinsics::mcmsDefault(), at_crop, "a crop");
+  const RgbdFrame camera_frame = frameOf(vga, at_vga, "a VGA frame");
+
+  auto both = registered(crops, frames), crops_only = registered(crops, nullptr), frames_only = registered(frames, nullptr);
+  const GamlPoseResult crop_both = estimateOn(*both, crop);
+  ASSERT_TRUE(crop_both.found) << crop_both.reason;
+  EXPECT_LT(addInDiameters(mug.model, crop_both.pose, at_crop), 0.1);
+  expectIdentical(crop_both, estimateOn(*crops_only, crop));
+
+  const GamlPoseResult vga_both = estimateOn(*both, camera_frame);
+  ASSERT_TRUE(vga_both.found) << vga_both.reason;
+  ASSERT_TRUE(vga_both.zoomed);
+  EXPECT_LT(addInDiameters(mug.model, vga_both.pose, at_vga), 0.1);
+  expectIdentical(vga_both, estimateOn(*frames_only, camera_frame));
+  const GamlPoseResult vga_crops_only = estimateOn(*crops_only, camera_frame);
+  EXPECT_NE(vga_both.pose.t, vga_crops_only.pose.t) << "the two models' answers differ here, so the checks can tell them apart";
+
+  // The object's latents from both models are in its embedding; from it alone, a new
+  // estimator gives the same answers, and without the camera-frame latents it uses the first.
+  const learn::ObjectEmbedding e = both->objectEmbedding();
+  EXPECT_EQ(e.model_id, crops->modelId());
+  EXPECT_EQ(e.camera_frames.model_id, frames->modelId());
+  GamlPoseEstimation from_file(crops);
+  from_file.setCameraFrameModel(frames);
+  from_file.setObjectEmbedding(e, &mug.model);
+  expectIdentical(estimateOn(from_file, camera_frame), vga_both);
+  expectIdentical(estimateOn(from_file, crop), crop_both);
+  learn::ObjectEmbedding bare = e;
+  bare.camera_frames = learn::ObjectEmbedding::Latents();
+  from_file.setObjectEmbedding(bare, &mug.model);
+  expectIdentical(estimateOn(from_file, camera_frame), vga_crops_only);
+
+  // Several objects per frame: the same choice per frame.
+  MultiObjectPoseEstimation multi(crops);
+  multi.setCameraFrameModel(frames);
+  multi.addObject(e, &mug.model);
+  multi.setInputFrame(camera_frame);
+  expectIdentical(multi.estimate().at(0), vga_both);
+}
+
+TEST_F(CameraFrameModel, MismatchedModelsAreRefused) {
+  // Latents of another camera-frame model: refused when a camera frame needs them.
+  learn::ObjectEmbedding e = registered(crops, frames)->objectEmbedding();
+  GamlPoseEstimation other(crops);
+  other.setCameraFrameModel(crops);  // the same model twice: one model for every frame
+  EXPECT_EQ(other.cameraFrameModel(), nullptr);
+  e.camera_frames.model_id = "0123456789abcdef";
+  GamlPoseEstimation est(crops);
+  est.setCameraFrameModel(frames);
+  est.setObjectEmbedding(e, &mug.model);
+  const double z = 0.5 * (vga.fx() + vga.fy()) * mug.model.diameter / 100.0;
+  est.setInputFrame(frameOf(vga, Pose(turn, Eigen::Vector3d(0, 0, z)), "a VGA frame"));
+  try {
+    est.estimate();
+    ADD_FAILURE() << "latents of another camera-frame model were used";
+  } catch (const InvalidInput& ex) {
+    EXPECT_NE(std::string(ex.what()).find("0123456789abcdef"), std::string::npos) << ex.what();
+  }
+  // A camera-frame model on another backbone cannot share the seeds.
+  const std::string fpfh = std::filesystem::path(GAML_SHIPPED_MODEL).parent_path() / "gaml_pbr_gnn_fpfh.model";
+  EXPECT_THROW(est.setCameraFrameModel(std::make_shared<learn::GamlModel>(learn::GamlModel::load(fpfh))), InvalidInput);
+}
