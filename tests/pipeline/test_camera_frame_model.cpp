@@ -4,44 +4,29 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <unistd.h>
 
 #include "pcl_gaml/error.h"
-#include "pcl_gaml/learn/runtime.h"
-#include "pcl_gaml/pipeline/gaml_pose_estimation.h"
 #include "pcl_gaml/pipeline/multi_object_estimation.h"
-#include "pcl_gaml/synth/categories.h"
-#include "pcl_gaml/synth/mesh_views.h"
-#include "pcl_gaml/synth/renderer.h"
 #include "pose_error.h"
+#include "shipped_mug.h"
 
 using namespace pcl_gaml;
 using pcl_gaml::test::addInDiameters;
 
 namespace {
 
-class CameraFrameModel : public ::testing::Test {
+class CameraFrameModel : public pcl_gaml::test::ShippedMug {
  protected:
   void SetUp() override {
-    learn::configureRuntime(1);
-    crops = std::make_shared<learn::GamlModel>(learn::GamlModel::load(GAML_SHIPPED_MODEL));
+    ShippedMug::SetUp();
+    crops = model;
     frames = std::make_shared<learn::GamlModel>(learn::GamlModel::load(GAML_SHIPPED_FRAME_MODEL));
-    views.seed = 1;
-    context = synth::renderMeshViews(mug.model, views);
+    context = meshViews();
   }
-  RgbdFrame frameOf(const CameraIntrinsics& cam, const Pose& pose, const std::string& source) const {
-    const synth::RenderOutput out = synth::Renderer(cam).render({{mug.render_mesh, pose}});
-    RgbdFrame frame;
-    frame.rgb = out.rgb;
-    frame.depth = out.depth;
-    frame.camera = cam;
-    frame.source = source;
-    return frame;
-  }
-  /// An estimator on `model` (with `frame_model` for camera frames), the mug registered.
-  std::unique_ptr<GamlPoseEstimation> registered(std::shared_ptr<learn::GamlModel> model,
+  /// An estimator on `first` (with `frame_model` for camera frames), the mug registered.
+  std::unique_ptr<GamlPoseEstimation> registered(std::shared_ptr<learn::GamlModel> first,
                                                  std::shared_ptr<learn::GamlModel> frame_model) const {
-    auto est = std::make_unique<GamlPoseEstimation>(model);
+    auto est = std::make_unique<GamlPoseEstimation>(first);
     est->setCameraFrameModel(frame_model);
     est->setContext(context, mug.model);
     return est;
@@ -58,9 +43,6 @@ class CameraFrameModel : public ::testing::Test {
     EXPECT_EQ(a.object_indices, b.object_indices);
   }
   std::shared_ptr<learn::GamlModel> crops, frames;
-  const synth::SynthObject mug = synth::generateObject("mug", 21, 1);
-  const Eigen::Matrix3d turn = Eigen::AngleAxisd(2.0, Eigen::Vector3d(0.3, 1.0, 0.2).normalized()).toRotationMatrix();
-  synth::MeshViewsConfig views;
   std::vector<AnnotatedView> context;
   const CameraIntrinsics vga = CameraIntrinsics::linemod();
 };
@@ -73,8 +55,8 @@ TEST_F(CameraFrameModel, CropsKeepTheFirstModelAndCameraFramesUseTheSecond) {
   const Pose at_crop(turn, Eigen::Vector3d(0.02, -0.01, 2.2 * d));
   const double z = 0.5 * (vga.fx() + vga.fy()) * d / 100.0;  // about 100 px across
   const Pose at_vga(turn, Eigen::Vector3d(0.25 * z, -0.1 * z, z));
-  const RgbdFrame crop = frameOf(CameraIntrinsics::mcmsDefault(), at_crop, "a crop");
-  const RgbdFrame camera_frame = frameOf(vga, at_vga, "a VGA frame");
+  const RgbdFrame crop = frameOf(CameraIntrinsics::mcmsDefault(), {at_crop}, "a crop");
+  const RgbdFrame camera_frame = frameOf(vga, {at_vga}, "a VGA frame");
 
   auto both = registered(crops, frames), crops_only = registered(crops, nullptr), frames_only = registered(frames, nullptr);
   const GamlPoseResult crop_both = estimateOn(*both, crop);
@@ -124,7 +106,7 @@ TEST_F(CameraFrameModel, MismatchedModelsAreRefused) {
   est.setCameraFrameModel(frames);
   est.setObjectEmbedding(e, &mug.model);
   const double z = 0.5 * (vga.fx() + vga.fy()) * mug.model.diameter / 100.0;
-  est.setInputFrame(frameOf(vga, Pose(turn, Eigen::Vector3d(0, 0, z)), "a VGA frame"));
+  est.setInputFrame(frameOf(vga, {Pose(turn, Eigen::Vector3d(0, 0, z))}, "a VGA frame"));
   try {
     est.estimate();
     ADD_FAILURE() << "latents of another camera-frame model were used";

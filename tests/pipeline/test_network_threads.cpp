@@ -4,40 +4,22 @@
 // on 2 threads, so they are not bit for bit the same). The default follows the machine's load.
 #include <gtest/gtest.h>
 
-#include "pcl_gaml/learn/runtime.h"
-#include "pcl_gaml/pipeline/gaml_pose_estimation.h"
-#include "pcl_gaml/synth/categories.h"
-#include "pcl_gaml/synth/mesh_views.h"
-#include "pcl_gaml/synth/renderer.h"
 #include "pose_error.h"
+#include "shipped_mug.h"
 
 using namespace pcl_gaml;
 using pcl_gaml::test::addInDiameters;
 
 namespace {
 
-class NetworkThreads : public ::testing::Test {
+class NetworkThreads : public pcl_gaml::test::ShippedMug {
  protected:
-  void SetUp() override {
-    learn::configureRuntime(1);
-    model = std::make_shared<learn::GamlModel>(learn::GamlModel::load(GAML_SHIPPED_MODEL));
-    views.seed = 1;
-  }
-  RgbdFrame frameOf(const CameraIntrinsics& cam, const Pose& pose, const std::string& source) const {
-    const synth::RenderOutput out = synth::Renderer(cam).render({{mug.render_mesh, pose}});
-    RgbdFrame frame;
-    frame.rgb = out.rgb;
-    frame.depth = out.depth;
-    frame.camera = cam;
-    frame.source = source;
-    return frame;
-  }
   GamlPoseEstimation registered(int threads) const {
     GamlPoseEstimationConfig c;
     c.network_threads = threads;
     c.search_threads = 1;  // the search's own count is tested elsewhere
     GamlPoseEstimation est(model, c);
-    est.setContext(synth::renderMeshViews(mug.model, views), mug.model);
+    est.setContext(meshViews(), mug.model);
     return est;
   }
   void expectSameAnswer(const GamlPoseResult& a, const GamlPoseResult& b) const {
@@ -48,10 +30,6 @@ class NetworkThreads : public ::testing::Test {
     EXPECT_EQ(a.regions_tried, b.regions_tried);
     EXPECT_EQ(a.refocused, b.refocused);
   }
-  std::shared_ptr<learn::GamlModel> model;
-  const synth::SynthObject mug = synth::generateObject("mug", 21, 1);
-  const Eigen::Matrix3d turn = Eigen::AngleAxisd(2.0, Eigen::Vector3d(0.3, 1.0, 0.2).normalized()).toRotationMatrix();
-  synth::MeshViewsConfig views;
 };
 
 }  // namespace
@@ -88,7 +66,7 @@ TEST_F(NetworkThreads, OneAndTwoThreadsAgreeToRounding) {
   const Pose at_vga(turn, Eigen::Vector3d(0.25 * z, -0.1 * z, z));
   for (const auto& [cam, truth, name] : {std::make_tuple(crop, at_crop, "a crop"), std::make_tuple(vga, at_vga, "a VGA frame")}) {
     SCOPED_TRACE(name);
-    const RgbdFrame frame = frameOf(cam, truth, name);
+    const RgbdFrame frame = frameOf(cam, {truth}, name);
     GamlPoseEstimation a = one, b = two;
     a.setInputFrame(frame);
     b.setInputFrame(frame);

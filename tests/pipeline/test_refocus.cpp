@@ -4,51 +4,29 @@
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/keypoints.h"
-#include "pcl_gaml/learn/runtime.h"
-#include "pcl_gaml/pipeline/gaml_pose_estimation.h"
-#include "pcl_gaml/synth/categories.h"
-#include "pcl_gaml/synth/mesh_views.h"
-#include "pcl_gaml/synth/renderer.h"
 #include "pose_error.h"
+#include "shipped_mug.h"
 
 using namespace pcl_gaml;
 using pcl_gaml::test::addInDiameters;
 
 namespace {
 /// The shipped model, a mug registered from its mesh, and LineMOD's camera.
-class Refocus : public ::testing::Test {
+class Refocus : public pcl_gaml::test::ShippedMug {
  protected:
-  void SetUp() override {
-    learn::configureRuntime(1);
-    model = std::make_shared<learn::GamlModel>(learn::GamlModel::load(GAML_SHIPPED_MODEL));
-    views.seed = 1;
-  }
-  /// The mug at each of `poses`, rendered in one frame.
   RgbdFrame frameOf(const std::vector<Pose>& poses, const std::string& source) const {
-    std::vector<synth::RenderItem> scene;
-    for (const Pose& p : poses) scene.push_back({mug.render_mesh, p});
-    const synth::RenderOutput out = synth::Renderer(cam).render(scene);
-    RgbdFrame frame;
-    frame.rgb = out.rgb;
-    frame.depth = out.depth;
-    frame.camera = cam;
-    frame.source = source;
-    return frame;
+    return ShippedMug::frameOf(cam, poses, source);
   }
   /// The estimate of `frame` under `c`, the mug registered from 8 views of its mesh.
   GamlPoseResult estimate(const GamlPoseEstimationConfig& c, const RgbdFrame& frame) const {
     GamlPoseEstimation est(model, c);
-    est.setContext(synth::renderMeshViews(mug.model, views), mug.model);
+    est.setContext(meshViews(), mug.model);
     est.setInputFrame(frame);
     return est.estimate();
   }
-  std::shared_ptr<learn::GamlModel> model;
-  const synth::SynthObject mug = synth::generateObject("mug", 21, 1);
   const double d = mug.model.diameter;
   const CameraIntrinsics cam = CameraIntrinsics::linemod();
   const double f = 0.5 * (cam.fx() + cam.fy());
-  const Eigen::Matrix3d turn = Eigen::AngleAxisd(2.0, Eigen::Vector3d(0.3, 1.0, 0.2).normalized()).toRotationMatrix();
-  synth::MeshViewsConfig views;
 };
 }  // namespace
 

@@ -495,7 +495,10 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
     seeds_config.num_seeds = std::min(seeds_config.num_seeds, static_cast<int>(candidates->size()));
   const learn::FrameSeeds seeder(seeds_config);
   // Another object's estimator may have done this pass on the same input already.
+  // (A camera-frame model encodes the object's context on first use: network time.)
+  const auto encode_start = Clock::now();
   const Network net = network(t, zoom_regions != nullptr);
+  const double encode_ms = msSince(encode_start);
   const bool share = shared_ && shared_->cloud && t.cloud == shared_->cloud && !candidates;
   const SharedFrameWork::Pass* done = nullptr;
   if (share)
@@ -514,7 +517,7 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
     }
   }
   const learn::SeedInput& input = seg.input;
-  seg.times.cloud_and_seeds = msSince(start);
+  seg.times.cloud_and_seeds = msSince(start) - encode_ms;
 
   const auto net_start = Clock::now();
   if (done != nullptr) {
@@ -559,7 +562,7 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
     };
   if (opt.given_object_indices != std::vector<int>{-1})
     seg.prediction = net.model->predict(input, seg.features, *net.embedding, opt, refine);
-  seg.times.network = msSince(net_start);
+  seg.times.network = msSince(net_start) + encode_ms;
   seg.times.total = msSince(start);
   return seg;
 }

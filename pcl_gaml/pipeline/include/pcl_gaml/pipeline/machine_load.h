@@ -2,7 +2,7 @@
 /// \file machine_load.h
 /// How busy the other processes keep the machine's cores (Linux /proc/stat), for stages that
 /// can use a second thread when a core is free and should not when it is not (the dense
-/// search: GamlPoseEstimationConfig::search_threads = 0).
+/// search and the network: GamlPoseEstimationConfig::search_threads, network_threads = 0).
 ///
 ///   const int threads = pcl_gaml::threadsForCurrentLoad(2);  // 2 when a core is free, else 1
 #include <cstdint>
