@@ -85,9 +85,10 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
   if (e.zoomed_targets > 0) {
     std::snprintf(timing, sizeof(timing),
                   "Regions: one of those tried lay on the object in %d targets, the chosen one in %d; a second "
-                  "coarse pass ran in %d, surface regions in %d; the answer came from its own window in %d.\n",
+                  "coarse pass ran in %d, surface regions in %d; the answer came from its own window in %d, "
+                  "from the first model's search (the camera-frame model found nothing) in %d.\n",
                   e.region_on_object, e.chosen_region_on_object, e.coarse_retried, e.surface_regions_looked,
-                  e.refocused);
+                  e.refocused, e.first_model_fallback);
     md << timing;
   }
   if (req.config.max_instances > 1) {

@@ -38,6 +38,8 @@ inline void declarePipelineArgs(Args& args) {
       .option("frame-model-passes", "coarse,regions",
               "camera frames, with a --frame-model: the passes that use it (coarse: over the whole frame; regions: "
               "the regions found, zoomed; given: a given box or mask, zoomed), a comma list or none")
+      .option("frame-model-fallback", "on",
+              "camera frames, with a --frame-model: on: when its search finds nothing, the same search with --model; off")
       .option("seeds", "1024", "seed points per frame")
       .option("context-seeds", "0", "seed points per context view when registering an object (0: --seeds)")
       .option("k", "", "keypoint graph neighbours besides itself (default: the model's)")
@@ -240,6 +242,9 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   } catch (const pcl_gaml::InvalidInput& e) {
     throw UsageError(std::string("--frame-model-passes: ") + e.what());
   }
+  const std::string fallback = args.str("frame-model-fallback");
+  if (fallback != "on" && fallback != "off") throw UsageError("--frame-model-fallback must be on or off, got '" + fallback + "'");
+  c.frame_model_fallback = fallback == "on";
   c.seed = static_cast<unsigned>(args.integer("seed"));
   auto estimator = std::make_shared<pcl_gaml::GamlPoseEstimation>(model, c);
   std::string frames = args.str("frame-model");

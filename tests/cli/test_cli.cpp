@@ -256,6 +256,7 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
   EXPECT_NE(header.find(",gt_score,"), std::string::npos) << header;
   EXPECT_NE(header.find(",gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,region_on_object,"
                         "chosen_region_on_object,mssd_d,gt_instances,found_instances,correct_instances,located_instances,refocused,"
+                        "first_model_fallback,"
                         "reason\n"),
             std::string::npos) << header;  // appended last
   int rows = 0, scored = 0;
@@ -445,9 +446,9 @@ TEST(Cli, EvalCountsInstancesAgainstEveryCopyInTheImage) {
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
     const size_t n = cells.size();
-    ASSERT_GE(n, 6u);  // ..., gt, found, correct, located instances, refocused, then the reason
-    const int g = std::stoi(cells[n - 6]), f = std::stoi(cells[n - 5]), c = std::stoi(cells[n - 4]),
-              l = std::stoi(cells[n - 3]);
+    ASSERT_GE(n, 7u);  // ..., gt, found, correct, located instances, refocused, first-model fallback, the reason
+    const int g = std::stoi(cells[n - 7]), f = std::stoi(cells[n - 6]), c = std::stoi(cells[n - 5]),
+              l = std::stoi(cells[n - 4]);
     EXPECT_GE(g, 2);
     EXPECT_LE(g, 3);
     EXPECT_LE(f, 3);

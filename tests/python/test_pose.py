@@ -152,7 +152,7 @@ def test_config_keywords(model):
     assert looking["search_threads"] == 0 and pcl_gaml.Estimator(model, search_threads=2).config["search_threads"] == 2
     with pytest.raises(pcl_gaml.InvalidInput, match="search_threads must be >= 0"):
         pcl_gaml.Estimator(model, search_threads=-1)
-    assert looking["frame_model_passes"] == "coarse,regions"
+    assert looking["frame_model_passes"] == "coarse,regions" and looking["frame_model_fallback"] is True
     assert pcl_gaml.Estimator(model, frame_model_passes="none").config["frame_model_passes"] == "none"
     with pytest.raises(pcl_gaml.InvalidInput, match="comma list of coarse, regions and given"):
         pcl_gaml.Estimator(model, frame_model_passes="coarse,everything")

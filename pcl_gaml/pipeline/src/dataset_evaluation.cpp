@@ -59,7 +59,7 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
          "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,see_through_ratio,"
          "keypoint_error,ms,gt_score,gt_inlier_ratio,gt_violation_ratio,gt_colour_mismatch_ratio,gt_see_through_ratio,"
          "gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,region_on_object,chosen_region_on_object,mssd_d,gt_instances,found_instances,"
-         "correct_instances,located_instances,refocused,reason\n";
+         "correct_instances,located_instances,refocused,first_model_fallback,reason\n";
   for (const FrameRecord& f : frames) {
     char row[512];
     std::snprintf(row, sizeof(row), "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f",
@@ -81,8 +81,8 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
     csv << row;
     if (f.region_tried) csv << (f.region_on_object ? 1 : 0) << ',' << (f.chosen_region_on_object ? 1 : 0);
     else csv << ',';  // no region was tried: both cells empty
-    std::snprintf(row, sizeof(row), ",%.4f,%d,%d,%d,%d,%d,", f.mssd, f.gt_instances, f.found_instances,
-                  f.correct_instances, f.located_instances, f.refocused ? 1 : 0);
+    std::snprintf(row, sizeof(row), ",%.4f,%d,%d,%d,%d,%d,%d,", f.mssd, f.gt_instances, f.found_instances,
+                  f.correct_instances, f.located_instances, f.refocused ? 1 : 0, f.first_model_fallback ? 1 : 0);
     // The reason as one plain cell: every row keeps the header's count of commas.
     std::string reason = f.reason;
     for (char& c : reason) {
@@ -237,6 +237,7 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
     rec.regions_found = r.regions_found;
     rec.regions_tried = r.regions_tried;
     rec.refocused = r.refocused;
+    rec.first_model_fallback = r.frame_model_fallback;
     t.coarse_retried = r.coarse_retried;
     t.surface_regions_looked = r.surface_regions_looked;
     if (!r.region_attempts.empty()) {
@@ -293,6 +294,7 @@ DatasetEvaluation combineOutcomes(const std::vector<ObjectOutcome>& objects) {
       out.chosen_region_on_object += t.record.chosen_region_on_object;
       out.coarse_retried += t.coarse_retried;
       out.refocused += t.record.refocused;
+      out.first_model_fallback += t.record.first_model_fallback;
       out.surface_regions_looked += t.surface_regions_looked;
       out.gt_instances += t.record.gt_instances;
       out.found_instances += t.record.found_instances;

@@ -29,7 +29,7 @@ void fields(A& a, TargetOutcome& t) {
   FrameRecord& f = t.record;
   a(f.key.scene_id, f.key.im_id, f.obj_id, f.found, f.add, f.adds, f.segmentation_precision, f.segmentation_recall,
     f.translation_error, f.zoomed, f.zoom, f.regions_found, f.regions_tried, f.region_tried, f.region_on_object,
-    f.chosen_region_on_object, f.refocused);
+    f.chosen_region_on_object, f.refocused, f.first_model_fallback);
   fields(a, f.search);
   a(f.has_ground_truth_score);
   fields(a, f.ground_truth_search);

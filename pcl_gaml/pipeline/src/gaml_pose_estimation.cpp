@@ -226,7 +226,8 @@ const learn::ObjectEmbedding* GamlPoseEstimation::cameraFrameEmbedding() const {
 GamlPoseEstimation::Network GamlPoseEstimation::network(const Target& t, bool coarse) const {
   const GamlPoseEstimationConfig::FrameModelPasses& use = config_.frame_model_passes;
   const bool given = !roi_.empty() || !gt_mask_.empty();
-  if (frame_model_ && cameraFrame() && (coarse ? use.coarse : t.zoomed && (given ? use.given : use.regions)))
+  if (frame_model_ && !first_model_only_ && cameraFrame() &&
+      (coarse ? use.coarse : t.zoomed && (given ? use.given : use.regions)))
     if (const learn::ObjectEmbedding* e = cameraFrameEmbedding()) return {frame_model_.get(), e};
   return {model_.get(), &embedding_};
 }

@@ -165,7 +165,7 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
   if (roi_.width < 0 || roi_.height < 0 || (roi_.empty() && (roi_.width != 0 || roi_.height != 0)))
     throw InvalidInput("region of interest: its width and height must both be positive");
   // The network's threads for this frame (config network_threads); the answer is the same.
-  const learn::IntraOpThreads network(networkThreads());
+  const learn::IntraOpThreads network_threads(networkThreads());
   // A camera frame (larger than the training crops) is searched at the training scale.
   if (!cameraFrame()) {
     const auto t0 = Clock::now();
@@ -178,6 +178,27 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
     if (found[0].found && max_instances > 1) moreInstances(input, seg, max_instances, found);
     return found;
   }
+  std::vector<GamlPoseResult> found = searchCameraFrame(max_instances, start);
+  // Nothing found with the camera-frame model: the same search with the first model.
+  if (!found[0].found && config_.frame_model_fallback && !givenRegion(roi_, gt_mask_) &&
+      network(inputTarget(), true).model != model_.get()) {
+    struct FirstModel {
+      bool& flag;
+      ~FirstModel() { flag = false; }
+    } first{first_model_only_};
+    first_model_only_ = true;
+    std::vector<GamlPoseResult> again = searchCameraFrame(max_instances, start);
+    if (again[0].found) {
+      again[0].frame_model_fallback = true;
+      return again;
+    }
+    found[0].reason += "; with the first model too: " + again[0].reason;
+    found[0].times.total = msSince(start);
+  }
+  return found;
+}
+
+std::vector<GamlPoseResult> GamlPoseEstimation::searchCameraFrame(int max_instances, Clock::time_point start) const {
   StageTimes coarse;
   GamlPoseResult none;
   std::vector<ObjectRegion> regions = regionsToSearch(coarse, none);

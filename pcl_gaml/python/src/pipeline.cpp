@@ -232,6 +232,9 @@ const std::vector<Option>& options() {
                c.frame_model_passes = GamlPoseEstimationConfig::frameModelPassesFromName(
                    valueOf<std::string>(v, "frame_model_passes", "a str"));
              }},
+      GAML_BOOL_OPTION("frame_model_fallback", frame_model_fallback,
+                       "camera frames, with the camera-frame model: when its search finds nothing, the same search "
+                       "with the first model (True)"),
       GAML_REAL_OPTION("region_support_weight", region_support_weight, 0,
                        "camera frames: regions rank by their answers' scores plus this x their support share (0.1)"),
       GAML_REAL_OPTION("refocus_margin", refocus_margin, 0,

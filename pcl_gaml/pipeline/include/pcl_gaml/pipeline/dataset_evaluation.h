@@ -65,6 +65,9 @@ struct FrameRecord {
   /// within half a projected diameter of the truth's); the chosen one did.
   bool region_tried = false, region_on_object = false, chosen_region_on_object = false;
   bool refocused = false;  ///< the answer came from a window around the first (config refocus)
+  /// The camera-frame model found nothing and the first model's search gave the answer
+  /// (config frame_model_fallback).
+  bool first_model_fallback = false;
   registration::DensePoseSearchResult search;  ///< search.starts == 0: no search ran
   /// With score_ground_truth, when found: the search's ICP from the ground truth and its
   /// score, and that pose's ADD in diameters (its distance from the truth after ICP).
@@ -103,6 +106,7 @@ struct DatasetEvaluation {
   int region_on_object = 0, chosen_region_on_object = 0;
   int coarse_retried = 0;  ///< targets where a second coarse pass ran (config coarse_retry)
   int refocused = 0;  ///< targets whose answer came from its own window (config refocus)
+  int first_model_fallback = 0;  ///< targets answered by the first model's search (config frame_model_fallback)
   int surface_regions_looked = 0;  ///< targets where the geometry proposed regions (config surface_regions)
   /// Sums of the FrameRecords' instance counts: precision = correct / found, recall =
   /// correct / ground truth (config.max_instances > 1 makes them interesting).

@@ -225,6 +225,12 @@ struct GamlPoseEstimationConfig {
     bool coarse = true, regions = true, given = false;
   };
   FrameModelPasses frame_model_passes;
+  /// When a camera frame's search with the camera-frame model ends "not found", the same
+  /// search runs again with the first model, and its answer is taken when it finds one
+  /// (GamlPoseResult::frame_model_fallback). On the VGA validation objects (session 22) a
+  /// pose in 287 of 288 targets instead of 284, ADD-0.1d 68.0 / 71.7 instead of 67.1 / 71.7
+  /// (two gains, no loss); it costs a second search on the frames that found nothing.
+  bool frame_model_fallback = true;
   /// "coarse,regions,given" (any of them, comma-separated) or "none"; fromName throws
   /// InvalidInput naming the value for any other word.
   static std::string frameModelPassesName(const FrameModelPasses& passes);
@@ -294,6 +300,9 @@ struct GamlPoseResult {
   int regions_tried = 0;
   /// The answer came from a second window around the first answer (config refocus).
   bool refocused = false;
+  /// The camera-frame model found nothing and the first model's search gave the answer
+  /// (config frame_model_fallback).
+  bool frame_model_fallback = false;
   /// What each estimated region gave, in the order tried.
   struct RegionAttempt {
     ObjectRegion region;
@@ -494,6 +503,9 @@ class GamlPoseEstimation {
   std::vector<ObjectRegion> regionsToSearch(StageTimes& coarse, GamlPoseResult& none, int attempt = 0) const;
   /// The regions at the training scale: each one's network pass, the quick ranking, the full
   /// search on the best (and the second while the best is not convincing), further instances.
+  /// A camera frame's search: the coarse pass's regions (or the given box or mask), the
+  /// second coarse pass and the geometry's regions while not convincing, the second window.
+  std::vector<GamlPoseResult> searchCameraFrame(int max_instances, std::chrono::steady_clock::time_point start) const;
   std::vector<GamlPoseResult> searchRegions(const std::vector<ObjectRegion>& regions, const StageTimes& coarse,
                                             int max_instances, std::chrono::steady_clock::time_point start) const;
   /// Further instances in one segmentation of `t`: appends to `found` (which holds the first)
@@ -563,6 +575,7 @@ class GamlPoseEstimation {
   std::vector<learn::LabeledFrame> context_;
   mutable learn::ObjectEmbedding frame_embedding_;  ///< embedding_ with frame_model_'s latents
   mutable bool frame_embedding_ready_ = false;
+  bool first_model_only_ = false;  ///< config frame_model_fallback: the second search runs
   bool has_embedding_ = false;
   std::vector<Eigen::Vector3f> model_points_;
   /// A search with the object's model points set: copies share its model index, built once
