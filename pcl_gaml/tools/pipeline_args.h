@@ -53,8 +53,9 @@ inline void declarePipelineArgs(Args& args) {
       .option("vote-starts", "32", "votes shifted to a mode by each keypoint's MeanShift, strided over all (0: every vote)")
       .option("search-threads", "0", "threads of the dense search, the same answer on any count (0: up to --threads, "
                                      "as many as other processes leave cores free)")
-      .option("network-threads", "0", "LibTorch threads of the network passes, the same answer on any count "
-                                      "(0: up to --threads, as many as other processes leave cores free)")
+      .option("network-threads", "0", "LibTorch threads of the network passes (0: up to --threads, as many as other "
+                                      "processes leave cores free; answers then agree to rounding, not to the bit, as "
+                                      "the load changes)")
       .flag("exact-correspondences", "the search's ICP uses the kd-tree, not the voxel grid (slower)")
       .option("colour-weight", "1", "weight of the context colours in the search's score (0: geometry only)")
       .option("colour-tolerance", "0.12", "chromaticity difference (L1) counted as a colour mismatch")

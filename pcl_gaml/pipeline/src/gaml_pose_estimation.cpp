@@ -495,11 +495,11 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
   if (candidates)
     seeds_config.num_seeds = std::min(seeds_config.num_seeds, static_cast<int>(candidates->size()));
   const learn::FrameSeeds seeder(seeds_config);
-  // Another object's estimator may have done this pass on the same input already.
   // (A camera-frame model encodes the object's context on first use: network time.)
   const auto encode_start = Clock::now();
   const Network net = network(t, zoom_regions != nullptr);
   const double encode_ms = msSince(encode_start);
+  // Another object's estimator may have done this pass on the same input already.
   const bool share = shared_ && shared_->cloud && t.cloud == shared_->cloud && !candidates;
   const SharedFrameWork::Pass* done = nullptr;
   if (share)

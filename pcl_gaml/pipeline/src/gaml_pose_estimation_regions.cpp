@@ -164,7 +164,7 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
                        " target");
   if (roi_.width < 0 || roi_.height < 0 || (roi_.empty() && (roi_.width != 0 || roi_.height != 0)))
     throw InvalidInput("region of interest: its width and height must both be positive");
-  // The network's threads for this frame (config network_threads); the answer is the same.
+  // The network's threads for this frame (config network_threads).
   const learn::IntraOpThreads network_threads(networkThreads());
   // A camera frame (larger than the training crops) is searched at the training scale.
   if (!cameraFrame()) {
@@ -180,8 +180,9 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
   }
   std::vector<GamlPoseResult> found = searchCameraFrame(max_instances, start);
   // Nothing found with the camera-frame model: the same search with the first model.
-  if (!found[0].found && config_.frame_model_fallback && !givenRegion(roi_, gt_mask_) &&
-      network(inputTarget(), true).model != model_.get()) {
+  const GamlPoseEstimationConfig::FrameModelPasses& use = config_.frame_model_passes;
+  if (!found[0].found && config_.frame_model_fallback && !givenRegion(roi_, gt_mask_) && (use.coarse || use.regions) &&
+      cameraFrameEmbedding() != nullptr) {
     struct FirstModel {
       bool& flag;
       ~FirstModel() { flag = false; }

@@ -118,8 +118,8 @@ const std::vector<Option>& options() {
                       "threads of the dense search, the same answer on any count; 0 = up to LibTorch's threads, "
                       "as many as other processes leave cores free (0)"),
       GAML_INT_OPTION("network_threads", network_threads, 0,
-                      "LibTorch threads of the network passes, the same answer on any count; 0 = up to LibTorch's "
-                      "threads, as many as other processes leave cores free (0)"),
+                      "LibTorch threads of the network passes; 0 = up to LibTorch's threads, as many as other "
+                      "processes leave cores free (answers then agree to rounding as the load changes) (0)"),
       GAML_INT_OPTION("seed", seed, 0, "seed of seed sampling: same seed, same answer (0)"),
       GAML_BOOL_OPTION("refine", pose.refine, "Ceres refinement after the SVD fit (True)"),
       GAML_BOOL_OPTION("dense", pose.refinement.dense, "add the dense Ceres stage (False)"),

@@ -20,9 +20,10 @@ int intraOpThreads();
 
 /// LibTorch's intra-op threads set to `threads` for the life of this object (a network pass
 /// that should not wait for a core another process holds), then back to what they were.
-/// Nothing changes when they already are `threads`, or when `threads` < 1. The pipeline's
-/// network gives bit-identical outputs on 1 and 2 threads (tests/pipeline: NetworkThreads),
-/// so a count that follows the machine's load does not change answers.
+/// Nothing changes when they already are `threads`, or when `threads` < 1. The outputs of a
+/// network round differently on 1 and 2 threads (OpenBLAS sums in another order): a count
+/// that follows the machine's load changes answers in their last bits only
+/// (tests/pipeline: NetworkThreads).
 ///
 ///   {
 ///     pcl_gaml::learn::IntraOpThreads one(1);

@@ -92,12 +92,14 @@ struct GamlPoseEstimationConfig {
   /// the search gained), so the default takes the second core only when it is free.
   int search_threads = 0;
   /// LibTorch threads of the network passes in estimate() and setContext() (the backbone,
-  /// segmentation, decoder and context encoder). The outputs are bit-identical on any count
-  /// (tested on 1 and 2), so the answer is too. 0: as many of learn::runtimeThreads() as other
-  /// processes leave cores free (threadsForCurrentLoad), as search_threads: beside a
+  /// segmentation, decoder and context encoder). 0: as many of learn::runtimeThreads() as
+  /// other processes leave cores free (threadsForCurrentLoad), as search_threads: beside a
   /// CPU-bound process on each core of this 2-core machine a team of 2 waits for the core it
-  /// does not get (the network 77-116 ms instead of 26 idle, session 21), while 1 thread
-  /// keeps going. n > 0: n threads, whatever the load.
+  /// does not get (the loaded network 74-99 ms with 2 threads always, 49-53 ms following the
+  /// load, 27 idle; session 22). Unlike the search's, the network's outputs round differently
+  /// on 1 and 2 threads (OpenBLAS), so with 0 an answer can differ in its last bits as the
+  /// load changes (tested to agree within 1e-3 d); n > 0: n threads whatever the load, and
+  /// answers the same to the bit.
   int network_threads = 0;
   /// Seed of seed sampling (and of the object-point subsample): same seed, same answer.
   unsigned seed = 0;
