@@ -159,3 +159,8 @@ def test_everything_has_a_docstring():
     shipped = pcl_gaml.Model.load()
     assert shipped.frame_model_path is not None and os.path.exists(shipped.frame_model_path)
     assert pcl_gaml.Model.load(pcl_gaml.default_model_path()).frame_model_path is None
+    # A pair of one's own: the second serves camera frames.
+    pair = pcl_gaml.Model.load(pcl_gaml.default_model_path(), frame_model=shipped.frame_model_path)
+    assert pair.frame_model_path == shipped.frame_model_path
+    with pytest.raises(pcl_gaml.IoError, match="no_such_frames.model"):
+        pcl_gaml.Model.load(pcl_gaml.default_model_path(), frame_model="no_such_frames.model")

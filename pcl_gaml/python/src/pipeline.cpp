@@ -391,10 +391,12 @@ py::array indicesArray(const pcl::Indices& indices) {
   return ownedArray(std::move(v), {static_cast<py::ssize_t>(indices.size())});
 }
 
-std::shared_ptr<Model> loadModel(py::handle path) {
+std::shared_ptr<Model> loadModel(py::handle path, py::handle frame_model) {
   auto m = std::make_shared<Model>();
   m->path = path.is_none() ? defaultModelPath() : pathFrom(path, "Model.load: path");
-  if (path.is_none())
+  if (!frame_model.is_none())
+    m->frame_path = pathFrom(frame_model, "Model.load: frame_model");
+  else if (path.is_none())
     m->frame_path = (std::filesystem::path(m->path).parent_path() / "gaml_pbr_gnn_frames.model").string();
   py::gil_scoped_release release;
   m->model = std::make_shared<learn::GamlModel>(learn::GamlModel::load(m->path));
@@ -430,12 +432,13 @@ void bindPipeline(py::module_& m) {
   py::class_<Model, std::shared_ptr<Model>>(m, "Model",
                                             "A trained GAML model (backbone, CNP encoder, decoders). Load it once\n"
                                             "and share it between Estimators.")
-      .def_static("load", &loadModel, py::arg("path") = py::none(),
-                  "load(path=None) -> Model\n\n"
+      .def_static("load", &loadModel, py::arg("path") = py::none(), py::arg("frame_model") = py::none(),
+                  "load(path=None, frame_model=None) -> Model\n\n"
                   "Reads a model file; None loads the shipped share/models/gaml_pbr_gnn.model\n"
                   "(default_model_path()) with its model for camera frames (frames larger than the\n"
                   "training crops), share/models/gaml_pbr_gnn_frames.model; a file of one's own serves\n"
-                  "every frame. Raises IoError when missing, FormatError on a wrong magic,\n"
+                  "every frame unless frame_model names its camera-frame model (the same backbone).\n"
+                  "Raises IoError when missing, FormatError on a wrong magic,\n"
                   "version, checksum or shape, naming the file.")
       .def_readonly("path", &Model::path, "The file it was loaded from.")
       .def_property_readonly(
@@ -543,7 +546,7 @@ void bindPipeline(py::module_& m) {
              const GamlPoseEstimationConfig config = configFrom(kwargs);
              if (!model.is_none() && !py::isinstance<Model>(model))
                badArgument("Estimator: model", "a pcl_gaml.Model or None (the shipped model)", model);
-             std::shared_ptr<Model> mo = model.is_none() ? loadModel(py::none()) : model.cast<std::shared_ptr<Model>>();
+             std::shared_ptr<Model> mo = model.is_none() ? loadModel(py::none(), py::none()) : model.cast<std::shared_ptr<Model>>();
              return std::make_unique<Estimator>(mo, config);
            }),
            py::arg("model") = py::none(),
@@ -763,7 +766,7 @@ void bindPipeline(py::module_& m) {
              const GamlPoseEstimationConfig config = configFrom(kwargs);
              if (!model.is_none() && !py::isinstance<Model>(model))
                badArgument("MultiEstimator: model", "a pcl_gaml.Model or None (the shipped model)", model);
-             std::shared_ptr<Model> mo = model.is_none() ? loadModel(py::none()) : model.cast<std::shared_ptr<Model>>();
+             std::shared_ptr<Model> mo = model.is_none() ? loadModel(py::none(), py::none()) : model.cast<std::shared_ptr<Model>>();
              return std::make_unique<MultiEstimator>(mo, config);
            }),
            py::arg("model") = py::none())
