@@ -243,9 +243,7 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   } catch (const pcl_gaml::InvalidInput& e) {
     throw UsageError(std::string("--frame-model-passes: ") + e.what());
   }
-  const std::string fallback = args.str("frame-model-fallback");
-  if (fallback != "on" && fallback != "off") throw UsageError("--frame-model-fallback must be on or off, got '" + fallback + "'");
-  c.frame_model_fallback = fallback == "on";
+  c.frame_model_fallback = onOff("frame-model-fallback");
   c.seed = static_cast<unsigned>(args.integer("seed"));
   auto estimator = std::make_shared<pcl_gaml::GamlPoseEstimation>(model, c);
   std::string frames = args.str("frame-model");
