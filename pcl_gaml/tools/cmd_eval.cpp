@@ -30,6 +30,8 @@ int runEval(const std::vector<std::string>& argv) {
       .option("overlays", "1", "overlay PNGs per object")
       .option("instances", "1", "look for up to N instances per target and score them against every copy of the "
                                 "object in the image (data of gaml synth --copies): instance precision and recall")
+      .option("absent-targets", "0", "also estimate each object in N images that do not show it (images of the other "
+                                     "objects): absent.csv, and the false positives in results.md")
       .flag("gt-seg", "use the ground-truth mask as segmentation (LineMOD protocol)")
       .flag("gt-roi", "give the estimator the ground-truth mask's bounding box as its region (a perfect detector)")
       .flag("score-truth", "also score the ground-truth pose on each segmentation (frames.csv gt_* columns)")
@@ -51,6 +53,11 @@ int runEval(const std::vector<std::string>& argv) {
   req.config.score_ground_truth = args.on("score-truth");
   req.config.max_instances = args.integer("instances");
   if (req.config.max_instances < 1) throw UsageError("gaml eval: --instances must be at least 1");
+  req.config.absent_targets_per_object = args.integer("absent-targets");
+  if (req.config.absent_targets_per_object < 0) throw UsageError("gaml eval: --absent-targets must be 0 or more");
+  if (req.config.absent_targets_per_object > 0 && (req.config.gt_segmentation || req.config.gt_region))
+    throw UsageError("gaml eval: --absent-targets: an absent object has no ground-truth mask or box (not with --gt-seg "
+                     "or --gt-roi)");
   for (const auto& id : args.list("objects")) {
     try {
       req.config.object_ids.push_back(std::stoi(id));

@@ -103,6 +103,25 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
                   pct(e.located_instances, e.gt_instances));
     md << timing;
   }
+  if (req.config.absent_targets_per_object > 0) {
+    std::vector<double> wrong, right;  // confidences of the false positives and of the right answers
+    for (const auto& f : e.absent)
+      if (f.found) wrong.push_back(f.confidence);
+    for (const auto& f : e.frames)
+      if (f.found && f.add < 0.1) right.push_back(f.confidence);
+    const auto median = [](std::vector<double> v) {
+      if (v.empty()) return 0.0;
+      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+      return v[v.size() / 2];
+    };
+    std::snprintf(timing, sizeof(timing),
+                  "Absent objects: each object in up to %d images without it, %zu estimates; a pose reported in %d "
+                  "(false positives, %.1f %%), median confidence %.3f, against %.3f for the targets' right answers "
+                  "(ADD < 0.1 d) (absent.csv).\n",
+                  req.config.absent_targets_per_object, e.absent.size(), e.absent_reported,
+                  e.absent.empty() ? 0.0 : 100.0 * e.absent_reported / e.absent.size(), median(wrong), median(right));
+    md << timing;
+  }
   if (req.config.score_ground_truth) {
     const pcl_gaml::FailureAnalysis f = pcl_gaml::analyseFailures(e.frames);
     std::snprintf(timing, sizeof(timing),
@@ -116,6 +135,7 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
   pcl_gaml::io::writeFileAtomically((staging / "results.md").string(), report.markdown);
   e.summary.writeCsv((staging / "results.csv").string());
   pcl_gaml::writeFrameRecords((staging / "frames.csv").string(), e.frames);
+  if (req.config.absent_targets_per_object > 0) pcl_gaml::writeFrameRecords((staging / "absent.csv").string(), e.absent);
   pcl_gaml::eval::writeBopResults((staging / "results_bop.csv").string(), e.bop);
   std::vector<std::string> labels;
   std::vector<double> values;
@@ -132,6 +152,7 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
       moves.push_back("overlays/" + entry.path().filename().string());
     std::sort(moves.begin(), moves.end());
   }
+  if (req.config.absent_targets_per_object > 0) moves.push_back("absent.csv");
   for (const char* f : {"results.csv", "frames.csv", "results_bop.csv", "results.png", "results.md"}) moves.push_back(f);
   // From here until results.md is in place the files are of two runs: no results.md says so.
   std::error_code removed;

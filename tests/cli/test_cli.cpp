@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
@@ -256,7 +257,7 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
   EXPECT_NE(header.find(",gt_score,"), std::string::npos) << header;
   EXPECT_NE(header.find(",gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,region_on_object,"
                         "chosen_region_on_object,mssd_d,gt_instances,found_instances,correct_instances,located_instances,refocused,"
-                        "first_model_fallback,"
+                        "first_model_fallback,confidence,object_seeds,object_probability,colour_match,"
                         "reason\n"),
             std::string::npos) << header;  // appended last
   int rows = 0, scored = 0;
@@ -283,6 +284,38 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
             std::string::npos)
       << text;
   EXPECT_EQ(text.find("n/a"), std::string::npos) << text;  // every found target has its MSSD
+}
+
+// gaml eval --absent-targets: each object is also estimated in images that do not show it;
+// absent.csv has a row per such image, none of which holds the object, and results.md counts
+// the poses reported there (false positives).
+TEST(Cli, EvalEstimatesObjectsInImagesWithoutThem) {
+  const std::string dir = tempDir("absent");
+  ASSERT_EQ(gaml("synth --preset pbr --categories mug,laptop --objects-per-category 1 --images-per-object 6 --out " +
+                 dir + " --split test --seed 5").code, 0);
+  const CliRun bad = gaml("eval --data " + dir + " --out " + dir + "/bad --context-views 4 --absent-targets 2 --gt-seg");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--absent-targets"), std::string::npos) << bad.output;
+  const CliRun run = gaml("eval --data " + dir + " --out " + dir + "/eval --context-views 4 --threads 1 --absent-targets 2");
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find("Absent objects: each object in up to 2 images without it, 4 estimates"), std::string::npos)
+      << run.output;
+  const auto data = pcl_gaml::io::openDataset(dir, "test");
+  std::FILE* f = std::fopen((dir + "/eval/absent.csv").c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  char line[4096];
+  ASSERT_NE(std::fgets(line, sizeof(line), f), nullptr);
+  EXPECT_NE(std::string(line).find(",confidence,object_seeds,object_probability,colour_match,reason"), std::string::npos);
+  std::set<std::pair<int, int>> rows;
+  while (std::fgets(line, sizeof(line), f)) {
+    int scene = 0, im = 0, obj = 0, found = 0;
+    ASSERT_EQ(std::sscanf(line, "%d,%d,%d,%d", &scene, &im, &obj, &found), 4) << line;
+    rows.insert({obj, scene * 1000 + im});
+    for (const pcl_gaml::io::GtInstance& g : data->groundTruth({scene, im}))
+      EXPECT_NE(g.obj_id, obj) << "object " << obj << " is in image " << scene << "/" << im;
+  }
+  std::fclose(f);
+  EXPECT_EQ(rows.size(), 4u);  // two distinct images for each of the two objects
 }
 
 namespace {
@@ -440,15 +473,26 @@ TEST(Cli, EvalCountsInstancesAgainstEveryCopyInTheImage) {
   char line[4096];
   ASSERT_TRUE(std::fgets(line, sizeof(line), csv));
   ASSERT_NE(std::string(line).find("gt_instances,found_instances,correct_instances,located_instances"), std::string::npos);
+  auto cellsOf = [](const std::string& text) {
+    std::vector<std::string> cells;
+    std::stringstream ss(text);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    return cells;
+  };
+  const std::vector<std::string> header = cellsOf(line);
+  const auto column = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const size_t gi = column("gt_instances");
+  ASSERT_LT(gi + 3, header.size());
+  EXPECT_EQ(column("found_instances"), gi + 1);
+  EXPECT_EQ(column("located_instances"), gi + 3);
   int targets = 0, gt = 0, found = 0, correct = 0, located = 0;
   while (std::fgets(line, sizeof(line), csv)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    const size_t n = cells.size();
-    ASSERT_GE(n, 7u);  // ..., gt, found, correct, located instances, refocused, first-model fallback, the reason
-    const int g = std::stoi(cells[n - 7]), f = std::stoi(cells[n - 6]), c = std::stoi(cells[n - 5]),
-              l = std::stoi(cells[n - 4]);
+    const std::vector<std::string> cells = cellsOf(line);
+    ASSERT_GT(cells.size(), gi + 3);
+    const int g = std::stoi(cells[gi]), f = std::stoi(cells[gi + 1]), c = std::stoi(cells[gi + 2]),
+              l = std::stoi(cells[gi + 3]);
     EXPECT_GE(g, 2);
     EXPECT_LE(g, 3);
     EXPECT_LE(f, 3);

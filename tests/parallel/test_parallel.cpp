@@ -142,6 +142,14 @@ TEST(DistributedEvaluation, OutcomesRoundTripThroughTheirBytes) {
     t.record.chosen_region_on_object = k == 1;
     o.targets.push_back(t);
   }
+  FrameRecord absent;
+  absent.key = {5, 2};
+  absent.obj_id = 7;
+  absent.found = true;
+  absent.confidence = 0.75;
+  absent.object_seeds = 40;
+  absent.colour_match = 0.5;
+  o.absent.push_back(absent);
   const std::string bytes = serializeOutcomes({o, ObjectOutcome{}});
   const std::vector<ObjectOutcome> back = deserializeOutcomes(bytes);
   ASSERT_EQ(back.size(), 2u);
@@ -157,6 +165,11 @@ TEST(DistributedEvaluation, OutcomesRoundTripThroughTheirBytes) {
   EXPECT_TRUE(t.record.chosen_region_on_object);
   EXPECT_EQ(back[0].targets[0].bop.object_to_camera.R, o.targets[0].bop.object_to_camera.R);
   EXPECT_TRUE(back[1].targets.empty());
+  ASSERT_EQ(back[0].absent.size(), 1u);
+  EXPECT_EQ(back[0].absent[0].key.scene_id, 5);
+  EXPECT_DOUBLE_EQ(back[0].absent[0].confidence, 0.75);
+  EXPECT_EQ(back[0].absent[0].object_seeds, 40);
+  EXPECT_TRUE(back[1].absent.empty());
   EXPECT_THROW(deserializeOutcomes(bytes.substr(0, bytes.size() - 1)), std::runtime_error);
   EXPECT_THROW(deserializeOutcomes(bytes + "x"), std::runtime_error);
 }
@@ -174,8 +187,8 @@ TEST(DistributedEvaluation, CombiningPartsInPlanOrderGivesTheSumsOfTheWhole) {
     t.times.total = 10 * obj;
     return t;
   };
-  ObjectOutcome a{1, 100, {target(1, 0.05, 1.0, true), target(1, 0.5, 0.5, true)}, {}};
-  ObjectOutcome b{2, 300, {target(2, 0.0, 0.0, false)}, {}};
+  ObjectOutcome a{1, 100, {target(1, 0.05, 1.0, true), target(1, 0.5, 0.5, true)}, {}, {}};
+  ObjectOutcome b{2, 300, {target(2, 0.0, 0.0, false)}, {}, {}};
   const DatasetEvaluation e = combineOutcomes({a, b});
   EXPECT_EQ(e.targets, 3);
   EXPECT_DOUBLE_EQ(e.mean_register_ms, 200);
@@ -184,4 +197,13 @@ TEST(DistributedEvaluation, CombiningPartsInPlanOrderGivesTheSumsOfTheWhole) {
   ASSERT_EQ(e.frames.size(), 3u);
   EXPECT_EQ(e.frames[2].found, false);
   EXPECT_NEAR(e.summary.overall().add_s_01d, 100.0 / 3, 1e-9);  // one of three within 0.1 d
+  EXPECT_TRUE(e.absent.empty());
+  FrameRecord wrong, right;
+  wrong.found = true;
+  a.absent = {wrong, right};
+  b.absent = {wrong};
+  const DatasetEvaluation with_absent = combineOutcomes({a, b});
+  EXPECT_EQ(with_absent.absent.size(), 3u);
+  EXPECT_EQ(with_absent.absent_reported, 2);
+  EXPECT_EQ(with_absent.targets, 3);  // absent images are not targets
 }

@@ -59,7 +59,7 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
          "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,see_through_ratio,"
          "keypoint_error,ms,gt_score,gt_inlier_ratio,gt_violation_ratio,gt_colour_mismatch_ratio,gt_see_through_ratio,"
          "gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,region_on_object,chosen_region_on_object,mssd_d,gt_instances,found_instances,"
-         "correct_instances,located_instances,refocused,first_model_fallback,reason\n";
+         "correct_instances,located_instances,refocused,first_model_fallback,confidence,object_seeds,object_probability,colour_match,reason\n";
   for (const FrameRecord& f : frames) {
     char row[512];
     std::snprintf(row, sizeof(row), "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f",
@@ -81,8 +81,9 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
     csv << row;
     if (f.region_tried) csv << (f.region_on_object ? 1 : 0) << ',' << (f.chosen_region_on_object ? 1 : 0);
     else csv << ',';  // no region was tried: both cells empty
-    std::snprintf(row, sizeof(row), ",%.4f,%d,%d,%d,%d,%d,%d,", f.mssd, f.gt_instances, f.found_instances,
-                  f.correct_instances, f.located_instances, f.refocused ? 1 : 0, f.first_model_fallback ? 1 : 0);
+    std::snprintf(row, sizeof(row), ",%.4f,%d,%d,%d,%d,%d,%d,%.4f,%d,%.4f,%.4f,", f.mssd, f.gt_instances,
+                  f.found_instances, f.correct_instances, f.located_instances, f.refocused ? 1 : 0,
+                  f.first_model_fallback ? 1 : 0, f.confidence, f.object_seeds, f.object_probability, f.colour_match);
     // The reason as one plain cell: every row keeps the header's count of commas.
     std::string reason = f.reason;
     for (char& c : reason) {
@@ -146,7 +147,27 @@ std::vector<EvaluationItem> planEvaluation(const io::PoseDataset& dataset, const
     for (size_t i = keys.size(); i > 1; --i) std::swap(keys[i - 1], keys[rng() % i]);
     if (config.max_targets_per_object > 0)
       keys.resize(std::min<size_t>(keys.size(), config.context_views + config.max_targets_per_object));
-    plan.push_back({id, std::move(keys)});
+    plan.push_back({id, std::move(keys), {}});
+  }
+  if (config.absent_targets_per_object > 0) {
+    if (config.gt_segmentation || config.gt_region)
+      throw InvalidInput("evaluation: images without the object (absent targets) have no ground-truth mask or box: "
+                         "not with the ground-truth segmentation or region");
+    for (EvaluationItem& item : plan) {
+      std::vector<io::ImageKey> others;
+      for (const EvaluationItem& other : plan) {
+        if (other.obj_id == item.obj_id) continue;
+        for (const io::ImageKey& key : other.keys) {
+          const std::vector<io::GtInstance> gt = dataset.groundTruth(key);
+          if (std::none_of(gt.begin(), gt.end(), [&](const io::GtInstance& g) { return g.obj_id == item.obj_id; }))
+            others.push_back(key);
+        }
+      }
+      std::mt19937_64 rng(config.seed * 1000003ull + static_cast<uint64_t>(item.obj_id) + 0x9e3779b9ull);
+      for (size_t i = others.size(); i > 1; --i) std::swap(others[i - 1], others[rng() % i]);
+      others.resize(std::min<size_t>(others.size(), static_cast<size_t>(config.absent_targets_per_object)));
+      item.absent_keys = std::move(others);
+    }
   }
   if (plan.empty()) throw InvalidInput("evaluation: no object has more than " + std::to_string(config.context_views) +
                                        " images");
@@ -252,6 +273,10 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
     }
     rec.search = r.details.search;
     rec.ms = r.times.total;
+    rec.confidence = r.found ? r.confidence : 0.0;
+    rec.object_seeds = static_cast<int>(r.object_indices.size());
+    rec.object_probability = r.mean_object_probability;
+    rec.colour_match = r.colour_match;
     if (config.score_ground_truth && r.found && !r.object_indices.empty()) {
       rec.ground_truth_search = estimator.scorePose(r, truth);
       rec.ground_truth_icp_add = metric.computeAdd(rec.ground_truth_search.pose, truth) / model.diameter;
@@ -271,6 +296,33 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
       out.overlays.push_back(path);
     }
     out.targets.push_back(std::move(t));
+    if (target_done) target_done();
+  }
+  for (const io::ImageKey& key : item.absent_keys) {
+    estimator.setInputFrame(dataset.loadFrame(key));
+    estimator.setSegmentationMask(cv::Mat());
+    estimator.setRegionOfInterest(cv::Rect());
+    const GamlPoseResult r = estimator.estimate();
+    FrameRecord rec;
+    rec.key = key;
+    rec.obj_id = id;
+    rec.found = r.found;
+    if (!r.found) rec.reason = r.reason;
+    rec.gt_instances = 0;
+    rec.found_instances = r.found ? 1 : 0;
+    rec.confidence = r.found ? r.confidence : 0.0;
+    rec.object_seeds = static_cast<int>(r.object_indices.size());
+    rec.object_probability = r.mean_object_probability;
+    rec.colour_match = r.colour_match;
+    rec.zoomed = r.zoomed;
+    rec.zoom = r.zoom;
+    rec.regions_found = r.regions_found;
+    rec.regions_tried = r.regions_tried;
+    rec.refocused = r.refocused;
+    rec.first_model_fallback = r.frame_model_fallback;
+    rec.search = r.details.search;
+    rec.ms = r.times.total;
+    out.absent.push_back(std::move(rec));
     if (target_done) target_done();
   }
   return out;
@@ -303,6 +355,10 @@ DatasetEvaluation combineOutcomes(const std::vector<ObjectOutcome>& objects) {
       out.frames.push_back(t.record);
       if (t.has_bop) out.bop.push_back(t.bop);
       ++out.targets;
+    }
+    for (const FrameRecord& f : o.absent) {
+      out.absent.push_back(f);
+      out.absent_reported += f.found;
     }
   }
   const double n = std::max(1, out.targets);

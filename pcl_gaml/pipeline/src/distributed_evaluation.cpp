@@ -23,10 +23,7 @@ void fields(A& a, registration::DensePoseSearchResult& s) {
     s.keypoint_symmetry);
 }
 template <class A>
-void fields(A& a, TargetOutcome& t) {
-  eval::ImageResult& i = t.scored;
-  a(i.obj_id, i.category, i.novel_category, i.add, i.adds, i.diameter, i.symmetric, i.found, i.mssd);
-  FrameRecord& f = t.record;
+void fields(A& a, FrameRecord& f) {
   a(f.key.scene_id, f.key.im_id, f.obj_id, f.found, f.add, f.adds, f.segmentation_precision, f.segmentation_recall,
     f.translation_error, f.zoomed, f.zoom, f.regions_found, f.regions_tried, f.region_tried, f.region_on_object,
     f.chosen_region_on_object, f.refocused, f.first_model_fallback);
@@ -34,7 +31,13 @@ void fields(A& a, TargetOutcome& t) {
   a(f.has_ground_truth_score);
   fields(a, f.ground_truth_search);
   a(f.ground_truth_icp_add, f.ms, f.mssd, f.gt_instances, f.found_instances, f.correct_instances,
-    f.located_instances, f.reason);
+    f.located_instances, f.confidence, f.object_seeds, f.object_probability, f.colour_match, f.reason);
+}
+template <class A>
+void fields(A& a, TargetOutcome& t) {
+  eval::ImageResult& i = t.scored;
+  a(i.obj_id, i.category, i.novel_category, i.add, i.adds, i.diameter, i.symmetric, i.found, i.mssd);
+  fields(a, t.record);
   a(t.times.cloud_and_seeds, t.times.network, t.times.voting_and_pose, t.times.total);
   a(t.has_bop, t.bop.scene_id, t.bop.im_id, t.bop.obj_id, t.bop.score);
   fields(a, t.bop.object_to_camera);
@@ -47,6 +50,11 @@ void fields(A& a, ObjectOutcome& o) {
   if (n > (1u << 24)) throw std::runtime_error("evaluation outcomes: an object with " + std::to_string(n) + " targets");
   o.targets.resize(static_cast<size_t>(n));
   for (TargetOutcome& t : o.targets) fields(a, t);
+  std::uint64_t m = o.absent.size();
+  a(m);
+  if (m > (1u << 24)) throw std::runtime_error("evaluation outcomes: an object with " + std::to_string(m) + " absent targets");
+  o.absent.resize(static_cast<size_t>(m));
+  for (FrameRecord& f : o.absent) fields(a, f);
 }
 }  // namespace
 

@@ -48,6 +48,12 @@ struct DatasetEvaluationConfig {
   /// pose is scored against the instance it is nearest (any copy is a right answer), and the
   /// segmentation against the union of the copies' visible masks; with one, as always.
   int max_instances = 1;
+  /// Also estimate each object in this many images that do not show it (images of the other
+  /// objects evaluated, drawn by a seeded shuffle): each pose reported there is a false
+  /// positive (DatasetEvaluation::absent). What a user with several registered objects meets
+  /// in every frame that holds only some of them. Not with gt_segmentation or gt_region (an
+  /// absent object has no mask or box).
+  int absent_targets_per_object = 0;
 };
 
 /// One target frame's outcome, for per-frame analysis (`gaml eval` writes frames.csv).
@@ -81,6 +87,11 @@ struct FrameRecord {
   /// symmetric objects; in the order reported), and those matched one-to-one to one whose
   /// centre is within half a diameter (the copy was found, whatever the rotation).
   int gt_instances = 1, found_instances = 0, correct_instances = 0, located_instances = 0;
+  double confidence = 0;  ///< GamlPoseResult::confidence (0 when not found)
+  /// The answer's segmentation: its seeds, their mean object probability, and the share with
+  /// the object's colours (GamlPoseResult::colour_match; -1: not gated).
+  int object_seeds = 0;
+  double object_probability = 0, colour_match = -1;
   /// Why the object was not found (GamlPoseResult::reason); empty when found.
   std::string reason;
 };
@@ -111,6 +122,10 @@ struct DatasetEvaluation {
   /// Sums of the FrameRecords' instance counts: precision = correct / found, recall =
   /// correct / ground truth (config.max_instances > 1 makes them interesting).
   int gt_instances = 0, found_instances = 0, correct_instances = 0, located_instances = 0;
+  /// With config.absent_targets_per_object: each object estimated in an image without it
+  /// (FrameRecord.found: a false positive; add, adds and the instance counts stay 0).
+  std::vector<FrameRecord> absent;
+  int absent_reported = 0;  ///< of `absent`, those reported found
 };
 
 /// The model points ADD and ADD-S average over: the mesh vertices (BOP's definition),
@@ -162,7 +177,12 @@ DatasetEvaluation evaluateDataset(const io::PoseDataset& dataset, GamlPoseEstima
 struct EvaluationItem {
   int obj_id = 0;
   std::vector<io::ImageKey> keys;
-  int targets(const DatasetEvaluationConfig& c) const { return static_cast<int>(keys.size()) - c.context_views; }
+  /// Images without the object (config absent_targets_per_object), estimated after the targets.
+  std::vector<io::ImageKey> absent_keys;
+  /// Estimates to make: the targets, then the images without the object.
+  int targets(const DatasetEvaluationConfig& c) const {
+    return static_cast<int>(keys.size()) - c.context_views + static_cast<int>(absent_keys.size());
+  }
 };
 /// The objects evaluated, ascending by id. Throws InvalidInput when there is none.
 std::vector<EvaluationItem> planEvaluation(const io::PoseDataset& dataset, const DatasetEvaluationConfig& config);
@@ -181,6 +201,7 @@ struct ObjectOutcome {
   int obj_id = 0;
   double register_ms = 0;
   std::vector<TargetOutcome> targets;
+  std::vector<FrameRecord> absent;    ///< in the item's absent_keys
   std::vector<std::string> overlays;  ///< files written
 };
 /// Registers the item's object and estimates it in each of its targets; `target_done` runs
