@@ -35,11 +35,18 @@ class CameraFrameModel : public pcl_gaml::test::ShippedMug {
     est.setInputFrame(frame);
     return est.estimate();
   }
-  static void expectIdentical(const GamlPoseResult& a, const GamlPoseResult& b) {
+  /// `from_embedding`: one of the two was set from an embedding, whose colours are carried at
+  /// its points and passed on to the model's points when set (a point the views never showed
+  /// takes its neighbours'), so the search's colour term, and the confidence of its score, may
+  /// differ by a point or two of the scene.
+  static void expectIdentical(const GamlPoseResult& a, const GamlPoseResult& b, bool from_embedding = false) {
     ASSERT_EQ(a.found, b.found) << a.reason << " / " << b.reason;
     EXPECT_EQ(a.pose.R, b.pose.R);
     EXPECT_EQ(a.pose.t, b.pose.t);
-    EXPECT_EQ(a.confidence, b.confidence);
+    if (from_embedding)
+      EXPECT_NEAR(a.confidence, b.confidence, 0.01);
+    else
+      EXPECT_EQ(a.confidence, b.confidence);
     EXPECT_EQ(a.object_indices, b.object_indices);
   }
   std::shared_ptr<learn::GamlModel> crops, frames;
@@ -80,19 +87,19 @@ TEST_F(CameraFrameModel, CropsKeepTheFirstModelAndCameraFramesUseTheSecond) {
   GamlPoseEstimation from_file(crops);
   from_file.setCameraFrameModel(frames);
   from_file.setObjectEmbedding(e, &mug.model);
-  expectIdentical(estimateOn(from_file, camera_frame), vga_both);
-  expectIdentical(estimateOn(from_file, crop), crop_both);
+  expectIdentical(estimateOn(from_file, camera_frame), vga_both, true);
+  expectIdentical(estimateOn(from_file, crop), crop_both, true);
   learn::ObjectEmbedding bare = e;
   bare.camera_frames = learn::ObjectEmbedding::Latents();
   from_file.setObjectEmbedding(bare, &mug.model);
-  expectIdentical(estimateOn(from_file, camera_frame), vga_crops_only);
+  expectIdentical(estimateOn(from_file, camera_frame), vga_crops_only, true);
 
   // Several objects per frame: the same choice per frame.
   MultiObjectPoseEstimation multi(crops);
   multi.setCameraFrameModel(frames);
   multi.addObject(e, &mug.model);
   multi.setInputFrame(camera_frame);
-  expectIdentical(multi.estimate().at(0), vga_both);
+  expectIdentical(multi.estimate().at(0), vga_both, true);
 }
 
 TEST_F(CameraFrameModel, MismatchedModelsAreRefused) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 
 #include <opencv2/imgproc.hpp>
 
@@ -61,6 +62,9 @@ class PoseEstimation : public ::testing::Test {
     model_ = std::make_shared<learn::GamlModel>(smallModel(), 1);
     GamlPoseEstimationConfig c;
     c.seeds.num_seeds = 256;
+    // The untrained network's poses score low: every answer is kept, so that the plumbing
+    // can be checked (min_score has its own test).
+    c.min_score = -std::numeric_limits<double>::infinity();
     est_ = std::make_shared<GamlPoseEstimation>(model_, c);
     object_ = dataset_->loadModel(1);
     keys_ = dataset_->imagesOf(1);
@@ -464,6 +468,46 @@ TEST_F(PoseEstimation, TooFewSegmentedSeedsWithTheObjectsColoursMeanNotHere) {
   EXPECT_EQ(present.object_indices, off.object_indices);
   EXPECT_LT(Pose::rotationError(present.pose, off.pose), 1e-12);
   EXPECT_LT((present.pose.t - off.pose.t).norm(), 1e-12);
+}
+
+// min_score: an answer whose dense search scored below it is "not here", on a crop and on a
+// camera frame; below the score nothing changes.
+TEST_F(PoseEstimation, AnAnswerScoringBelowMinScoreIsNotHere) {
+  GamlPoseEstimationConfig c = est_->config();
+  c.predict.object_threshold = -1.f;  // the untrained network: every seed is "object"
+  c.colour_gate_tolerance = 0.0;
+  c.pose.search.uniform_rotations = 8;  // small: plumbing, not accuracy
+  c.resegment_uniform_rotations = 8;
+  c.pose.min_center_support = 0.0;
+  c.pose.max_relative_spread = 10.0;
+  synth::SceneConfig sc;
+  sc.camera = CameraIntrinsics::linemod();
+  sc.min_object_pixels = 70;
+  sc.max_object_pixels = 110;
+  const RgbdFrame vga = synth::SceneGenerator(sc).render(synth::generateObject("mug", 11, 1), {}, 103).frame;
+  for (const RgbdFrame& frame : {dataset_->loadView(keys_[4], 1).frame, vga}) {
+    GamlPoseEstimation est(model_, c);
+    est.setContext(views_, object_);
+    est.setInputFrame(frame);
+    const GamlPoseResult kept = est.estimate();
+    ASSERT_TRUE(kept.found) << kept.reason;
+    ASSERT_GT(kept.details.search.starts, 0);
+    const double score = kept.details.search.score;
+    GamlPoseEstimationConfig above = c;
+    above.min_score = score + 0.01;
+    est.setConfig(above);
+    const GamlPoseResult absent = est.estimate();
+    EXPECT_FALSE(absent.found);
+    EXPECT_EQ(absent.reason.rfind("not here: the best pose scores ", 0), 0u) << absent.reason;
+    EXPECT_NE(absent.reason.find("min_score"), std::string::npos) << absent.reason;
+    GamlPoseEstimationConfig below = c;
+    below.min_score = score - 0.01;
+    est.setConfig(below);
+    const GamlPoseResult present = est.estimate();
+    ASSERT_TRUE(present.found) << present.reason;
+    EXPECT_LT(Pose::rotationError(present.pose, kept.pose), 1e-12);
+    EXPECT_LT((present.pose.t - kept.pose.t).norm(), 1e-12);
+  }
 }
 
 // The segmentation a pose implies: at the true pose, the seeds near the posed model are the

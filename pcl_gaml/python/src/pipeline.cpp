@@ -164,6 +164,8 @@ const std::vector<Option>& options() {
                        "second pass when the search scored below this; 0 off (1.0)"),
       GAML_REAL_OPTION("absent_colour_below", absent_colour_below, 0,
                        "'not here' when fewer segmented seeds than this share have the object's colours; 0 off (0.15)"),
+      GAML_REAL_OPTION("min_score", min_score, -std::numeric_limits<double>::infinity(),
+                       "'not here' when the best pose's score is below this (0.26 chosen on validation); -inf off (-inf)"),
       GAML_REAL_OPTION("resegment_distance", relative_resegment_distance, 1e-9,
                        "second pass: seeds within this x diameter of the pose (0.05)"),
       Option{"resegment_search", "rotation starts of the second pass: 'cube' | 'flips' | 'none' ('cube')",

@@ -54,6 +54,31 @@ struct GamlPoseEstimationConfig {
   /// or in a region zoomed from a camera frame: the segmentation is less precise there, and
   /// on VGA validation even 0.2 lost a right pose. 0: off.
   double absent_colour_below = 0.15;
+  /// "Not here" after the search: an answer whose dense-search score (inliers less free-space,
+  /// colour, see-through and keypoint terms) is below this is reported not found. For frames
+  /// that may not hold the object, e.g. several registered objects per frame: an object that
+  /// is not there still gets a pose fitted to the seeds its segmentation took (mostly another
+  /// object's), and with colours alike it passes absent_colour_below. `gaml eval
+  /// --absent-targets 4` measured such a pose reported for 52% (PBR), 61% (occlusion) and 94%
+  /// (VGA) of the absent objects on the validation sets (seed 2), with a median confidence of
+  /// 0.81-0.84 against 0.92-0.96 for the right answers. The score tells them apart better than
+  /// any of its terms or the confidence; 0.26 (chosen there: at most 1% of the right answers
+  /// lost) turned away 374 of those 596 false positives and lost 5 of 584 right answers. On
+  /// the test sets (seed 3) it lost 6, 4 and 2 of 288 targets' right answers (PBR, occlusion,
+  /// VGA) for false positives down from 48 / 65 / 94% to 19 / 22 / 55%: too many to be the
+  /// default for frames known to hold the object (DESIGN.md, "Several objects"). Only answers
+  /// the dense search scored (it needs the object model); -inf: off.
+  double min_score = -std::numeric_limits<double>::infinity();
+  /// The confidence of an answer the dense search scored: 1 / (1 + exp(-confidence_slope x
+  /// (score - confidence_midpoint))), the chance that an answer of that score is right (ADD
+  /// < 0.1 d). Fitted by logistic regression on the validation sets (seed 2: 1454 answers on
+  /// PBR, occlusion and VGA frames, the targets' and those of objects not in the image,
+  /// `gaml eval --absent-targets 4`). Ranked by it, the right answers' average precision among
+  /// all reported on the test sets (seed 3) is 0.752, against 0.676 for the confidence before
+  /// session 23 (support x inliers, which ranks an absent object's pose like a right one).
+  /// confidence_slope 0: that older confidence.
+  double confidence_slope = 9.61;
+  double confidence_midpoint = 0.497;
   /// Second pass when the dense search's score is below this: the seeds within
   /// relative_resegment_distance x diameter of the posed model (and of the object's colours)
   /// become the segmentation, and the search runs again on them from the first pose,
@@ -278,8 +303,10 @@ struct GamlPoseResult {
   bool found = false;
   std::string reason;  ///< why not found (empty when found)
   Pose pose;           ///< object -> camera
-  /// In [0, 1]: the voted keypoints' support times the dense stage's inlier ratio; at most
-  /// kUnverifiedConfidence x support without the dense stage.
+  /// In [0, 1]: after the dense search, the chance that a pose of its score is right
+  /// (config confidence_slope, confidence_midpoint); otherwise the voted keypoints' support
+  /// times the dense stage's inlier ratio, at most kUnverifiedConfidence x support without
+  /// the dense stage.
   double confidence = 0.0;
   /// The dense stage (search and/or dense refinement against the object's points) ran.
   bool dense_stage = false;
@@ -514,6 +541,11 @@ class GamlPoseEstimation {
   /// while they count (config instance_*), up to `max_instances` in all.
   void moreInstances(const Target& t, const Segmentation& segmentation, int max_instances,
                      std::vector<GamlPoseResult>& found) const;
+  /// Config min_score: a found answer whose search scored below it becomes "not here" (true).
+  bool belowMinScore(GamlPoseResult& r) const;
+  /// Each found answer the dense search scored gets the confidence of its score (config
+  /// confidence_slope).
+  void scoreConfidences(std::vector<GamlPoseResult>& found) const;
   /// True when `r` is a new instance: found, scoring instance_min_score, half a diameter from
   /// every result of `found`.
   bool isNewInstance(const GamlPoseResult& r, const std::vector<GamlPoseResult>& found) const;
