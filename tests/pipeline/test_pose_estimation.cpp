@@ -71,6 +71,27 @@ class PoseEstimation : public ::testing::Test {
     for (int i = 0; i < 3; ++i) views_.push_back(dataset_->loadView(keys_[i], 1));
   }
 
+  /// For the plumbing with the untrained network: every seed is "object", so poses are found
+  /// (random votes still give one), and the search is small.
+  GamlPoseEstimationConfig plumbingConfig() const {
+    GamlPoseEstimationConfig c = est_->config();
+    c.predict.object_threshold = -1.f;
+    c.colour_gate_tolerance = 0.0;
+    c.pose.search.uniform_rotations = 8;
+    c.resegment_uniform_rotations = 8;
+    c.pose.min_center_support = 0.0;
+    c.pose.max_relative_spread = 10.0;
+    return c;
+  }
+  /// A VGA frame of a generated mug 70-110 pixels across.
+  static RgbdFrame vgaMugFrame() {
+    synth::SceneConfig sc;
+    sc.camera = CameraIntrinsics::linemod();
+    sc.min_object_pixels = 70;
+    sc.max_object_pixels = 110;
+    return synth::SceneGenerator(sc).render(synth::generateObject("mug", 11, 1), {}, 103).frame;
+  }
+
   /// The bytes of `e`'s embedding file, saved as root_/name.emb.
   static std::string embeddingBytes(const GamlPoseEstimation& e, const std::string& name) {
     const std::string path = root_ + "/" + name + ".emb";
@@ -473,18 +494,8 @@ TEST_F(PoseEstimation, TooFewSegmentedSeedsWithTheObjectsColoursMeanNotHere) {
 // min_score: an answer whose dense search scored below it is "not here", on a crop and on a
 // camera frame; below the score nothing changes.
 TEST_F(PoseEstimation, AnAnswerScoringBelowMinScoreIsNotHere) {
-  GamlPoseEstimationConfig c = est_->config();
-  c.predict.object_threshold = -1.f;  // the untrained network: every seed is "object"
-  c.colour_gate_tolerance = 0.0;
-  c.pose.search.uniform_rotations = 8;  // small: plumbing, not accuracy
-  c.resegment_uniform_rotations = 8;
-  c.pose.min_center_support = 0.0;
-  c.pose.max_relative_spread = 10.0;
-  synth::SceneConfig sc;
-  sc.camera = CameraIntrinsics::linemod();
-  sc.min_object_pixels = 70;
-  sc.max_object_pixels = 110;
-  const RgbdFrame vga = synth::SceneGenerator(sc).render(synth::generateObject("mug", 11, 1), {}, 103).frame;
+  const GamlPoseEstimationConfig c = plumbingConfig();
+  const RgbdFrame vga = vgaMugFrame();
   for (const RgbdFrame& frame : {dataset_->loadView(keys_[4], 1).frame, vga}) {
     GamlPoseEstimation est(model_, c);
     est.setContext(views_, object_);
@@ -793,13 +804,7 @@ TEST_F(PoseEstimation, CameraFramesAreZoomedToTheTrainingScale) {
 // Several objects in one frame share the cloud, seeds and backbone, and each gets exactly the
 // answer it gets alone: in a training-scale crop and in a camera frame (coarse pass, zoom).
 TEST_F(PoseEstimation, SeveralObjectsShareTheFrameWorkAndGetTheirOwnAnswers) {
-  GamlPoseEstimationConfig c = est_->config();
-  c.predict.object_threshold = -1.f;  // the untrained network: every seed is "object", so poses are found
-  c.colour_gate_tolerance = 0.0;
-  c.pose.search.uniform_rotations = 8;  // small: plumbing, not accuracy
-  c.resegment_uniform_rotations = 8;
-  c.pose.min_center_support = 0.0;  // random votes still give a pose
-  c.pose.max_relative_spread = 10.0;
+  const GamlPoseEstimationConfig c = plumbingConfig();
   const learn::ObjectEmbedding a = [&] {
     GamlPoseEstimation e(model_, c);
     e.setContext({views_[0], views_[1], views_[2]}, object_);
@@ -810,11 +815,7 @@ TEST_F(PoseEstimation, SeveralObjectsShareTheFrameWorkAndGetTheirOwnAnswers) {
     e.setContext({views_[1], views_[2]}, object_);
     return e.objectEmbedding();
   }();
-  synth::SceneConfig sc;
-  sc.camera = CameraIntrinsics::linemod();
-  sc.min_object_pixels = 70;
-  sc.max_object_pixels = 110;
-  const RgbdFrame vga = synth::SceneGenerator(sc).render(synth::generateObject("mug", 11, 1), {}, 103).frame;
+  const RgbdFrame vga = vgaMugFrame();
   for (const RgbdFrame& frame : {dataset_->loadView(keys_[4], 1).frame, vga}) {
     MultiObjectPoseEstimation multi(model_, c);
     EXPECT_EQ(multi.addObject(a), 0);

@@ -20,6 +20,24 @@ namespace pcl_gaml {
 namespace {
 using Clock = std::chrono::steady_clock;
 
+/// The fields of a frame record that come from the answer alone (not from the truth).
+void recordAnswer(const GamlPoseResult& r, FrameRecord& rec) {
+  rec.found = r.found;
+  if (!r.found) rec.reason = r.reason;
+  rec.zoomed = r.zoomed;
+  rec.zoom = r.zoom;
+  rec.regions_found = r.regions_found;
+  rec.regions_tried = r.regions_tried;
+  rec.refocused = r.refocused;
+  rec.first_model_fallback = r.frame_model_fallback;
+  rec.search = r.details.search;
+  rec.ms = r.times.total;
+  rec.confidence = r.found ? r.confidence : 0.0;
+  rec.object_seeds = static_cast<int>(r.object_indices.size());
+  rec.object_probability = r.mean_object_probability;
+  rec.colour_match = r.colour_match;
+}
+
 void accumulate(StageTimes& sum, const StageTimes& t) {
   sum.cloud_and_seeds += t.cloud_and_seeds;
   sum.network += t.network;
@@ -227,8 +245,7 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
     t.scored = scoreEstimate(model, metric, r, truth, cat, config.novel_categories.count(cat) > 0);
     rec.key = keys[i];
     rec.obj_id = id;
-    rec.found = r.found;
-    if (!r.found) rec.reason = r.reason;
+    recordAnswer(r, rec);
     if (r.found) {
       rec.add = t.scored.add / model.diameter;
       rec.adds = t.scored.adds / model.diameter;
@@ -253,12 +270,6 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
           break;
         }
     }
-    rec.zoomed = r.zoomed;
-    rec.zoom = r.zoom;
-    rec.regions_found = r.regions_found;
-    rec.regions_tried = r.regions_tried;
-    rec.refocused = r.refocused;
-    rec.first_model_fallback = r.frame_model_fallback;
     t.coarse_retried = r.coarse_retried;
     t.surface_regions_looked = r.surface_regions_looked;
     if (!r.region_attempts.empty()) {
@@ -271,12 +282,6 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
       rec.region_on_object = std::any_of(r.region_attempts.begin(), r.region_attempts.end(), on);
       rec.chosen_region_on_object = r.chosen_region >= 0 && on(r.region_attempts[r.chosen_region]);
     }
-    rec.search = r.details.search;
-    rec.ms = r.times.total;
-    rec.confidence = r.found ? r.confidence : 0.0;
-    rec.object_seeds = static_cast<int>(r.object_indices.size());
-    rec.object_probability = r.mean_object_probability;
-    rec.colour_match = r.colour_match;
     if (config.score_ground_truth && r.found && !r.object_indices.empty()) {
       rec.ground_truth_search = estimator.scorePose(r, truth);
       rec.ground_truth_icp_add = metric.computeAdd(rec.ground_truth_search.pose, truth) / model.diameter;
@@ -306,22 +311,9 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
     FrameRecord rec;
     rec.key = key;
     rec.obj_id = id;
-    rec.found = r.found;
-    if (!r.found) rec.reason = r.reason;
+    recordAnswer(r, rec);
     rec.gt_instances = 0;
     rec.found_instances = r.found ? 1 : 0;
-    rec.confidence = r.found ? r.confidence : 0.0;
-    rec.object_seeds = static_cast<int>(r.object_indices.size());
-    rec.object_probability = r.mean_object_probability;
-    rec.colour_match = r.colour_match;
-    rec.zoomed = r.zoomed;
-    rec.zoom = r.zoom;
-    rec.regions_found = r.regions_found;
-    rec.regions_tried = r.regions_tried;
-    rec.refocused = r.refocused;
-    rec.first_model_fallback = r.frame_model_fallback;
-    rec.search = r.details.search;
-    rec.ms = r.times.total;
     out.absent.push_back(std::move(rec));
     if (target_done) target_done();
   }
