@@ -1,6 +1,7 @@
 #include "pcl_gaml/registration/dense_pose_search.h"
 
 #include <algorithm>
+#include <unordered_map>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -355,6 +356,43 @@ double DensePoseSearch::seeThrough(const Pose& pose) const {
     through += d > x.z() + tolerance;
   }
   return on_depth == 0 ? 0.0 : static_cast<double>(through) / on_depth;
+}
+
+double DensePoseSearch::visibleSupport(const Pose& pose) const {
+  if (depth_.empty() || !model_ || model_->empty() || !(diameter_ > 0)) return -1.0;
+  const double tolerance = config_.relative_free_space_tolerance * diameter_;
+  const Eigen::Vector3d centre = pose * center_;
+  if (!(centre.z() > 1e-6)) return -1.0;
+  const double cell = std::max(1.0, 0.5 * (camera_.fx() + camera_.fy()) * 0.05 * diameter_ / centre.z());
+  struct Projected {
+    double z;
+    long u, v;
+    int64_t key;
+  };
+  std::vector<Projected> points;
+  std::unordered_map<int64_t, double> nearest;  // per grid cell: the nearest posed model depth
+  for (const pcl::PointXYZ& m : *model_) {
+    const Eigen::Vector3d x = pose * m.getVector3fMap().cast<double>();
+    if (!(x.z() > 1e-6)) continue;
+    const double fu = camera_.fx() * x.x() / x.z() + camera_.cx(), fv = camera_.fy() * x.y() / x.z() + camera_.cy();
+    const long u = std::lround(fu), v = std::lround(fv);
+    if (u < 0 || v < 0 || u >= camera_.width || v >= camera_.height) continue;
+    const int64_t key = (static_cast<int64_t>(std::floor(fu / cell)) << 32) ^
+                        (static_cast<int64_t>(std::floor(fv / cell)) & 0xffffffffll);
+    points.push_back({x.z(), u, v, key});
+    auto it = nearest.find(key);
+    if (it == nearest.end()) nearest.emplace(key, x.z());
+    else it->second = std::min(it->second, x.z());
+  }
+  int facing = 0, confirmed = 0;
+  for (const Projected& p : points) {
+    if (p.z > nearest[p.key] + tolerance) continue;  // behind the model's own front
+    const float d = depth_[static_cast<size_t>(p.v) * camera_.width + p.u];
+    if (!(d > 0.f)) continue;
+    ++facing;
+    confirmed += std::abs(d - p.z) <= tolerance;
+  }
+  return facing == 0 ? -1.0 : static_cast<double>(confirmed) / facing;
 }
 
 DensePoseScore DensePoseSearch::score(const Pose& pose, const Cloud& scene, bool full, bool see_through,

@@ -258,7 +258,7 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
   EXPECT_NE(header.find(",gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,region_on_object,"
                         "chosen_region_on_object,mssd_d,gt_instances,found_instances,correct_instances,located_instances,refocused,"
                         "first_model_fallback,confidence,object_seeds,object_probability,colour_match,"
-                        "reason\n"),
+                        "visible_support,reason\n"),
             std::string::npos) << header;  // appended last
   int rows = 0, scored = 0;
   while (std::fgets(line, sizeof(line), f)) {
@@ -305,7 +305,7 @@ TEST(Cli, EvalEstimatesObjectsInImagesWithoutThem) {
   ASSERT_NE(f, nullptr);
   char line[4096];
   ASSERT_NE(std::fgets(line, sizeof(line), f), nullptr);
-  EXPECT_NE(std::string(line).find(",confidence,object_seeds,object_probability,colour_match,reason"), std::string::npos);
+  EXPECT_NE(std::string(line).find(",confidence,object_seeds,object_probability,colour_match,visible_support,reason"), std::string::npos);
   std::set<std::pair<int, int>> rows;
   while (std::fgets(line, sizeof(line), f)) {
     int scene = 0, im = 0, obj = 0, found = 0;

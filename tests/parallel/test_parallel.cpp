@@ -149,6 +149,7 @@ TEST(DistributedEvaluation, OutcomesRoundTripThroughTheirBytes) {
   absent.confidence = 0.75;
   absent.object_seeds = 40;
   absent.colour_match = 0.5;
+  absent.visible_support = 0.875;
   o.absent.push_back(absent);
   const std::string bytes = serializeOutcomes({o, ObjectOutcome{}});
   const std::vector<ObjectOutcome> back = deserializeOutcomes(bytes);
@@ -169,6 +170,7 @@ TEST(DistributedEvaluation, OutcomesRoundTripThroughTheirBytes) {
   EXPECT_EQ(back[0].absent[0].key.scene_id, 5);
   EXPECT_DOUBLE_EQ(back[0].absent[0].confidence, 0.75);
   EXPECT_EQ(back[0].absent[0].object_seeds, 40);
+  EXPECT_DOUBLE_EQ(back[0].absent[0].visible_support, 0.875);
   EXPECT_TRUE(back[1].absent.empty());
   EXPECT_THROW(deserializeOutcomes(bytes.substr(0, bytes.size() - 1)), std::runtime_error);
   EXPECT_THROW(deserializeOutcomes(bytes + "x"), std::runtime_error);

@@ -69,12 +69,14 @@ TEST_F(CameraFrameModel, CropsKeepTheFirstModelAndCameraFramesUseTheSecond) {
   const GamlPoseResult crop_both = estimateOn(*both, crop);
   ASSERT_TRUE(crop_both.found) << crop_both.reason;
   EXPECT_LT(addInDiameters(mug.model, crop_both.pose, at_crop), 0.1);
+  EXPECT_GT(crop_both.visible_support, 0.8);  // a right pose: the depth shows the mug where it is
   expectIdentical(crop_both, estimateOn(*crops_only, crop));
 
   const GamlPoseResult vga_both = estimateOn(*both, camera_frame);
   ASSERT_TRUE(vga_both.found) << vga_both.reason;
   ASSERT_TRUE(vga_both.zoomed);
   EXPECT_LT(addInDiameters(mug.model, vga_both.pose, at_vga), 0.1);
+  EXPECT_GT(vga_both.visible_support, 0.8);
   expectIdentical(vga_both, estimateOn(*frames_only, camera_frame));
   const GamlPoseResult vga_crops_only = estimateOn(*crops_only, camera_frame);
   EXPECT_NE(vga_both.pose.t, vga_crops_only.pose.t) << "the two models' answers differ here, so the checks can tell them apart";

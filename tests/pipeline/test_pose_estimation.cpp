@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -492,8 +493,8 @@ TEST_F(PoseEstimation, TooFewSegmentedSeedsWithTheObjectsColoursMeanNotHere) {
 }
 
 // min_score: an answer whose dense search scored below it is "not here", on a crop and on a
-// camera frame; below the score nothing changes.
-TEST_F(PoseEstimation, AnAnswerScoringBelowMinScoreIsNotHere) {
+// camera frame; below the score nothing changes. The confidence is the fit of its score.
+TEST_F(PoseEstimation, AnAnswerScoringBelowMinScoreIsNotHereAndTheConfidenceFollowsTheScore) {
   const GamlPoseEstimationConfig c = plumbingConfig();
   const RgbdFrame vga = vgaMugFrame();
   for (const RgbdFrame& frame : {dataset_->loadView(keys_[4], 1).frame, vga}) {
@@ -504,6 +505,13 @@ TEST_F(PoseEstimation, AnAnswerScoringBelowMinScoreIsNotHere) {
     ASSERT_TRUE(kept.found) << kept.reason;
     ASSERT_GT(kept.details.search.starts, 0);
     const double score = kept.details.search.score;
+    // The confidence is the validation fit's chance of a right answer at this score and
+    // visible support (-1, not measured, counts as none: the untrained network's pose may
+    // lie where no depth is).
+    ASSERT_TRUE(kept.visible_support == -1.0 || (kept.visible_support >= 0.0 && kept.visible_support <= 1.0));
+    const double z = c.confidence_bias + c.confidence_score_weight * score +
+                     c.confidence_visible_weight * std::max(0.0, kept.visible_support);
+    EXPECT_NEAR(kept.confidence, 1.0 / (1.0 + std::exp(-z)), 1e-12);
     GamlPoseEstimationConfig above = c;
     above.min_score = score + 0.01;
     est.setConfig(above);

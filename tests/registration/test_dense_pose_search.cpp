@@ -238,6 +238,25 @@ TEST(DensePoseSearch, SeeThroughCountsModelPointsOverFartherDepth) {
   EXPECT_THROW(f.search.search(f.truth), InvalidInput);  // one depth per pixel
 }
 
+// Visible support: at the truth the depth confirms nearly all the model points facing the
+// camera; pushed behind the wall (hidden), or slid half off the object (over the wall
+// behind it), few; without depth, not measured.
+TEST(DensePoseSearch, VisibleSupportIsTheShareOfTheFacingModelTheDepthConfirms) {
+  Fixture f;
+  const CameraIntrinsics cam = CameraIntrinsics::fromFocal(350, 350, 160, 120, 320, 240);
+  EXPECT_EQ(f.search.visibleSupport(f.truth), -1.0);
+  f.search.setDepthImage(cam, depthImage(f.object, f.truth, cam));
+  EXPECT_GT(f.search.visibleSupport(f.truth), 0.9);
+  const Eigen::Vector3d ray = f.truth.t.normalized();
+  const Pose hidden{f.truth.R, f.truth.t + (1.0 - f.truth.t.z() + 0.8 * kDiameter) / ray.z() * ray};
+  ASSERT_GT(hidden.t.z(), 1.0);  // its centre behind the wall at 1 m
+  EXPECT_LT(f.search.visibleSupport(hidden), 0.1);
+  const Pose slid{f.truth.R, f.truth.t + Eigen::Vector3d(0.6 * kDiameter, 0, 0)};
+  EXPECT_LT(f.search.visibleSupport(slid), 0.6);
+  f.search.setDepthImage(cam, std::vector<float>(static_cast<size_t>(cam.width) * cam.height, 0.f));
+  EXPECT_EQ(f.search.visibleSupport(f.truth), -1.0);  // no depth anywhere: no evidence
+}
+
 // The view's points fitted too far along the line of sight: moving the pose back along it
 // and refining recovers the truth; no shifts, no change.
 TEST(DensePoseSearch, LineOfSightShiftsRecoverAPoseTooFarAway) {

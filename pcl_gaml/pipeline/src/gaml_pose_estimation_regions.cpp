@@ -154,11 +154,18 @@ bool GamlPoseEstimation::belowMinScore(GamlPoseResult& r) const {
 }
 
 void GamlPoseEstimation::scoreConfidences(std::vector<GamlPoseResult>& found) const {
-  if (!(config_.confidence_slope > 0)) return;
+  if (!model_points_.empty() && frame_.depth.type() == CV_32FC1 && frame_.camera.valid()) {
+    registration::DensePoseSearch search = objectSearch(config_.pose.search);
+    const cv::Mat depth = frame_.depth.isContinuous() ? frame_.depth : frame_.depth.clone();
+    search.setDepthImage(frame_.camera, std::vector<float>(depth.ptr<float>(), depth.ptr<float>() + depth.total()));
+    for (GamlPoseResult& r : found)
+      if (r.found) r.visible_support = search.visibleSupport(r.pose);
+  }
+  if (config_.confidence_score_weight == 0) return;
   for (GamlPoseResult& r : found)
     if (r.found && r.dense_stage && r.details.search.starts > 0)
-      r.confidence =
-          1.0 / (1.0 + std::exp(-config_.confidence_slope * (r.details.search.score - config_.confidence_midpoint)));
+      r.confidence = 1.0 / (1.0 + std::exp(-(config_.confidence_bias + config_.confidence_score_weight * r.details.search.score +
+                                             config_.confidence_visible_weight * std::max(0.0, r.visible_support))));
 }
 
 GamlPoseResult GamlPoseEstimation::estimate() { return estimateInstances(1).front(); }

@@ -246,6 +246,15 @@ class DensePoseSearch {
   ///   std::vector<int> near = search.pointsNear(last_pose, window_points, 0.05 * diameter);
   std::vector<int> pointsNear(const Pose& pose, const std::vector<Eigen::Vector3f>& points, double max_distance) const;
 
+  /// With a depth image (setDepthImage): of the posed model's points that face the camera
+  /// (the nearest ones of their cell in a grid of about 0.05 diameter on the image) and land
+  /// on depth, the share the depth confirms (within relative_free_space_tolerance x diameter);
+  /// the others are hidden behind a nearer surface or see-through. -1 without depth or
+  /// without such points. Not a term of the score: a measure of how much of the object the
+  /// frame shows where the pose puts it.
+  ///
+  ///   const double seen = search.visibleSupport(result.pose);
+  double visibleSupport(const Pose& pose) const;
   /// The start poses search() refines, the given one first.
   std::vector<Pose> starts(const Pose& start) const;
   /// Robust ICP of the whole scene from `start` (config().iterations rounds).

@@ -92,6 +92,7 @@ struct FrameRecord {
   /// the object's colours (GamlPoseResult::colour_match; -1: not gated).
   int object_seeds = 0;
   double object_probability = 0, colour_match = -1;
+  double visible_support = -1;  ///< GamlPoseResult::visible_support
   /// Why the object was not found (GamlPoseResult::reason); empty when found.
   std::string reason;
 };

@@ -69,16 +69,18 @@ struct GamlPoseEstimationConfig {
   /// default for frames known to hold the object (DESIGN.md, "Several objects"). Only answers
   /// the dense search scored (it needs the object model); -inf: off.
   double min_score = -std::numeric_limits<double>::infinity();
-  /// The confidence of an answer the dense search scored: 1 / (1 + exp(-confidence_slope x
-  /// (score - confidence_midpoint))), the chance that an answer of that score is right (ADD
-  /// < 0.1 d). Fitted by logistic regression on the validation sets (seed 2: 1454 answers on
-  /// PBR, occlusion and VGA frames, the targets' and those of objects not in the image,
-  /// `gaml eval --absent-targets 4`). Ranked by it, the right answers' average precision among
-  /// all reported on the test sets (seed 3) is 0.752, against 0.676 for the confidence before
-  /// session 23 (support x inliers, which ranks an absent object's pose like a right one).
-  /// confidence_slope 0: that older confidence.
-  double confidence_slope = 9.61;
-  double confidence_midpoint = 0.497;
+  /// The confidence of an answer the dense search scored: 1 / (1 + exp(-(confidence_bias +
+  /// confidence_score_weight x score + confidence_visible_weight x visible_support))), the
+  /// chance that such an answer is right (ADD < 0.1 d). Fitted by logistic regression on the
+  /// validation sets (seed 2: 1454 answers on PBR, occlusion and VGA frames, the targets' and
+  /// those of objects not in the image, `gaml eval --absent-targets 4`). Ranked by it, the
+  /// right answers' average precision among all reported on the test sets (seed 3) is
+  /// 0.779, against 0.752 from the score alone and 0.676 for the confidence before session
+  /// 23 (support x inliers, which ranks an absent object's pose like a right one)
+  /// (DESIGN.md, "Several objects"). confidence_score_weight 0: that older confidence.
+  double confidence_bias = -9.771;
+  double confidence_score_weight = 7.202;
+  double confidence_visible_weight = 7.504;
   /// Second pass when the dense search's score is below this: the seeds within
   /// relative_resegment_distance x diameter of the posed model (and of the object's colours)
   /// become the segmentation, and the search runs again on them from the first pose,
@@ -303,13 +305,16 @@ struct GamlPoseResult {
   bool found = false;
   std::string reason;  ///< why not found (empty when found)
   Pose pose;           ///< object -> camera
-  /// In [0, 1]: after the dense search, the chance that a pose of its score is right
-  /// (config confidence_slope, confidence_midpoint); otherwise the voted keypoints' support
+  /// In [0, 1]: after the dense search, the chance that a pose of its score and visible
+  /// support is right (config confidence_*); otherwise the voted keypoints' support
   /// times the dense stage's inlier ratio, at most kUnverifiedConfidence x support without
   /// the dense stage.
   double confidence = 0.0;
   /// The dense stage (search and/or dense refinement against the object's points) ran.
   bool dense_stage = false;
+  /// Found with the object's points: of the posed model's points facing the camera, the
+  /// share the frame's depth confirms (DensePoseSearch::visibleSupport; -1: not measured).
+  double visible_support = -1;
   pcl::Indices object_indices;  ///< segmented seeds, indices into the organized cloud
   pcl::Indices seed_indices;    ///< all sampled seeds, indices into the organized cloud
   std::array<Eigen::Vector3f, kNumKeypoints> voted_keypoints{};  ///< camera frame
@@ -543,8 +548,8 @@ class GamlPoseEstimation {
                      std::vector<GamlPoseResult>& found) const;
   /// Config min_score: a found answer whose search scored below it becomes "not here" (true).
   bool belowMinScore(GamlPoseResult& r) const;
-  /// Each found answer the dense search scored gets the confidence of its score (config
-  /// confidence_slope).
+  /// Each found answer gets its visible support, and, when the dense search scored it, the
+  /// confidence of its score and visible support (config confidence_*).
   void scoreConfidences(std::vector<GamlPoseResult>& found) const;
   /// True when `r` is a new instance: found, scoring instance_min_score, half a diameter from
   /// every result of `found`.
