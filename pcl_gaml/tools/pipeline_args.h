@@ -62,7 +62,7 @@ inline void declarePipelineArgs(Args& args) {
       .option("see-through", "1", "weight of the see-through check (model over farther depth) in the search's score (0: off)")
       .option("colour-gate", "0.05", "drop segmented seeds whose colour is this far from all the object showed (0: off)")
       .option("absent-colour-below", "0.15", "'not here' when fewer than this share of the segmented seeds have the object's colours, in a frame at the training scale (0: off)")
-      .option("min-score", "-inf", "'not here' when the best pose's dense-search score is below this, for frames that may not hold the object (0.26 was chosen on validation; -inf: off)")
+      .option("min-confidence", "0", "'not here' when the answer's confidence is below this, for frames that may not hold the object (0.09 was chosen on validation; 0: off)")
       .option("resegment-below", "1", "search again on the seeds near the first pose when it scored below this (0: off; 1: all but perfect scores)")
       .option("resegment-distance", "0.05", "second pass: seeds within this x diameter of the posed model become the segmentation")
       .option("resegment-search", "cube", "rotation starts of the second pass's search: none|flips|cube")
@@ -188,8 +188,8 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.absent_colour_below = args.real("absent-colour-below");
   if (!(c.absent_colour_below >= 0 && c.absent_colour_below <= 1))
     throw UsageError("--absent-colour-below must be in [0, 1]");
-  c.min_score = args.real("min-score");
-  if (std::isnan(c.min_score)) throw UsageError("--min-score must be a number (-inf: off)");
+  c.min_confidence = args.real("min-confidence");
+  if (!(c.min_confidence >= 0 && c.min_confidence <= 1)) throw UsageError("--min-confidence must be in [0, 1]");
   c.relative_resegment_distance = args.real("resegment-distance");
   if (!(c.relative_resegment_distance > 0)) throw UsageError("--resegment-distance must be > 0");
   c.colour_check = c.pose.search.colour_weight > 0 || c.colour_gate_tolerance > 0;

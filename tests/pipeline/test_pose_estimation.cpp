@@ -63,9 +63,6 @@ class PoseEstimation : public ::testing::Test {
     model_ = std::make_shared<learn::GamlModel>(smallModel(), 1);
     GamlPoseEstimationConfig c;
     c.seeds.num_seeds = 256;
-    // The untrained network's poses score low: every answer is kept, so that the plumbing
-    // can be checked (min_score has its own test).
-    c.min_score = -std::numeric_limits<double>::infinity();
     est_ = std::make_shared<GamlPoseEstimation>(model_, c);
     object_ = dataset_->loadModel(1);
     keys_ = dataset_->imagesOf(1);
@@ -492,9 +489,10 @@ TEST_F(PoseEstimation, TooFewSegmentedSeedsWithTheObjectsColoursMeanNotHere) {
   EXPECT_LT((present.pose.t - off.pose.t).norm(), 1e-12);
 }
 
-// min_score: an answer whose dense search scored below it is "not here", on a crop and on a
-// camera frame; below the score nothing changes. The confidence is the fit of its score.
-TEST_F(PoseEstimation, AnAnswerScoringBelowMinScoreIsNotHereAndTheConfidenceFollowsTheScore) {
+// min_confidence: an answer of lower confidence is "not here", on a crop and on a camera
+// frame; below its confidence nothing changes. The confidence is the fit of its score and
+// visible support.
+TEST_F(PoseEstimation, AnAnswerBelowMinConfidenceIsNotHereAndTheConfidenceFollowsTheScore) {
   const GamlPoseEstimationConfig c = plumbingConfig();
   const RgbdFrame vga = vgaMugFrame();
   for (const RgbdFrame& frame : {dataset_->loadView(keys_[4], 1).frame, vga}) {
@@ -512,15 +510,17 @@ TEST_F(PoseEstimation, AnAnswerScoringBelowMinScoreIsNotHereAndTheConfidenceFoll
     const double z = c.confidence_bias + c.confidence_score_weight * score +
                      c.confidence_visible_weight * std::max(0.0, kept.visible_support);
     EXPECT_NEAR(kept.confidence, 1.0 / (1.0 + std::exp(-z)), 1e-12);
+    ASSERT_GT(kept.confidence, 0.0);
+    ASSERT_LT(kept.confidence, 1.0);
     GamlPoseEstimationConfig above = c;
-    above.min_score = score + 0.01;
+    above.min_confidence = 0.5 * (1.0 + kept.confidence);
     est.setConfig(above);
     const GamlPoseResult absent = est.estimate();
     EXPECT_FALSE(absent.found);
-    EXPECT_EQ(absent.reason.rfind("not here: the best pose scores ", 0), 0u) << absent.reason;
-    EXPECT_NE(absent.reason.find("min_score"), std::string::npos) << absent.reason;
+    EXPECT_EQ(absent.reason.rfind("not here: confidence ", 0), 0u) << absent.reason;
+    EXPECT_NE(absent.reason.find("min_confidence"), std::string::npos) << absent.reason;
     GamlPoseEstimationConfig below = c;
-    below.min_score = score - 0.01;
+    below.min_confidence = 0.5 * kept.confidence;
     est.setConfig(below);
     const GamlPoseResult present = est.estimate();
     ASSERT_TRUE(present.found) << present.reason;

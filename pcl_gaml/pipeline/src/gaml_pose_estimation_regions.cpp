@@ -143,11 +143,11 @@ void GamlPoseEstimation::moreInstances(const Target& t, const Segmentation& seg,
   }
 }
 
-bool GamlPoseEstimation::belowMinScore(GamlPoseResult& r) const {
-  if (!r.found || r.details.search.starts == 0 || !(r.details.search.score < config_.min_score)) return false;
+bool GamlPoseEstimation::belowMinConfidence(GamlPoseResult& r) const {
+  if (!r.found || !(r.confidence < config_.min_confidence)) return false;
   char why[160];
-  std::snprintf(why, sizeof(why), "not here: the best pose scores %.3f (min_score %.3f)", r.details.search.score,
-                config_.min_score);
+  std::snprintf(why, sizeof(why), "not here: confidence %.3f (min_confidence %.3f; the best pose scores %.3f)",
+                r.confidence, config_.min_confidence, r.details.search.score);
   r.found = false;
   r.reason = why;
   return true;
@@ -200,14 +200,17 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
     std::vector<GamlPoseResult> found{posePass(input, seg, false)};
     found[0].times.cloud_and_seeds += cloud_ms;
     found[0].times.total = msSince(start);
-    belowMinScore(found[0]);
-    if (found[0].found && max_instances > 1) moreInstances(input, seg, max_instances, found);
     scoreConfidences(found);
+    belowMinConfidence(found[0]);
+    if (found[0].found && max_instances > 1) {
+      moreInstances(input, seg, max_instances, found);
+      scoreConfidences(found);
+    }
     return found;
   }
   std::vector<GamlPoseResult> found = searchCameraFrame(max_instances, start);
-  belowMinScore(found[0]);
   scoreConfidences(found);
+  belowMinConfidence(found[0]);
   // Nothing found with the camera-frame model: the same search with the first model.
   const GamlPoseEstimationConfig::FrameModelPasses& use = config_.frame_model_passes;
   if (!found[0].found && config_.frame_model_fallback && !givenRegion(roi_, gt_mask_) && (use.coarse || use.regions) &&
@@ -218,8 +221,8 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
     } first{first_model_only_};
     first_model_only_ = true;
     std::vector<GamlPoseResult> again = searchCameraFrame(max_instances, start);
-    belowMinScore(again[0]);
     scoreConfidences(again);
+    belowMinConfidence(again[0]);
     if (again[0].found) {
       again[0].frame_model_fallback = true;
       return again;

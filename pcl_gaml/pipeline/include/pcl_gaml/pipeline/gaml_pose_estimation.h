@@ -54,21 +54,18 @@ struct GamlPoseEstimationConfig {
   /// or in a region zoomed from a camera frame: the segmentation is less precise there, and
   /// on VGA validation even 0.2 lost a right pose. 0: off.
   double absent_colour_below = 0.15;
-  /// "Not here" after the search: an answer whose dense-search score (inliers less free-space,
-  /// colour, see-through and keypoint terms) is below this is reported not found. For frames
-  /// that may not hold the object, e.g. several registered objects per frame: an object that
-  /// is not there still gets a pose fitted to the seeds its segmentation took (mostly another
-  /// object's), and with colours alike it passes absent_colour_below. `gaml eval
-  /// --absent-targets 4` measured such a pose reported for 52% (PBR), 61% (occlusion) and 94%
-  /// (VGA) of the absent objects on the validation sets (seed 2), with a median confidence of
-  /// 0.81-0.84 against 0.92-0.96 for the right answers. The score tells them apart better than
-  /// any of its terms or the confidence; 0.26 (chosen there: at most 1% of the right answers
-  /// lost) turned away 374 of those 596 false positives and lost 5 of 584 right answers. On
-  /// the test sets (seed 3) it lost 6, 4 and 2 of 288 targets' right answers (PBR, occlusion,
-  /// VGA) for false positives down from 48 / 65 / 94% to 19 / 22 / 55%: too many to be the
-  /// default for frames known to hold the object (DESIGN.md, "Several objects"). Only answers
-  /// the dense search scored (it needs the object model); -inf: off.
-  double min_score = -std::numeric_limits<double>::infinity();
+  /// "Not here" after the search: a first answer whose confidence (below) is under this is
+  /// reported not found. For frames that may not hold the object, e.g. several registered
+  /// objects per frame: an object that is not there still gets a pose fitted to the seeds its
+  /// segmentation took (mostly another object's), and with colours alike it passes
+  /// absent_colour_below. `gaml eval --absent-targets 4` measured such a pose for 48% (PBR),
+  /// 65% (occlusion) and 94% (VGA) of the absent objects on the test sets (seed 3). 0.09,
+  /// chosen on the validation sets (at most 1% of the right answers lost: 5 of 584, and 454 of
+  /// 596 absent objects' poses turned away), keeps 36 of 138, 42 of 187 and 119 of 271 of them
+  /// there for 2, 3 and 0 of 288 targets' right answers lost: more than the one target per row
+  /// allowed for a default, so it is an option (DESIGN.md, "Several objects"). 0: off. A
+  /// dense-search score threshold alone (0.26) did worse: 54, 62 and 158 kept for 6, 4 and 2.
+  double min_confidence = 0.0;
   /// The confidence of an answer the dense search scored: 1 / (1 + exp(-(confidence_bias +
   /// confidence_score_weight x score + confidence_visible_weight x visible_support))), the
   /// chance that such an answer is right (ADD < 0.1 d). Fitted by logistic regression on the
@@ -546,8 +543,8 @@ class GamlPoseEstimation {
   /// while they count (config instance_*), up to `max_instances` in all.
   void moreInstances(const Target& t, const Segmentation& segmentation, int max_instances,
                      std::vector<GamlPoseResult>& found) const;
-  /// Config min_score: a found answer whose search scored below it becomes "not here" (true).
-  bool belowMinScore(GamlPoseResult& r) const;
+  /// Config min_confidence: a found answer of lower confidence becomes "not here" (true).
+  bool belowMinConfidence(GamlPoseResult& r) const;
   /// Each found answer gets its visible support, and, when the dense search scored it, the
   /// confidence of its score and visible support (config confidence_*).
   void scoreConfidences(std::vector<GamlPoseResult>& found) const;
