@@ -31,6 +31,7 @@ def test_result_fields(estimator, targets):
     assert r.found, r.reason
     assert r.reason == ""
     assert 0.0 < r.confidence <= 1.0
+    assert 0.0 <= r.visible_support <= 1.0  # a found pose with the object's points and depth
     np.testing.assert_allclose(r.pose[3], [0, 0, 0, 1])
     R = r.pose[:3, :3]
     np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-9)

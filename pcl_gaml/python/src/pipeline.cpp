@@ -486,7 +486,9 @@ void bindPipeline(py::module_& m) {
           "pose", [](const GamlPoseResult& r) { return poseArray(r.pose); },
           "(4, 4) float64 object-to-camera transform, metres: x_cam = R x_obj + t.")
       .def_readonly("confidence", &GamlPoseResult::confidence,
-                    "In [0, 1]: after the dense search, the chance that a pose of its score is right.")
+                    "In [0, 1]: after the dense search, the chance that a pose of its score and visible support is right.")
+      .def_readonly("visible_support", &GamlPoseResult::visible_support,
+                    "Of the posed model's camera-facing points, the share the frame's depth confirms (-1: not measured).")
       .def_property_readonly(
           "object_indices", [](const GamlPoseResult& r) { return indicesArray(r.object_indices); },
           "int32 pixel indices (v * width + u) of the seeds segmented as the object.")
