@@ -377,8 +377,10 @@ double DensePoseSearch::visibleSupport(const Pose& pose) const {
     const double fu = camera_.fx() * x.x() / x.z() + camera_.cx(), fv = camera_.fy() * x.y() / x.z() + camera_.cy();
     const long u = std::lround(fu), v = std::lround(fv);
     if (u < 0 || v < 0 || u >= camera_.width || v >= camera_.height) continue;
-    const int64_t key = (static_cast<int64_t>(std::floor(fu / cell)) << 32) ^
-                        (static_cast<int64_t>(std::floor(fv / cell)) & 0xffffffffll);
+    // Shifted unsigned: a pixel just left of column 0.5 has cell -1, and a negative value
+    // shifted left is undefined.
+    const auto iu = static_cast<int64_t>(std::floor(fu / cell)), iv = static_cast<int64_t>(std::floor(fv / cell));
+    const int64_t key = static_cast<int64_t>((static_cast<uint64_t>(iu) << 32) ^ (static_cast<uint64_t>(iv) & 0xffffffffu));
     points.push_back({x.z(), u, v, key});
     auto it = nearest.find(key);
     if (it == nearest.end()) nearest.emplace(key, x.z());
