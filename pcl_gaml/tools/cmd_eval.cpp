@@ -32,6 +32,8 @@ int runEval(const std::vector<std::string>& argv) {
                                 "object in the image (data of gaml synth --copies): instance precision and recall")
       .option("absent-targets", "0", "also estimate each object in N images that do not show it (images of the other "
                                      "objects): absent.csv, and the false positives in results.md")
+      .flag("joint", "with --absent-targets: estimate each of those images for its own object too, in one call with "
+                     "the absent object (--taken-surface-share resolves them): joint.csv, and both in results.md")
       .flag("gt-seg", "use the ground-truth mask as segmentation (LineMOD protocol)")
       .flag("gt-roi", "give the estimator the ground-truth mask's bounding box as its region (a perfect detector)")
       .flag("score-truth", "also score the ground-truth pose on each segmentation (frames.csv gt_* columns)")
@@ -58,6 +60,9 @@ int runEval(const std::vector<std::string>& argv) {
   if (req.config.absent_targets_per_object > 0 && (req.config.gt_segmentation || req.config.gt_region))
     throw UsageError("gaml eval: --absent-targets: an absent object has no ground-truth mask or box (not with --gt-seg "
                      "or --gt-roi)");
+  req.config.joint_absent = args.on("joint");
+  if (req.config.joint_absent && req.config.absent_targets_per_object == 0)
+    throw UsageError("gaml eval: --joint needs --absent-targets (the images it estimates jointly)");
   for (const auto& id : args.list("objects")) {
     try {
       req.config.object_ids.push_back(std::stoi(id));

@@ -122,6 +122,16 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
                   e.absent.empty() ? 0.0 : 100.0 * e.absent_reported / e.absent.size(), median(wrong), median(right));
     md << timing;
   }
+  if (req.config.joint_absent) {
+    int taken = 0;  // absent objects' poses the own object's answer took
+    for (const auto& f : e.absent) taken += f.surface_taken;
+    std::snprintf(timing, sizeof(timing),
+                  "Jointly with the image's own object (one call, --taken-surface-share %.2f): its answer right "
+                  "(ADD(-S) < 0.1 d) in %d of %zu, %d of its poses taken by the absent object's; %d absent objects' "
+                  "poses taken by its (joint.csv).\n",
+                  estimator.config().taken_surface_share, e.joint_right, e.joint.size(), e.joint_taken, taken);
+    md << timing;
+  }
   if (req.config.score_ground_truth) {
     const pcl_gaml::FailureAnalysis f = pcl_gaml::analyseFailures(e.frames);
     std::snprintf(timing, sizeof(timing),
@@ -136,6 +146,7 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
   e.summary.writeCsv((staging / "results.csv").string());
   pcl_gaml::writeFrameRecords((staging / "frames.csv").string(), e.frames);
   if (req.config.absent_targets_per_object > 0) pcl_gaml::writeFrameRecords((staging / "absent.csv").string(), e.absent);
+  if (req.config.joint_absent) pcl_gaml::writeFrameRecords((staging / "joint.csv").string(), e.joint);
   pcl_gaml::eval::writeBopResults((staging / "results_bop.csv").string(), e.bop);
   std::vector<std::string> labels;
   std::vector<double> values;
@@ -153,6 +164,7 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
     std::sort(moves.begin(), moves.end());
   }
   if (req.config.absent_targets_per_object > 0) moves.push_back("absent.csv");
+  if (req.config.joint_absent) moves.push_back("joint.csv");
   for (const char* f : {"results.csv", "frames.csv", "results_bop.csv", "results.png", "results.md"}) moves.push_back(f);
   // From here until results.md is in place the files are of two runs: no results.md says so.
   std::error_code removed;

@@ -358,11 +358,11 @@ double DensePoseSearch::seeThrough(const Pose& pose) const {
   return on_depth == 0 ? 0.0 : static_cast<double>(through) / on_depth;
 }
 
-double DensePoseSearch::visibleSupport(const Pose& pose) const {
-  if (depth_.empty() || !model_ || model_->empty() || !(diameter_ > 0)) return -1.0;
+int DensePoseSearch::facingPoints(const Pose& pose, std::vector<int>* confirmed) const {
+  if (depth_.empty() || !model_ || model_->empty() || !(diameter_ > 0)) return -1;
   const double tolerance = config_.relative_free_space_tolerance * diameter_;
   const Eigen::Vector3d centre = pose * center_;
-  if (!(centre.z() > 1e-6)) return -1.0;
+  if (!(centre.z() > 1e-6)) return -1;
   const double cell = std::max(1.0, 0.5 * (camera_.fx() + camera_.fy()) * 0.05 * diameter_ / centre.z());
   struct Projected {
     double z;
@@ -386,15 +386,30 @@ double DensePoseSearch::visibleSupport(const Pose& pose) const {
     if (it == nearest.end()) nearest.emplace(key, x.z());
     else it->second = std::min(it->second, x.z());
   }
-  int facing = 0, confirmed = 0;
+  int facing = 0;
   for (const Projected& p : points) {
     if (p.z > nearest[p.key] + tolerance) continue;  // behind the model's own front
-    const float d = depth_[static_cast<size_t>(p.v) * camera_.width + p.u];
+    const size_t pixel = static_cast<size_t>(p.v) * camera_.width + p.u;
+    const float d = depth_[pixel];
     if (!(d > 0.f)) continue;
     ++facing;
-    confirmed += std::abs(d - p.z) <= tolerance;
+    if (confirmed && std::abs(d - p.z) <= tolerance) confirmed->push_back(static_cast<int>(pixel));
   }
-  return facing == 0 ? -1.0 : static_cast<double>(confirmed) / facing;
+  return facing;
+}
+
+double DensePoseSearch::visibleSupport(const Pose& pose) const {
+  std::vector<int> confirmed;
+  const int facing = facingPoints(pose, &confirmed);
+  return facing <= 0 ? -1.0 : static_cast<double>(confirmed.size()) / facing;
+}
+
+std::vector<int> DensePoseSearch::confirmedPixels(const Pose& pose) const {
+  std::vector<int> confirmed;
+  facingPoints(pose, &confirmed);
+  std::sort(confirmed.begin(), confirmed.end());
+  confirmed.erase(std::unique(confirmed.begin(), confirmed.end()), confirmed.end());
+  return confirmed;
 }
 
 DensePoseScore DensePoseSearch::score(const Pose& pose, const Cloud& scene, bool full, bool see_through,

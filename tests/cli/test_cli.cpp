@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -258,7 +259,7 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
   EXPECT_NE(header.find(",gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,region_on_object,"
                         "chosen_region_on_object,mssd_d,gt_instances,found_instances,correct_instances,located_instances,refocused,"
                         "first_model_fallback,confidence,object_seeds,object_probability,colour_match,"
-                        "visible_support,reason\n"),
+                        "visible_support,surface_share,surface_taken,reason\n"),
             std::string::npos) << header;  // appended last
   int rows = 0, scored = 0;
   while (std::fgets(line, sizeof(line), f)) {
@@ -305,7 +306,9 @@ TEST(Cli, EvalEstimatesObjectsInImagesWithoutThem) {
   ASSERT_NE(f, nullptr);
   char line[4096];
   ASSERT_NE(std::fgets(line, sizeof(line), f), nullptr);
-  EXPECT_NE(std::string(line).find(",confidence,object_seeds,object_probability,colour_match,visible_support,reason"), std::string::npos);
+  EXPECT_NE(std::string(line).find(",confidence,object_seeds,object_probability,colour_match,visible_support,"
+                                   "surface_share,surface_taken,reason"),
+            std::string::npos);
   std::set<std::pair<int, int>> rows;
   while (std::fgets(line, sizeof(line), f)) {
     int scene = 0, im = 0, obj = 0, found = 0;
@@ -316,6 +319,62 @@ TEST(Cli, EvalEstimatesObjectsInImagesWithoutThem) {
   }
   std::fclose(f);
   EXPECT_EQ(rows.size(), 4u);  // two distinct images for each of the two objects
+
+  // --joint: the same images, each estimated for its own object too, in one call with the
+  // absent one. joint.csv: a row per absent row, in its order, of an object that is in the
+  // image, scored against its truth; with --taken-surface-share 0.3 the absent objects' poses
+  // on its surface are taken, and only those.
+  const CliRun lone = gaml("eval --data " + dir + " --out " + dir + "/lone --context-views 4 --joint");
+  EXPECT_EQ(lone.code, 2) << lone.output;
+  EXPECT_NE(lone.output.find("--joint needs --absent-targets"), std::string::npos) << lone.output;
+  const CliRun joint = gaml("eval --data " + dir + " --out " + dir + "/joint --context-views 4 --threads 1 "
+                            "--absent-targets 2 --joint --taken-surface-share 0.3");
+  ASSERT_EQ(joint.code, 0) << joint.output;
+  EXPECT_NE(joint.output.find("Jointly with the image's own object (one call, --taken-surface-share 0.30)"),
+            std::string::npos)
+      << joint.output;
+  auto table = [](const std::string& path) {
+    std::vector<std::map<std::string, std::string>> out;
+    std::ifstream in(path);
+    std::string header, row;
+    std::getline(in, header);
+    std::vector<std::string> names;
+    for (std::stringstream h(header); std::getline(h, row, ',');) names.push_back(row);
+    while (std::getline(in, row)) {
+      std::map<std::string, std::string> cells;
+      std::stringstream r(row);
+      for (const std::string& name : names) std::getline(r, cells[name], ',');
+      out.push_back(cells);
+    }
+    return out;
+  };
+  const auto own = table(dir + "/joint/joint.csv"), absent = table(dir + "/joint/absent.csv");
+  ASSERT_EQ(own.size(), 4u);
+  ASSERT_EQ(absent.size(), 4u);
+  int taken = 0;
+  for (size_t i = 0; i < own.size(); ++i) {
+    const int scene = std::stoi(own[i].at("scene_id")), im = std::stoi(own[i].at("im_id"));
+    EXPECT_EQ(scene, std::stoi(absent[i].at("scene_id")));
+    EXPECT_EQ(im, std::stoi(absent[i].at("im_id")));
+    const int obj = std::stoi(own[i].at("obj_id"));
+    EXPECT_NE(obj, std::stoi(absent[i].at("obj_id")));
+    bool in_image = false;
+    for (const pcl_gaml::io::GtInstance& g : data->groundTruth({scene, im})) in_image = in_image || g.obj_id == obj;
+    EXPECT_TRUE(in_image) << "object " << obj << " in image " << scene << "/" << im;
+    const bool absent_taken = absent[i].at("surface_taken") == "1";
+    taken += absent_taken;
+    if (absent_taken) {
+      EXPECT_EQ(absent[i].at("found"), "0");
+      EXPECT_GE(std::stod(absent[i].at("surface_share")), 0.3);
+      EXPECT_NE(absent[i].at("reason").find("surface is object " + std::to_string(obj) + "'s"), std::string::npos)
+          << absent[i].at("reason");
+    } else if (absent[i].at("found") == "1" && own[i].at("found") == "1" &&
+               std::stod(own[i].at("confidence")) > std::stod(absent[i].at("confidence"))) {
+      EXPECT_LT(std::stod(absent[i].at("surface_share")), 0.3);
+    }
+    if (own[i].at("found") == "1") EXPECT_GE(std::stod(own[i].at("add_d")), 0.0);
+  }
+  RecordProperty("absent_taken", taken);
 }
 
 namespace {

@@ -150,7 +150,15 @@ TEST(DistributedEvaluation, OutcomesRoundTripThroughTheirBytes) {
   absent.object_seeds = 40;
   absent.colour_match = 0.5;
   absent.visible_support = 0.875;
+  absent.surface_share = 0.625;
+  absent.surface_taken = true;
   o.absent.push_back(absent);
+  FrameRecord own = absent;
+  own.obj_id = 3;
+  own.add = 0.0625;
+  own.surface_taken = false;
+  o.joint.push_back(own);
+  o.joint_right = 1;
   const std::string bytes = serializeOutcomes({o, ObjectOutcome{}});
   const std::vector<ObjectOutcome> back = deserializeOutcomes(bytes);
   ASSERT_EQ(back.size(), 2u);
@@ -171,7 +179,15 @@ TEST(DistributedEvaluation, OutcomesRoundTripThroughTheirBytes) {
   EXPECT_DOUBLE_EQ(back[0].absent[0].confidence, 0.75);
   EXPECT_EQ(back[0].absent[0].object_seeds, 40);
   EXPECT_DOUBLE_EQ(back[0].absent[0].visible_support, 0.875);
+  EXPECT_DOUBLE_EQ(back[0].absent[0].surface_share, 0.625);
+  EXPECT_TRUE(back[0].absent[0].surface_taken);
+  ASSERT_EQ(back[0].joint.size(), 1u);
+  EXPECT_EQ(back[0].joint[0].obj_id, 3);
+  EXPECT_DOUBLE_EQ(back[0].joint[0].add, 0.0625);
+  EXPECT_FALSE(back[0].joint[0].surface_taken);
+  EXPECT_EQ(back[0].joint_right, 1);
   EXPECT_TRUE(back[1].absent.empty());
+  EXPECT_TRUE(back[1].joint.empty());
   EXPECT_THROW(deserializeOutcomes(bytes.substr(0, bytes.size() - 1)), std::runtime_error);
   EXPECT_THROW(deserializeOutcomes(bytes + "x"), std::runtime_error);
 }

@@ -1,5 +1,5 @@
 gaml_add_test(test_pipeline SOURCES test_pose_estimation.cpp test_frame_zoom.cpp test_surface_regions.cpp test_scoring.cpp
-  test_machine_load.cpp
+  test_machine_load.cpp test_shared_surface.cpp
   LIBS pcl_gaml_pipeline pcl_gaml_synth opencv_imgproc)
 # With the shipped model: what needs a trained network (instances, registration from a mesh, tracking).
 gaml_add_test(test_pipeline_trained SOURCES test_instances.cpp test_tracking.cpp test_refocus.cpp test_network_threads.cpp test_camera_frame_model.cpp test_absent_objects.cpp LIBS pcl_gaml_pipeline pcl_gaml_synth)

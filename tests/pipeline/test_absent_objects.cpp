@@ -1,10 +1,12 @@
 // Several registered objects, one of them in the frame, with the shipped model: the present
 // one's right pose is confident, and the others' answers are not (the confidence of
 // GamlPoseEstimationConfig: the chance that a pose of its score and visible support is right).
-// The bench's set: a mug in the frame, a laptop and a camera registered beside it.
+// The bench's set: a mug in the frame, a laptop and a camera registered beside it. With
+// taken_surface_share, the others' answers, which sit on the mug's surface, are not here.
 #include <gtest/gtest.h>
 
 #include "pcl_gaml/pipeline/multi_object_estimation.h"
+#include "pcl_gaml/pipeline/shared_surface.h"
 #include "pose_error.h"
 #include "shipped_mug.h"
 
@@ -45,4 +47,30 @@ TEST_F(AbsentObjects, OnlyThePresentObjectsPoseIsConfident) {
     EXPECT_LT(rs[k].confidence, 0.5) << what << " is not in the frame";
     EXPECT_LT(rs[k].confidence, rs[0].confidence);
   }
+
+  // One pixel's depth shows one surface: the mug's answer claims it first, and an answer
+  // lying on it is not here, its reason naming the mug. The mug's answer is the same.
+  c.taken_surface_share = 0.5;
+  MultiObjectPoseEstimation resolved(model, c);
+  resolved.addObject(multi.object(0).objectEmbedding(), &mug.model);
+  for (size_t k = 0; k < others.size(); ++k) resolved.addObject(multi.object(k + 1).objectEmbedding(), &others[k].model);
+  resolved.setInputFrame(crop);
+  const std::vector<GamlPoseResult> rr = resolved.estimate();
+  ASSERT_TRUE(rr[0].found) << rr[0].reason;
+  EXPECT_LT((rr[0].pose.t - rs[0].pose.t).norm(), 1e-9);
+  EXPECT_LT(Pose::rotationError(rr[0].pose, rs[0].pose), 1e-9);
+  int on_the_mug = 0;
+  for (size_t k = 1; k < rr.size(); ++k) {
+    if (!rs[k].found) continue;
+    const double share = shareOn(multi.object(k).claimedSurface(rs[k]), multi.object(0).claimedSurface(rs[0]));
+    if (share < 0.5) {
+      EXPECT_TRUE(rr[k].found) << "off the mug (" << share << "): kept";
+      continue;
+    }
+    ++on_the_mug;
+    EXPECT_FALSE(rr[k].found) << share;
+    EXPECT_EQ(rr[k].reason.rfind("not here: ", 0), 0u) << rr[k].reason;
+    EXPECT_NE(rr[k].reason.find("object 1's"), std::string::npos) << rr[k].reason;
+  }
+  EXPECT_GE(on_the_mug, 1);  // the bench's laptop lies on the mug
 }

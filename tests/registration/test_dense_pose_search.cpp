@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <map>
 #include <random>
 
@@ -255,6 +257,33 @@ TEST(DensePoseSearch, VisibleSupportIsTheShareOfTheFacingModelTheDepthConfirms) 
   EXPECT_LT(f.search.visibleSupport(slid), 0.6);
   f.search.setDepthImage(cam, std::vector<float>(static_cast<size_t>(cam.width) * cam.height, 0.f));
   EXPECT_EQ(f.search.visibleSupport(f.truth), -1.0);  // no depth anywhere: no evidence
+}
+
+// The confirmed pixels: at the truth they are where the depth shows the object (the depth
+// there within the tolerance of the posed model, the object nearer than the wall behind
+// it), many and each once; hidden behind the wall, none; slid half off, fewer, and those
+// still on the object's pixels.
+TEST(DensePoseSearch, ConfirmedPixelsAreWhereTheDepthShowsThePosedModel) {
+  Fixture f;
+  const CameraIntrinsics cam = CameraIntrinsics::fromFocal(350, 350, 160, 120, 320, 240);
+  EXPECT_TRUE(f.search.confirmedPixels(f.truth).empty());
+  const std::vector<float> depth = depthImage(f.object, f.truth, cam);
+  f.search.setDepthImage(cam, depth);
+  const std::vector<int> at_truth = f.search.confirmedPixels(f.truth);
+  ASSERT_GT(at_truth.size(), 100u);
+  EXPECT_TRUE(std::is_sorted(at_truth.begin(), at_truth.end()));
+  EXPECT_EQ(std::adjacent_find(at_truth.begin(), at_truth.end()), at_truth.end());
+  for (int px : at_truth) {
+    ASSERT_GE(px, 0);
+    ASSERT_LT(px, cam.width * cam.height);
+    EXPECT_LT(depth[static_cast<size_t>(px)], 0.99f) << px;  // the object's pixels, not the wall's at 1 m
+  }
+  const Eigen::Vector3d ray = f.truth.t.normalized();
+  const Pose hidden{f.truth.R, f.truth.t + (1.0 - f.truth.t.z() + 0.8 * kDiameter) / ray.z() * ray};
+  EXPECT_TRUE(f.search.confirmedPixels(hidden).empty());
+  const Pose slid{f.truth.R, f.truth.t + Eigen::Vector3d(0.6 * kDiameter, 0, 0)};
+  const std::vector<int> off = f.search.confirmedPixels(slid);
+  EXPECT_LT(off.size(), 0.7 * at_truth.size());
 }
 
 // The view's points fitted too far along the line of sight: moving the pose back along it

@@ -14,6 +14,7 @@
 #include "pcl_gaml/io/atomic_file.h"
 #include "pcl_gaml/io/image.h"
 #include "pcl_gaml/pipeline/overlay.h"
+#include "pcl_gaml/pipeline/shared_surface.h"
 
 namespace pcl_gaml {
 
@@ -78,7 +79,7 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
          "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,see_through_ratio,"
          "keypoint_error,ms,gt_score,gt_inlier_ratio,gt_violation_ratio,gt_colour_mismatch_ratio,gt_see_through_ratio,"
          "gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,region_on_object,chosen_region_on_object,mssd_d,gt_instances,found_instances,"
-         "correct_instances,located_instances,refocused,first_model_fallback,confidence,object_seeds,object_probability,colour_match,visible_support,reason\n";
+         "correct_instances,located_instances,refocused,first_model_fallback,confidence,object_seeds,object_probability,colour_match,visible_support,surface_share,surface_taken,reason\n";
   for (const FrameRecord& f : frames) {
     char row[512];
     std::snprintf(row, sizeof(row), "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f",
@@ -100,10 +101,10 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
     csv << row;
     if (f.region_tried) csv << (f.region_on_object ? 1 : 0) << ',' << (f.chosen_region_on_object ? 1 : 0);
     else csv << ',';  // no region was tried: both cells empty
-    std::snprintf(row, sizeof(row), ",%.4f,%d,%d,%d,%d,%d,%d,%.4f,%d,%.4f,%.4f,%.4f,", f.mssd, f.gt_instances,
+    std::snprintf(row, sizeof(row), ",%.4f,%d,%d,%d,%d,%d,%d,%.4f,%d,%.4f,%.4f,%.4f,%.4f,%d,", f.mssd, f.gt_instances,
                   f.found_instances, f.correct_instances, f.located_instances, f.refocused ? 1 : 0,
                   f.first_model_fallback ? 1 : 0, f.confidence, f.object_seeds, f.object_probability, f.colour_match,
-                  f.visible_support);
+                  f.visible_support, f.surface_share, f.surface_taken ? 1 : 0);
     // The reason as one plain cell: every row keeps the header's count of commas.
     std::string reason = f.reason;
     for (char& c : reason) {
@@ -174,25 +175,78 @@ std::vector<EvaluationItem> planEvaluation(const io::PoseDataset& dataset, const
       throw InvalidInput("evaluation: images without the object (absent targets) have no ground-truth mask or box: "
                          "not with the ground-truth segmentation or region");
     for (EvaluationItem& item : plan) {
-      std::vector<io::ImageKey> others;
-      for (const EvaluationItem& other : plan) {
+      std::vector<std::pair<io::ImageKey, size_t>> others;  // an image, and the plan item it is of
+      for (size_t o = 0; o < plan.size(); ++o) {
+        const EvaluationItem& other = plan[o];
         if (other.obj_id == item.obj_id) continue;
         for (const io::ImageKey& key : other.keys) {
           const std::vector<io::GtInstance> gt = dataset.groundTruth(key);
           if (std::none_of(gt.begin(), gt.end(), [&](const io::GtInstance& g) { return g.obj_id == item.obj_id; }))
-            others.push_back(key);
+            others.emplace_back(key, o);
         }
       }
       std::mt19937_64 rng(config.seed * 1000003ull + static_cast<uint64_t>(item.obj_id) + 0x9e3779b9ull);
       for (size_t i = others.size(); i > 1; --i) std::swap(others[i - 1], others[rng() % i]);
       others.resize(std::min<size_t>(others.size(), static_cast<size_t>(config.absent_targets_per_object)));
-      item.absent_keys = std::move(others);
+      for (const auto& [key, o] : others) {
+        item.absent_keys.push_back(key);
+        item.absent_owners.push_back(plan[o].obj_id);
+        item.absent_owner_context.emplace_back(plan[o].keys.begin(), plan[o].keys.begin() + config.context_views);
+      }
     }
   }
   if (plan.empty()) throw InvalidInput("evaluation: no object has more than " + std::to_string(config.context_views) +
                                        " images");
   return plan;
 }
+
+namespace {
+/// Config joint_absent: the image of absent target `a` estimated for its own object too,
+/// registered from its context views, and both answers resolved as MultiObjectPoseEstimation
+/// resolves them (shared_surface.h). `absent` (the absent object's answer) may become "not
+/// here"; `absent_rec` gets its surface share. Returns the own object's record, scored
+/// against its ground truth; `right`: found within 0.1 d (ADD-S for a symmetric object).
+FrameRecord jointOwnObject(const io::PoseDataset& dataset, const GamlPoseEstimation& absent_est,
+                           const EvaluationItem& item, size_t a, const RgbdFrame& frame, GamlPoseResult& absent,
+                           FrameRecord& absent_rec, bool& right) {
+  const io::ImageKey& key = item.absent_keys[a];
+  const int owner = item.absent_owners.at(a);
+  const ObjectModel model = dataset.loadModel(owner);
+  std::vector<AnnotatedView> context;
+  for (const io::ImageKey& k : item.absent_owner_context.at(a)) context.push_back(dataset.loadView(k, owner));
+  GamlPoseEstimation own(absent_est.model(), absent_est.config());
+  own.setCameraFrameModel(absent_est.cameraFrameModel());
+  own.setContext(context, model);
+  own.setInputFrame(frame);
+  GamlPoseResult r = own.estimate();
+  FrameRecord rec;
+  if (r.found && absent.found) {
+    const ClaimedSurface mine = own.claimedSurface(r), theirs = absent_est.claimedSurface(absent);
+    rec.surface_share = shareOn(mine, theirs);
+    absent_rec.surface_share = shareOn(theirs, mine);
+  }
+  const bool own_found = r.found, absent_found = absent.found;
+  resolveSharedSurfaces({&own, &absent_est}, {&r, &absent}, absent_est.config().taken_surface_share);
+  rec.surface_taken = own_found && !r.found;
+  absent_rec.surface_taken = absent_found && !absent.found;
+  rec.key = key;
+  rec.obj_id = owner;
+  recordAnswer(r, rec);
+  rec.found_instances = r.found ? 1 : 0;
+  if (r.found) {
+    Pose truth;
+    bool has_truth = false;
+    for (const io::GtInstance& g : dataset.groundTruth(key))
+      if (g.obj_id == owner && !has_truth) truth = g.object_to_camera, has_truth = true;
+    const eval::AddsEvaluator metric(evaluationPoints(model.mesh));
+    rec.add = metric.computeAdd(r.pose, truth) / model.diameter;
+    rec.adds = metric.compute(r.pose, truth) / model.diameter;
+    rec.translation_error = (r.pose.t - truth.t).norm() / model.diameter;
+    right = (model.symmetric ? rec.adds : rec.add) < 0.1;
+  }
+  return rec;
+}
+}  // namespace
 
 ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation& estimator,
                              const DatasetEvaluationConfig& config, const EvaluationItem& item,
@@ -305,12 +359,19 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
     out.targets.push_back(std::move(t));
     if (target_done) target_done();
   }
-  for (const io::ImageKey& key : item.absent_keys) {
-    estimator.setInputFrame(dataset.loadFrame(key));
+  for (size_t a = 0; a < item.absent_keys.size(); ++a) {
+    const io::ImageKey& key = item.absent_keys[a];
+    const RgbdFrame frame = dataset.loadFrame(key);
+    estimator.setInputFrame(frame);
     estimator.setSegmentationMask(cv::Mat());
     estimator.setRegionOfInterest(cv::Rect());
-    const GamlPoseResult r = estimator.estimate();
+    GamlPoseResult r = estimator.estimate();
     FrameRecord rec;
+    if (config.joint_absent) {
+      bool right = false;
+      out.joint.push_back(jointOwnObject(dataset, estimator, item, a, frame, r, rec, right));
+      out.joint_right += right;
+    }
     rec.key = key;
     rec.obj_id = id;
     recordAnswer(r, rec);
@@ -354,6 +415,11 @@ DatasetEvaluation combineOutcomes(const std::vector<ObjectOutcome>& objects) {
       out.absent.push_back(f);
       out.absent_reported += f.found;
     }
+    for (const FrameRecord& f : o.joint) {
+      out.joint.push_back(f);
+      out.joint_taken += f.surface_taken;
+    }
+    out.joint_right += o.joint_right;
   }
   const double n = std::max(1, out.targets);
   out.mean_times = {sum.cloud_and_seeds / n, sum.network / n, sum.voting_and_pose / n, sum.total / n};

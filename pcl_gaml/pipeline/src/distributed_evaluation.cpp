@@ -31,7 +31,7 @@ void fields(A& a, FrameRecord& f) {
   a(f.has_ground_truth_score);
   fields(a, f.ground_truth_search);
   a(f.ground_truth_icp_add, f.ms, f.mssd, f.gt_instances, f.found_instances, f.correct_instances,
-    f.located_instances, f.confidence, f.object_seeds, f.object_probability, f.colour_match, f.visible_support, f.reason);
+    f.located_instances, f.confidence, f.object_seeds, f.object_probability, f.colour_match, f.visible_support, f.surface_share, f.surface_taken, f.reason);
 }
 template <class A>
 void fields(A& a, TargetOutcome& t) {
@@ -55,6 +55,11 @@ void fields(A& a, ObjectOutcome& o) {
   if (m > (1u << 24)) throw std::runtime_error("evaluation outcomes: an object with " + std::to_string(m) + " absent targets");
   o.absent.resize(static_cast<size_t>(m));
   for (FrameRecord& f : o.absent) fields(a, f);
+  std::uint64_t j = o.joint.size();
+  a(j, o.joint_right);
+  if (j > (1u << 24)) throw std::runtime_error("evaluation outcomes: an object with " + std::to_string(j) + " joint targets");
+  o.joint.resize(static_cast<size_t>(j));
+  for (FrameRecord& f : o.joint) fields(a, f);
 }
 }  // namespace
 

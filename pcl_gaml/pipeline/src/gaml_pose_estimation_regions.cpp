@@ -14,6 +14,7 @@
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
 #include "pcl_gaml/pipeline/model_colours.h"
 #include "pcl_gaml/pipeline/object_regions.h"
+#include "pcl_gaml/pipeline/shared_surface.h"
 #include "pcl_gaml/pipeline/surface_regions.h"
 #include "stopwatch.h"
 
@@ -154,10 +155,8 @@ bool GamlPoseEstimation::belowMinConfidence(GamlPoseResult& r) const {
 }
 
 void GamlPoseEstimation::scoreConfidences(std::vector<GamlPoseResult>& found) const {
-  if (!model_points_.empty() && frame_.depth.type() == CV_32FC1 && frame_.camera.valid()) {
-    registration::DensePoseSearch search = objectSearch(config_.pose.search);
-    const cv::Mat depth = frame_.depth.isContinuous() ? frame_.depth : frame_.depth.clone();
-    search.setDepthImage(frame_.camera, std::vector<float>(depth.ptr<float>(), depth.ptr<float>() + depth.total()));
+  if (hasFrameDepth()) {
+    const registration::DensePoseSearch search = frameDepthSearch();
     for (GamlPoseResult& r : found)
       if (r.found) r.visible_support = search.visibleSupport(r.pose);
   }
@@ -166,6 +165,28 @@ void GamlPoseEstimation::scoreConfidences(std::vector<GamlPoseResult>& found) co
     if (r.found && r.dense_stage && r.details.search.starts > 0)
       r.confidence = 1.0 / (1.0 + std::exp(-(config_.confidence_bias + config_.confidence_score_weight * r.details.search.score +
                                              config_.confidence_visible_weight * std::max(0.0, r.visible_support))));
+}
+
+bool GamlPoseEstimation::hasFrameDepth() const {
+  return !model_points_.empty() && frame_.depth.type() == CV_32FC1 && frame_.camera.valid();
+}
+
+registration::DensePoseSearch GamlPoseEstimation::frameDepthSearch() const {
+  registration::DensePoseSearch search = objectSearch(config_.pose.search);
+  const cv::Mat depth = frame_.depth.isContinuous() ? frame_.depth : frame_.depth.clone();
+  search.setDepthImage(frame_.camera, std::vector<float>(depth.ptr<float>(), depth.ptr<float>() + depth.total()));
+  return search;
+}
+
+ClaimedSurface GamlPoseEstimation::claimedSurface(const GamlPoseResult& r) const {
+  ClaimedSurface out;
+  out.width = frame_.rgb.cols;
+  if (!r.found || !hasFrameDepth()) return out;
+  out.pixels = frameDepthSearch().confirmedPixels(r.pose);
+  const double z = (r.pose * embedding_.keypoints[kCenterKeypoint].cast<double>()).z();
+  const double f = 0.5 * (frame_.camera.fx() + frame_.camera.fy());
+  out.cell = z > 1e-6 ? std::max(1.0, f * 0.05 * embedding_.diameter / z) : 1.0;
+  return out;
 }
 
 GamlPoseResult GamlPoseEstimation::estimate() { return estimateInstances(1).front(); }

@@ -1,6 +1,7 @@
 #include "pcl_gaml/pipeline/multi_object_estimation.h"
 
 #include "pcl_gaml/error.h"
+#include "pcl_gaml/pipeline/shared_surface.h"
 
 namespace pcl_gaml {
 
@@ -59,6 +60,15 @@ std::vector<std::vector<GamlPoseResult>> MultiObjectPoseEstimation::estimateInst
     results.push_back(est->estimateInstances(max_instances));
     est->shareFrameWork(nullptr);
   }
+  // Two objects cannot both be the surface one pixel's depth shows (config taken_surface_share).
+  std::vector<const GamlPoseEstimation*> owners;
+  std::vector<GamlPoseResult*> answers;
+  for (size_t o = 0; o < objects_.size(); ++o)
+    for (GamlPoseResult& r : results[o]) {
+      owners.push_back(objects_[o].get());
+      answers.push_back(&r);
+    }
+  resolveSharedSurfaces(owners, answers, config_.taken_surface_share);
   return results;
 }
 

@@ -255,6 +255,12 @@ class DensePoseSearch {
   ///
   ///   const double seen = search.visibleSupport(result.pose);
   double visibleSupport(const Pose& pose) const;
+  /// With a depth image: the pixels (v x width + u) of the points visibleSupport() counts
+  /// as confirmed, sorted, each once: where the frame shows this posed model's surface.
+  /// Empty without depth.
+  ///
+  ///   const std::vector<int> mine = search.confirmedPixels(result.pose);
+  std::vector<int> confirmedPixels(const Pose& pose) const;
   /// The start poses search() refines, the given one first.
   std::vector<Pose> starts(const Pose& start) const;
   /// Robust ICP of the whole scene from `start` (config().iterations rounds).
@@ -310,6 +316,9 @@ class DensePoseSearch {
   DensePoseScore score(const Pose& pose, const Cloud& scene, bool full, bool see_through,
                        double need_above = -std::numeric_limits<double>::infinity(), bool* below = nullptr) const;
   double seeThrough(const Pose& pose) const;
+  /// visibleSupport()'s count: the posed model's camera-facing points on depth (returned),
+  /// and (optional) the pixels of those the depth confirms, unsorted. -1 without depth.
+  int facingPoints(const Pose& pose, std::vector<int>* confirmed) const;
   bool hasColours() const { return !model_chroma_.empty() && !scene_chroma_.empty(); }
 
   DensePoseSearchConfig config_;

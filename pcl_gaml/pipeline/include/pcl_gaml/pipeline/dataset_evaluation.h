@@ -54,6 +54,11 @@ struct DatasetEvaluationConfig {
   /// in every frame that holds only some of them. Not with gt_segmentation or gt_region (an
   /// absent object has no mask or box).
   int absent_targets_per_object = 0;
+  /// With absent_targets_per_object: each of those images is estimated for the absent object
+  /// and, together with it, for the image's own object (registered from its context views),
+  /// as a user with both registered would (one call, MultiObjectPoseEstimation's rule:
+  /// config taken_surface_share). DatasetEvaluation::joint gets the own object's answers.
+  bool joint_absent = false;
 };
 
 /// One target frame's outcome, for per-frame analysis (`gaml eval` writes frames.csv).
@@ -93,6 +98,12 @@ struct FrameRecord {
   int object_seeds = 0;
   double object_probability = 0, colour_match = -1;
   double visible_support = -1;  ///< GamlPoseResult::visible_support
+  /// In a joint estimate (config joint_absent): the share of this answer's confirmed surface
+  /// on the other object's answer's (shareOn; -1: not measured, e.g. either not found), and
+  /// whether the other's more confident answer took it (then found is 0; with
+  /// taken_surface_share 0 never).
+  double surface_share = -1;
+  bool surface_taken = false;
   /// Why the object was not found (GamlPoseResult::reason); empty when found.
   std::string reason;
 };
@@ -127,6 +138,11 @@ struct DatasetEvaluation {
   /// (FrameRecord.found: a false positive; add, adds and the instance counts stay 0).
   std::vector<FrameRecord> absent;
   int absent_reported = 0;  ///< of `absent`, those reported found
+  /// With config.joint_absent: the image's own object in each of `absent`'s images, estimated
+  /// together with the absent object (add, adds against its ground truth), in that order.
+  std::vector<FrameRecord> joint;
+  int joint_right = 0;  ///< of `joint`, found with ADD(-S) < 0.1 d (symmetric objects: ADD-S)
+  int joint_taken = 0;  ///< of `joint`, answers the absent object's took (surface_taken)
 };
 
 /// The model points ADD and ADD-S average over: the mesh vertices (BOP's definition),
@@ -180,6 +196,10 @@ struct EvaluationItem {
   std::vector<io::ImageKey> keys;
   /// Images without the object (config absent_targets_per_object), estimated after the targets.
   std::vector<io::ImageKey> absent_keys;
+  /// For each of absent_keys: the object of the plan it is an image of, and that object's
+  /// context views (config joint_absent).
+  std::vector<int> absent_owners;
+  std::vector<std::vector<io::ImageKey>> absent_owner_context;
   /// Estimates to make: the targets, then the images without the object.
   int targets(const DatasetEvaluationConfig& c) const {
     return static_cast<int>(keys.size()) - c.context_views + static_cast<int>(absent_keys.size());
@@ -204,6 +224,8 @@ struct ObjectOutcome {
   std::vector<TargetOutcome> targets;
   std::vector<FrameRecord> absent;    ///< in the item's absent_keys
   std::vector<std::string> overlays;  ///< files written
+  std::vector<FrameRecord> joint;     ///< config joint_absent: the own objects in absent_keys
+  int joint_right = 0;                ///< of `joint`, right (ADD(-S) < 0.1 d)
 };
 /// Registers the item's object and estimates it in each of its targets; `target_done` runs
 /// after each.

@@ -78,6 +78,10 @@ struct GamlPoseEstimationConfig {
   double confidence_bias = -9.771;
   double confidence_score_weight = 7.202;
   double confidence_visible_weight = 7.504;
+  /// Several objects in one call (MultiObjectPoseEstimation): an answer of which at least
+  /// this share of the confirmed surface lies on a more confident answer of another object
+  /// is "not here" (shared_surface.h: one pixel's depth shows one surface). 0: off.
+  double taken_surface_share = 0.0;
   /// Second pass when the dense search's score is below this: the seeds within
   /// relative_resegment_distance x diameter of the posed model (and of the object's colours)
   /// become the segmentation, and the search runs again on them from the first pose,
@@ -384,6 +388,8 @@ struct SharedFrameWork {
 ///   est.setContext(views, object);          // or est.setObjectEmbedding("mug.emb", &object)
 ///   est.setInputFrame(frame);               // or est.setInputCloud(organized_cloud)
 ///   GamlPoseResult r = est.estimate();      // r.found, r.pose, r.confidence
+struct ClaimedSurface;  // shared_surface.h
+
 class GamlPoseEstimation {
  public:
   using Ptr = std::shared_ptr<GamlPoseEstimation>;
@@ -426,6 +432,8 @@ class GamlPoseEstimation {
   /// The registered object; with a camera-frame model, its latents from that model too
   /// (ObjectEmbedding::camera_frames, encoded now if setContext's views are still to encode).
   learn::ObjectEmbedding objectEmbedding() const;
+  /// The registered object's id (its embedding's).
+  int objectId() const { return embedding_.object_id; }
 
   /// The target as an RGB-D frame...
   void setInputFrame(const RgbdFrame& frame);
@@ -468,6 +476,13 @@ class GamlPoseEstimation {
   ///   GamlPoseResult r = est.estimate();
   ///   registration::DensePoseSearchResult at_truth = est.scorePose(r, gt_pose);
   registration::DensePoseSearchResult scorePose(const GamlPoseResult& result, const Pose& pose) const;
+
+  /// Where the input frame's depth confirms a found answer's posed model: its pixels, in
+  /// cells of 0.05 diameter at its centre's depth (shared_surface.h). Empty pixels when the
+  /// answer is not found, the object has no points or the input no depth image.
+  ///
+  ///   const ClaimedSurface mine = est.claimedSurface(r);
+  ClaimedSurface claimedSurface(const GamlPoseResult& result) const;
 
   /// The dense search of the registered object (its model points, the context's colours on
   /// them, centre, diameter, symmetries), with `config` and no keypoint prior, for a caller
@@ -548,6 +563,10 @@ class GamlPoseEstimation {
   /// Each found answer gets its visible support, and, when the dense search scored it, the
   /// confidence of its score and visible support (config confidence_*).
   void scoreConfidences(std::vector<GamlPoseResult>& found) const;
+  /// The object has points and the input frame a depth image (for frameDepthSearch).
+  bool hasFrameDepth() const;
+  /// objectSearch() with the input frame's depth image.
+  registration::DensePoseSearch frameDepthSearch() const;
   /// True when `r` is a new instance: found, scoring instance_min_score, half a diameter from
   /// every result of `found`.
   bool isNewInstance(const GamlPoseResult& r, const std::vector<GamlPoseResult>& found) const;

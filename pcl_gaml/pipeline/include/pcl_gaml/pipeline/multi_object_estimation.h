@@ -2,7 +2,9 @@
 /// \file multi_object_estimation.h
 /// Several registered objects in one frame: the frame's cloud, seeds and backbone features are
 /// computed once and each object's latent is decoded on them (GamlPoseEstimation with a
-/// SharedFrameWork per frame), then each object gets its own pose stage.
+/// SharedFrameWork per frame), then each object gets its own pose stage. An answer whose
+/// surface a more confident other object's answer already explains is "not here"
+/// (config taken_surface_share, shared_surface.h).
 #include <memory>
 #include <vector>
 
