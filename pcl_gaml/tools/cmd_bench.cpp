@@ -187,7 +187,7 @@ void benchSeveralObjects(const pcl_gaml::GamlPoseEstimation& prototype, const st
   }
   const double n = std::max(1, timed);
   std::printf("three objects per frame: %d frames, the frame's object found %d times alone, %d among three; "
-              "a pose reported for %d of the %d absent ones (--min-confidence)\n",
+              "a pose reported for %d of the %d absent ones (--taken-surface-share, --min-confidence)\n",
               timed, found_one, found_three, absent_found, absent);
   std::printf("%-34s %10.1f\n%-34s %10.1f   %.2f x one\n", "one object, ms/frame", one_ms / n,
               "three objects, ms/frame", three_ms / n, three_ms / std::max(1e-9, one_ms));

@@ -127,7 +127,7 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
     for (const auto& f : e.absent) taken += f.surface_taken;
     std::snprintf(timing, sizeof(timing),
                   "Jointly with the image's own object (one call, --taken-surface-share %.2f): its answer right "
-                  "(ADD(-S) < 0.1 d) in %d of %zu, %d of its poses taken by the absent object's; %d absent objects' "
+                  "(ADD < 0.1 d) in %d of %zu, %d of its poses taken by the absent object's; %d absent objects' "
                   "poses taken by its (joint.csv).\n",
                   estimator.config().taken_surface_share, e.joint_right, e.joint.size(), e.joint_taken, taken);
     md << timing;

@@ -25,6 +25,7 @@ TEST_F(AbsentObjects, OnlyThePresentObjectsPoseIsConfident) {
   // reach it, and the confidence must tell.
   GamlPoseEstimationConfig c;
   c.absent_colour_below = 0.0;
+  c.taken_surface_share = 0.0;  // each answer as it is (the default below)
   MultiObjectPoseEstimation multi(model, c);
   multi.addObject(meshViews(), mug.model);
   std::vector<synth::SynthObject> others;
@@ -50,7 +51,8 @@ TEST_F(AbsentObjects, OnlyThePresentObjectsPoseIsConfident) {
 
   // One pixel's depth shows one surface: the mug's answer claims it first, and an answer
   // lying on it is not here, its reason naming the mug. The mug's answer is the same.
-  c.taken_surface_share = 0.5;
+  c.taken_surface_share = GamlPoseEstimationConfig().taken_surface_share;
+  ASSERT_GT(c.taken_surface_share, 0.0);
   MultiObjectPoseEstimation resolved(model, c);
   resolved.addObject(multi.object(0).objectEmbedding(), &mug.model);
   for (size_t k = 0; k < others.size(); ++k) resolved.addObject(multi.object(k + 1).objectEmbedding(), &others[k].model);
@@ -63,8 +65,9 @@ TEST_F(AbsentObjects, OnlyThePresentObjectsPoseIsConfident) {
   for (size_t k = 1; k < rr.size(); ++k) {
     if (!rs[k].found) continue;
     const double share = shareOn(multi.object(k).claimedSurface(rs[k]), multi.object(0).claimedSurface(rs[0]));
-    if (share < 0.5) {
-      EXPECT_TRUE(rr[k].found) << "off the mug (" << share << "): kept";
+    if (share < c.taken_surface_share) {
+      // Off the mug: kept, unless the other absent object's more confident answer took it.
+      if (!rr[k].found) EXPECT_EQ(rr[k].reason.find("object 1's"), std::string::npos) << rr[k].reason;
       continue;
     }
     ++on_the_mug;

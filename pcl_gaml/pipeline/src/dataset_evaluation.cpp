@@ -205,7 +205,8 @@ namespace {
 /// registered from its context views, and both answers resolved as MultiObjectPoseEstimation
 /// resolves them (shared_surface.h). `absent` (the absent object's answer) may become "not
 /// here"; `absent_rec` gets its surface share. Returns the own object's record, scored
-/// against its ground truth; `right`: found within 0.1 d (ADD-S for a symmetric object).
+/// against its ground truth (a pose the absent object's took too); `right`: found, after
+/// that, with ADD < 0.1 d (as the absent report counts the targets' right answers).
 FrameRecord jointOwnObject(const io::PoseDataset& dataset, const GamlPoseEstimation& absent_est,
                            const EvaluationItem& item, size_t a, const RgbdFrame& frame, GamlPoseResult& absent,
                            FrameRecord& absent_rec, bool& right) {
@@ -233,7 +234,7 @@ FrameRecord jointOwnObject(const io::PoseDataset& dataset, const GamlPoseEstimat
   rec.obj_id = owner;
   recordAnswer(r, rec);
   rec.found_instances = r.found ? 1 : 0;
-  if (r.found) {
+  if (own_found) {  // a pose taken by the absent object's is scored too: was it right?
     Pose truth;
     bool has_truth = false;
     for (const io::GtInstance& g : dataset.groundTruth(key))
@@ -242,7 +243,7 @@ FrameRecord jointOwnObject(const io::PoseDataset& dataset, const GamlPoseEstimat
     rec.add = metric.computeAdd(r.pose, truth) / model.diameter;
     rec.adds = metric.compute(r.pose, truth) / model.diameter;
     rec.translation_error = (r.pose.t - truth.t).norm() / model.diameter;
-    right = (model.symmetric ? rec.adds : rec.add) < 0.1;
+    right = r.found && rec.add < 0.1;
   }
   return rec;
 }

@@ -69,8 +69,7 @@ void resolveSharedSurfaces(const std::vector<const GamlPoseEstimation*>& estimat
     found.push_back(i);
     surfaces.push_back(estimators[i]->claimedSurface(*answers[i]));
     confidence.push_back(answers[i]->confidence);
-    const auto it = std::find(estimators.begin(), estimators.end(), estimators[i]);
-    owner.push_back(static_cast<int>(it - estimators.begin()));
+    owner.push_back(estimators[i]->objectId());
   }
   const std::vector<int> taken_by = claimSurfaces(surfaces, confidence, owner, min_share);
   for (size_t j = 0; j < found.size(); ++j) {

@@ -167,7 +167,7 @@ const std::vector<Option>& options() {
       GAML_REAL_OPTION("min_confidence", min_confidence, 0,
                        "'not here' when the answer's confidence is below this (0.09 chosen on validation); 0 off (0)"),
       GAML_REAL_OPTION("taken_surface_share", taken_surface_share, 0,
-                       "several objects per call: 'not here' when this share of an answer's confirmed surface lies on a more confident other object's; 0 off (0)"),
+                       "several objects per call: 'not here' when this share of an answer's confirmed surface lies on a more confident other object's; 0 off (0.3)"),
       GAML_REAL_OPTION("resegment_distance", relative_resegment_distance, 1e-9,
                        "second pass: seeds within this x diameter of the pose (0.05)"),
       Option{"resegment_search", "rotation starts of the second pass: 'cube' | 'flips' | 'none' ('cube')",

@@ -100,7 +100,8 @@ struct FrameRecord {
   double visible_support = -1;  ///< GamlPoseResult::visible_support
   /// In a joint estimate (config joint_absent): the share of this answer's confirmed surface
   /// on the other object's answer's (shareOn; -1: not measured, e.g. either not found), and
-  /// whether the other's more confident answer took it (then found is 0; with
+  /// whether the other's more confident answer took it (then found is 0, and in
+  /// DatasetEvaluation::joint add and adds still score the pose it had; with
   /// taken_surface_share 0 never).
   double surface_share = -1;
   bool surface_taken = false;
@@ -141,7 +142,7 @@ struct DatasetEvaluation {
   /// With config.joint_absent: the image's own object in each of `absent`'s images, estimated
   /// together with the absent object (add, adds against its ground truth), in that order.
   std::vector<FrameRecord> joint;
-  int joint_right = 0;  ///< of `joint`, found with ADD(-S) < 0.1 d (symmetric objects: ADD-S)
+  int joint_right = 0;  ///< of `joint`, found with ADD < 0.1 d
   int joint_taken = 0;  ///< of `joint`, answers the absent object's took (surface_taken)
 };
 
@@ -225,7 +226,7 @@ struct ObjectOutcome {
   std::vector<FrameRecord> absent;    ///< in the item's absent_keys
   std::vector<std::string> overlays;  ///< files written
   std::vector<FrameRecord> joint;     ///< config joint_absent: the own objects in absent_keys
-  int joint_right = 0;                ///< of `joint`, right (ADD(-S) < 0.1 d)
+  int joint_right = 0;                ///< of `joint`, right (ADD < 0.1 d)
 };
 /// Registers the item's object and estimates it in each of its targets; `target_done` runs
 /// after each.

@@ -80,8 +80,14 @@ struct GamlPoseEstimationConfig {
   double confidence_visible_weight = 7.504;
   /// Several objects in one call (MultiObjectPoseEstimation): an answer of which at least
   /// this share of the confirmed surface lies on a more confident answer of another object
-  /// is "not here" (shared_surface.h: one pixel's depth shows one surface). 0: off.
-  double taken_surface_share = 0.0;
+  /// is "not here" (shared_surface.h: one pixel's depth shows one surface). Chosen on the
+  /// validation sets (seed 2; `gaml eval --absent-targets 4 --joint`: each image of another
+  /// object estimated for it and for its own object in one call), the most absent objects'
+  /// poses turned away for at most 1% of the own objects' right answers: 0.3 (0.5, 0.7 turn
+  /// away fewer). On the test sets (seed 3) the absent objects' poses fall from 69.0% to 36.1%
+  /// of such images (PBR 47.9 -> 7.6%, occlusion 64.9 -> 30.2%, VGA 94.1 -> 70.5%) for 2 of
+  /// 559 right answers (DESIGN.md, "Several objects"). One object per call never uses it. 0: off.
+  double taken_surface_share = 0.3;
   /// Second pass when the dense search's score is below this: the seeds within
   /// relative_resegment_distance x diameter of the posed model (and of the object's colours)
   /// become the segmentation, and the search runs again on them from the first pose,

@@ -35,9 +35,10 @@ std::vector<int> claimSurfaces(const std::vector<ClaimedSurface>& surfaces, cons
                                const std::vector<int>& owner, double min_share);
 
 /// The found answers of several objects in one frame (answers[i] by estimators[i], each with
-/// that frame as its input; one estimator may give several, its instances): each answer taken
-/// by a more confident other object's (claimSurfaces, config taken_surface_share of
-/// estimators[0]) becomes "not here", its reason naming that object. Answers not found are
+/// that frame as its input; one estimator may give several, its instances, and answers of
+/// one object id, e.g. two embeddings of it, are never compared): each answer taken
+/// by a more confident other object's (claimSurfaces at `min_share`; MultiObjectPoseEstimation
+/// passes config taken_surface_share) becomes "not here", its reason naming that object. Answers not found are
 /// left as they are; a share of 0 changes nothing.
 ///
 ///   resolveSharedSurfaces({&mug_est, &laptop_est}, {&mug, &laptop}, 0.5);
