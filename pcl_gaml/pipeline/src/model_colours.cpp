@@ -29,19 +29,25 @@ std::vector<Eigen::Vector3f> modelChromaticity(const std::vector<Eigen::Vector3f
     if (view.visible_mask.empty() || f.depth.empty() || f.rgb.empty()) continue;
     const Pose to_object = view.object_to_camera.inverse();
     const CameraIntrinsics& cam = f.camera;
+    std::vector<Eigen::Vector3f> points;  // the view's masked pixels in object coordinates
+    std::vector<cv::Point> pixels;
     for (int v = 0; v < f.depth.rows; v += stride)
       for (int u = 0; u < f.depth.cols; u += stride) {
         const float z = f.depth.at<float>(v, u);
         if (!(z > 0.f) || view.visible_mask.at<uchar>(v, u) == 0) continue;
         const Eigen::Vector3d camera_point((u - cam.cx()) * z / cam.fx(), (v - cam.cy()) * z / cam.fy(), z);
-        const int nearest = model.within((to_object * camera_point).cast<float>(), max_distance);
-        if (nearest < 0) continue;
-        const cv::Vec3b bgr = f.rgb.at<cv::Vec3b>(v, u);
-        const Eigen::Vector3f c = registration::DensePoseSearch::chromaticity(bgr[2] / 255.f, bgr[1] / 255.f, bgr[0] / 255.f);
-        if (!c.allFinite()) continue;
-        sum[nearest] += c;
-        ++count[nearest];
+        points.push_back((to_object * camera_point).cast<float>());
+        pixels.emplace_back(u, v);
       }
+    const std::vector<int> nearest = model.within(points, max_distance);
+    for (size_t k = 0; k < pixels.size(); ++k) {
+      if (nearest[k] < 0) continue;
+      const cv::Vec3b bgr = f.rgb.at<cv::Vec3b>(pixels[k]);
+      const Eigen::Vector3f c = registration::DensePoseSearch::chromaticity(bgr[2] / 255.f, bgr[1] / 255.f, bgr[0] / 255.f);
+      if (!c.allFinite()) continue;
+      sum[nearest[k]] += c;
+      ++count[nearest[k]];
+    }
   }
   std::vector<Eigen::Vector3f> out(model_points.size(), kUnseen);
   for (size_t i = 0; i < out.size(); ++i)
@@ -56,11 +62,9 @@ std::vector<Eigen::Vector3f> transferChromaticity(const std::vector<Eigen::Vecto
     throw InvalidInput("transferChromaticity: " + std::to_string(from_points.size()) + " points but " +
                        std::to_string(from_chroma.size()) + " colours");
   std::vector<Eigen::Vector3f> out(to_points.size(), kUnseen);
-  const detail::NearestPoint from(from_points);
-  for (size_t i = 0; i < to_points.size(); ++i) {
-    const int nearest = from.within(to_points[i], max_distance);
-    if (nearest >= 0) out[i] = from_chroma[nearest];
-  }
+  const std::vector<int> nearest = detail::NearestPoint(from_points).within(to_points, max_distance);
+  for (size_t i = 0; i < to_points.size(); ++i)
+    if (nearest[i] >= 0) out[i] = from_chroma[nearest[i]];
   return out;
 }
 
@@ -157,10 +161,10 @@ std::vector<int> pointsNearPosedModel(const std::vector<Eigen::Vector3f>& points
                                       double max_distance) {
   std::vector<Eigen::Vector3f> posed;
   for (const Eigen::Vector3f& m : model_points) posed.push_back((object_to_camera * m.cast<double>()).cast<float>());
-  const detail::NearestPoint model(posed);
+  const std::vector<int> nearest = detail::NearestPoint(posed).within(points, max_distance);
   std::vector<int> out;
   for (size_t i = 0; i < points.size(); ++i)
-    if (model.within(points[i], max_distance) >= 0) out.push_back(static_cast<int>(i));
+    if (nearest[i] >= 0) out.push_back(static_cast<int>(i));
   return out;
 }
 
