@@ -158,6 +158,8 @@ void GamlPoseEstimation::setContext(const std::vector<AnnotatedView>& views, con
     embedding_.appearance_chroma.push_back(chroma[i]);
   }
   if (config_.colour_check) model_chroma_ = chroma;
+  palette_.reset();
+  palette_table_.reset();
 }
 
 void GamlPoseEstimation::setObjectEmbedding(const learn::ObjectEmbedding& embedding, const ObjectModel* object) {
@@ -168,6 +170,8 @@ void GamlPoseEstimation::setObjectEmbedding(const learn::ObjectEmbedding& embedd
   frame_embedding_ready_ = false;
   model_points_.clear();
   model_chroma_.clear();
+  palette_.reset();
+  palette_table_.reset();
   model_search_ = registration::DensePoseSearch();
   if (object != nullptr && !object->mesh.faces.empty()) {
     model_points_ = sampleSurface(object->mesh, config_.dense_model_points, config_.seed);
@@ -348,21 +352,34 @@ GamlPoseEstimation::Target GamlPoseEstimation::zoomedTarget(const ObjectRegion& 
   return t;
 }
 
+const ColourPalette& GamlPoseEstimation::palette() const {
+  if (!palette_) palette_ = std::make_shared<const ColourPalette>(model_chroma_);
+  return *palette_;
+}
+
+std::shared_ptr<const PaletteTable> GamlPoseEstimation::paletteTable() const {
+  if (!palette_table_ || palette_table_tolerance_ != config_.colour_gate_tolerance) {
+    palette_table_ = std::make_shared<const PaletteTable>(palette(), config_.colour_gate_tolerance);
+    palette_table_tolerance_ = config_.colour_gate_tolerance;
+  }
+  return palette_table_;
+}
+
 double GamlPoseEstimation::gateByColour(const learn::SeedInput& input, std::vector<int>& object_indices) const {
   std::vector<Eigen::Vector3f> chroma;
   for (int i : object_indices)
     chroma.push_back(registration::DensePoseSearch::chromaticity(input.rgb(i, 0), input.rgb(i, 1), input.rgb(i, 2)));
-  return keepPaletteColours(ColourPalette(model_chroma_), chroma, config_.colour_gate_tolerance,
+  return keepPaletteColours(palette(), chroma, config_.colour_gate_tolerance,
                             config_.min_object_points, config_.colour_gate_min_kept, object_indices);
 }
 
 pcl::IndicesConstPtr GamlPoseEstimation::colourCandidates(const filters::SeedCloud& cloud) const {
   if (!config_.coarse_colour_seeds || model_chroma_.empty() || !(config_.colour_gate_tolerance > 0)) return nullptr;
-  const PaletteTable table(ColourPalette(model_chroma_), config_.colour_gate_tolerance);
+  const std::shared_ptr<const PaletteTable> table = paletteTable();
   auto out = std::make_shared<pcl::Indices>();
   for (size_t i = 0; i < cloud.size(); ++i) {
     const filters::SeedPoint& p = cloud[i];
-    if (std::isfinite(p.z) && table.matches(p.r, p.g, p.b)) out->push_back(static_cast<pcl::index_t>(i));
+    if (std::isfinite(p.z) && table->matches(p.r, p.g, p.b)) out->push_back(static_cast<pcl::index_t>(i));
   }
   if (static_cast<int>(out->size()) < config_.coarse_colour_min_pixels) return nullptr;
   return out;

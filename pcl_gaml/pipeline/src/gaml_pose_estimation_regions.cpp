@@ -432,7 +432,7 @@ std::vector<ObjectRegion> GamlPoseEstimation::surfaceRegions(StageTimes& times) 
   std::function<bool(const filters::SeedPoint&)> coloured;
   std::shared_ptr<const PaletteTable> table;
   if (!model_chroma_.empty() && config_.colour_gate_tolerance > 0) {
-    table = std::make_shared<const PaletteTable>(ColourPalette(model_chroma_), config_.colour_gate_tolerance);
+    table = paletteTable();
     coloured = [&table](const filters::SeedPoint& p) { return table->matches(p.r, p.g, p.b); };
   }
   SurfaceRegionConfig sc = config_.surface;

@@ -395,6 +395,8 @@ struct SharedFrameWork {
 ///   est.setInputFrame(frame);               // or est.setInputCloud(organized_cloud)
 ///   GamlPoseResult r = est.estimate();      // r.found, r.pose, r.confidence
 struct ClaimedSurface;  // shared_surface.h
+class ColourPalette;    // model_colours.h
+class PaletteTable;
 
 class GamlPoseEstimation {
  public:
@@ -571,6 +573,10 @@ class GamlPoseEstimation {
   void scoreConfidences(std::vector<GamlPoseResult>& found) const;
   /// The object has points and the input frame a depth image (for frameDepthSearch).
   bool hasFrameDepth() const;
+  /// The object's colours (model_chroma_) as a palette, and as a table at config
+  /// colour_gate_tolerance: made once, not per pass.
+  const ColourPalette& palette() const;
+  std::shared_ptr<const PaletteTable> paletteTable() const;
   /// objectSearch() with the input frame's depth image.
   registration::DensePoseSearch frameDepthSearch() const;
   /// True when `r` is a new instance: found, scoring instance_min_score, half a diameter from
@@ -643,6 +649,11 @@ class GamlPoseEstimation {
   /// per object rather than once per frame.
   registration::DensePoseSearch model_search_;
   std::vector<Eigen::Vector3f> model_chroma_;  ///< per model point (NaN: unseen); empty: no check
+  /// model_chroma_'s colours as a palette, and as a table at config colour_gate_tolerance,
+  /// made on first use (palette(), paletteTable()) and dropped when model_chroma_ changes.
+  mutable std::shared_ptr<const ColourPalette> palette_;
+  mutable std::shared_ptr<const PaletteTable> palette_table_;
+  mutable double palette_table_tolerance_ = -1.0;
   RgbdFrame frame_;           ///< the input as a frame (rebuilt from a cloud input), for zooming
   bool has_input_ = false;
   mutable Target input_;      ///< input_.cloud is null until first needed (inputTarget)
