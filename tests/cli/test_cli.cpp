@@ -375,6 +375,21 @@ TEST(Cli, EvalEstimatesObjectsInImagesWithoutThem) {
     if (own[i].at("found") == "1") EXPECT_GE(std::stod(own[i].at("add_d")), 0.0);
   }
   RecordProperty("absent_taken", taken);
+
+  // From the mesh alone, the own object is registered from its mesh too, and still found.
+  const CliRun mesh = gaml("eval --data " + dir + " --out " + dir + "/joint_mesh --context-views 4 --threads 1 "
+                           "--absent-targets 2 --joint --context-from-mesh");
+  ASSERT_EQ(mesh.code, 0) << mesh.output;
+  const auto own_mesh = table(dir + "/joint_mesh/joint.csv");
+  ASSERT_EQ(own_mesh.size(), 4u);
+  int right_from_mesh = 0, other_answers = 0;  // registered otherwise, the same images answer otherwise
+  for (size_t i = 0; i < own_mesh.size(); ++i) {
+    EXPECT_EQ(own_mesh[i].at("im_id"), own[i].at("im_id"));
+    right_from_mesh += own_mesh[i].at("found") == "1" && std::stod(own_mesh[i].at("add_d")) < 0.1;
+    other_answers += own_mesh[i].at("confidence") != own[i].at("confidence");
+  }
+  EXPECT_GE(right_from_mesh, 2);
+  EXPECT_GE(other_answers, 1);
 }
 
 namespace {

@@ -202,19 +202,22 @@ std::vector<EvaluationItem> planEvaluation(const io::PoseDataset& dataset, const
 
 namespace {
 /// Config joint_absent: the image of absent target `a` estimated for its own object too,
-/// registered from its context views, and both answers resolved as MultiObjectPoseEstimation
+/// registered as the absent object was (its context views, or config context_from_model), and both answers resolved as MultiObjectPoseEstimation
 /// resolves them (shared_surface.h). `absent` (the absent object's answer) may become "not
 /// here"; `absent_rec` gets its surface share. Returns the own object's record, scored
 /// against its ground truth (a pose the absent object's took too); `right`: found, after
 /// that, with ADD < 0.1 d (as the absent report counts the targets' right answers).
 FrameRecord jointOwnObject(const io::PoseDataset& dataset, const GamlPoseEstimation& absent_est,
-                           const EvaluationItem& item, size_t a, const RgbdFrame& frame, GamlPoseResult& absent,
+                           const DatasetEvaluationConfig& config, const EvaluationItem& item, size_t a, const RgbdFrame& frame, GamlPoseResult& absent,
                            FrameRecord& absent_rec, bool& right) {
   const io::ImageKey& key = item.absent_keys[a];
   const int owner = item.absent_owners.at(a);
   const ObjectModel model = dataset.loadModel(owner);
   std::vector<AnnotatedView> context;
-  for (const io::ImageKey& k : item.absent_owner_context.at(a)) context.push_back(dataset.loadView(k, owner));
+  if (config.context_from_model)
+    context = config.context_from_model(model);
+  else
+    for (const io::ImageKey& k : item.absent_owner_context.at(a)) context.push_back(dataset.loadView(k, owner));
   GamlPoseEstimation own(absent_est.model(), absent_est.config());
   own.setCameraFrameModel(absent_est.cameraFrameModel());
   own.setContext(context, model);
@@ -370,7 +373,7 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
     FrameRecord rec;
     if (config.joint_absent) {
       bool right = false;
-      out.joint.push_back(jointOwnObject(dataset, estimator, item, a, frame, r, rec, right));
+      out.joint.push_back(jointOwnObject(dataset, estimator, config, item, a, frame, r, rec, right));
       out.joint_right += right;
     }
     rec.key = key;

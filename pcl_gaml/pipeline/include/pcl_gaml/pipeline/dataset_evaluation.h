@@ -55,7 +55,8 @@ struct DatasetEvaluationConfig {
   /// absent object has no mask or box).
   int absent_targets_per_object = 0;
   /// With absent_targets_per_object: each of those images is estimated for the absent object
-  /// and, together with it, for the image's own object (registered from its context views),
+  /// and, together with it, for the image's own object (registered as the absent one is:
+  /// from its context views, or context_from_model),
   /// as a user with both registered would (one call, MultiObjectPoseEstimation's rule:
   /// config taken_surface_share). DatasetEvaluation::joint gets the own object's answers.
   bool joint_absent = false;
