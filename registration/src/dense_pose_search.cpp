@@ -358,7 +358,7 @@ double DensePoseSearch::seeThrough(const Pose& pose) const {
   return on_depth == 0 ? 0.0 : static_cast<double>(through) / on_depth;
 }
 
-int DensePoseSearch::facingPoints(const Pose& pose, std::vector<int>* confirmed) const {
+int DensePoseSearch::facingPoints(const Pose& pose, std::vector<int>& confirmed) const {
   if (depth_.empty() || !model_ || model_->empty() || !(diameter_ > 0)) return -1;
   const double tolerance = config_.relative_free_space_tolerance * diameter_;
   const Eigen::Vector3d centre = pose * center_;
@@ -393,20 +393,20 @@ int DensePoseSearch::facingPoints(const Pose& pose, std::vector<int>* confirmed)
     const float d = depth_[pixel];
     if (!(d > 0.f)) continue;
     ++facing;
-    if (confirmed && std::abs(d - p.z) <= tolerance) confirmed->push_back(static_cast<int>(pixel));
+    if (std::abs(d - p.z) <= tolerance) confirmed.push_back(static_cast<int>(pixel));
   }
   return facing;
 }
 
 double DensePoseSearch::visibleSupport(const Pose& pose) const {
   std::vector<int> confirmed;
-  const int facing = facingPoints(pose, &confirmed);
+  const int facing = facingPoints(pose, confirmed);
   return facing <= 0 ? -1.0 : static_cast<double>(confirmed.size()) / facing;
 }
 
 std::vector<int> DensePoseSearch::confirmedPixels(const Pose& pose) const {
   std::vector<int> confirmed;
-  facingPoints(pose, &confirmed);
+  facingPoints(pose, confirmed);
   std::sort(confirmed.begin(), confirmed.end());
   confirmed.erase(std::unique(confirmed.begin(), confirmed.end()), confirmed.end());
   return confirmed;

@@ -84,6 +84,7 @@ void GamlPoseEstimation::setConfig(const GamlPoseEstimationConfig& config) {
     throw InvalidInput("context_seeds must be 0 (the targets' seeds) or at least 16, got " +
                        std::to_string(config.context_seeds));
   config_ = config;
+  palette_table_.reset();  // made at the config's colour_gate_tolerance
   // The seeds must carry what the model's backbone eats.
   config_.seeds.fpfh_features = model_->config().backbone.type == learn::BackboneType::kPrecomputed;
 }
@@ -358,10 +359,7 @@ const ColourPalette& GamlPoseEstimation::palette() const {
 }
 
 std::shared_ptr<const PaletteTable> GamlPoseEstimation::paletteTable() const {
-  if (!palette_table_ || palette_table_tolerance_ != config_.colour_gate_tolerance) {
-    palette_table_ = std::make_shared<const PaletteTable>(palette(), config_.colour_gate_tolerance);
-    palette_table_tolerance_ = config_.colour_gate_tolerance;
-  }
+  if (!palette_table_) palette_table_ = std::make_shared<const PaletteTable>(palette(), config_.colour_gate_tolerance);
   return palette_table_;
 }
 

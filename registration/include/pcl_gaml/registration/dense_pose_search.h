@@ -317,8 +317,8 @@ class DensePoseSearch {
                        double need_above = -std::numeric_limits<double>::infinity(), bool* below = nullptr) const;
   double seeThrough(const Pose& pose) const;
   /// visibleSupport()'s count: the posed model's camera-facing points on depth (returned),
-  /// and (optional) the pixels of those the depth confirms, unsorted. -1 without depth.
-  int facingPoints(const Pose& pose, std::vector<int>* confirmed) const;
+  /// and in `confirmed` the pixels of those the depth confirms, unsorted. -1 without depth.
+  int facingPoints(const Pose& pose, std::vector<int>& confirmed) const;
   bool hasColours() const { return !model_chroma_.empty() && !scene_chroma_.empty(); }
 
   DensePoseSearchConfig config_;

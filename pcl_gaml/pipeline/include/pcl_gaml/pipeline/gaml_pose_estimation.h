@@ -650,10 +650,10 @@ class GamlPoseEstimation {
   registration::DensePoseSearch model_search_;
   std::vector<Eigen::Vector3f> model_chroma_;  ///< per model point (NaN: unseen); empty: no check
   /// model_chroma_'s colours as a palette, and as a table at config colour_gate_tolerance,
-  /// made on first use (palette(), paletteTable()) and dropped when model_chroma_ changes.
+  /// made on first use (palette(), paletteTable()) and dropped when model_chroma_ (or, for
+  /// the table, the config) changes.
   mutable std::shared_ptr<const ColourPalette> palette_;
   mutable std::shared_ptr<const PaletteTable> palette_table_;
-  mutable double palette_table_tolerance_ = -1.0;
   RgbdFrame frame_;           ///< the input as a frame (rebuilt from a cloud input), for zooming
   bool has_input_ = false;
   mutable Target input_;      ///< input_.cloud is null until first needed (inputTarget)
