@@ -64,6 +64,8 @@ inline void declarePipelineArgs(Args& args) {
       .option("absent-colour-below", "0.15", "'not here' when fewer than this share of the segmented seeds have the object's colours, in a frame at the training scale (0: off)")
       .option("min-confidence", "0", "'not here' when the answer's confidence is below this, for frames that may not hold the object (0.09 was chosen on validation; 0: off)")
       .option("taken-surface-share", "0.3", "several objects per call: 'not here' when this share of an answer's depth-confirmed surface lies on a more confident other object's answer (0.3 was chosen on validation; 0: off)")
+      .option("taken-seeds-share", "0", "several objects per call: 'not here' without a search when this share of an object's segmented seeds lies on an earlier object's answer of confidence --taken-seeds-confidence or more (0: off)")
+      .option("taken-seeds-confidence", "0.5", "the least confidence of an earlier answer whose surface --taken-seeds-share looks at")
       .option("resegment-below", "1", "search again on the seeds near the first pose when it scored below this (0: off; 1: all but perfect scores)")
       .option("resegment-distance", "0.05", "second pass: seeds within this x diameter of the posed model become the segmentation")
       .option("resegment-search", "cube", "rotation starts of the second pass's search: none|flips|cube")
@@ -194,6 +196,11 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.taken_surface_share = args.real("taken-surface-share");
   if (!(c.taken_surface_share >= 0 && c.taken_surface_share <= 1))
     throw UsageError("--taken-surface-share must be in [0, 1]");
+  c.taken_seeds_share = args.real("taken-seeds-share");
+  if (!(c.taken_seeds_share >= 0 && c.taken_seeds_share <= 1)) throw UsageError("--taken-seeds-share must be in [0, 1]");
+  c.taken_seeds_min_confidence = args.real("taken-seeds-confidence");
+  if (!(c.taken_seeds_min_confidence >= 0 && c.taken_seeds_min_confidence <= 1))
+    throw UsageError("--taken-seeds-confidence must be in [0, 1]");
   c.relative_resegment_distance = args.real("resegment-distance");
   if (!(c.relative_resegment_distance > 0)) throw UsageError("--resegment-distance must be > 0");
   c.colour_check = c.pose.search.colour_weight > 0 || c.colour_gate_tolerance > 0;

@@ -5,6 +5,9 @@
 // taken_surface_share, the others' answers, which sit on the mug's surface, are not here.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <memory>
+
 #include "pcl_gaml/pipeline/multi_object_estimation.h"
 #include "pcl_gaml/pipeline/shared_surface.h"
 #include "pose_error.h"
@@ -76,4 +79,74 @@ TEST_F(AbsentObjects, OnlyThePresentObjectsPoseIsConfident) {
     EXPECT_NE(rr[k].reason.find("object 1's"), std::string::npos) << rr[k].reason;
   }
   EXPECT_GE(on_the_mug, 1);  // the bench's laptop lies on the mug
+}
+
+TEST_F(AbsentObjects, SeedsOnAConfidentAnswerAreNotSearched) {
+  const Pose at_crop(turn, Eigen::Vector3d(0.02, -0.01, 2.2 * mug.model.diameter));
+  const RgbdFrame crop = frameOf(CameraIntrinsics::mcmsDefault(), {at_crop}, "a crop of the mug");
+  GamlPoseEstimationConfig c;
+  c.absent_colour_below = 0.0;  // as above: the others reach the search unless their seeds are taken
+  c.taken_surface_share = 0.0;
+  MultiObjectPoseEstimation searched(model, c);
+  searched.addObject(meshViews(), mug.model);
+  std::vector<synth::SynthObject> others;
+  int id = 2;
+  for (const char* category : {"laptop", "camera"}) {
+    others.push_back(synth::generateObject(category, 21, id++));
+    searched.addObject(synth::renderMeshViews(others.back().model, views), others.back().model);
+  }
+  searched.setInputFrame(crop);
+  const std::vector<GamlPoseResult> rs = searched.estimate();
+  ASSERT_TRUE(rs[0].found) << rs[0].reason;
+  ASSERT_GE(rs[0].confidence, c.taken_seeds_min_confidence);
+  const ClaimedSurface mugs = searched.object(0).claimedSurface(rs[0]);
+  ASSERT_FALSE(mugs.pixels.empty());
+
+  // The mug first: an object whose segmented seeds lie at least taken_seeds_share on the mug's
+  // answer is not searched, its reason naming the mug; any other is searched as before.
+  c.taken_seeds_share = 0.5;
+  auto withObjects = [&](const std::vector<int>& order) {
+    auto multi = std::make_unique<MultiObjectPoseEstimation>(model, c);
+    for (int k : order)
+      multi->addObject(searched.object(k).objectEmbedding(), k == 0 ? &mug.model : &others[k - 1].model);
+    multi->setInputFrame(crop);
+    return multi->estimate();
+  };
+  const std::vector<GamlPoseResult> mug_first = withObjects({0, 1, 2});
+  ASSERT_TRUE(mug_first[0].found);
+  EXPECT_LT((mug_first[0].pose.t - rs[0].pose.t).norm(), 1e-9);
+  int skipped = 0;
+  for (size_t k = 1; k < rs.size(); ++k) {
+    ASSERT_FALSE(rs[k].segmented_pixels.empty());
+    EXPECT_TRUE(std::is_sorted(rs[k].segmented_pixels.begin(), rs[k].segmented_pixels.end()));
+    const double share = shareOn({mugs.width, 1.0, rs[k].segmented_pixels}, mugs);
+    if (share >= c.taken_seeds_share) {
+      ++skipped;
+      EXPECT_FALSE(mug_first[k].found) << share;
+      EXPECT_EQ(mug_first[k].details.search.starts, 0) << "searched although its seeds are the mug's";
+      EXPECT_NE(mug_first[k].reason.find("lie on object 1's answer"), std::string::npos) << mug_first[k].reason;
+    } else {
+      EXPECT_EQ(mug_first[k].found, rs[k].found) << share;
+      EXPECT_GT(mug_first[k].details.search.starts, 0) << share << ": " << mug_first[k].reason;
+    }
+  }
+  EXPECT_GE(skipped, 1);  // the bench's laptop takes the mug's seeds
+
+  // The mug last: the others' answers are not confident enough to claim its seeds.
+  const std::vector<GamlPoseResult> mug_last = withObjects({1, 2, 0});
+  ASSERT_TRUE(mug_last[2].found) << mug_last[2].reason;
+  EXPECT_LT((mug_last[2].pose.t - rs[0].pose.t).norm(), 1e-9);
+
+  // An object's own answer never takes its seeds.
+  GamlPoseEstimation again(model, c);
+  again.setObjectEmbedding(searched.object(0).objectEmbedding(), &mug.model);
+  again.setInputFrame(crop);
+  again.setTakenSurfaces({{mugs, searched.object(0).objectId(), rs[0].confidence}});
+  const GamlPoseResult own = again.estimate();
+  ASSERT_TRUE(own.found) << own.reason;
+  EXPECT_LT((own.pose.t - rs[0].pose.t).norm(), 1e-9);
+  // setInputFrame forgets the taken surfaces of the frame before.
+  again.setTakenSurfaces({{mugs, 99, 1.0}});
+  again.setInputFrame(crop);
+  EXPECT_TRUE(again.estimate().found);
 }

@@ -1,4 +1,5 @@
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
+#include "pcl_gaml/pipeline/shared_surface.h"
 #include "pcl_gaml/pipeline/machine_load.h"
 
 #include <algorithm>
@@ -6,6 +7,7 @@
 #include <thread>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 
 #include <opencv2/imgproc.hpp>
@@ -281,6 +283,7 @@ void GamlPoseEstimation::setInputFrame(const RgbdFrame& frame) {
   frame.validate();
   frame_ = frame;
   has_input_ = true;
+  taken_.clear();
   input_ = Target();
   input_.image = frame.rgb;
   input_.camera = frame.camera;
@@ -290,6 +293,7 @@ void GamlPoseEstimation::setInputCloud(const filters::SeedCloud::ConstPtr& cloud
   if (!cloud || cloud->empty()) throw InvalidInput("setInputCloud: empty cloud");
   if (!cloud->isOrganized()) throw InvalidInput("setInputCloud: the cloud must be organized (one point per pixel)");
   input_ = Target();
+  taken_.clear();
   input_.cloud = cloud;
   input_.normals_in_cloud = true;
   input_.image = learn::FrameSeeds::imageOf(*cloud);
@@ -583,6 +587,31 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
   return seg;
 }
 
+std::vector<int> GamlPoseEstimation::framePixels(const learn::SeedInput& input, const std::vector<int>& seeds) const {
+  std::vector<int> out;
+  const int width = frame_.rgb.cols, height = frame_.rgb.rows;
+  if (!frame_.camera.valid() || width <= 0) return out;
+  for (int i : seeds) {
+    const Eigen::Vector3d x = input.xyz.row(i).transpose().cast<double>();
+    if (!(x.z() > 0)) continue;
+    const Eigen::Vector2d uv = frame_.camera.project(x);
+    const long u = std::lround(uv.x()), v = std::lround(uv.y());
+    if (u >= 0 && v >= 0 && u < width && v < height) out.push_back(static_cast<int>(v * width + u));
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+const TakenSurface* GamlPoseEstimation::seedsTaken(const std::vector<int>& pixels) const {
+  if (!(config_.taken_seeds_share > 0) || pixels.empty()) return nullptr;
+  for (const TakenSurface& t : taken_) {
+    if (t.object_id == objectId() || t.surface.pixels.empty() || t.surface.width != frame_.rgb.cols) continue;
+    if (shareOn(ClaimedSurface{t.surface.width, 1.0, pixels}, t.surface) >= config_.taken_seeds_share) return &t;
+  }
+  return nullptr;
+}
+
 GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation& seg, bool quick,
                                             VoteCache* cache) const {
   const auto start = Clock::now();
@@ -612,6 +641,18 @@ GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation&
     return r;
   }
 
+  r.segmented_pixels = framePixels(input, p.object_indices);
+  if (const TakenSurface* on = seedsTaken(r.segmented_pixels)) {
+    char why[200];
+    std::snprintf(why, sizeof(why),
+                  "not here: %.0f%% of the %d segmented seeds lie on object %d's answer (confidence %.3f; "
+                  "taken_seeds_share %.2f)",
+                  100.0 * shareOn(ClaimedSurface{on->surface.width, 1.0, r.segmented_pixels}, on->surface),
+                  static_cast<int>(p.object_indices.size()), on->object_id, on->confidence, config_.taken_seeds_share);
+    r.reason = why;
+    finish();
+    return r;
+  }
   // The quick pass that compares candidate regions: the search without its uniform starts
   // and without the second pass.
   registration::KeypointPoseEstimatorConfig pose_config = config_.pose;

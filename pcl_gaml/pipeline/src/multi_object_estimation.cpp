@@ -54,11 +54,20 @@ std::vector<std::vector<GamlPoseResult>> MultiObjectPoseEstimation::estimateInst
   auto work = std::make_shared<SharedFrameWork>();
   work->frame_key = frame_.depth.data;
   std::vector<std::vector<GamlPoseResult>> results;
+  // The surfaces of the confident answers so far (config taken_seeds_share): a later object
+  // whose seeds lie on one is not searched.
+  std::vector<TakenSurface> taken;
   for (auto& est : objects_) {
     est->setInputFrame(frame_);
     est->shareFrameWork(work);
+    est->setTakenSurfaces(taken);
     results.push_back(est->estimateInstances(max_instances));
     est->shareFrameWork(nullptr);
+    est->setTakenSurfaces({});
+    if (config_.taken_seeds_share > 0)
+      for (const GamlPoseResult& r : results.back())
+        if (r.found && r.confidence >= config_.taken_seeds_min_confidence)
+          taken.push_back({est->claimedSurface(r), est->objectId(), r.confidence});
   }
   // Two objects cannot both be the surface one pixel's depth shows (config taken_surface_share).
   std::vector<const GamlPoseEstimation*> owners;

@@ -12,6 +12,7 @@
 #include "pcl_gaml/filters/rgbd_to_cloud.h"
 #include "pcl_gaml/learn/frame_seeds.h"
 #include "pcl_gaml/learn/model.h"
+#include "pcl_gaml/pipeline/claimed_surface.h"
 #include "pcl_gaml/pipeline/frame_zoom.h"
 #include "pcl_gaml/pipeline/object_regions.h"
 #include "pcl_gaml/pipeline/surface_regions.h"
@@ -88,6 +89,13 @@ struct GamlPoseEstimationConfig {
   /// of such images (PBR 47.9 -> 7.6%, occlusion 64.9 -> 30.2%, VGA 94.1 -> 70.5%) for 2 of
   /// 559 right answers (DESIGN.md, "Several objects"). One object per call never uses it. 0: off.
   double taken_surface_share = 0.3;
+  /// Several objects in one call, before a search: an object of which at least this share of
+  /// the segmented seeds (GamlPoseResult::segmented_pixels) lies on the surface of an earlier
+  /// object's answer (setTakenSurfaces; MultiObjectPoseEstimation passes those of confidence
+  /// >= taken_seeds_min_confidence) is "not here" without its search: its seeds are that
+  /// object's. 0: off.
+  double taken_seeds_share = 0.0;
+  double taken_seeds_min_confidence = 0.5;
   /// Second pass when the dense search's score is below this: the seeds within
   /// relative_resegment_distance x diameter of the posed model (and of the object's colours)
   /// become the segmentation, and the search runs again on them from the first pose,
@@ -324,6 +332,9 @@ struct GamlPoseResult {
   double visible_support = -1;
   pcl::Indices object_indices;  ///< segmented seeds, indices into the organized cloud
   pcl::Indices seed_indices;    ///< all sampled seeds, indices into the organized cloud
+  /// The network's object seeds of the pass that gave the answer, before any second pass, as
+  /// the input frame's pixels (v x width + u; sorted, each once; empty without a frame camera).
+  std::vector<int> segmented_pixels;
   std::array<Eigen::Vector3f, kNumKeypoints> voted_keypoints{};  ///< camera frame
   registration::KeypointPoseResult details;
   StageTimes times;
@@ -394,7 +405,6 @@ struct SharedFrameWork {
 ///   est.setContext(views, object);          // or est.setObjectEmbedding("mug.emb", &object)
 ///   est.setInputFrame(frame);               // or est.setInputCloud(organized_cloud)
 ///   GamlPoseResult r = est.estimate();      // r.found, r.pose, r.confidence
-struct ClaimedSurface;  // shared_surface.h
 class ColourPalette;    // model_colours.h
 class PaletteTable;
 
@@ -461,6 +471,12 @@ class GamlPoseEstimation {
   /// of the same model and seed settings. Set it after setInputFrame, with a fresh one per
   /// frame; null stops sharing.
   void shareFrameWork(std::shared_ptr<SharedFrameWork> work) { shared_ = std::move(work); }
+  /// Earlier answers of other objects in this frame (MultiObjectPoseEstimation sets them):
+  /// when at least config taken_seeds_share of a pass's segmented seeds lie on one's surface,
+  /// the pass is "not here" before its search. Set after setInputFrame; empty clears.
+  ///
+  ///   laptop_est.setTakenSurfaces({{mug_est.claimedSurface(mug), mug_est.objectId(), mug.confidence}});
+  void setTakenSurfaces(std::vector<TakenSurface> taken) { taken_ = std::move(taken); }
 
   /// Runs the pipeline. "Not found" is an answer (found == false, reason set); bad input throws.
   /// A target not at the training scale (a VGA camera frame, a close-up) is searched in two
@@ -568,6 +584,11 @@ class GamlPoseEstimation {
                      std::vector<GamlPoseResult>& found) const;
   /// Config min_confidence: a found answer of lower confidence becomes "not here" (true).
   bool belowMinConfidence(GamlPoseResult& r) const;
+  /// The input frame's pixels of `seeds` (indices into `input`), sorted, each once.
+  std::vector<int> framePixels(const learn::SeedInput& input, const std::vector<int>& seeds) const;
+  /// The first taken surface (setTakenSurfaces) of another object holding at least config
+  /// taken_seeds_share of `pixels`, or null (off, or none).
+  const TakenSurface* seedsTaken(const std::vector<int>& pixels) const;
   /// Each found answer gets its visible support, and, when the dense search scored it, the
   /// confidence of its score and visible support (config confidence_*).
   void scoreConfidences(std::vector<GamlPoseResult>& found) const;
@@ -660,6 +681,7 @@ class GamlPoseEstimation {
   cv::Mat gt_mask_;
   cv::Rect roi_;
   std::shared_ptr<SharedFrameWork> shared_;
+  std::vector<TakenSurface> taken_;
 };
 
 }  // namespace pcl_gaml

@@ -8,17 +8,10 @@
 /// confidence than that object's own answer.
 #include <vector>
 
+#include "pcl_gaml/pipeline/claimed_surface.h"
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
 
 namespace pcl_gaml {
-
-/// Where the frame shows a posed object: the pixels that confirm it (DensePoseSearch::
-/// confirmedPixels), counted in square cells of about 0.05 of the object's diameter.
-struct ClaimedSurface {
-  int width = 0;            ///< the frame's width: a pixel is v x width + u
-  double cell = 1.0;        ///< the cells' side, pixels (at least 1)
-  std::vector<int> pixels;  ///< sorted, each once
-};
 
 /// The share of `b`'s pixels that lie in a cell (of `a`'s size) holding one of `a`'s pixels;
 /// 0 when `b` has none.
