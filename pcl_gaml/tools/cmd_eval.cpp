@@ -34,11 +34,15 @@ int runEval(const std::vector<std::string>& argv) {
                                      "objects): absent.csv, and the false positives in results.md")
       .flag("joint", "with --absent-targets: estimate each of those images for its own object too, in one call with "
                      "the absent object (--taken-surface-share resolves them): joint.csv, and both in results.md")
+      .option("joint-order", "absent-first", "with --joint: which object the call holds first, absent-first | own-first "
+                                             "(it matters with --taken-seeds-share)")
       .flag("gt-seg", "use the ground-truth mask as segmentation (LineMOD protocol)")
       .flag("gt-roi", "give the estimator the ground-truth mask's bounding box as its region (a perfect detector)")
       .flag("score-truth", "also score the ground-truth pose on each segmentation (frames.csv gt_* columns)")
       .flag("context-from-mesh", "register each object from --context-views views rendered from its mesh alone "
                                  "(gaml register --mesh) instead of its images; the targets stay the same")
+      .option("mesh-views", "", "with --context-from-mesh: render this many views instead (default: --context-views; "
+                                "the targets stay those after --context-views images)")
       .option("context-split", "", "register each object from --context-views of its images in this split of the "
                                    "same dataset (e.g. train, train_pbr) instead; the targets stay the same");
   declareMeshViewArgs(args, "mesh-");
@@ -63,6 +67,10 @@ int runEval(const std::vector<std::string>& argv) {
   req.config.joint_absent = args.on("joint");
   if (req.config.joint_absent && req.config.absent_targets_per_object == 0)
     throw UsageError("gaml eval: --joint needs --absent-targets (the images it estimates jointly)");
+  const std::string order = args.str("joint-order");
+  if (order != "absent-first" && order != "own-first")
+    throw UsageError("gaml eval: --joint-order must be absent-first or own-first, got '" + order + "'");
+  req.config.joint_own_first = order == "own-first";
   for (const auto& id : args.list("objects")) {
     try {
       req.config.object_ids.push_back(std::stoi(id));
@@ -77,6 +85,11 @@ int runEval(const std::vector<std::string>& argv) {
   if (args.on("context-from-mesh")) {
     pcl_gaml::synth::MeshViewsConfig views = meshViewsConfig(args, "mesh-");
     views.views = req.config.context_views;
+    if (!args.str("mesh-views").empty()) {
+      views.views = args.integer("mesh-views");
+      if (views.views < 1) throw UsageError("gaml eval: --mesh-views must be at least 1");
+      req.context_count = views.views;
+    }
     req.context_description = "views rendered from its mesh";
     req.config.context_from_model = [views, seed = req.config.seed](const pcl_gaml::ObjectModel& model) {
       pcl_gaml::synth::MeshViewsConfig c = views;
@@ -85,6 +98,8 @@ int runEval(const std::vector<std::string>& argv) {
     };
   }
 
+  if (!args.on("context-from-mesh") && !args.str("mesh-views").empty())
+    throw UsageError("gaml eval: --mesh-views needs --context-from-mesh");
   if (args.on("context-from-mesh") && !args.str("context-split").empty())
     throw UsageError("gaml eval: --context-from-mesh and --context-split are two sources of context: give one");
   std::shared_ptr<pcl_gaml::io::PoseDataset> context_data;

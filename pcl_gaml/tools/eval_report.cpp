@@ -57,7 +57,8 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
                 "Per target frame: %.1f ms (cloud + seeds %.1f, network %.1f, voting + pose %.1f); "
                 "registration %.0f ms per object (%d %s).\n",
                 e.mean_times.total, e.mean_times.cloud_and_seeds, e.mean_times.network, e.mean_times.voting_and_pose,
-                e.mean_register_ms, req.config.context_views, req.context_description.c_str());
+                e.mean_register_ms, req.context_count >= 0 ? req.context_count : req.config.context_views,
+                req.context_description.c_str());
   md << timing;
   std::snprintf(timing, sizeof(timing),
                 "Segmentation against the visible mask: precision %.1f %%, recall %.1f %% (seeds, mean per frame).\n",

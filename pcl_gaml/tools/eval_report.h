@@ -12,6 +12,7 @@ struct EvalRequest {
   std::string out_dir;
   /// What the context views are, for the report ("annotated views", ...).
   std::string context_description = "annotated views";
+  int context_count = -1;  ///< how many (-1: config context_views)
 };
 
 struct EvalReport {

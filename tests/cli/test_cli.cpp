@@ -259,7 +259,7 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
   EXPECT_NE(header.find(",gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,region_on_object,"
                         "chosen_region_on_object,mssd_d,gt_instances,found_instances,correct_instances,located_instances,refocused,"
                         "first_model_fallback,confidence,object_seeds,object_probability,colour_match,"
-                        "visible_support,surface_share,surface_taken,reason\n"),
+                        "visible_support,surface_share,surface_taken,seeds_share,reason\n"),
             std::string::npos) << header;  // appended last
   int rows = 0, scored = 0;
   while (std::fgets(line, sizeof(line), f)) {
@@ -307,7 +307,7 @@ TEST(Cli, EvalEstimatesObjectsInImagesWithoutThem) {
   char line[4096];
   ASSERT_NE(std::fgets(line, sizeof(line), f), nullptr);
   EXPECT_NE(std::string(line).find(",confidence,object_seeds,object_probability,colour_match,visible_support,"
-                                   "surface_share,surface_taken,reason"),
+                                   "surface_share,surface_taken,seeds_share,reason"),
             std::string::npos);
   std::set<std::pair<int, int>> rows;
   while (std::fgets(line, sizeof(line), f)) {
@@ -375,6 +375,39 @@ TEST(Cli, EvalEstimatesObjectsInImagesWithoutThem) {
     if (own[i].at("found") == "1") EXPECT_GE(std::stod(own[i].at("add_d")), 0.0);
   }
   RecordProperty("absent_taken", taken);
+
+  // --taken-seeds-share with the own object first: an absent object whose seeds (seeds_share,
+  // measured above where the absent object went first and nothing was skipped) lie on the own
+  // object's confident answer is not searched; every other absent answer is as it was.
+  const CliRun bad_order = gaml("eval --data " + dir + " --out " + dir + "/bad --context-views 4 --absent-targets 2 "
+                                "--joint --joint-order first");
+  EXPECT_EQ(bad_order.code, 2) << bad_order.output;
+  EXPECT_NE(bad_order.output.find("--joint-order"), std::string::npos) << bad_order.output;
+  const CliRun spared = gaml("eval --data " + dir + " --out " + dir + "/spared --context-views 4 --threads 1 "
+                             "--absent-targets 2 --joint --taken-surface-share 0.3 --joint-order own-first "
+                             "--taken-seeds-share 0.5 --taken-seeds-confidence 0.5");
+  ASSERT_EQ(spared.code, 0) << spared.output;
+  const auto own_first = table(dir + "/spared/joint.csv"), spared_absent = table(dir + "/spared/absent.csv");
+  ASSERT_EQ(spared_absent.size(), absent.size());
+  int skipped = 0;
+  for (size_t i = 0; i < absent.size(); ++i) {
+    EXPECT_EQ(own_first[i].at("found"), own[i].at("found"));
+    EXPECT_EQ(own_first[i].at("add_d"), own[i].at("add_d"));
+    const bool own_claims = (own[i].at("found") == "1" || own[i].at("surface_taken") == "1") &&
+                            std::stod(own[i].at("confidence")) >= 0.5;
+    if (own_claims && std::stod(absent[i].at("seeds_share")) >= 0.5) {
+      ++skipped;
+      EXPECT_EQ(spared_absent[i].at("found"), "0");
+      EXPECT_EQ(spared_absent[i].at("search_starts"), "0");
+      EXPECT_NE(spared_absent[i].at("reason").find("lie on object " + own[i].at("obj_id") + "'s answer"),
+                std::string::npos)
+          << spared_absent[i].at("reason");
+    } else {
+      EXPECT_EQ(spared_absent[i].at("found"), absent[i].at("found")) << i;
+      EXPECT_EQ(spared_absent[i].at("search_starts"), absent[i].at("search_starts")) << i;
+    }
+  }
+  RecordProperty("absent_skipped", skipped);
 
   // From the mesh alone, the own object is registered from its mesh too, and still found.
   const CliRun mesh = gaml("eval --data " + dir + " --out " + dir + "/joint_mesh --context-views 4 --threads 1 "

@@ -151,6 +151,7 @@ TEST(DistributedEvaluation, OutcomesRoundTripThroughTheirBytes) {
   absent.colour_match = 0.5;
   absent.visible_support = 0.875;
   absent.surface_share = 0.625;
+  absent.seeds_share = 0.4375;
   absent.surface_taken = true;
   o.absent.push_back(absent);
   FrameRecord own = absent;
@@ -180,6 +181,7 @@ TEST(DistributedEvaluation, OutcomesRoundTripThroughTheirBytes) {
   EXPECT_EQ(back[0].absent[0].object_seeds, 40);
   EXPECT_DOUBLE_EQ(back[0].absent[0].visible_support, 0.875);
   EXPECT_DOUBLE_EQ(back[0].absent[0].surface_share, 0.625);
+  EXPECT_DOUBLE_EQ(back[0].absent[0].seeds_share, 0.4375);
   EXPECT_TRUE(back[0].absent[0].surface_taken);
   ASSERT_EQ(back[0].joint.size(), 1u);
   EXPECT_EQ(back[0].joint[0].obj_id, 3);
@@ -205,8 +207,8 @@ TEST(DistributedEvaluation, CombiningPartsInPlanOrderGivesTheSumsOfTheWhole) {
     t.times.total = 10 * obj;
     return t;
   };
-  ObjectOutcome a{1, 100, {target(1, 0.05, 1.0, true), target(1, 0.5, 0.5, true)}, {}, {}};
-  ObjectOutcome b{2, 300, {target(2, 0.0, 0.0, false)}, {}, {}};
+  ObjectOutcome a{1, 100, {target(1, 0.05, 1.0, true), target(1, 0.5, 0.5, true)}, {}, {}, {}, 0};
+  ObjectOutcome b{2, 300, {target(2, 0.0, 0.0, false)}, {}, {}, {}, 0};
   const DatasetEvaluation e = combineOutcomes({a, b});
   EXPECT_EQ(e.targets, 3);
   EXPECT_DOUBLE_EQ(e.mean_register_ms, 200);

@@ -33,7 +33,7 @@ void recordAnswer(const GamlPoseResult& r, FrameRecord& rec) {
   rec.first_model_fallback = r.frame_model_fallback;
   rec.search = r.details.search;
   rec.ms = r.times.total;
-  rec.confidence = r.found ? r.confidence : 0.0;
+  rec.confidence = r.found || rec.surface_taken ? r.confidence : 0.0;  // a taken pose keeps its own
   rec.object_seeds = static_cast<int>(r.object_indices.size());
   rec.object_probability = r.mean_object_probability;
   rec.colour_match = r.colour_match;
@@ -79,7 +79,7 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
          "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,see_through_ratio,"
          "keypoint_error,ms,gt_score,gt_inlier_ratio,gt_violation_ratio,gt_colour_mismatch_ratio,gt_see_through_ratio,"
          "gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,region_on_object,chosen_region_on_object,mssd_d,gt_instances,found_instances,"
-         "correct_instances,located_instances,refocused,first_model_fallback,confidence,object_seeds,object_probability,colour_match,visible_support,surface_share,surface_taken,reason\n";
+         "correct_instances,located_instances,refocused,first_model_fallback,confidence,object_seeds,object_probability,colour_match,visible_support,surface_share,surface_taken,seeds_share,reason\n";
   for (const FrameRecord& f : frames) {
     char row[512];
     std::snprintf(row, sizeof(row), "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f",
@@ -101,10 +101,10 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
     csv << row;
     if (f.region_tried) csv << (f.region_on_object ? 1 : 0) << ',' << (f.chosen_region_on_object ? 1 : 0);
     else csv << ',';  // no region was tried: both cells empty
-    std::snprintf(row, sizeof(row), ",%.4f,%d,%d,%d,%d,%d,%d,%.4f,%d,%.4f,%.4f,%.4f,%.4f,%d,", f.mssd, f.gt_instances,
+    std::snprintf(row, sizeof(row), ",%.4f,%d,%d,%d,%d,%d,%d,%.4f,%d,%.4f,%.4f,%.4f,%.4f,%d,%.4f,", f.mssd, f.gt_instances,
                   f.found_instances, f.correct_instances, f.located_instances, f.refocused ? 1 : 0,
                   f.first_model_fallback ? 1 : 0, f.confidence, f.object_seeds, f.object_probability, f.colour_match,
-                  f.visible_support, f.surface_share, f.surface_taken ? 1 : 0);
+                  f.visible_support, f.surface_share, f.surface_taken ? 1 : 0, f.seeds_share);
     // The reason as one plain cell: every row keeps the header's count of commas.
     std::string reason = f.reason;
     for (char& c : reason) {
@@ -202,12 +202,15 @@ std::vector<EvaluationItem> planEvaluation(const io::PoseDataset& dataset, const
 
 namespace {
 /// Config joint_absent: the image of absent target `a` estimated for its own object too,
-/// registered as the absent object was (its context views, or config context_from_model), and both answers resolved as MultiObjectPoseEstimation
-/// resolves them (shared_surface.h). `absent` (the absent object's answer) may become "not
-/// here"; `absent_rec` gets its surface share. Returns the own object's record, scored
-/// against its ground truth (a pose the absent object's took too); `right`: found, after
-/// that, with ADD < 0.1 d (as the absent report counts the targets' right answers).
-FrameRecord jointOwnObject(const io::PoseDataset& dataset, const GamlPoseEstimation& absent_est,
+/// registered as the absent object was (its context views, or config context_from_model), in
+/// one call with the absent object as MultiObjectPoseEstimation makes it: in the order of
+/// config joint_own_first (an earlier confident answer's surface is passed to the later
+/// object, estimator config taken_seeds_share), then both answers resolved (shared_surface.h).
+/// `absent_est` has the frame as its input; `absent` gets its answer (maybe "not here") and
+/// `absent_rec` its shares. Returns the own object's record, scored against its ground truth
+/// (a pose the absent object's took too); `right`: found, after that, with ADD < 0.1 d (as
+/// the absent report counts the targets' right answers).
+FrameRecord jointOwnObject(const io::PoseDataset& dataset, GamlPoseEstimation& absent_est,
                            const DatasetEvaluationConfig& config, const EvaluationItem& item, size_t a, const RgbdFrame& frame, GamlPoseResult& absent,
                            FrameRecord& absent_rec, bool& right) {
   const io::ImageKey& key = item.absent_keys[a];
@@ -222,13 +225,33 @@ FrameRecord jointOwnObject(const io::PoseDataset& dataset, const GamlPoseEstimat
   own.setCameraFrameModel(absent_est.cameraFrameModel());
   own.setContext(context, model);
   own.setInputFrame(frame);
-  GamlPoseResult r = own.estimate();
+  // The later object sees the earlier one's answer when it is confident enough to claim.
+  auto claims = [](const GamlPoseEstimation& est, const GamlPoseResult& x) {
+    std::vector<TakenSurface> taken;
+    if (est.config().taken_seeds_share > 0 && x.found && x.confidence >= est.config().taken_seeds_min_confidence)
+      taken.push_back({est.claimedSurface(x), est.objectId(), x.confidence});
+    return taken;
+  };
+  GamlPoseResult r;
+  if (config.joint_own_first) {
+    r = own.estimate();
+    absent_est.setTakenSurfaces(claims(own, r));
+    absent = absent_est.estimate();
+    absent_est.setTakenSurfaces({});
+  } else {
+    absent = absent_est.estimate();
+    own.setTakenSurfaces(claims(absent_est, absent));
+    r = own.estimate();
+  }
   FrameRecord rec;
   if (r.found && absent.found) {
     const ClaimedSurface mine = own.claimedSurface(r), theirs = absent_est.claimedSurface(absent);
     rec.surface_share = shareOn(mine, theirs);
     absent_rec.surface_share = shareOn(theirs, mine);
   }
+  // Where each one's seeds lay before its search (config taken_seeds_share).
+  if (absent.found) rec.seeds_share = shareOn({frame.rgb.cols, 1.0, r.segmented_pixels}, absent_est.claimedSurface(absent));
+  if (r.found) absent_rec.seeds_share = shareOn({frame.rgb.cols, 1.0, absent.segmented_pixels}, own.claimedSurface(r));
   const bool own_found = r.found, absent_found = absent.found;
   resolveSharedSurfaces({&own, &absent_est}, {&r, &absent}, absent_est.config().taken_surface_share);
   rec.surface_taken = own_found && !r.found;
@@ -369,12 +392,14 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
     estimator.setInputFrame(frame);
     estimator.setSegmentationMask(cv::Mat());
     estimator.setRegionOfInterest(cv::Rect());
-    GamlPoseResult r = estimator.estimate();
+    GamlPoseResult r;
     FrameRecord rec;
     if (config.joint_absent) {
       bool right = false;
       out.joint.push_back(jointOwnObject(dataset, estimator, config, item, a, frame, r, rec, right));
       out.joint_right += right;
+    } else {
+      r = estimator.estimate();
     }
     rec.key = key;
     rec.obj_id = id;

@@ -60,6 +60,10 @@ struct DatasetEvaluationConfig {
   /// as a user with both registered would (one call, MultiObjectPoseEstimation's rule:
   /// config taken_surface_share). DatasetEvaluation::joint gets the own object's answers.
   bool joint_absent = false;
+  /// In a joint estimate, which object the call holds first: the image's own (true) or the
+  /// absent one. It matters only with config taken_seeds_share, where an earlier confident
+  /// answer spares a later object's search.
+  bool joint_own_first = false;
 };
 
 /// One target frame's outcome, for per-frame analysis (`gaml eval` writes frames.csv).
@@ -93,7 +97,9 @@ struct FrameRecord {
   /// symmetric objects; in the order reported), and those matched one-to-one to one whose
   /// centre is within half a diameter (the copy was found, whatever the rotation).
   int gt_instances = 1, found_instances = 0, correct_instances = 0, located_instances = 0;
-  double confidence = 0;  ///< GamlPoseResult::confidence (0 when not found)
+  /// GamlPoseResult::confidence (0 when not found, except a pose another object's answer took
+  /// in a joint estimate, surface_taken: the confidence it had)
+  double confidence = 0;
   /// The answer's segmentation: its seeds, their mean object probability, and the share with
   /// the object's colours (GamlPoseResult::colour_match; -1: not gated).
   int object_seeds = 0;
@@ -106,6 +112,10 @@ struct FrameRecord {
   /// taken_surface_share 0 never).
   double surface_share = -1;
   bool surface_taken = false;
+  /// In a joint estimate: the share of this answer's segmented seeds (before its search,
+  /// GamlPoseResult::segmented_pixels) on the other object's confirmed surface (-1: not
+  /// measured, e.g. the other not found), what config taken_seeds_share compares.
+  double seeds_share = -1;
   /// Why the object was not found (GamlPoseResult::reason); empty when found.
   std::string reason;
 };
