@@ -34,8 +34,8 @@ int runEval(const std::vector<std::string>& argv) {
                                      "objects): absent.csv, and the false positives in results.md")
       .flag("joint", "with --absent-targets: estimate each of those images for its own object too, in one call with "
                      "the absent object (--taken-surface-share resolves them): joint.csv, and both in results.md")
-      .option("joint-order", "absent-first", "with --joint: which object the call holds first, absent-first | own-first "
-                                             "(it matters with --taken-seeds-share)")
+      .option("joint-order", "absent-first", "with --joint: which object is estimated first, absent-first | own-first | "
+                                             "presence (as one call orders them; it matters with --taken-seeds-share)")
       .flag("gt-seg", "use the ground-truth mask as segmentation (LineMOD protocol)")
       .flag("gt-roi", "give the estimator the ground-truth mask's bounding box as its region (a perfect detector)")
       .flag("score-truth", "also score the ground-truth pose on each segmentation (frames.csv gt_* columns)")
@@ -68,9 +68,11 @@ int runEval(const std::vector<std::string>& argv) {
   if (req.config.joint_absent && req.config.absent_targets_per_object == 0)
     throw UsageError("gaml eval: --joint needs --absent-targets (the images it estimates jointly)");
   const std::string order = args.str("joint-order");
-  if (order != "absent-first" && order != "own-first")
-    throw UsageError("gaml eval: --joint-order must be absent-first or own-first, got '" + order + "'");
-  req.config.joint_own_first = order == "own-first";
+  using Order = pcl_gaml::DatasetEvaluationConfig::JointOrder;
+  if (order == "absent-first") req.config.joint_order = Order::kAbsentFirst;
+  else if (order == "own-first") req.config.joint_order = Order::kOwnFirst;
+  else if (order == "presence") req.config.joint_order = Order::kPresence;
+  else throw UsageError("gaml eval: --joint-order must be absent-first, own-first or presence, got '" + order + "'");
   for (const auto& id : args.list("objects")) {
     try {
       req.config.object_ids.push_back(std::stoi(id));

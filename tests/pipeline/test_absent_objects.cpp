@@ -132,10 +132,27 @@ TEST_F(AbsentObjects, SeedsOnAConfidentAnswerAreNotSearched) {
   }
   EXPECT_GE(skipped, 1);  // the bench's laptop takes the mug's seeds
 
-  // The mug last: the others' answers are not confident enough to claim its seeds.
+  // Added last, the mug still goes first: its segmentation shows it most strongly (presence),
+  // and the others fare as above.
+  std::vector<double> presence;
+  for (int k = 0; k < 3; ++k) {
+    GamlPoseEstimation est(model, c);
+    est.setObjectEmbedding(searched.object(k).objectEmbedding(), k == 0 ? &mug.model : &others[k - 1].model);
+    est.setInputFrame(crop);
+    presence.push_back(est.presence());
+    const GamlPoseResult alone = est.estimate();  // the kept pass: the same answer as without it
+    EXPECT_EQ(alone.found, rs[k].found);
+    if (alone.found) EXPECT_LT((alone.pose.t - rs[k].pose.t).norm(), 1e-9);
+  }
+  EXPECT_GT(presence[0], presence[1]);
+  EXPECT_GT(presence[0], presence[2]);
   const std::vector<GamlPoseResult> mug_last = withObjects({1, 2, 0});
   ASSERT_TRUE(mug_last[2].found) << mug_last[2].reason;
   EXPECT_LT((mug_last[2].pose.t - rs[0].pose.t).norm(), 1e-9);
+  for (size_t k = 1; k < rs.size(); ++k) {
+    EXPECT_EQ(mug_last[k - 1].found, mug_first[k].found);
+    EXPECT_EQ(mug_last[k - 1].details.search.starts, mug_first[k].details.search.starts);
+  }
 
   // An object's own answer never takes its seeds.
   GamlPoseEstimation again(model, c);

@@ -204,7 +204,7 @@ namespace {
 /// Config joint_absent: the image of absent target `a` estimated for its own object too,
 /// registered as the absent object was (its context views, or config context_from_model), in
 /// one call with the absent object as MultiObjectPoseEstimation makes it: in the order of
-/// config joint_own_first (an earlier confident answer's surface is passed to the later
+/// config joint_order (an earlier confident answer's surface is passed to the later
 /// object, estimator config taken_seeds_share), then both answers resolved (shared_surface.h).
 /// `absent_est` has the frame as its input; `absent` gets its answer (maybe "not here") and
 /// `absent_rec` its shares. Returns the own object's record, scored against its ground truth
@@ -233,7 +233,10 @@ FrameRecord jointOwnObject(const io::PoseDataset& dataset, GamlPoseEstimation& a
     return taken;
   };
   GamlPoseResult r;
-  if (config.joint_own_first) {
+  using Order = DatasetEvaluationConfig::JointOrder;
+  bool own_first = config.joint_order == Order::kOwnFirst;
+  if (config.joint_order == Order::kPresence) own_first = own.presence() > absent_est.presence();
+  if (own_first) {
     r = own.estimate();
     absent_est.setTakenSurfaces(claims(own, r));
     absent = absent_est.estimate();

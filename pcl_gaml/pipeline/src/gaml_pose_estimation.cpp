@@ -87,6 +87,7 @@ void GamlPoseEstimation::setConfig(const GamlPoseEstimationConfig& config) {
                        std::to_string(config.context_seeds));
   config_ = config;
   palette_table_.reset();  // made at the config's colour_gate_tolerance
+  presegmented_.reset();
   // The seeds must carry what the model's backbone eats.
   config_.seeds.fpfh_features = model_->config().backbone.type == learn::BackboneType::kPrecomputed;
 }
@@ -167,6 +168,7 @@ void GamlPoseEstimation::setContext(const std::vector<AnnotatedView>& views, con
 
 void GamlPoseEstimation::setObjectEmbedding(const learn::ObjectEmbedding& embedding, const ObjectModel* object) {
   if (!(embedding.diameter > 0)) throw InvalidInput("object embedding has no diameter");
+  presegmented_.reset();
   embedding_ = embedding;
   has_embedding_ = true;
   context_.clear();
@@ -198,6 +200,7 @@ void GamlPoseEstimation::setCameraFrameModel(std::shared_ptr<const learn::GamlMo
   if (model && model->config().backbone.type != model_->config().backbone.type)
     throw InvalidInput("setCameraFrameModel: its backbone differs from the first model's; the seeds carry one kind");
   if (model && model->modelId() == model_->modelId()) model = nullptr;  // one model for all
+  presegmented_.reset();
   frame_model_ = std::move(model);
   frame_embedding_ready_ = false;
 }
@@ -284,6 +287,7 @@ void GamlPoseEstimation::setInputFrame(const RgbdFrame& frame) {
   frame_ = frame;
   has_input_ = true;
   taken_.clear();
+  presegmented_.reset();
   input_ = Target();
   input_.image = frame.rgb;
   input_.camera = frame.camera;
@@ -294,6 +298,7 @@ void GamlPoseEstimation::setInputCloud(const filters::SeedCloud::ConstPtr& cloud
   if (!cloud->isOrganized()) throw InvalidInput("setInputCloud: the cloud must be organized (one point per pixel)");
   input_ = Target();
   taken_.clear();
+  presegmented_.reset();
   input_.cloud = cloud;
   input_.normals_in_cloud = true;
   input_.image = learn::FrameSeeds::imageOf(*cloud);

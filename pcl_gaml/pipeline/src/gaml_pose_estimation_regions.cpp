@@ -191,6 +191,23 @@ ClaimedSurface GamlPoseEstimation::claimedSurface(const GamlPoseResult& r) const
 
 GamlPoseResult GamlPoseEstimation::estimate() { return estimateInstances(1).front(); }
 
+double GamlPoseEstimation::presence() {
+  if (!has_embedding_) throw InvalidInput("presence: no object (call setContext or setObjectEmbedding)");
+  if (!has_input_) throw InvalidInput("presence: no target (call setInputFrame or setInputCloud)");
+  if (cameraFrame() || !gt_mask_.empty() || !roi_.empty()) return -1.0;
+  const learn::IntraOpThreads network_threads(networkThreads());
+  const auto t0 = Clock::now();
+  const Target& input = inputTarget();
+  presegmented_cloud_ms_ = msSince(t0);
+  presegmented_ = segmentPass(input, nullptr);
+  const Segmentation& seg = *presegmented_;
+  if (seg.colours_absent) return 0.0;
+  const learn::Prediction& p = seg.prediction;
+  double probability = 0;
+  for (int i : p.object_indices) probability += p.object_probability[i];
+  return probability * (seg.colour_match >= 0 ? seg.colour_match : 1.0);
+}
+
 std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instances) {
   if (max_instances < 1) throw InvalidInput("estimateInstances: max_instances must be at least 1");
   if (!has_embedding_) throw InvalidInput("estimate: no object (call setContext or setObjectEmbedding)");
@@ -216,11 +233,19 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
   if (!cameraFrame()) {
     const auto t0 = Clock::now();
     const Target& input = inputTarget();
-    const double cloud_ms = msSince(t0);
-    const Segmentation seg = segmentPass(input, nullptr);
+    double cloud_ms = msSince(t0), earlier_ms = 0;  // presence() did the pass: its time
+    Segmentation seg;
+    if (presegmented_) {
+      seg = std::move(*presegmented_);
+      presegmented_.reset();
+      cloud_ms = presegmented_cloud_ms_;
+      earlier_ms = cloud_ms + seg.times.total;
+    } else {
+      seg = segmentPass(input, nullptr);
+    }
     std::vector<GamlPoseResult> found{posePass(input, seg, false)};
     found[0].times.cloud_and_seeds += cloud_ms;
-    found[0].times.total = msSince(start);
+    found[0].times.total = msSince(start) + earlier_ms;
     scoreConfidences(found);
     belowMinConfidence(found[0]);
     if (found[0].found && max_instances > 1) {

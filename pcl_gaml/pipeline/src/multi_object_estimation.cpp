@@ -1,5 +1,8 @@
 #include "pcl_gaml/pipeline/multi_object_estimation.h"
 
+#include <algorithm>
+#include <numeric>
+
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/pipeline/shared_surface.h"
 
@@ -42,6 +45,16 @@ void MultiObjectPoseEstimation::setInputFrame(const RgbdFrame& frame) {
   has_input_ = true;
 }
 
+std::vector<size_t> MultiObjectPoseEstimation::estimationOrder() {
+  std::vector<size_t> order(objects_.size());
+  std::iota(order.begin(), order.end(), 0);
+  if (!(config_.taken_seeds_share > 0) || objects_.size() < 2) return order;
+  std::vector<double> presence;
+  for (auto& est : objects_) presence.push_back(est->presence());
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return presence[a] > presence[b]; });
+  return order;
+}
+
 std::vector<GamlPoseResult> MultiObjectPoseEstimation::estimate() {
   std::vector<GamlPoseResult> results;
   for (auto& instances : estimateInstances(1)) results.push_back(std::move(instances.front()));
@@ -53,21 +66,27 @@ std::vector<std::vector<GamlPoseResult>> MultiObjectPoseEstimation::estimateInst
   if (!has_input_) throw InvalidInput("MultiObjectPoseEstimation::estimate: no target (call setInputFrame)");
   auto work = std::make_shared<SharedFrameWork>();
   work->frame_key = frame_.depth.data;
-  std::vector<std::vector<GamlPoseResult>> results;
-  // The surfaces of the confident answers so far (config taken_seeds_share): a later object
-  // whose seeds lie on one is not searched.
-  std::vector<TakenSurface> taken;
   for (auto& est : objects_) {
     est->setInputFrame(frame_);
     est->shareFrameWork(work);
-    est->setTakenSurfaces(taken);
-    results.push_back(est->estimateInstances(max_instances));
-    est->shareFrameWork(nullptr);
-    est->setTakenSurfaces({});
+  }
+  // With taken_seeds_share, the object the frame shows most strongly goes first, so that its
+  // confident answer spares the others' searches (each answer stays at its object's index).
+  std::vector<size_t> order = estimationOrder();
+  std::vector<std::vector<GamlPoseResult>> results(objects_.size());
+  // The surfaces of the confident answers so far (config taken_seeds_share): a later object
+  // whose seeds lie on one is not searched.
+  std::vector<TakenSurface> taken;
+  for (size_t o : order) {
+    GamlPoseEstimation& est = *objects_[o];
+    est.setTakenSurfaces(taken);
+    results[o] = est.estimateInstances(max_instances);
+    est.shareFrameWork(nullptr);
+    est.setTakenSurfaces({});
     if (config_.taken_seeds_share > 0)
-      for (const GamlPoseResult& r : results.back())
+      for (const GamlPoseResult& r : results[o])
         if (r.found && r.confidence >= config_.taken_seeds_min_confidence)
-          taken.push_back({est->claimedSurface(r), est->objectId(), r.confidence});
+          taken.push_back({est.claimedSurface(r), est.objectId(), r.confidence});
   }
   // Two objects cannot both be the surface one pixel's depth shows (config taken_surface_share).
   std::vector<const GamlPoseEstimation*> owners;

@@ -60,10 +60,12 @@ struct DatasetEvaluationConfig {
   /// as a user with both registered would (one call, MultiObjectPoseEstimation's rule:
   /// config taken_surface_share). DatasetEvaluation::joint gets the own object's answers.
   bool joint_absent = false;
-  /// In a joint estimate, which object the call holds first: the image's own (true) or the
-  /// absent one. It matters only with config taken_seeds_share, where an earlier confident
+  /// In a joint estimate, which object is estimated first: the absent one, the image's own, or
+  /// the one of more presence (GamlPoseEstimation::presence, as MultiObjectPoseEstimation
+  /// orders them). It matters only with config taken_seeds_share, where an earlier confident
   /// answer spares a later object's search.
-  bool joint_own_first = false;
+  enum class JointOrder { kAbsentFirst, kOwnFirst, kPresence };
+  JointOrder joint_order = JointOrder::kAbsentFirst;
 };
 
 /// One target frame's outcome, for per-frame analysis (`gaml eval` writes frames.csv).

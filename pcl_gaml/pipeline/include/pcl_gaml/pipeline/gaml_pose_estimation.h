@@ -5,6 +5,7 @@
 #include <chrono>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -461,11 +462,17 @@ class GamlPoseEstimation {
   /// A given segmentation (LineMOD protocol, or a detector's instance mask): object seeds
   /// are those inside `mask` (CV_8UC1, the target's size, non-zero on the object), and the
   /// object is looked for around it. An empty mat clears it. Checked by estimate().
-  void setSegmentationMask(const cv::Mat& mask) { gt_mask_ = mask; }
+  void setSegmentationMask(const cv::Mat& mask) {
+    gt_mask_ = mask;
+    presegmented_.reset();
+  }
   /// A given region (a detector's box, LineMOD's ROI), target pixels: the object is looked
   /// for there, at the training scale, and only seeds inside it can be the object. An empty
   /// rect clears it. estimate() throws InvalidInput when it is not inside the target.
-  void setRegionOfInterest(const cv::Rect& roi) { roi_ = roi; }
+  void setRegionOfInterest(const cv::Rect& roi) {
+    roi_ = roi;
+    presegmented_.reset();
+  }
 
   /// Shares the object-independent work on the input (SharedFrameWork) with other estimators
   /// of the same model and seed settings. Set it after setInputFrame, with a fresh one per
@@ -477,6 +484,16 @@ class GamlPoseEstimation {
   ///
   ///   laptop_est.setTakenSurfaces({{mug_est.claimedSurface(mug), mug_est.objectId(), mug.confidence}});
   void setTakenSurfaces(std::vector<TakenSurface> taken) { taken_ = std::move(taken); }
+
+  /// Before estimate(), to choose which of several objects goes first (MultiObjectPoseEstimation,
+  /// with config taken_seeds_share): how strongly the input's segmentation shows the object,
+  /// its object seeds x their mean object probability x their share in the object's colours
+  /// (0 when the colours say "not here"). The pass is kept, and estimate() does not repeat it.
+  /// A camera frame, or a given mask or box: -1, and nothing is computed (the coarse pass
+  /// decides where to look).
+  ///
+  ///   if (laptop_est.presence() > mug_est.presence()) ...  // then estimate the laptop first
+  double presence();
 
   /// Runs the pipeline. "Not found" is an answer (found == false, reason set); bad input throws.
   /// A target not at the training scale (a VGA camera frame, a close-up) is searched in two
@@ -682,6 +699,9 @@ class GamlPoseEstimation {
   cv::Rect roi_;
   std::shared_ptr<SharedFrameWork> shared_;
   std::vector<TakenSurface> taken_;
+  /// presence()'s pass on the input, and the time its cloud took, for estimate().
+  std::optional<Segmentation> presegmented_;
+  double presegmented_cloud_ms_ = 0;
 };
 
 }  // namespace pcl_gaml

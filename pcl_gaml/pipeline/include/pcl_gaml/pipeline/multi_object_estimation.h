@@ -4,7 +4,9 @@
 /// computed once and each object's latent is decoded on them (GamlPoseEstimation with a
 /// SharedFrameWork per frame), then each object gets its own pose stage. An answer whose
 /// surface a more confident other object's answer already explains is "not here"
-/// (config taken_surface_share, shared_surface.h).
+/// (config taken_surface_share, shared_surface.h). With config taken_seeds_share, the objects
+/// are estimated in order of GamlPoseEstimation::presence, and an object whose segmented seeds
+/// lie on an earlier confident answer is not searched.
 #include <memory>
 #include <vector>
 
@@ -42,7 +44,8 @@ class MultiObjectPoseEstimation {
   void setInputFrame(const RgbdFrame& frame);
   /// One result per object, in the order added ("not found" is an answer, as in
   /// GamlPoseEstimation::estimate). Each result's times are its own share: the first object
-  /// to need the cloud and the backbone pays for them. Throws InvalidInput without objects
+  /// to need the cloud and the backbone pays for them (with taken_seeds_share, the first
+  /// estimated: the one of most presence). Throws InvalidInput without objects
   /// or input.
   std::vector<GamlPoseResult> estimate();
   /// Up to `max_instances` instances of each object (GamlPoseEstimation::estimateInstances):
@@ -50,6 +53,8 @@ class MultiObjectPoseEstimation {
   std::vector<std::vector<GamlPoseResult>> estimateInstances(int max_instances);
 
  private:
+  /// The objects' indices in the order to estimate them (their input set).
+  std::vector<size_t> estimationOrder();
   std::shared_ptr<const learn::GamlModel> model_, frame_model_;
   GamlPoseEstimationConfig config_;
   std::vector<std::unique_ptr<GamlPoseEstimation>> objects_;
