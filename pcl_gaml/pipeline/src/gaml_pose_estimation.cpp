@@ -647,7 +647,10 @@ GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation&
   }
 
   r.segmented_pixels = framePixels(input, p.object_indices);
-  if (const TakenSurface* on = seedsTaken(r.segmented_pixels)) {
+  // Not in a region zoomed from a camera frame: there the next region would be searched
+  // instead, and its pose, off every other answer, kept (measured: more absent objects' poses).
+  const TakenSurface* on = t.zoomed ? nullptr : seedsTaken(r.segmented_pixels);
+  if (on != nullptr) {
     char why[200];
     std::snprintf(why, sizeof(why),
                   "not here: %.0f%% of the %d segmented seeds lie on object %d's answer (confidence %.3f; "

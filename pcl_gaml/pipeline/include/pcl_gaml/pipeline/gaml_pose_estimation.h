@@ -94,7 +94,8 @@ struct GamlPoseEstimationConfig {
   /// the segmented seeds (GamlPoseResult::segmented_pixels) lies on the surface of an earlier
   /// object's answer (setTakenSurfaces; MultiObjectPoseEstimation passes those of confidence
   /// >= taken_seeds_min_confidence) is "not here" without its search: its seeds are that
-  /// object's. 0: off.
+  /// object's. In a frame at the training scale only: a camera frame's region skipped would
+  /// send the search to the next region, whose pose elsewhere then stays. 0: off.
   double taken_seeds_share = 0.0;
   double taken_seeds_min_confidence = 0.5;
   /// Second pass when the dense search's score is below this: the seeds within
