@@ -189,7 +189,7 @@ Prediction GamlModel::Impl::predictFrom(const torch::Tensor& x, const SeedInput&
     p.object_indices.resize(options.max_object_points);
     std::sort(p.object_indices.begin(), p.object_indices.end());
   }
-  if (p.object_indices.empty()) return p;
+  if (p.object_indices.empty() || !options.decode) return p;
   const torch::Tensor index = torch::tensor(std::vector<int64_t>(p.object_indices.begin(), p.object_indices.end()));
   const torch::Tensor xyz = toTensor(target.xyz).index_select(0, index) * config.meta.geometry_scale;
   const torch::Tensor relative = xyz - xyz.mean(0, true);

@@ -34,7 +34,7 @@ int runEval(const std::vector<std::string>& argv) {
                                      "objects): absent.csv, and the false positives in results.md")
       .flag("joint", "with --absent-targets: estimate each of those images for its own object too, in one call with "
                      "the absent object (--taken-surface-share resolves them): joint.csv, and both in results.md")
-      .option("joint-order", "absent-first", "with --joint: which object is estimated first, absent-first | own-first | "
+      .option("joint-order", "presence", "with --joint: which object is estimated first, absent-first | own-first | "
                                              "presence (as one call orders them; it matters with --taken-seeds-share)")
       .flag("gt-seg", "use the ground-truth mask as segmentation (LineMOD protocol)")
       .flag("gt-roi", "give the estimator the ground-truth mask's bounding box as its region (a perfect detector)")

@@ -64,7 +64,7 @@ inline void declarePipelineArgs(Args& args) {
       .option("absent-colour-below", "0.15", "'not here' when fewer than this share of the segmented seeds have the object's colours, in a frame at the training scale (0: off)")
       .option("min-confidence", "0", "'not here' when the answer's confidence is below this, for frames that may not hold the object (0.09 was chosen on validation; 0: off)")
       .option("taken-surface-share", "0.3", "several objects per call: 'not here' when this share of an answer's depth-confirmed surface lies on a more confident other object's answer (0.3 was chosen on validation; 0: off)")
-      .option("taken-seeds-share", "0", "several objects per call: 'not here' without a search when this share of an object's segmented seeds lies on an earlier object's answer of confidence --taken-seeds-confidence or more (0: off)")
+      .option("taken-seeds-share", "0.5", "several objects per call: 'not here' without a search when this share of an object's segmented seeds lies on an earlier object's answer of confidence --taken-seeds-confidence or more, in frames at the training scale (0.5 was chosen on validation; 0: off)")
       .option("taken-seeds-confidence", "0.5", "the least confidence of an earlier answer whose surface --taken-seeds-share looks at")
       .option("resegment-below", "1", "search again on the seeds near the first pose when it scored below this (0: off; 1: all but perfect scores)")
       .option("resegment-distance", "0.05", "second pass: seeds within this x diameter of the posed model become the segmentation")

@@ -328,7 +328,7 @@ TEST(Cli, EvalEstimatesObjectsInImagesWithoutThem) {
   EXPECT_EQ(lone.code, 2) << lone.output;
   EXPECT_NE(lone.output.find("--joint needs --absent-targets"), std::string::npos) << lone.output;
   const CliRun joint = gaml("eval --data " + dir + " --out " + dir + "/joint --context-views 4 --threads 1 "
-                            "--absent-targets 2 --joint --taken-surface-share 0.3");
+                            "--absent-targets 2 --joint --taken-surface-share 0.3 --taken-seeds-share 0");
   ASSERT_EQ(joint.code, 0) << joint.output;
   EXPECT_NE(joint.output.find("Jointly with the image's own object (one call, --taken-surface-share 0.30)"),
             std::string::npos)

@@ -29,6 +29,7 @@ TEST_F(AbsentObjects, OnlyThePresentObjectsPoseIsConfident) {
   GamlPoseEstimationConfig c;
   c.absent_colour_below = 0.0;
   c.taken_surface_share = 0.0;  // each answer as it is (the default below)
+  c.taken_seeds_share = 0.0;    // every object searched (the next test)
   MultiObjectPoseEstimation multi(model, c);
   multi.addObject(meshViews(), mug.model);
   std::vector<synth::SynthObject> others;
@@ -87,6 +88,9 @@ TEST_F(AbsentObjects, SeedsOnAConfidentAnswerAreNotSearched) {
   GamlPoseEstimationConfig c;
   c.absent_colour_below = 0.0;  // as above: the others reach the search unless their seeds are taken
   c.taken_surface_share = 0.0;
+  const double share = c.taken_seeds_share;  // the default
+  ASSERT_GT(share, 0.0);
+  c.taken_seeds_share = 0.0;
   MultiObjectPoseEstimation searched(model, c);
   searched.addObject(meshViews(), mug.model);
   std::vector<synth::SynthObject> others;
@@ -104,7 +108,7 @@ TEST_F(AbsentObjects, SeedsOnAConfidentAnswerAreNotSearched) {
 
   // The mug first: an object whose segmented seeds lie at least taken_seeds_share on the mug's
   // answer is not searched, its reason naming the mug; any other is searched as before.
-  c.taken_seeds_share = 0.5;
+  c.taken_seeds_share = share;
   auto withObjects = [&](const std::vector<int>& order) {
     auto multi = std::make_unique<MultiObjectPoseEstimation>(model, c);
     for (int k : order)

@@ -502,7 +502,7 @@ registration::DensePoseSearchResult GamlPoseEstimation::scorePose(const GamlPose
 }
 
 GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t, std::vector<ObjectRegion>* zoom_regions,
-                                                                int coarse_attempt) const {
+                                                                int coarse_attempt, bool decode) const {
   const auto start = Clock::now();
   Segmentation seg;
 
@@ -554,6 +554,8 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
   }
   learn::PredictOptions opt = config_.predict;
   opt.seed = config_.seed;
+  opt.decode = decode;
+  seg.decoded = decode;
   if (zoom_regions != nullptr)
     opt.object_threshold = coarse_attempt > 0 ? config_.coarse_retry_threshold : config_.coarse_object_threshold;
   if (!t.mask.empty()) {
@@ -590,6 +592,25 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
   seg.times.network = msSince(net_start) + encode_ms;
   seg.times.total = msSince(start);
   return seg;
+}
+
+void GamlPoseEstimation::decodeIfSearched(const Target& t, Segmentation& seg) const {
+  if (seg.decoded) return;
+  const std::vector<int>& indices = seg.prediction.object_indices;
+  if (static_cast<int>(indices.size()) < config_.min_object_points) return;
+  if (!t.zoomed && seedsTaken(framePixels(seg.input, indices)) != nullptr) return;
+  const auto start = Clock::now();
+  learn::PredictOptions opt = config_.predict;
+  opt.seed = config_.seed;
+  opt.given_object_indices = indices;  // already chosen and subsampled: the same decoding
+  const Network net = network(t, false);
+  learn::Prediction p = net.model->predict(seg.input, seg.features, *net.embedding, opt);
+  p.object_probability = std::move(seg.prediction.object_probability);
+  seg.prediction = std::move(p);
+  seg.decoded = true;
+  const double ms = msSince(start);
+  seg.times.network += ms;
+  seg.times.total += ms;
 }
 
 std::vector<int> GamlPoseEstimation::framePixels(const learn::SeedInput& input, const std::vector<int>& seeds) const {

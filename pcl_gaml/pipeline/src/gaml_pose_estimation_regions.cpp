@@ -199,7 +199,7 @@ double GamlPoseEstimation::presence() {
   const auto t0 = Clock::now();
   const Target& input = inputTarget();
   presegmented_cloud_ms_ = msSince(t0);
-  presegmented_ = segmentPass(input, nullptr);
+  presegmented_ = segmentPass(input, nullptr, 0, /*decode=*/false);
   const Segmentation& seg = *presegmented_;
   if (seg.colours_absent) return 0.0;
   const learn::Prediction& p = seg.prediction;
@@ -239,7 +239,8 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
       seg = std::move(*presegmented_);
       presegmented_.reset();
       cloud_ms = presegmented_cloud_ms_;
-      earlier_ms = cloud_ms + seg.times.total;
+      earlier_ms = cloud_ms + seg.times.total;  // presence()'s (the decoding below is timed now)
+      decodeIfSearched(input, seg);
     } else {
       seg = segmentPass(input, nullptr);
     }

@@ -169,7 +169,7 @@ const std::vector<Option>& options() {
       GAML_REAL_OPTION("taken_surface_share", taken_surface_share, 0,
                        "several objects per call: 'not here' when this share of an answer's confirmed surface lies on a more confident other object's; 0 off (0.3)"),
       GAML_REAL_OPTION("taken_seeds_share", taken_seeds_share, 0,
-                       "several objects per call: 'not here' before the search when this share of the seeds lies on an earlier confident answer; 0 off (0)"),
+                       "several objects per call: 'not here' before the search when this share of the seeds lies on an earlier confident answer; 0 off (0.5)"),
       GAML_REAL_OPTION("taken_seeds_confidence", taken_seeds_min_confidence, 0,
                        "the least confidence of an earlier answer taken_seeds_share looks at (0.5)"),
       GAML_REAL_OPTION("resegment_distance", relative_resegment_distance, 1e-9,

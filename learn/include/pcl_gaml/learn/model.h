@@ -24,6 +24,9 @@ struct PredictOptions {
   /// When non-empty, these seeds are the object points (ground-truth segmentation, as in
   /// the paper's LineMOD protocol) and the segmentation head is only reported.
   std::vector<int> given_object_indices;
+  /// False: the segmentation only (object_indices chosen and subsampled as always, no
+  /// offsets); decoding later with those as given_object_indices gives the same offsets.
+  bool decode = true;
 };
 
 /// Inference API. Typical use:

@@ -65,7 +65,7 @@ struct DatasetEvaluationConfig {
   /// orders them). It matters only with config taken_seeds_share, where an earlier confident
   /// answer spares a later object's search.
   enum class JointOrder { kAbsentFirst, kOwnFirst, kPresence };
-  JointOrder joint_order = JointOrder::kAbsentFirst;
+  JointOrder joint_order = JointOrder::kPresence;
 };
 
 /// One target frame's outcome, for per-frame analysis (`gaml eval` writes frames.csv).

@@ -93,10 +93,16 @@ struct GamlPoseEstimationConfig {
   /// Several objects in one call, before a search: an object of which at least this share of
   /// the segmented seeds (GamlPoseResult::segmented_pixels) lies on the surface of an earlier
   /// object's answer (setTakenSurfaces; MultiObjectPoseEstimation passes those of confidence
-  /// >= taken_seeds_min_confidence) is "not here" without its search: its seeds are that
-  /// object's. In a frame at the training scale only: a camera frame's region skipped would
-  /// send the search to the next region, whose pose elsewhere then stays. 0: off.
-  double taken_seeds_share = 0.0;
+  /// >= taken_seeds_min_confidence, and estimates the objects in order of presence()) is "not
+  /// here" without its search: its seeds are that object's. In a frame at the training scale
+  /// only: a camera frame's region skipped would send the search to the next region, whose
+  /// pose elsewhere then stays. Chosen on the validation sets (seed 2, `gaml eval
+  /// --absent-targets 4 --joint`, of {0.5, 0.7} x {0.5, 0.7, 0.9}: the most absent objects'
+  /// searches skipped for at most 1% of the own objects' right answers lost in the worst
+  /// order). On the test sets (seed 3), in presence order: the absent objects' searches 596 ->
+  /// 467 (PBR 138 -> 51, occlusion 187 -> 145), none of 557 right answers lost (DESIGN.md,
+  /// "Several objects"). One object per call never uses it. 0: off.
+  double taken_seeds_share = 0.5;
   double taken_seeds_min_confidence = 0.5;
   /// Second pass when the dense search's score is below this: the seeds within
   /// relative_resegment_distance x diameter of the posed model (and of the object's colours)
@@ -566,6 +572,8 @@ class GamlPoseEstimation {
     /// and whether it was below config absent_colour_below (then nothing was decoded).
     double colour_match = -1;
     bool colours_absent = false;
+    /// The keypoint decoder ran on the object seeds (false: the segmentation only, decodeNow).
+    bool decoded = true;
   };
   struct Candidate;
   /// The model and embedding of the current input's network passes: the camera-frame model's
@@ -624,7 +632,11 @@ class GamlPoseEstimation {
   /// Seeds and segmentation (and decoding) of `t`. With `zoom_regions` this is the coarse
   /// pass: it stops after the segmentation and returns the candidate regions there;
   /// `coarse_attempt` > 0 makes it a retry's (another seed sample, config coarse_retry).
-  Segmentation segmentPass(const Target& t, std::vector<ObjectRegion>* zoom_regions, int coarse_attempt = 0) const;
+  Segmentation segmentPass(const Target& t, std::vector<ObjectRegion>* zoom_regions, int coarse_attempt = 0,
+                           bool decode = true) const;
+  /// Decodes a pass segmented without decoding (presence()), unless posePass would not use the
+  /// offsets: too few object seeds, or seeds on a taken surface (then it stays undecoded).
+  void decodeIfSearched(const Target& t, Segmentation& seg) const;
   /// A pass's votes and their clusters, for a later pass on the same segmentation (a region's
   /// quick search, then its full search): the same votes are not clustered twice.
   struct VoteCache {
