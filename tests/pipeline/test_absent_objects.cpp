@@ -17,7 +17,22 @@ using namespace pcl_gaml;
 using pcl_gaml::test::addInDiameters;
 
 namespace {
-class AbsentObjects : public pcl_gaml::test::ShippedMug {};
+class AbsentObjects : public pcl_gaml::test::ShippedMug {
+ protected:
+  /// The bench's set in one call: the mug (object 1), then a laptop and a camera (2, 3), each
+  /// registered from views of its mesh; `others` gets the two.
+  std::unique_ptr<MultiObjectPoseEstimation> benchObjects(const GamlPoseEstimationConfig& c,
+                                                          std::vector<synth::SynthObject>& others) {
+    auto multi = std::make_unique<MultiObjectPoseEstimation>(model, c);
+    multi->addObject(meshViews(), mug.model);
+    int id = 2;
+    for (const char* category : {"laptop", "camera"}) {
+      others.push_back(synth::generateObject(category, 21, id++));
+      multi->addObject(synth::renderMeshViews(others.back().model, views), others.back().model);
+    }
+    return multi;
+  }
+};
 }  // namespace
 
 TEST_F(AbsentObjects, OnlyThePresentObjectsPoseIsConfident) {
@@ -30,14 +45,9 @@ TEST_F(AbsentObjects, OnlyThePresentObjectsPoseIsConfident) {
   c.absent_colour_below = 0.0;
   c.taken_surface_share = 0.0;  // each answer as it is (the default below)
   c.taken_seeds_share = 0.0;    // every object searched (the next test)
-  MultiObjectPoseEstimation multi(model, c);
-  multi.addObject(meshViews(), mug.model);
   std::vector<synth::SynthObject> others;
-  int id = 2;
-  for (const char* category : {"laptop", "camera"}) {
-    others.push_back(synth::generateObject(category, 21, id++));
-    multi.addObject(synth::renderMeshViews(others.back().model, views), others.back().model);
-  }
+  const auto bench = benchObjects(c, others);
+  MultiObjectPoseEstimation& multi = *bench;
   multi.setInputFrame(crop);
   const std::vector<GamlPoseResult> rs = multi.estimate();
   ASSERT_EQ(rs.size(), 3u);
@@ -91,14 +101,9 @@ TEST_F(AbsentObjects, SeedsOnAConfidentAnswerAreNotSearched) {
   const double share = c.taken_seeds_share;  // the default
   ASSERT_GT(share, 0.0);
   c.taken_seeds_share = 0.0;
-  MultiObjectPoseEstimation searched(model, c);
-  searched.addObject(meshViews(), mug.model);
   std::vector<synth::SynthObject> others;
-  int id = 2;
-  for (const char* category : {"laptop", "camera"}) {
-    others.push_back(synth::generateObject(category, 21, id++));
-    searched.addObject(synth::renderMeshViews(others.back().model, views), others.back().model);
-  }
+  const auto bench = benchObjects(c, others);
+  MultiObjectPoseEstimation& searched = *bench;
   searched.setInputFrame(crop);
   const std::vector<GamlPoseResult> rs = searched.estimate();
   ASSERT_TRUE(rs[0].found) << rs[0].reason;
