@@ -167,7 +167,15 @@ TEST_F(AbsentObjects, SeedsOnAConfidentAnswerAreNotSearched) {
   GamlPoseEstimation again(model, c);
   again.setObjectEmbedding(searched.object(0).objectEmbedding(), &mug.model);
   again.setInputFrame(crop);
-  again.setTakenSurfaces({{mugs, searched.object(0).objectId(), rs[0].confidence}});
+  EXPECT_TRUE(takenSurfaces(searched.object(0), rs).empty());  // its config has the rule off
+  const std::vector<TakenSurface> passed = takenSurfaces(again, {rs[0]});
+  ASSERT_EQ(passed.size(), 1u);  // found, confident: passed on
+  EXPECT_EQ(passed[0].object_id, searched.object(0).objectId());
+  EXPECT_EQ(passed[0].surface.pixels, mugs.pixels);
+  GamlPoseResult unsure = rs[0];
+  unsure.confidence = 0.5 * c.taken_seeds_min_confidence;
+  EXPECT_TRUE(takenSurfaces(again, {unsure}).empty());
+  again.setTakenSurfaces(passed);
   const GamlPoseResult own = again.estimate();
   ASSERT_TRUE(own.found) << own.reason;
   EXPECT_LT((own.pose.t - rs[0].pose.t).norm(), 1e-9);

@@ -226,24 +226,18 @@ FrameRecord jointOwnObject(const io::PoseDataset& dataset, GamlPoseEstimation& a
   own.setContext(context, model);
   own.setInputFrame(frame);
   // The later object sees the earlier one's answer when it is confident enough to claim.
-  auto claims = [](const GamlPoseEstimation& est, const GamlPoseResult& x) {
-    std::vector<TakenSurface> taken;
-    if (est.config().taken_seeds_share > 0 && x.found && x.confidence >= est.config().taken_seeds_min_confidence)
-      taken.push_back({est.claimedSurface(x), est.objectId(), x.confidence});
-    return taken;
-  };
   GamlPoseResult r;
   using Order = DatasetEvaluationConfig::JointOrder;
   bool own_first = config.joint_order == Order::kOwnFirst;
   if (config.joint_order == Order::kPresence) own_first = own.presence() > absent_est.presence();
   if (own_first) {
     r = own.estimate();
-    absent_est.setTakenSurfaces(claims(own, r));
+    absent_est.setTakenSurfaces(takenSurfaces(own, {r}));
     absent = absent_est.estimate();
     absent_est.setTakenSurfaces({});
   } else {
     absent = absent_est.estimate();
-    own.setTakenSurfaces(claims(absent_est, absent));
+    own.setTakenSurfaces(takenSurfaces(absent_est, {absent}));
     r = own.estimate();
   }
   FrameRecord rec;

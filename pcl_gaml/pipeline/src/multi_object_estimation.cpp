@@ -83,10 +83,7 @@ std::vector<std::vector<GamlPoseResult>> MultiObjectPoseEstimation::estimateInst
     results[o] = est.estimateInstances(max_instances);
     est.shareFrameWork(nullptr);
     est.setTakenSurfaces({});
-    if (config_.taken_seeds_share > 0)
-      for (const GamlPoseResult& r : results[o])
-        if (r.found && r.confidence >= config_.taken_seeds_min_confidence)
-          taken.push_back({est.claimedSurface(r), est.objectId(), r.confidence});
+    for (TakenSurface& t : takenSurfaces(est, results[o])) taken.push_back(std::move(t));
   }
   // Two objects cannot both be the surface one pixel's depth shows (config taken_surface_share).
   std::vector<const GamlPoseEstimation*> owners;

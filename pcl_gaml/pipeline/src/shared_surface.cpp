@@ -87,4 +87,13 @@ void resolveSharedSurfaces(const std::vector<const GamlPoseEstimation*>& estimat
   }
 }
 
+std::vector<TakenSurface> takenSurfaces(const GamlPoseEstimation& est, const std::vector<GamlPoseResult>& answers) {
+  std::vector<TakenSurface> taken;
+  if (!(est.config().taken_seeds_share > 0)) return taken;
+  for (const GamlPoseResult& r : answers)
+    if (r.found && r.confidence >= est.config().taken_seeds_min_confidence)
+      taken.push_back({est.claimedSurface(r), est.objectId(), r.confidence});
+  return taken;
+}
+
 }  // namespace pcl_gaml

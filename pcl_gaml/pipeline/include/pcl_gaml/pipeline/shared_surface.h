@@ -38,4 +38,11 @@ std::vector<int> claimSurfaces(const std::vector<ClaimedSurface>& surfaces, cons
 void resolveSharedSurfaces(const std::vector<const GamlPoseEstimation*>& estimators,
                            const std::vector<GamlPoseResult*>& answers, double min_share);
 
+/// What `answers` (by `est`, with the frame as its input) pass to the objects estimated after
+/// them in one call (config taken_seeds_share): the claimed surfaces of those found with a
+/// confidence of at least taken_seeds_min_confidence; none when the rule is off.
+///
+///   laptop_est.setTakenSurfaces(takenSurfaces(mug_est, {mug}));
+std::vector<TakenSurface> takenSurfaces(const GamlPoseEstimation& est, const std::vector<GamlPoseResult>& answers);
+
 }  // namespace pcl_gaml
