@@ -57,6 +57,26 @@ void BM_PredictPerTarget(benchmark::State& state) {
 }
 BENCHMARK(BM_PredictPerTarget)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// One further object in a frame whose backbone features are shared (MultiObjectPoseEstimation):
+// its segmentation head only (PredictOptions::decode false, what presence() runs), and with the
+// GNN decoder on 400 object points.
+void BM_SegmentSharedFeatures(benchmark::State& state) {
+  configureRuntime(2);
+  ModelConfig c;
+  c.meta.decoder = KeypointDecoderType::kGnn;
+  const GamlModel model(c, 0);
+  const ObjectTask task = makeTask(2, 3, 2, 1);
+  const ObjectEmbedding e = model.encode(task.context, task.keypoints);
+  const LabeledFrame target = frame(2, 99);
+  const FeatureMatrix features = model.features(target.input);
+  PredictOptions opt;
+  opt.object_threshold = 0.f;
+  opt.decode = state.range(0) != 0;
+  for (auto _ : state) benchmark::DoNotOptimize(model.predict(target.input, features, e, opt));
+  state.SetLabel(opt.decode ? "segment + decode" : "segment only");
+}
+BENCHMARK(BM_SegmentSharedFeatures)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 void BM_TrainStep(benchmark::State& state) {
   configureRuntime(2);
   GamlModel model(ModelConfig{}, 0);
