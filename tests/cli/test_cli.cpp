@@ -423,6 +423,18 @@ TEST(Cli, EvalEstimatesObjectsInImagesWithoutThem) {
   }
   EXPECT_GE(right_from_mesh, 2);
   EXPECT_GE(other_answers, 1);
+
+  // --mesh-views: another count of rendered views, the targets the same; only from the mesh.
+  const CliRun no_mesh = gaml("eval --data " + dir + " --out " + dir + "/bad --context-views 4 --mesh-views 2");
+  EXPECT_EQ(no_mesh.code, 2) << no_mesh.output;
+  EXPECT_NE(no_mesh.output.find("--mesh-views needs --context-from-mesh"), std::string::npos) << no_mesh.output;
+  const CliRun two = gaml("eval --data " + dir + " --out " + dir + "/two_views --context-views 4 --threads 1 "
+                          "--context-from-mesh --mesh-views 2");
+  ASSERT_EQ(two.code, 0) << two.output;
+  EXPECT_NE(two.output.find("per object (2 views rendered from its mesh)"), std::string::npos) << two.output;
+  const auto four_rows = table(dir + "/joint_mesh/frames.csv"), two_rows = table(dir + "/two_views/frames.csv");
+  ASSERT_EQ(two_rows.size(), four_rows.size());
+  for (size_t i = 0; i < two_rows.size(); ++i) EXPECT_EQ(two_rows[i].at("im_id"), four_rows[i].at("im_id"));
 }
 
 namespace {

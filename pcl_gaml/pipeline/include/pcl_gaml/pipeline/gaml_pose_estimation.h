@@ -572,7 +572,7 @@ class GamlPoseEstimation {
     /// and whether it was below config absent_colour_below (then nothing was decoded).
     double colour_match = -1;
     bool colours_absent = false;
-    /// The keypoint decoder ran on the object seeds (false: the segmentation only, decodeNow).
+    /// The keypoint decoder ran on the object seeds (false: the segmentation only, decodeIfSearched).
     bool decoded = true;
   };
   struct Candidate;
