@@ -151,6 +151,11 @@ TEST_F(AbsentObjects, SeedsOnAConfidentAnswerAreNotSearched) {
     presence.push_back(est.presence());
     const GamlPoseResult alone = est.estimate();  // the kept pass: the same answer as without it
     EXPECT_EQ(alone.found, rs[k].found);
+    // The answer tells the presence its pass gave, and the seeds that pass segmented.
+    EXPECT_DOUBLE_EQ(alone.presence, presence.back());
+    EXPECT_EQ(alone.segmented_seeds, rs[k].segmented_seeds);
+    EXPECT_GE(alone.segmented_seeds, static_cast<int>(alone.segmented_pixels.size()));
+    EXPECT_EQ(rs[k].presence, -1.0) << "estimate() without presence() first";
     if (alone.found) EXPECT_LT((alone.pose.t - rs[k].pose.t).norm(), 1e-9);
   }
   EXPECT_GT(presence[0], presence[1]);

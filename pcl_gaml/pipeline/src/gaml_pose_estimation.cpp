@@ -652,6 +652,7 @@ GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation&
     r.object_indices.push_back(seeds[i]);
     r.mean_object_probability += p.object_probability[i] / p.object_indices.size();
   }
+  r.segmented_seeds = static_cast<int>(p.object_indices.size());
   r.colour_match = seg.colour_match;
   if (seg.colours_absent) {
     r.reason = "not here: " + std::to_string(static_cast<int>(std::lround(100 * seg.colour_match))) +

@@ -201,11 +201,13 @@ double GamlPoseEstimation::presence() {
   presegmented_cloud_ms_ = msSince(t0);
   presegmented_ = segmentPass(input, nullptr, 0, /*decode=*/false);
   const Segmentation& seg = *presegmented_;
-  if (seg.colours_absent) return 0.0;
+  presence_ = 0.0;
+  if (seg.colours_absent) return presence_;
   const learn::Prediction& p = seg.prediction;
   double probability = 0;
   for (int i : p.object_indices) probability += p.object_probability[i];
-  return probability * (seg.colour_match >= 0 ? seg.colour_match : 1.0);
+  presence_ = probability * (seg.colour_match >= 0 ? seg.colour_match : 1.0);
+  return presence_;
 }
 
 std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instances) {
@@ -235,7 +237,9 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
     const Target& input = inputTarget();
     double cloud_ms = msSince(t0), earlier_ms = 0;  // presence() did the pass: its time
     Segmentation seg;
+    double presence = -1;
     if (presegmented_) {
+      presence = presence_;
       seg = std::move(*presegmented_);
       presegmented_.reset();
       cloud_ms = presegmented_cloud_ms_;
@@ -245,6 +249,7 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
       seg = segmentPass(input, nullptr);
     }
     std::vector<GamlPoseResult> found{posePass(input, seg, false)};
+    found[0].presence = presence;
     found[0].times.cloud_and_seeds += cloud_ms;
     found[0].times.total = msSince(start) + earlier_ms;
     scoreConfidences(found);

@@ -118,6 +118,10 @@ struct FrameRecord {
   /// GamlPoseResult::segmented_pixels) on the other object's confirmed surface (-1: not
   /// measured, e.g. the other not found), what config taken_seeds_share compares.
   double seeds_share = -1;
+  /// GamlPoseResult::segmented_seeds, and GamlPoseResult::presence (-1: not measured; a joint
+  /// estimate in presence order measures it).
+  int segmented_seeds = 0;
+  double presence = -1;
   /// Why the object was not found (GamlPoseResult::reason); empty when found.
   std::string reason;
 };

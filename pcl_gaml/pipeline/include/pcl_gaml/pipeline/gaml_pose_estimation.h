@@ -343,6 +343,11 @@ struct GamlPoseResult {
   /// The network's object seeds of the pass that gave the answer, before any second pass, as
   /// the input frame's pixels (v x width + u; sorted, each once; empty without a frame camera).
   std::vector<int> segmented_pixels;
+  /// How many seeds that pass segmented (after the colour gate; object_indices may be a
+  /// second pass's).
+  int segmented_seeds = 0;
+  /// GamlPoseEstimation::presence() of this input when it ran before estimate() (-1 otherwise).
+  double presence = -1;
   std::array<Eigen::Vector3f, kNumKeypoints> voted_keypoints{};  ///< camera frame
   registration::KeypointPoseResult details;
   StageTimes times;
@@ -715,6 +720,7 @@ class GamlPoseEstimation {
   /// presence()'s pass on the input, and the time its cloud took, for estimate().
   std::optional<Segmentation> presegmented_;
   double presegmented_cloud_ms_ = 0;
+  double presence_ = -1;  ///< presence()'s answer for presegmented_
 };
 
 }  // namespace pcl_gaml
