@@ -163,7 +163,8 @@ void benchSeveralObjects(const pcl_gaml::GamlPoseEstimation& prototype, const st
   }
   double one_ms = 0, three_ms = 0;
   pcl_gaml::StageTimes first, later;  // the object that computes the shared work, and the others
-  int timed = 0, found_one = 0, found_three = 0, absent = 0, absent_found = 0, absent_searched = 0;
+  int timed = 0, found_one = 0, found_three = 0, absent = 0, absent_found = 0, absent_searched = 0, deferred = 0,
+      deferred_own = 0;
   for (size_t k = 0; k < ids.size(); ++k) {
     const auto keys = data->imagesOf(ids[k]);
     for (size_t i = views; i < keys.size() && timed < frames; ++i, ++timed) {
@@ -177,11 +178,13 @@ void benchSeveralObjects(const pcl_gaml::GamlPoseEstimation& prototype, const st
       const std::vector<pcl_gaml::GamlPoseResult> rs = multi.estimate();
       three_ms += ms(t3);
       found_three += rs[k].found;
+      deferred_own += rs[k].deferred;
       for (size_t j = 0; j < rs.size(); ++j) {
         if (j != k) {  // each frame shows one of the three
           ++absent;
           absent_found += rs[j].found;
           absent_searched += rs[j].details.search.starts > 0;
+          deferred += rs[j].deferred;
         }
         (j == 0 ? first : later).cloud_and_seeds += rs[j].times.cloud_and_seeds;
         (j == 0 ? first : later).network += rs[j].times.network;
@@ -192,8 +195,8 @@ void benchSeveralObjects(const pcl_gaml::GamlPoseEstimation& prototype, const st
   const double n = std::max(1, timed);
   std::printf("three objects per frame: %d frames, the frame's object found %d times alone, %d among three; "
               "a pose reported for %d of the %d absent ones (--taken-surface-share, --min-confidence), %d of them "
-              "searched (--taken-seeds-share)\n",
-              timed, found_one, found_three, absent_found, absent, absent_searched);
+              "searched (--taken-seeds-share), %d waited for the others (--defer-search-below; and %d of the frames' own)\n",
+              timed, found_one, found_three, absent_found, absent, absent_searched, deferred, deferred_own);
   std::printf("%-34s %10.1f\n%-34s %10.1f   %.2f x one\n", "one object, ms/frame", one_ms / n,
               "three objects, ms/frame", three_ms / n, three_ms / std::max(1e-9, one_ms));
   const double m = n * std::max<size_t>(1, ids.size() - 1);

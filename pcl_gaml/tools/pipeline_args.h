@@ -66,6 +66,7 @@ inline void declarePipelineArgs(Args& args) {
       .option("taken-surface-share", "0.3", "several objects per call: 'not here' when this share of an answer's depth-confirmed surface lies on a more confident other object's answer (0.3 was chosen on validation; 0: off)")
       .option("taken-seeds-share", "0.5", "several objects per call: 'not here' without a search when this share of an object's segmented seeds lies on an earlier object's answer of confidence --taken-seeds-confidence or more, in frames at the training scale (0.5 was chosen on validation; 0: off)")
       .option("taken-seeds-confidence", "0.5", "the least confidence of an earlier answer whose surface --taken-seeds-share looks at")
+      .option("defer-search-below", "0.2", "several objects per call, with --taken-seeds-share: an object whose first search scores below this waits for the later objects before its second pass, which their confident answers on its seeds spare (0.2 was chosen on validation; 0: off)")
       .option("resegment-below", "1", "search again on the seeds near the first pose when it scored below this (0: off; 1: all but perfect scores)")
       .option("resegment-distance", "0.05", "second pass: seeds within this x diameter of the posed model become the segmentation")
       .option("resegment-search", "cube", "rotation starts of the second pass's search: none|flips|cube")
@@ -201,6 +202,9 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.taken_seeds_min_confidence = args.real("taken-seeds-confidence");
   if (!(c.taken_seeds_min_confidence >= 0 && c.taken_seeds_min_confidence <= 1))
     throw UsageError("--taken-seeds-confidence must be in [0, 1]");
+  c.defer_search_below = args.real("defer-search-below");
+  if (!(c.defer_search_below >= 0 && c.defer_search_below <= 1))
+    throw UsageError("--defer-search-below must be in [0, 1]");
   c.relative_resegment_distance = args.real("resegment-distance");
   if (!(c.relative_resegment_distance > 0)) throw UsageError("--resegment-distance must be > 0");
   c.colour_check = c.pose.search.colour_weight > 0 || c.colour_gate_tolerance > 0;

@@ -80,6 +80,7 @@ TEST(Cli, HelpAndUsageErrors) {
   usageError("eval --data x --out y --coarse-retry sometimes",
              "--coarse-retry: coarse retry must be off, whole-frame or resample, got 'sometimes'");
   usageError("eval --data x --out y --absent-colour-below 1.5", "--absent-colour-below must be in [0, 1]");
+  usageError("bench --defer-search-below -0.1", "--defer-search-below must be in [0, 1]");
   usageError("register --mesh x.ply --out y.emb --context-seeds 8", "--context-seeds 0 or at least 16");
   usageError("eval --data x --out y --region-snap second", "--region-snap must be on, first or off, got 'second'");
   usageError("eval --data x --out y --refocus twice", "--refocus: refocus must be off, better or always, got 'twice'");
@@ -259,7 +260,7 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
   EXPECT_NE(header.find(",gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,region_on_object,"
                         "chosen_region_on_object,mssd_d,gt_instances,found_instances,correct_instances,located_instances,refocused,"
                         "first_model_fallback,confidence,object_seeds,object_probability,colour_match,"
-                        "visible_support,surface_share,surface_taken,seeds_share,reason\n"),
+                        "visible_support,surface_share,surface_taken,seeds_share,segmented_seeds,presence,deferred,reason\n"),
             std::string::npos) << header;  // appended last
   int rows = 0, scored = 0;
   while (std::fgets(line, sizeof(line), f)) {
@@ -307,7 +308,7 @@ TEST(Cli, EvalEstimatesObjectsInImagesWithoutThem) {
   char line[4096];
   ASSERT_NE(std::fgets(line, sizeof(line), f), nullptr);
   EXPECT_NE(std::string(line).find(",confidence,object_seeds,object_probability,colour_match,visible_support,"
-                                   "surface_share,surface_taken,seeds_share,reason"),
+                                   "surface_share,surface_taken,seeds_share,segmented_seeds,presence,deferred,reason"),
             std::string::npos);
   std::set<std::pair<int, int>> rows;
   while (std::fgets(line, sizeof(line), f)) {

@@ -154,6 +154,7 @@ TEST(DistributedEvaluation, OutcomesRoundTripThroughTheirBytes) {
   absent.seeds_share = 0.4375;
   absent.segmented_seeds = 38;
   absent.presence = 20.25;
+  absent.deferred = true;
   absent.surface_taken = true;
   o.absent.push_back(absent);
   FrameRecord own = absent;
@@ -186,6 +187,7 @@ TEST(DistributedEvaluation, OutcomesRoundTripThroughTheirBytes) {
   EXPECT_DOUBLE_EQ(back[0].absent[0].seeds_share, 0.4375);
   EXPECT_EQ(back[0].absent[0].segmented_seeds, 38);
   EXPECT_DOUBLE_EQ(back[0].absent[0].presence, 20.25);
+  EXPECT_TRUE(back[0].absent[0].deferred);
   EXPECT_TRUE(back[0].absent[0].surface_taken);
   ASSERT_EQ(back[0].joint.size(), 1u);
   EXPECT_EQ(back[0].joint[0].obj_id, 3);

@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 
+#include "pcl_gaml/error.h"
 #include "pcl_gaml/pipeline/multi_object_estimation.h"
 #include "pcl_gaml/pipeline/shared_surface.h"
 #include "pose_error.h"
@@ -188,4 +190,76 @@ TEST_F(AbsentObjects, SeedsOnAConfidentAnswerAreNotSearched) {
   again.setTakenSurfaces({{mugs, 99, 1.0}});
   again.setInputFrame(crop);
   EXPECT_TRUE(again.estimate().found);
+}
+
+TEST_F(AbsentObjects, ALowFirstSearchWaitsAndTheConfidentAnswerSparesItsSecondPass) {
+  const Pose at_crop(turn, Eigen::Vector3d(0.02, -0.01, 2.2 * mug.model.diameter));
+  const RgbdFrame crop = frameOf(CameraIntrinsics::mcmsDefault(), {at_crop}, "a crop of the mug");
+  GamlPoseEstimationConfig c;
+  c.absent_colour_below = 0.0;  // as above: the others reach the search unless their seeds are taken
+  c.taken_surface_share = 0.0;
+  ASSERT_GT(c.defer_search_below, 0.0);  // on by default
+  std::vector<synth::SynthObject> others;
+  const auto bench = benchObjects(c, others);
+  auto fresh = [&](int k) {
+    auto est = std::make_unique<GamlPoseEstimation>(model, c);
+    est->setObjectEmbedding(bench->object(k).objectEmbedding(), k == 0 ? &mug.model : &others[k - 1].model);
+    est->setInputFrame(crop);
+    return est;
+  };
+  // Each object alone, and its first search: an estimate() after firstSearch() goes on from it
+  // to the answer estimate() alone gives.
+  std::vector<GamlPoseResult> alone;
+  std::vector<double> first;
+  for (int k = 0; k < 3; ++k) {
+    alone.push_back(fresh(k)->estimate());
+    auto est = fresh(k);
+    first.push_back(est->firstSearch());
+    ASSERT_TRUE(std::isfinite(first.back())) << k << ": " << alone.back().reason;
+    EXPECT_EQ(est->firstSearch(), first.back());  // kept, not run again
+    const GamlPoseResult resumed = est->estimate();
+    ASSERT_EQ(resumed.found, alone.back().found) << k;
+    EXPECT_EQ(resumed.details.search.score, alone.back().details.search.score) << k;
+    EXPECT_LT((resumed.pose.t - alone.back().pose.t).norm(), 1e-12) << k;
+    EXPECT_FALSE(resumed.deferred);
+  }
+  ASSERT_TRUE(alone[0].found) << alone[0].reason;
+  ASSERT_GE(alone[0].confidence, c.taken_seeds_min_confidence);
+  const ClaimedSurface mugs = fresh(0)->claimedSurface(alone[0]);
+  // An absent object whose seeds lie on the mug's answer, and whose first search scores below
+  // the mug's: it goes first here, as when the frame shows it as strongly as the mug.
+  int k = -1;
+  for (int j = 1; j < 3; ++j)
+    if (shareOn({mugs.width, 1.0, alone[j].segmented_pixels}, mugs) >= c.taken_seeds_share && first[j] < first[0]) k = j;
+  ASSERT_GE(k, 1) << "the bench's laptop takes the mug's seeds";
+  const int other = 3 - k;
+  auto inOrder = [&](double defer_below) {
+    c.defer_search_below = defer_below;
+    std::vector<std::unique_ptr<GamlPoseEstimation>> ests;
+    for (int j = 0; j < 3; ++j) ests.push_back(fresh(j));
+    return estimateInOrder({ests[0].get(), ests[1].get(), ests[2].get()},
+                           {static_cast<size_t>(k), 0, static_cast<size_t>(other)}, 1);
+  };
+  // Off: the absent object first is searched to the end, and its unsure answer spares nothing.
+  const auto searched = inOrder(0.0);
+  EXPECT_EQ(searched[k][0].found, alone[k].found);
+  EXPECT_EQ(searched[k][0].details.search.score, alone[k].details.search.score);
+  EXPECT_FALSE(searched[k][0].deferred);
+  // Between the two first scores: it waits, the mug is searched as alone, and the mug's
+  // confident answer takes its seeds: "not here", after its first search only.
+  const auto waited = inOrder(0.5 * (first[k] + first[0]));
+  ASSERT_TRUE(waited[0][0].found);
+  EXPECT_FALSE(waited[0][0].deferred);
+  EXPECT_LT((waited[0][0].pose.t - alone[0].pose.t).norm(), 1e-12);
+  EXPECT_TRUE(waited[k][0].deferred);
+  EXPECT_FALSE(waited[k][0].found);
+  EXPECT_GT(waited[k][0].details.search.starts, 0) << "its first search ran";
+  EXPECT_NE(waited[k][0].reason.find("lie on object 1's answer"), std::string::npos) << waited[k][0].reason;
+  EXPECT_FALSE(waited[k][0].resegmented);
+  // The last object never waits; an order must name each object once.
+  EXPECT_FALSE(waited[other][0].deferred);
+  std::vector<std::unique_ptr<GamlPoseEstimation>> two;
+  for (int j = 0; j < 2; ++j) two.push_back(fresh(j));
+  EXPECT_THROW(estimateInOrder({two[0].get(), two[1].get()}, {0, 0}, 1), InvalidInput);
+  EXPECT_THROW(estimateInOrder({two[0].get(), two[1].get()}, {1}, 1), InvalidInput);
 }

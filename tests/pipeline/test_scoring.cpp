@@ -76,6 +76,7 @@ TEST(FrameRecords, MssdTheInstanceCountsThenTheReasonAreTheLastColumns) {
   b.seeds_share = 0.375;
   b.segmented_seeds = 21;
   b.presence = 12.5;
+  b.deferred = true;
   b.reason = "segmentation found 3 object seeds (need 20, \"min\")";  // a comma and quotes: one cell
   const auto path = std::filesystem::temp_directory_path() / ("gaml_frames_" + std::to_string(::getpid()) + ".csv");
   writeFrameRecords(path.string(), {a, b});
@@ -85,7 +86,7 @@ TEST(FrameRecords, MssdTheInstanceCountsThenTheReasonAreTheLastColumns) {
   const std::string tail =
       ",gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,region_on_object,chosen_region_on_object,mssd_d,"
       "gt_instances,found_instances,correct_instances,located_instances,refocused,first_model_fallback,confidence,"
-      "object_seeds,object_probability,colour_match,visible_support,surface_share,surface_taken,seeds_share,segmented_seeds,presence,"
+      "object_seeds,object_probability,colour_match,visible_support,surface_share,surface_taken,seeds_share,segmented_seeds,presence,deferred,"
       "reason";
   EXPECT_EQ(header.rfind(tail), header.size() - tail.size()) << header;
   const size_t second = text.find('\n') + 1, third = text.find('\n', second) + 1;
@@ -99,11 +100,12 @@ TEST(FrameRecords, MssdTheInstanceCountsThenTheReasonAreTheLastColumns) {
   // gated), the visible support (-1: not measured), the share of its surface on another
   // object's answer in a joint estimate and whether that took it, the share of its seeds on the
   // other's answer (-1: not measured), the seeds its segmentation found before any second
-  // pass and its presence (-1: not measured), then the reason: none when
+  // pass, its presence (-1: not measured) and whether its second pass waited for another
+  // object's, then the reason: none when
   // found, and a plain cell (commas as semicolons, no quotes) when not. b tried a region on the
   // object and chose another.
-  EXPECT_TRUE(ends(row_a, ",,,,,,,,0,1.000,0,0,,,0.0123,3,2,1,2,0,0,0.0000,0,0.0000,-1.0000,-1.0000,-1.0000,0,-1.0000,0,-1.0000,")) << row_a;
-  EXPECT_TRUE(ends(row_b, ",1,1.000,0,0,1,0,0.2500,1,0,0,0,1,1,0.6250,17,0.5000,0.2500,0.7500,0.8750,1,0.3750,21,12.5000,segmentation found 3 object seeds (need 20;  min )\n")) << row_b;
+  EXPECT_TRUE(ends(row_a, ",,,,,,,,0,1.000,0,0,,,0.0123,3,2,1,2,0,0,0.0000,0,0.0000,-1.0000,-1.0000,-1.0000,0,-1.0000,0,-1.0000,0,")) << row_a;
+  EXPECT_TRUE(ends(row_b, ",1,1.000,0,0,1,0,0.2500,1,0,0,0,1,1,0.6250,17,0.5000,0.2500,0.7500,0.8750,1,0.3750,21,12.5000,1,segmentation found 3 object seeds (need 20;  min )\n")) << row_b;
   auto commas = [](const std::string& s) { return std::count(s.begin(), s.end(), ','); };
   EXPECT_EQ(commas(row_a), commas(header));
   EXPECT_EQ(commas(row_b), commas(header));

@@ -14,6 +14,7 @@
 #include "pcl_gaml/io/atomic_file.h"
 #include "pcl_gaml/io/image.h"
 #include "pcl_gaml/pipeline/overlay.h"
+#include "pcl_gaml/pipeline/multi_object_estimation.h"
 #include "pcl_gaml/pipeline/shared_surface.h"
 
 namespace pcl_gaml {
@@ -40,6 +41,7 @@ void recordAnswer(const GamlPoseResult& r, FrameRecord& rec) {
   rec.visible_support = r.visible_support;
   rec.segmented_seeds = r.segmented_seeds;
   rec.presence = r.presence;
+  rec.deferred = r.deferred;
 }
 
 void accumulate(StageTimes& sum, const StageTimes& t) {
@@ -81,7 +83,7 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
          "search_positions,search_score,inlier_ratio,violation_ratio,colour_mismatch_ratio,see_through_ratio,"
          "keypoint_error,ms,gt_score,gt_inlier_ratio,gt_violation_ratio,gt_colour_mismatch_ratio,gt_see_through_ratio,"
          "gt_keypoint_error,gt_icp_add_d,zoomed,zoom,regions_found,regions_tried,region_on_object,chosen_region_on_object,mssd_d,gt_instances,found_instances,"
-         "correct_instances,located_instances,refocused,first_model_fallback,confidence,object_seeds,object_probability,colour_match,visible_support,surface_share,surface_taken,seeds_share,segmented_seeds,presence,reason\n";
+         "correct_instances,located_instances,refocused,first_model_fallback,confidence,object_seeds,object_probability,colour_match,visible_support,surface_share,surface_taken,seeds_share,segmented_seeds,presence,deferred,reason\n";
   for (const FrameRecord& f : frames) {
     char row[512];
     std::snprintf(row, sizeof(row), "%d,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f",
@@ -103,10 +105,10 @@ void writeFrameRecords(const std::string& path, const std::vector<FrameRecord>& 
     csv << row;
     if (f.region_tried) csv << (f.region_on_object ? 1 : 0) << ',' << (f.chosen_region_on_object ? 1 : 0);
     else csv << ',';  // no region was tried: both cells empty
-    std::snprintf(row, sizeof(row), ",%.4f,%d,%d,%d,%d,%d,%d,%.4f,%d,%.4f,%.4f,%.4f,%.4f,%d,%.4f,%d,%.4f,", f.mssd, f.gt_instances,
+    std::snprintf(row, sizeof(row), ",%.4f,%d,%d,%d,%d,%d,%d,%.4f,%d,%.4f,%.4f,%.4f,%.4f,%d,%.4f,%d,%.4f,%d,", f.mssd, f.gt_instances,
                   f.found_instances, f.correct_instances, f.located_instances, f.refocused ? 1 : 0,
                   f.first_model_fallback ? 1 : 0, f.confidence, f.object_seeds, f.object_probability, f.colour_match,
-                  f.visible_support, f.surface_share, f.surface_taken ? 1 : 0, f.seeds_share, f.segmented_seeds, f.presence);
+                  f.visible_support, f.surface_share, f.surface_taken ? 1 : 0, f.seeds_share, f.segmented_seeds, f.presence, f.deferred ? 1 : 0);
     // The reason as one plain cell: every row keeps the header's count of commas.
     std::string reason = f.reason;
     for (char& c : reason) {
@@ -228,20 +230,13 @@ FrameRecord jointOwnObject(const io::PoseDataset& dataset, GamlPoseEstimation& a
   own.setContext(context, model);
   own.setInputFrame(frame);
   // The later object sees the earlier one's answer when it is confident enough to claim.
-  GamlPoseResult r;
   using Order = DatasetEvaluationConfig::JointOrder;
   bool own_first = config.joint_order == Order::kOwnFirst;
   if (config.joint_order == Order::kPresence) own_first = own.presence() > absent_est.presence();
-  if (own_first) {
-    r = own.estimate();
-    absent_est.setTakenSurfaces(takenSurfaces(own, {r}));
-    absent = absent_est.estimate();
-    absent_est.setTakenSurfaces({});
-  } else {
-    absent = absent_est.estimate();
-    own.setTakenSurfaces(takenSurfaces(absent_est, {absent}));
-    r = own.estimate();
-  }
+  const std::vector<std::vector<GamlPoseResult>> answers =
+      estimateInOrder({&own, &absent_est}, own_first ? std::vector<size_t>{0, 1} : std::vector<size_t>{1, 0}, 1);
+  GamlPoseResult r = answers[0].front();
+  absent = answers[1].front();
   FrameRecord rec;
   if (r.found && absent.found) {
     const ClaimedSurface mine = own.claimedSurface(r), theirs = absent_est.claimedSurface(absent);

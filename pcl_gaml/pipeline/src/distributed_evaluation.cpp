@@ -31,7 +31,7 @@ void fields(A& a, FrameRecord& f) {
   a(f.has_ground_truth_score);
   fields(a, f.ground_truth_search);
   a(f.ground_truth_icp_add, f.ms, f.mssd, f.gt_instances, f.found_instances, f.correct_instances,
-    f.located_instances, f.confidence, f.object_seeds, f.object_probability, f.colour_match, f.visible_support, f.surface_share, f.surface_taken, f.seeds_share, f.segmented_seeds, f.presence, f.reason);
+    f.located_instances, f.confidence, f.object_seeds, f.object_probability, f.colour_match, f.visible_support, f.surface_share, f.surface_taken, f.seeds_share, f.segmented_seeds, f.presence, f.deferred, f.reason);
 }
 template <class A>
 void fields(A& a, TargetOutcome& t) {

@@ -87,7 +87,7 @@ void GamlPoseEstimation::setConfig(const GamlPoseEstimationConfig& config) {
                        std::to_string(config.context_seeds));
   config_ = config;
   palette_table_.reset();  // made at the config's colour_gate_tolerance
-  presegmented_.reset();
+  dropEarlierPasses();
   // The seeds must carry what the model's backbone eats.
   config_.seeds.fpfh_features = model_->config().backbone.type == learn::BackboneType::kPrecomputed;
 }
@@ -168,7 +168,7 @@ void GamlPoseEstimation::setContext(const std::vector<AnnotatedView>& views, con
 
 void GamlPoseEstimation::setObjectEmbedding(const learn::ObjectEmbedding& embedding, const ObjectModel* object) {
   if (!(embedding.diameter > 0)) throw InvalidInput("object embedding has no diameter");
-  presegmented_.reset();
+  dropEarlierPasses();
   embedding_ = embedding;
   has_embedding_ = true;
   context_.clear();
@@ -200,7 +200,7 @@ void GamlPoseEstimation::setCameraFrameModel(std::shared_ptr<const learn::GamlMo
   if (model && model->config().backbone.type != model_->config().backbone.type)
     throw InvalidInput("setCameraFrameModel: its backbone differs from the first model's; the seeds carry one kind");
   if (model && model->modelId() == model_->modelId()) model = nullptr;  // one model for all
-  presegmented_.reset();
+  dropEarlierPasses();
   frame_model_ = std::move(model);
   frame_embedding_ready_ = false;
 }
@@ -287,7 +287,7 @@ void GamlPoseEstimation::setInputFrame(const RgbdFrame& frame) {
   frame_ = frame;
   has_input_ = true;
   taken_.clear();
-  presegmented_.reset();
+  dropEarlierPasses();
   input_ = Target();
   input_.image = frame.rgb;
   input_.camera = frame.camera;
@@ -298,7 +298,7 @@ void GamlPoseEstimation::setInputCloud(const filters::SeedCloud::ConstPtr& cloud
   if (!cloud->isOrganized()) throw InvalidInput("setInputCloud: the cloud must be organized (one point per pixel)");
   input_ = Target();
   taken_.clear();
-  presegmented_.reset();
+  dropEarlierPasses();
   input_.cloud = cloud;
   input_.normals_in_cloud = true;
   input_.image = learn::FrameSeeds::imageOf(*cloud);
@@ -641,6 +641,28 @@ const TakenSurface* GamlPoseEstimation::seedsTaken(const std::vector<int>& pixel
 GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation& seg, bool quick,
                                             VoteCache* cache) const {
   const auto start = Clock::now();
+  GamlPoseResult r = firstPosePass(t, seg, quick, cache);
+  if (!quick && searchedFirst(r)) secondPosePass(t, seg, r);
+  r.times.total = seg.times.total + msSince(start);
+  return r;
+}
+
+bool GamlPoseEstimation::searchedFirst(const GamlPoseResult& r) { return r.found && r.details.search.starts > 0; }
+
+void GamlPoseEstimation::takenSeedsAnswer(GamlPoseResult& r, const TakenSurface& on) const {
+  char why[200];
+  std::snprintf(why, sizeof(why),
+                "not here: %.0f%% of the %d segmented seeds lie on object %d's answer (confidence %.3f; "
+                "taken_seeds_share %.2f)",
+                100.0 * shareOn(ClaimedSurface{on.surface.width, 1.0, r.segmented_pixels}, on.surface),
+                r.segmented_seeds, on.object_id, on.confidence, config_.taken_seeds_share);
+  r.found = false;
+  r.reason = why;
+}
+
+GamlPoseResult GamlPoseEstimation::firstPosePass(const Target& t, const Segmentation& seg, bool quick,
+                                                 VoteCache* cache) const {
+  const auto start = Clock::now();
   GamlPoseResult r;
   r.times = seg.times;
   r.seed_indices = seg.seeds;
@@ -671,15 +693,8 @@ GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation&
   r.segmented_pixels = framePixels(input, p.object_indices);
   // Not in a region zoomed from a camera frame: there the next region would be searched
   // instead, and its pose, off every other answer, kept (measured: more absent objects' poses).
-  const TakenSurface* on = t.zoomed ? nullptr : seedsTaken(r.segmented_pixels);
-  if (on != nullptr) {
-    char why[200];
-    std::snprintf(why, sizeof(why),
-                  "not here: %.0f%% of the %d segmented seeds lie on object %d's answer (confidence %.3f; "
-                  "taken_seeds_share %.2f)",
-                  100.0 * shareOn(ClaimedSurface{on->surface.width, 1.0, r.segmented_pixels}, on->surface),
-                  static_cast<int>(p.object_indices.size()), on->object_id, on->confidence, config_.taken_seeds_share);
-    r.reason = why;
+  if (const TakenSurface* on = t.zoomed ? nullptr : seedsTaken(r.segmented_pixels)) {
+    takenSeedsAnswer(r, *on);
     finish();
     return r;
   }
@@ -688,42 +703,46 @@ GamlPoseResult GamlPoseEstimation::posePass(const Target& t, const Segmentation&
   registration::KeypointPoseEstimatorConfig pose_config = config_.pose;
   if (quick) pose_config.search.uniform_rotations = 0;
   pose_config.search.threads = searchThreads();
-  if (!poseFromPrediction(t, input, p, pose_config, r, cache)) {
-    finish();
-    return r;
-  }
+  poseFromPrediction(t, input, p, pose_config, r, cache);
+  r.times.voting_and_pose = msSince(start);
+  finish();
+  return r;
+}
+
+void GamlPoseEstimation::secondPosePass(const Target& t, const Segmentation& seg, GamlPoseResult& r) const {
   // Second pass: the seeds on the posed model are a cleaner segmentation than the network's
   // (an occluder or a neighbour it took pulls the fit), so the search runs again from the
   // first pose on them. Decoding again from them and searching from those keypoints was
   // tried: slower, and no better (DESIGN.md).
-  if (!quick && r.found && t.mask.empty() && config_.resegment_below > 0 && r.details.search.starts > 0 &&
-      r.details.search.score < config_.resegment_below) {
-    std::vector<Eigen::Vector3f> xyz;
-    for (int i = 0; i < input.size(); ++i) xyz.push_back(input.xyz.row(i).transpose());
-    std::vector<int> near = pointsNearPosedModel(xyz, model_points_, r.pose,
-                                                 config_.relative_resegment_distance * embedding_.diameter);
-    if (!model_chroma_.empty() && config_.colour_gate_tolerance > 0) gateByColour(input, near);
-    if (static_cast<int>(near.size()) >= config_.min_object_points) {
-      registration::DensePoseSearchConfig search_config = config_.pose.search;
-      search_config.threads = searchThreads();
-      search_config.hypotheses = config_.resegment_hypotheses;
-      search_config.uniform_rotations = config_.resegment_uniform_rotations;
-      registration::DensePoseSearch search = preparedSearch(search_config, r);
-      pcl::Indices scene_indices;
-      for (int i : near) scene_indices.push_back(seeds[i]);
-      search.setScene(setSearchEvidence(t, scene_indices, search));
-      const registration::DensePoseSearchResult second =
-          search.searchAlongLineOfSight(search.search(r.pose), config_.line_of_sight_shifts);
-      r.confidence *= second.terms.inlier_ratio / std::max(1e-9, r.details.search.terms.inlier_ratio);
-      r.details.search = second;
-      r.pose = r.details.pose = second.pose;
-      r.object_indices = std::move(scene_indices);
-      r.resegmented = true;
-    }
+  if (!(t.mask.empty() && config_.resegment_below > 0 && r.details.search.score < config_.resegment_below)) return;
+  const auto start = Clock::now();
+  const pcl::Indices& seeds = seg.seeds;
+  const learn::SeedInput& input = seg.input;
+  std::vector<Eigen::Vector3f> xyz;
+  for (int i = 0; i < input.size(); ++i) xyz.push_back(input.xyz.row(i).transpose());
+  std::vector<int> near = pointsNearPosedModel(xyz, model_points_, r.pose,
+                                               config_.relative_resegment_distance * embedding_.diameter);
+  if (!model_chroma_.empty() && config_.colour_gate_tolerance > 0) gateByColour(input, near);
+  if (static_cast<int>(near.size()) >= config_.min_object_points) {
+    registration::DensePoseSearchConfig search_config = config_.pose.search;
+    search_config.threads = searchThreads();
+    search_config.hypotheses = config_.resegment_hypotheses;
+    search_config.uniform_rotations = config_.resegment_uniform_rotations;
+    registration::DensePoseSearch search = preparedSearch(search_config, r);
+    pcl::Indices scene_indices;
+    for (int i : near) scene_indices.push_back(seeds[i]);
+    search.setScene(setSearchEvidence(t, scene_indices, search));
+    const registration::DensePoseSearchResult second =
+        search.searchAlongLineOfSight(search.search(r.pose), config_.line_of_sight_shifts);
+    r.confidence *= second.terms.inlier_ratio / std::max(1e-9, r.details.search.terms.inlier_ratio);
+    r.details.search = second;
+    r.pose = r.details.pose = second.pose;
+    r.object_indices = std::move(scene_indices);
+    r.resegmented = true;
   }
-  r.times.voting_and_pose = msSince(start);
-  finish();
-  return r;
+  const double ms = msSince(start);
+  r.times.voting_and_pose += ms;
+  r.times.total += ms;
 }
 
 }  // namespace pcl_gaml

@@ -199,6 +199,7 @@ double GamlPoseEstimation::presence() {
   const auto t0 = Clock::now();
   const Target& input = inputTarget();
   presegmented_cloud_ms_ = msSince(t0);
+  first_searched_.reset();
   presegmented_ = segmentPass(input, nullptr, 0, /*decode=*/false);
   const Segmentation& seg = *presegmented_;
   presence_ = 0.0;
@@ -208,6 +209,19 @@ double GamlPoseEstimation::presence() {
   for (int i : p.object_indices) probability += p.object_probability[i];
   presence_ = probability * (seg.colour_match >= 0 ? seg.colour_match : 1.0);
   return presence_;
+}
+
+double GamlPoseEstimation::firstSearch() {
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
+  if (first_searched_) return searchedFirst(*first_searched_) ? first_searched_->details.search.score : kNone;
+  if (!presegmented_ && presence() < 0) return kNone;  // a camera frame, a given mask or box
+  const learn::IntraOpThreads network_threads(networkThreads());
+  const Target& input = inputTarget();
+  decodeIfSearched(input, *presegmented_);  // (its time joins the pass's)
+  const auto start = Clock::now();
+  first_searched_ = firstPosePass(input, *presegmented_, false, nullptr);
+  first_search_ms_ = msSince(start);
+  return searchedFirst(*first_searched_) ? first_searched_->details.search.score : kNone;
 }
 
 std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instances) {
@@ -248,7 +262,20 @@ std::vector<GamlPoseResult> GamlPoseEstimation::estimateInstances(int max_instan
     } else {
       seg = segmentPass(input, nullptr);
     }
-    std::vector<GamlPoseResult> found{posePass(input, seg, false)};
+    std::vector<GamlPoseResult> found;
+    if (first_searched_) {  // firstSearch() began it: the surfaces taken since then, then the second pass
+      found.push_back(std::move(*first_searched_));
+      first_searched_.reset();
+      earlier_ms += first_search_ms_;
+      if (searchedFirst(found[0])) {
+        if (const TakenSurface* on = seedsTaken(found[0].segmented_pixels))
+          takenSeedsAnswer(found[0], *on);
+        else
+          secondPosePass(input, seg, found[0]);
+      }
+    } else {
+      found.push_back(posePass(input, seg, false));
+    }
     found[0].presence = presence;
     found[0].times.cloud_and_seeds += cloud_ms;
     found[0].times.total = msSince(start) + earlier_ms;

@@ -1,12 +1,57 @@
 #include "pcl_gaml/pipeline/multi_object_estimation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/pipeline/shared_surface.h"
 
 namespace pcl_gaml {
+
+std::vector<std::vector<GamlPoseResult>> estimateInOrder(const std::vector<GamlPoseEstimation*>& objects,
+                                                         const std::vector<size_t>& order, int max_instances) {
+  std::vector<size_t> seen(objects.size(), 0);
+  for (size_t o : order)
+    if (o >= objects.size() || seen[o]++ > 0)
+      throw InvalidInput("estimateInOrder: the order must name each of the " + std::to_string(objects.size()) +
+                         " objects once");
+  if (order.size() != objects.size())
+    throw InvalidInput("estimateInOrder: an order of " + std::to_string(order.size()) + " for " +
+                       std::to_string(objects.size()) + " objects");
+  std::vector<std::vector<GamlPoseResult>> results(objects.size());
+  // The surfaces of the confident answers so far (config taken_seeds_share): a later object
+  // whose seeds lie on one is not searched.
+  std::vector<TakenSurface> taken;
+  auto finish = [&](size_t o) {
+    GamlPoseEstimation& est = *objects[o];
+    est.setTakenSurfaces(taken);
+    results[o] = est.estimateInstances(max_instances);
+    est.setTakenSurfaces({});
+    for (TakenSurface& t : takenSurfaces(est, results[o])) taken.push_back(std::move(t));
+  };
+  // An object whose first search scores low (config defer_search_below) waits for the others:
+  // their confident answers may show its seeds are theirs, and spare its second pass.
+  std::vector<size_t> deferred;
+  for (size_t k = 0; k < order.size(); ++k) {
+    GamlPoseEstimation& est = *objects[order[k]];
+    const GamlPoseEstimationConfig& c = est.config();
+    if (c.defer_search_below > 0 && c.taken_seeds_share > 0 && k + 1 < order.size()) {
+      est.setTakenSurfaces(taken);
+      const double score = est.firstSearch();
+      if (std::isfinite(score) && score < c.defer_search_below) {
+        deferred.push_back(order[k]);
+        continue;
+      }
+    }
+    finish(order[k]);
+  }
+  for (size_t o : deferred) {
+    finish(o);
+    for (GamlPoseResult& r : results[o]) r.deferred = true;
+  }
+  return results;
+}
 
 MultiObjectPoseEstimation::MultiObjectPoseEstimation(std::shared_ptr<const learn::GamlModel> model,
                                                      const GamlPoseEstimationConfig& config)
@@ -72,19 +117,10 @@ std::vector<std::vector<GamlPoseResult>> MultiObjectPoseEstimation::estimateInst
   }
   // With taken_seeds_share, the object the frame shows most strongly goes first, so that its
   // confident answer spares the others' searches (each answer stays at its object's index).
-  std::vector<size_t> order = estimationOrder();
-  std::vector<std::vector<GamlPoseResult>> results(objects_.size());
-  // The surfaces of the confident answers so far (config taken_seeds_share): a later object
-  // whose seeds lie on one is not searched.
-  std::vector<TakenSurface> taken;
-  for (size_t o : order) {
-    GamlPoseEstimation& est = *objects_[o];
-    est.setTakenSurfaces(taken);
-    results[o] = est.estimateInstances(max_instances);
-    est.shareFrameWork(nullptr);
-    est.setTakenSurfaces({});
-    for (TakenSurface& t : takenSurfaces(est, results[o])) taken.push_back(std::move(t));
-  }
+  std::vector<GamlPoseEstimation*> objects;
+  for (auto& est : objects_) objects.push_back(est.get());
+  std::vector<std::vector<GamlPoseResult>> results = estimateInOrder(objects, estimationOrder(), max_instances);
+  for (auto& est : objects_) est->shareFrameWork(nullptr);
   // Two objects cannot both be the surface one pixel's depth shows (config taken_surface_share).
   std::vector<const GamlPoseEstimation*> owners;
   std::vector<GamlPoseResult*> answers;

@@ -172,6 +172,8 @@ const std::vector<Option>& options() {
                        "several objects per call: 'not here' before the search when this share of the seeds lies on an earlier confident answer; 0 off (0.5)"),
       GAML_REAL_OPTION("taken_seeds_confidence", taken_seeds_min_confidence, 0,
                        "the least confidence of an earlier answer taken_seeds_share looks at (0.5)"),
+      GAML_REAL_OPTION("defer_search_below", defer_search_below, 0,
+                       "several objects per call: an object whose first search scores below this waits for the later ones before its second pass; 0 off (0.2)"),
       GAML_REAL_OPTION("resegment_distance", relative_resegment_distance, 1e-9,
                        "second pass: seeds within this x diameter of the pose (0.05)"),
       Option{"resegment_search", "rotation starts of the second pass: 'cube' | 'flips' | 'none' ('cube')",

@@ -122,6 +122,7 @@ struct FrameRecord {
   /// estimate in presence order measures it).
   int segmented_seeds = 0;
   double presence = -1;
+  bool deferred = false;  ///< GamlPoseResult::deferred
   /// Why the object was not found (GamlPoseResult::reason); empty when found.
   std::string reason;
 };

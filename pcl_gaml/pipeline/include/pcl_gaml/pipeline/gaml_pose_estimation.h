@@ -104,6 +104,17 @@ struct GamlPoseEstimationConfig {
   /// "Several objects"). One object per call never uses it. 0: off.
   double taken_seeds_share = 0.5;
   double taken_seeds_min_confidence = 0.5;
+  /// Several objects in one call, in a frame at the training scale, with taken_seeds_share:
+  /// an object whose first search (firstSearch()) scores below this waits for the objects
+  /// after it before its second pass; when their confident answers then take its seeds it is
+  /// "not here" without that pass (GamlPoseResult::deferred). Chosen on the validation sets
+  /// (seed 2, PBR and occlusion, `--joint`; of 0.2 / 0.3 / 0.4 the most second passes spared
+  /// for at most 1 right answer lost and 2 absent poses more: 0.2, 26 spared for 1 lost). On
+  /// the test sets (seed 3) no right answer lost, 31 second passes spared; `gaml bench`'s
+  /// three objects 1.71-1.75x one -> 1.64x. Deferring on the quick search instead (no
+  /// uniform rotations) lost 3 right answers on validation (DESIGN.md, "Several objects").
+  /// One object per call never uses it. 0: off.
+  double defer_search_below = 0.2;
   /// Second pass when the dense search's score is below this: the seeds within
   /// relative_resegment_distance x diameter of the posed model (and of the object's colours)
   /// become the segmentation, and the search runs again on them from the first pose,
@@ -348,6 +359,9 @@ struct GamlPoseResult {
   int segmented_seeds = 0;
   /// GamlPoseEstimation::presence() of this input when it ran before estimate() (-1 otherwise).
   double presence = -1;
+  /// In one call with other objects: its second pass waited for the later objects' answers
+  /// (config defer_search_below).
+  bool deferred = false;
   std::array<Eigen::Vector3f, kNumKeypoints> voted_keypoints{};  ///< camera frame
   registration::KeypointPoseResult details;
   StageTimes times;
@@ -476,14 +490,14 @@ class GamlPoseEstimation {
   /// object is looked for around it. An empty mat clears it. Checked by estimate().
   void setSegmentationMask(const cv::Mat& mask) {
     gt_mask_ = mask;
-    presegmented_.reset();
+    dropEarlierPasses();
   }
   /// A given region (a detector's box, LineMOD's ROI), target pixels: the object is looked
   /// for there, at the training scale, and only seeds inside it can be the object. An empty
   /// rect clears it. estimate() throws InvalidInput when it is not inside the target.
   void setRegionOfInterest(const cv::Rect& roi) {
     roi_ = roi;
-    presegmented_.reset();
+    dropEarlierPasses();
   }
 
   /// Shares the object-independent work on the input (SharedFrameWork) with other estimators
@@ -506,6 +520,17 @@ class GamlPoseEstimation {
   ///
   ///   if (laptop_est.presence() > mug_est.presence()) ...  // then estimate the laptop first
   double presence();
+  /// Before estimate(), for several objects in one call (MultiObjectPoseEstimation, with
+  /// config defer_search_below): presence()'s pass (run now unless it ran), its keypoints and
+  /// the first dense search, without the second pass. Returns that search's score, or
+  /// -infinity when no search ran (too few seeds, colours absent, its seeds on a taken
+  /// surface; a camera frame, a given mask or box: nothing is computed). estimate() goes on
+  /// from it: when the surfaces set by setTakenSurfaces since then take its seeds, the answer
+  /// is "not here" without the second pass; otherwise the second pass runs, and the answer is
+  /// the one estimate() alone gives.
+  ///
+  ///   if (laptop_est.firstSearch() < 0.3) ...  // estimate the mug first, then the laptop
+  double firstSearch();
 
   /// Runs the pipeline. "Not found" is an answer (found == false, reason set); bad input throws.
   /// A target not at the training scale (a VGA camera frame, a close-up) is searched in two
@@ -655,6 +680,19 @@ class GamlPoseEstimation {
   /// this pass's.
   GamlPoseResult posePass(const Target& t, const Segmentation& segmentation, bool quick,
                           VoteCache* cache = nullptr) const;
+  /// posePass up to its first search, and the second pass after it (when that search
+  /// found a pose, searchedFirst).
+  GamlPoseResult firstPosePass(const Target& t, const Segmentation& segmentation, bool quick, VoteCache* cache) const;
+  void secondPosePass(const Target& t, const Segmentation& segmentation, GamlPoseResult& r) const;
+  static bool searchedFirst(const GamlPoseResult& r);
+  /// `r` made "not here": its segmented seeds lie on `on` (config taken_seeds_share).
+  void takenSeedsAnswer(GamlPoseResult& r, const TakenSurface& on) const;
+  /// The passes made before estimate() (presence(), firstSearch()) dropped: the input, the
+  /// object or the config changed.
+  void dropEarlierPasses() {
+    presegmented_.reset();
+    first_searched_.reset();
+  }
   /// `region` of the input at the training scale; `zoom` gets the map back.
   Target zoomedTarget(const ObjectRegion& region, ZoomedFrame& zoom) const;
   /// The context view as the network should see it (zoomed when not at the training scale).
@@ -721,6 +759,10 @@ class GamlPoseEstimation {
   std::optional<Segmentation> presegmented_;
   double presegmented_cloud_ms_ = 0;
   double presence_ = -1;  ///< presence()'s answer for presegmented_
+  /// firstSearch()'s answer (presegmented_ keeps its pass for the second search) and the time
+  /// its decoding and search took.
+  std::optional<GamlPoseResult> first_searched_;
+  double first_search_ms_ = 0;
 };
 
 }  // namespace pcl_gaml

@@ -6,13 +6,27 @@
 /// surface a more confident other object's answer already explains is "not here"
 /// (config taken_surface_share, shared_surface.h). With config taken_seeds_share, the objects
 /// are estimated in order of GamlPoseEstimation::presence, and an object whose segmented seeds
-/// lie on an earlier confident answer is not searched.
+/// lie on an earlier confident answer is not searched; with config defer_search_below, one
+/// whose first search scores low waits for the others before its second pass.
 #include <memory>
 #include <vector>
 
 #include "pcl_gaml/pipeline/gaml_pose_estimation.h"
 
 namespace pcl_gaml {
+
+/// Several objects' estimators, each with one frame as its input, one after another in
+/// `order` (indices into `objects`), as MultiObjectPoseEstimation estimates them: each is
+/// given the surfaces of the confident answers before it (setTakenSurfaces, config
+/// taken_seeds_share), and with config defer_search_below an object whose first search
+/// (firstSearch) scores below that, unless it is the last, goes on after all the others, in
+/// their order (its answers' `deferred` set). Returns each object's answers
+/// (estimateInstances(max_instances)) at its index; the shared surfaces are not resolved here
+/// (resolveSharedSurfaces).
+///
+///   auto answers = estimateInOrder({&mug_est, &laptop_est}, {1, 0}, 1);  // the laptop first
+std::vector<std::vector<GamlPoseResult>> estimateInOrder(const std::vector<GamlPoseEstimation*>& objects,
+                                                         const std::vector<size_t>& order, int max_instances);
 
 /// Usage:
 ///
