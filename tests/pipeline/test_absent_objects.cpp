@@ -34,19 +34,27 @@ class AbsentObjects : public pcl_gaml::test::ShippedMug {
     }
     return multi;
   }
+  /// The mug in a crop at the training scale.
+  Pose atCrop() const { return Pose(turn, Eigen::Vector3d(0.02, -0.01, 2.2 * mug.model.diameter)); }
+  RgbdFrame mugCrop() const { return frameOf(CameraIntrinsics::mcmsDefault(), {atCrop()}, "a crop of the mug"); }
+  /// The others' colours differ from the mug's, which alone would turn them away before the
+  /// search (absent_colour_below); off, as for the bench's olive laptop beside the olive mug,
+  /// they reach it. Each answer as it is (no shared-surface resolution).
+  static GamlPoseEstimationConfig reachingTheSearch() {
+    GamlPoseEstimationConfig c;
+    c.absent_colour_below = 0.0;
+    c.taken_surface_share = 0.0;
+    return c;
+  }
 };
 }  // namespace
 
 TEST_F(AbsentObjects, OnlyThePresentObjectsPoseIsConfident) {
-  const Pose at_crop(turn, Eigen::Vector3d(0.02, -0.01, 2.2 * mug.model.diameter));
-  const RgbdFrame crop = frameOf(CameraIntrinsics::mcmsDefault(), {at_crop}, "a crop of the mug");
-  // Their colours differ from the mug's, which alone would turn them away before the search
-  // (absent_colour_below); off, as for the bench's olive laptop beside the olive mug, they
-  // reach it, and the confidence must tell.
-  GamlPoseEstimationConfig c;
-  c.absent_colour_below = 0.0;
-  c.taken_surface_share = 0.0;  // each answer as it is (the default below)
-  c.taken_seeds_share = 0.0;    // every object searched (the next test)
+  const Pose at_crop = atCrop();
+  const RgbdFrame crop = mugCrop();
+  // The others reach the search, and the confidence must tell.
+  GamlPoseEstimationConfig c = reachingTheSearch();  // each answer as it is (the default below)
+  c.taken_seeds_share = 0.0;                          // every object searched (the next test)
   std::vector<synth::SynthObject> others;
   const auto bench = benchObjects(c, others);
   MultiObjectPoseEstimation& multi = *bench;
@@ -95,11 +103,8 @@ TEST_F(AbsentObjects, OnlyThePresentObjectsPoseIsConfident) {
 }
 
 TEST_F(AbsentObjects, SeedsOnAConfidentAnswerAreNotSearched) {
-  const Pose at_crop(turn, Eigen::Vector3d(0.02, -0.01, 2.2 * mug.model.diameter));
-  const RgbdFrame crop = frameOf(CameraIntrinsics::mcmsDefault(), {at_crop}, "a crop of the mug");
-  GamlPoseEstimationConfig c;
-  c.absent_colour_below = 0.0;  // as above: the others reach the search unless their seeds are taken
-  c.taken_surface_share = 0.0;
+  const RgbdFrame crop = mugCrop();
+  GamlPoseEstimationConfig c = reachingTheSearch();  // unless their seeds are taken
   const double share = c.taken_seeds_share;  // the default
   ASSERT_GT(share, 0.0);
   c.taken_seeds_share = 0.0;
@@ -193,11 +198,8 @@ TEST_F(AbsentObjects, SeedsOnAConfidentAnswerAreNotSearched) {
 }
 
 TEST_F(AbsentObjects, ALowFirstSearchWaitsAndTheConfidentAnswerSparesItsSecondPass) {
-  const Pose at_crop(turn, Eigen::Vector3d(0.02, -0.01, 2.2 * mug.model.diameter));
-  const RgbdFrame crop = frameOf(CameraIntrinsics::mcmsDefault(), {at_crop}, "a crop of the mug");
-  GamlPoseEstimationConfig c;
-  c.absent_colour_below = 0.0;  // as above: the others reach the search unless their seeds are taken
-  c.taken_surface_share = 0.0;
+  const RgbdFrame crop = mugCrop();
+  GamlPoseEstimationConfig c = reachingTheSearch();  // unless their seeds are taken
   ASSERT_GT(c.defer_search_below, 0.0);  // on by default
   std::vector<synth::SynthObject> others;
   const auto bench = benchObjects(c, others);
