@@ -364,6 +364,12 @@ TEST(Cli, EvalEstimatesObjectsInImagesWithoutThem) {
     EXPECT_TRUE(in_image) << "object " << obj << " in image " << scene << "/" << im;
     const bool absent_taken = absent[i].at("surface_taken") == "1";
     taken += absent_taken;
+    // Without the seeds rule nothing waits (--defer-search-below needs it); the presence that
+    // ordered the two is recorded for both (a crop: never -1).
+    EXPECT_EQ(own[i].at("deferred"), "0");
+    EXPECT_EQ(absent[i].at("deferred"), "0");
+    EXPECT_GE(std::stod(own[i].at("presence")), 0.0);
+    EXPECT_GE(std::stod(absent[i].at("presence")), 0.0);
     if (absent_taken) {
       EXPECT_EQ(absent[i].at("found"), "0");
       EXPECT_GE(std::stod(absent[i].at("surface_share")), 0.3);
