@@ -111,7 +111,7 @@ struct GamlPoseEstimationConfig {
   /// (seed 2, PBR and occlusion, `--joint`; of 0.2 / 0.3 / 0.4 the most second passes spared
   /// for at most 1 right answer lost and 2 absent poses more: 0.2, 26 spared for 1 lost). On
   /// the test sets (seed 3) no right answer lost, 31 second passes spared; `gaml bench`'s
-  /// three objects 1.71-1.75x one -> 1.64x. Deferring on the quick search instead (no
+  /// three objects 1.70-1.75x one -> 1.64-1.69x. Deferring on the quick search instead (no
   /// uniform rotations) lost 3 right answers on validation (DESIGN.md, "Several objects").
   /// One object per call never uses it. 0: off.
   double defer_search_below = 0.2;
@@ -523,8 +523,8 @@ class GamlPoseEstimation {
   /// Before estimate(), for several objects in one call (MultiObjectPoseEstimation, with
   /// config defer_search_below): presence()'s pass (run now unless it ran), its keypoints and
   /// the first dense search, without the second pass. Returns that search's score, or
-  /// -infinity when no search ran (too few seeds, colours absent, its seeds on a taken
-  /// surface; a camera frame, a given mask or box: nothing is computed). estimate() goes on
+  /// -infinity when it found no pose or did not run (too few seeds, colours absent, its seeds
+  /// on a taken surface; a camera frame, a given mask or box: nothing is computed). estimate() goes on
   /// from it: when the surfaces set by setTakenSurfaces since then take its seeds, the answer
   /// is "not here" without the second pass; otherwise the second pass runs, and the answer is
   /// the one estimate() alone gives.
@@ -759,8 +759,8 @@ class GamlPoseEstimation {
   std::optional<Segmentation> presegmented_;
   double presegmented_cloud_ms_ = 0;
   double presence_ = -1;  ///< presence()'s answer for presegmented_
-  /// firstSearch()'s answer (presegmented_ keeps its pass for the second search) and the time
-  /// its decoding and search took.
+  /// firstSearch()'s answer (presegmented_ keeps its pass, decoded, for the second search) and
+  /// the time its search took (the decoding's is in the pass's times).
   std::optional<GamlPoseResult> first_searched_;
   double first_search_ms_ = 0;
 };
