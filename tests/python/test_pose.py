@@ -50,6 +50,8 @@ def test_result_fields(estimator, targets):
     assert r.times["total"] > 0
     # The colour check ran: a found object has at least absent_colour_below of its seeds in colour.
     assert estimator.config["absent_colour_below"] <= r.colour_match <= 1.0
+    # One object per call: nothing ordered it, nothing waited.
+    assert r.segmented_seeds >= 20 and r.presence == -1.0 and r.deferred is False
     # The votes agreed on a centre (the pipeline's "not found" needs a centre support of 0.2)
     # and their inliers lie within the bandwidth of their modes.
     assert set(r.votes) == {"centre_support", "mean_support", "mean_spread"}
@@ -237,6 +239,7 @@ def test_several_objects_get_the_answers_they_get_alone(model, estimator, obj, t
         a = alone.estimate(t.rgb, t.depth, t.K)
         assert r.found == a.found
         np.testing.assert_array_equal(r.pose, a.pose)
+        assert r.presence > 0.0  # a crop: the two were ordered by their segmentation
     inst = multi.estimate_instances(t.rgb, t.depth, t.K, max_instances=2)
     assert len(inst) == 2 and all(len(x) >= 1 for x in inst)
     np.testing.assert_array_equal(inst[0][0].pose, both[0].pose)

@@ -515,6 +515,14 @@ void bindPipeline(py::module_& m) {
       .def_readonly("mean_object_probability", &GamlPoseResult::mean_object_probability)
       .def_readonly("colour_match", &GamlPoseResult::colour_match,
                     "Share of the segmented seeds with the object's colours (-1: no colour check).")
+      .def_readonly("segmented_seeds", &GamlPoseResult::segmented_seeds,
+                    "Seeds the segmentation found, before any second pass (object_indices may be that pass's).")
+      .def_readonly("presence", &GamlPoseResult::presence,
+                    "How strongly the segmentation showed the object, when several objects were ordered by it\n"
+                    "(MultiEstimator; -1: not measured).")
+      .def_readonly("deferred", &GamlPoseResult::deferred,
+                    "MultiEstimator: its first search scored below defer_search_below, so it waited for the\n"
+                    "other objects before its second pass.")
       .def_property_readonly(
           "votes", [](const GamlPoseResult& r) { return votesDict(r.details.clustering); },
           "The keypoint votes' clusters: centre_support and mean_support (inlier shares, in [0, 1]),\n"
