@@ -190,7 +190,14 @@ Prediction GamlModel::Impl::predictFrom(const torch::Tensor& x, const SeedInput&
     std::sort(p.object_indices.begin(), p.object_indices.end());
   }
   if (p.object_indices.empty() || !options.decode) return p;
-  const torch::Tensor index = torch::tensor(std::vector<int64_t>(p.object_indices.begin(), p.object_indices.end()));
+  p.decoded_indices = p.object_indices;
+  if (options.max_decoded_points > 0 && static_cast<int>(p.decoded_indices.size()) > options.max_decoded_points) {
+    std::mt19937 rng(options.seed + 1);  // (not the object points' draw)
+    std::shuffle(p.decoded_indices.begin(), p.decoded_indices.end(), rng);
+    p.decoded_indices.resize(options.max_decoded_points);
+    std::sort(p.decoded_indices.begin(), p.decoded_indices.end());
+  }
+  const torch::Tensor index = torch::tensor(std::vector<int64_t>(p.decoded_indices.begin(), p.decoded_indices.end()));
   const torch::Tensor xyz = toTensor(target.xyz).index_select(0, index) * config.meta.geometry_scale;
   const torch::Tensor relative = xyz - xyz.mean(0, true);
   const torch::Tensor offsets =

@@ -51,6 +51,8 @@ inline void declarePipelineArgs(Args& args) {
       .option("icp-iterations", "30", "rounds of each of the search's ICP refinements")
       .option("icp-points", "256", "scene points each of the search's ICP refinements uses at most")
       .option("vote-starts", "32", "votes shifted to a mode by each keypoint's MeanShift, strided over all (0: every vote)")
+      .option("decoded-points", "0", "of the object seeds (at most 400), the keypoint decoder and the votes take this "
+                                     "many, drawn at random (0: all)")
       .option("search-threads", "0", "threads of the dense search, the same answer on any count (0: up to --threads, "
                                      "as many as other processes leave cores free)")
       .option("network-threads", "0", "LibTorch threads of the network passes (0: up to --threads, as many as other "
@@ -162,6 +164,8 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.pose.search.max_scene_points = args.integer("icp-points");
   c.pose.clustering.mean_shift.max_starts = args.integer("vote-starts");
   if (c.pose.clustering.mean_shift.max_starts < 0) throw UsageError("--vote-starts must be >= 0 (0: every vote)");
+  c.predict.max_decoded_points = args.integer("decoded-points");
+  if (c.predict.max_decoded_points < 0) throw UsageError("--decoded-points must be >= 0 (0: all object seeds)");
   if (c.pose.search.iterations < 1 || c.pose.search.max_scene_points < 3)
     throw UsageError("--icp-iterations must be >= 1 and --icp-points >= 3");
   c.search_threads = args.integer("search-threads");

@@ -1,6 +1,7 @@
 // CNP encoder, aggregation and decoders through the public, torch-free API.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numeric>
 
 #include "pcl_gaml/learn/runtime.h"
@@ -82,6 +83,41 @@ TEST(MetaLearner, PredictGivesProbabilitiesAndOffsetsForObjectPoints) {
   EXPECT_TRUE(std::is_sorted(p.object_indices.begin(), p.object_indices.end()));
   EXPECT_EQ(p.offsets.rows(), 50);
   EXPECT_EQ(p.offsets.cols(), 27);
+}
+
+TEST(MetaLearner, FewerDecodedPointsKeepTheSegmentationAndDecodeASubsetOfIt) {
+  ModelConfig c = smallConfig(KeypointDecoderType::kGnn);
+  c.meta.object_context = true;  // the decoded points' centroid matters: the subset is decoded on its own
+  GamlModel model(c, 3);
+  const ObjectTask task = makeTask(2, 3, 2, 1);
+  const ObjectEmbedding e = model.encode(task.context, task.keypoints);
+  PredictOptions opt;
+  opt.object_threshold = 0.f;
+  opt.max_object_points = 50;
+  const Prediction all = model.predict(task.targets[0].input, e, opt);
+  EXPECT_EQ(all.decoded_indices, all.object_indices);  // 0: every object point
+  PredictOptions fewer = opt;
+  fewer.max_decoded_points = 20;
+  const Prediction p = model.predict(task.targets[0].input, e, fewer);
+  EXPECT_EQ(p.object_indices, all.object_indices);  // the segmentation is not touched
+  EXPECT_EQ(p.object_probability, all.object_probability);
+  ASSERT_EQ(p.decoded_indices.size(), 20u);
+  ASSERT_EQ(p.offsets.rows(), 20);
+  EXPECT_TRUE(std::is_sorted(p.decoded_indices.begin(), p.decoded_indices.end()));
+  EXPECT_TRUE(std::includes(all.object_indices.begin(), all.object_indices.end(), p.decoded_indices.begin(),
+                            p.decoded_indices.end()));
+  // The same offsets as decoding those 20 seeds as given object points, and the same draw again.
+  PredictOptions given = opt;
+  given.given_object_indices = p.decoded_indices;
+  EXPECT_TRUE(model.predict(task.targets[0].input, e, given).offsets.isApprox(p.offsets, 1e-6f));
+  EXPECT_EQ(model.predict(task.targets[0].input, e, fewer).decoded_indices, p.decoded_indices);
+  // Given the object points as the pipeline does when it decodes later: the same subset.
+  PredictOptions later = fewer;
+  later.given_object_indices = all.object_indices;
+  EXPECT_EQ(model.predict(task.targets[0].input, e, later).decoded_indices, p.decoded_indices);
+  // More than there are: every object point.
+  fewer.max_decoded_points = 500;
+  EXPECT_EQ(model.predict(task.targets[0].input, e, fewer).decoded_indices, all.object_indices);
 }
 
 TEST(MetaLearner, GnnSelfEdgeOnlyDiffersFromFullGraph) {

@@ -444,9 +444,9 @@ bool GamlPoseEstimation::poseFromPrediction(const Target& t, const learn::SeedIn
                                             const registration::KeypointPoseEstimatorConfig& config,
                                             GamlPoseResult& r, VoteCache* cache) const {
   registration::KeypointVotes votes;
-  votes.resize(static_cast<int>(p.object_indices.size()));
-  for (size_t j = 0; j < p.object_indices.size(); ++j) {
-    votes.points.row(j) = input.xyz.row(p.object_indices[j]);
+  votes.resize(static_cast<int>(p.decoded_indices.size()));
+  for (size_t j = 0; j < p.decoded_indices.size(); ++j) {
+    votes.points.row(j) = input.xyz.row(p.decoded_indices[j]);
     votes.offsets.row(j) = p.offsets.row(j);
   }
   registration::KeypointPoseEstimator pose;

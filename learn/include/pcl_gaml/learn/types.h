@@ -81,8 +81,9 @@ struct ObjectEmbedding {
 /// Output of the meta-learner on one target frame.
 struct Prediction {
   std::vector<float> object_probability;  ///< N, per seed
-  std::vector<int> object_indices;        ///< seeds passed to the keypoint decoder
-  FeatureMatrix offsets;                  ///< object_indices.size() x 27 (keypoint - point)
+  std::vector<int> object_indices;        ///< seeds the segmentation chose (at most max_object_points)
+  std::vector<int> decoded_indices;       ///< those passed to the keypoint decoder (max_decoded_points)
+  FeatureMatrix offsets;                  ///< decoded_indices.size() x 27 (keypoint - point)
 };
 
 }  // namespace pcl_gaml::learn
