@@ -51,8 +51,8 @@ inline void declarePipelineArgs(Args& args) {
       .option("icp-iterations", "30", "rounds of each of the search's ICP refinements")
       .option("icp-points", "256", "scene points each of the search's ICP refinements uses at most")
       .option("vote-starts", "32", "votes shifted to a mode by each keypoint's MeanShift, strided over all (0: every vote)")
-      .option("decoded-points", "0", "of the object seeds (at most 400), the keypoint decoder and the votes take this "
-                                     "many, drawn at random (0: all)")
+      .option("decoded-points", "256", "of the object seeds (at most 400), the keypoint decoder and the votes take "
+                                       "this many, drawn at random (256 was chosen on validation; 0: all)")
       .option("search-threads", "0", "threads of the dense search, the same answer on any count (0: up to --threads, "
                                      "as many as other processes leave cores free)")
       .option("network-threads", "0", "LibTorch threads of the network passes (0: up to --threads, as many as other "

@@ -94,8 +94,9 @@ TEST(MetaLearner, FewerDecodedPointsKeepTheSegmentationAndDecodeASubsetOfIt) {
   PredictOptions opt;
   opt.object_threshold = 0.f;
   opt.max_object_points = 50;
+  opt.max_decoded_points = 0;  // every object point
   const Prediction all = model.predict(task.targets[0].input, e, opt);
-  EXPECT_EQ(all.decoded_indices, all.object_indices);  // 0: every object point
+  EXPECT_EQ(all.decoded_indices, all.object_indices);
   PredictOptions fewer = opt;
   fewer.max_decoded_points = 20;
   const Prediction p = model.predict(task.targets[0].input, e, fewer);

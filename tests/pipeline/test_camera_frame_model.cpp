@@ -94,7 +94,13 @@ TEST_F(CameraFrameModel, CropsKeepTheFirstModelAndCameraFramesUseTheSecond) {
   learn::ObjectEmbedding bare = e;
   bare.camera_frames = learn::ObjectEmbedding::Latents();
   from_file.setObjectEmbedding(bare, &mug.model);
-  expectIdentical(estimateOn(from_file, camera_frame), vga_crops_only, true);
+  // (Against the first model alone set from the same embedding: the colours the search sees
+  // are then the same too, and the answers bit for bit.)
+  GamlPoseEstimation crops_from_file(crops);
+  crops_from_file.setObjectEmbedding(bare, &mug.model);
+  const GamlPoseResult vga_bare = estimateOn(from_file, camera_frame);
+  expectIdentical(vga_bare, estimateOn(crops_from_file, camera_frame));
+  EXPECT_NE(vga_bare.pose.t, vga_both.pose.t);
 
   // Several objects per frame: the same choice per frame.
   MultiObjectPoseEstimation multi(crops);

@@ -168,6 +168,9 @@ def test_config_keywords(model):
     assert looking["vote_starts"] == 32 and pcl_gaml.Estimator(model, vote_starts=0).config["vote_starts"] == 0
     with pytest.raises(pcl_gaml.InvalidInput, match="vote_starts must be >= 0"):
         pcl_gaml.Estimator(model, vote_starts=-1)
+    assert looking["decoded_points"] == 256 and pcl_gaml.Estimator(model, decoded_points=0).config["decoded_points"] == 0
+    with pytest.raises(pcl_gaml.InvalidInput, match="decoded_points must be >= 0"):
+        pcl_gaml.Estimator(model, decoded_points=-1)
     with pytest.raises(pcl_gaml.InvalidInput, match="refocus_below must be"):
         pcl_gaml.Estimator(model, refocus_below=float("nan"))
     plain = pcl_gaml.Estimator(model, refocus="off", region_support_weight=0).config

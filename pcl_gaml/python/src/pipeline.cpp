@@ -261,7 +261,7 @@ const std::vector<Option>& options() {
       GAML_REAL_OPTION("object_threshold", predict.object_threshold, 0,
                        "object probability above which a seed is the object (0.5)"),
       GAML_INT_OPTION("decoded_points", predict.max_decoded_points, 0,
-                      "object seeds the keypoint decoder and the votes take, at random; 0: all (0)"),
+                      "object seeds the keypoint decoder and the votes take, at random; 0: all (256)"),
       GAML_INT_OPTION("min_object_points", min_object_points, 1, "fewer object seeds: not found (20)"),
       GAML_INT_OPTION("min_context_views", min_context_views, 1, "fewer context views are refused (2)"),
   };

@@ -52,6 +52,7 @@ void BM_PredictPerTarget(benchmark::State& state) {
   const LabeledFrame target = frame(2, 99);
   PredictOptions opt;
   opt.object_threshold = 0.f;  // untrained model: decode max_object_points points, the worst case
+  opt.max_decoded_points = 0;
   for (auto _ : state) benchmark::DoNotOptimize(model.predict(target.input, e, opt));
   state.SetLabel(state.range(0) ? "gnn" : "mlp");
 }
@@ -59,7 +60,7 @@ BENCHMARK(BM_PredictPerTarget)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // One further object in a frame whose backbone features are shared (MultiObjectPoseEstimation):
 // its segmentation head only (PredictOptions::decode false, what presence() runs), and with the
-// GNN decoder on 400 object points.
+// GNN decoder on 400 object points, or on the default 256 of them (max_decoded_points).
 void BM_SegmentSharedFeatures(benchmark::State& state) {
   configureRuntime(2);
   ModelConfig c;
@@ -72,10 +73,12 @@ void BM_SegmentSharedFeatures(benchmark::State& state) {
   PredictOptions opt;
   opt.object_threshold = 0.f;
   opt.decode = state.range(0) != 0;
+  opt.max_decoded_points = static_cast<int>(state.range(1));
   for (auto _ : state) benchmark::DoNotOptimize(model.predict(target.input, features, e, opt));
-  state.SetLabel(opt.decode ? "segment + decode" : "segment only");
+  state.SetLabel(opt.decode ? "segment + decode " + std::to_string(opt.max_decoded_points > 0 ? opt.max_decoded_points : 400)
+                            : "segment only");
 }
-BENCHMARK(BM_SegmentSharedFeatures)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SegmentSharedFeatures)->Args({0, 0})->Args({1, 0})->Args({1, 256})->Unit(benchmark::kMillisecond);
 
 void BM_TrainStep(benchmark::State& state) {
   configureRuntime(2);

@@ -22,7 +22,8 @@ struct PredictOptions {
   int max_object_points = 400;
   /// At most this many of the object points are decoded (random, seeded; 0: every one): the
   /// offsets, and so the keypoint votes, come from them; object_indices stay the segmentation.
-  int max_decoded_points = 0;
+  /// 256 since session 27 (chosen on validation; the decoder's cost grows with the points).
+  int max_decoded_points = 256;
   unsigned seed = 0;
   /// When non-empty, these seeds are the object points (ground-truth segmentation, as in
   /// the paper's LineMOD protocol) and the segmentation head is only reported.
