@@ -87,7 +87,8 @@ inline void declarePipelineArgs(Args& args) {
       .option("coarse-threshold", "0.5", "camera frames: object probability for a coarse seed to count towards a region")
       .option("coarse-colours", "on", "camera frames: on: the coarse pass's seeds are drawn among the object's colours; off: anywhere")
       .option("regions", "3", "camera frames: candidate regions estimated at most")
-      .option("region-accept", "0.6", "camera frames: a region whose dense-search score reaches this ends the search")
+      .option("region-accept", "0.4", "camera frames: a region whose dense-search score reaches this ends the search "
+                                     "(0.4 was chosen on validation; 0.6 before session 27)")
       .option("region-full-searches", "3", "camera frames: the full search runs on this many of the best-ranked regions, the next while the best scores below --region-accept")
       .option("coarse-retry", "whole-frame", "camera frames: when the coarse pass finds no region or the best answer scores below "
                                      "--coarse-retry-below, a second coarse pass on other seeds: whole-frame (not only the "

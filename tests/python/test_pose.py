@@ -168,6 +168,7 @@ def test_config_keywords(model):
     assert looking["vote_starts"] == 32 and pcl_gaml.Estimator(model, vote_starts=0).config["vote_starts"] == 0
     with pytest.raises(pcl_gaml.InvalidInput, match="vote_starts must be >= 0"):
         pcl_gaml.Estimator(model, vote_starts=-1)
+    assert looking["region_accept"] == pytest.approx(0.4)
     assert looking["decoded_points"] == 256 and pcl_gaml.Estimator(model, decoded_points=0).config["decoded_points"] == 0
     with pytest.raises(pcl_gaml.InvalidInput, match="decoded_points must be >= 0"):
         pcl_gaml.Estimator(model, decoded_points=-1)

@@ -254,7 +254,7 @@ const std::vector<Option>& options() {
       GAML_INT_OPTION("surface_stride", surface.pixel_stride, 1,
                       "camera frames: the clusters of the frame's geometry use every this-many-th pixel (6)"),
       GAML_REAL_OPTION("region_accept", region_accept_score, 0,
-                       "camera frames: a region scoring this ends the search (0.6)"),
+                       "camera frames: a region scoring this ends the search (0.4)"),
       GAML_REAL_OPTION("region_radius", regions.radius, 1e-9,
                        "camera frames: coarse seeds within this x diameter form a region (0.5)"),
       GAML_BOOL_OPTION("symmetries", use_symmetries, "treat poses equal up to the object's symmetries as one (False)"),

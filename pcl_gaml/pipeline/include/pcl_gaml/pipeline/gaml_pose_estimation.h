@@ -182,8 +182,10 @@ struct GamlPoseEstimationConfig {
   /// training scale and its own network pass; with several, a quick search (no uniform
   /// starts, no second pass) ranks them, stopping at the first that scores
   /// region_accept_score; the full search then runs on the best. None found: "not found".
+  /// (0.4 since session 27, chosen on VGA validation: 0.6 before; a VGA frame in gaml bench
+  /// 306-313 -> 214 ms.)
   ObjectRegionConfig regions;
-  double region_accept_score = 0.6;
+  double region_accept_score = 0.4;
   /// The full search runs on this many of the regions the quick search ranked best, the next
   /// only while the best full answer scores below region_accept_score; the best full answer
   /// is kept (1: the quick ranking alone decides). On VGA validation 2 placed 4 more of 144
