@@ -18,7 +18,7 @@ using ObjectIndicesRefiner = std::function<void(std::vector<int>& object_indices
 struct PredictOptions {
   /// Seeds whose object probability exceeds this are object points.
   float object_threshold = 0.5f;
-  /// At most this many object points go to the keypoint decoder (random, seeded).
+  /// At most this many object points are kept (random, seeded): object_indices.
   int max_object_points = 400;
   /// At most this many of the object points are decoded (random, seeded; 0: every one): the
   /// offsets, and so the keypoint votes, come from them; object_indices stay the segmentation.
