@@ -68,8 +68,31 @@ void BM_RgbdToCloudAndSeeds(benchmark::State& state) {
   }
 }
 
+/// The pipeline's way (no normals over the frame, then normals at the 1024 seeds), against
+/// BM_RgbdToCloud's whole-frame normals.
+void BM_CloudThenNormalsAtSeeds(benchmark::State& state) {
+  const RgbdFrame frame = benchFrame(static_cast<int>(state.range(0)));
+  RgbdToCloud::Config config;
+  config.estimate_normals = false;
+  RgbdToCloud to_cloud(config);
+  to_cloud.setInputFrame(frame);
+  auto cloud = std::make_shared<SeedCloud>();
+  SeedSampler sampler;
+  sampler.setNumSeeds(SeedSampler::kDefaultNumSeeds);
+  pcl::Indices seeds;
+  for (auto _ : state) {
+    to_cloud.compute(*cloud);
+    sampler.setInputCloud(cloud);
+    sampler.filter(seeds);
+    if (state.range(1) == 0) continue;
+    const pcl::PointCloud<pcl::Normal> normals = to_cloud.normalsAt(*cloud, seeds);
+    benchmark::DoNotOptimize(normals.points.data());
+  }
+}
+
 }  // namespace
 
+BENCHMARK(BM_CloudThenNormalsAtSeeds)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlainBackProjection)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RgbdToCloud)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RgbdToCloudAndSeeds)

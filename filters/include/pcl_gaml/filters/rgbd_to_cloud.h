@@ -91,8 +91,11 @@ class RgbdToCloud {
   /// The normals of points `indices` of a cloud compute() made from a frame of this config
   /// (with or without its normals), in that order: the values compute() with its normals
   /// gives those points, bit for bit (curvature included; NaN where the point is not
-  /// finite), at a fraction of the cost (1024 points of a 240x240 frame: 0.4 ms against 3.9;
-  /// 640x480: 2.2 against 25.7). Throws InvalidInput on an index outside the cloud or a
+  /// finite), at a fraction of the cost: bench_filters' BM_CloudThenNormalsAtSeeds (the cloud
+  /// without normals, 1024 seeds and their normals) 1.65 ms on a 240x240 frame and 10.8 on a
+  /// 640x480 one, against BM_RgbdToCloud's 4.85 and 33.2 (session 28). PCL's integral images,
+  /// depth-change and distance maps still cover the whole frame, so the cost grows with the
+  /// frame, not with the points. Throws InvalidInput on an index outside the cloud or a
   /// cloud that is not organized.
   ///
   ///   config.estimate_normals = false;
