@@ -94,6 +94,7 @@ TEST(Cli, HelpAndUsageErrors) {
   usageError("eval --data x --out y --search-threads -1", "--search-threads must be >= 0");
   usageError("eval --data x --out y --network-threads -1", "--network-threads must be >= 0");
   usageError("crops --data x --out y --size 4", "--size must be at least 8");
+  usageError("synth --out y --mesh-textures uv", "--mesh-textures must be mapped or mean, got 'uv'");
   for (const char* cmd : {"synth", "train", "register", "estimate", "eval", "demo", "bench", "keypoints", "track", "crops"})
     EXPECT_EQ(gaml(std::string(cmd) + " --help").code, 0) << cmd;
 }

@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cstring>
+#include <sstream>
+
+#include <opencv2/core.hpp>
 
 #include "../core/test_meshes.h"
 #include "io_test_util.h"
 #include "pcl_gaml/error.h"
+#include "pcl_gaml/io/image.h"
 #include "pcl_gaml/io/ply.h"
 
 using namespace pcl_gaml;
@@ -275,4 +279,60 @@ TEST(Ply, HeaderAndIndexErrors) {
                     "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
                     "property float z\nend_header\n0 nan 0\n"),
             "vertex.x");
+}
+
+namespace {
+/// An ASCII PLY of a flat n x n grid of quads over [0, 1]^2 (z = 0) whose vertices carry
+/// texture coordinates u = x, v = y, naming `texture` in its header (none: no comment).
+std::string texturedGridPly(int n, const std::string& texture, bool with_colours = false) {
+  std::ostringstream o;
+  o << "ply\nformat ascii 1.0\n";
+  if (!texture.empty()) o << "comment TextureFile " << texture << "\n";
+  o << "element vertex " << (n + 1) * (n + 1)
+    << "\nproperty float x\nproperty float y\nproperty float z\nproperty float texture_u\nproperty float texture_v\n";
+  if (with_colours) o << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  o << "element face " << n * n << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      o << double(i) / n << " " << double(j) / n << " 0 " << double(i) / n << " " << double(j) / n;
+      o << (with_colours ? " 10 20 30\n" : "\n");
+    }
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      o << "4 " << j * (n + 1) + i << " " << j * (n + 1) + i + 1 << " " << (j + 1) * (n + 1) + i + 1 << " "
+        << (j + 1) * (n + 1) + i << "\n";
+  return o.str();
+}
+}  // namespace
+
+TEST(Ply, TextureNamedInTheHeaderColoursTheVertices) {
+  TempDir dir;
+  fs::create_directories(dir("sub"));
+  // As an image (row 0 at the top): red above, blue below. texture_v = 1 is the top row.
+  cv::Mat tex(32, 32, CV_8UC3, cv::Scalar(255, 0, 0));
+  tex(cv::Rect(0, 0, 32, 16)).setTo(cv::Scalar(0, 0, 255));
+  io::writeImage(dir("sub/obj_000001.png"), tex);
+  writeBytes(dir("sub/obj.ply"), texturedGridPly(8, "obj_000001.png"));
+  const TriangleMesh m = io::readPly(dir("sub/obj.ply"));
+  ASSERT_EQ(m.colors.size(), m.vertices.size());
+  int checked = 0;
+  for (size_t k = 0; k < m.vertices.size(); ++k) {
+    const float y = m.vertices[k].y();
+    if (std::abs(y - 0.5f) < 0.2f) continue;
+    const Eigen::Vector3f want = y > 0.5f ? Eigen::Vector3f(1, 0, 0) : Eigen::Vector3f(0, 0, 1);
+    EXPECT_LT((m.colors[k] - want).cwiseAbs().maxCoeff(), 0.1f) << "vertex " << m.vertices[k].transpose();
+    ++checked;
+  }
+  EXPECT_EQ(checked, 54);  // 6 rows of 9 vertices
+  // Not asked for, a missing texture, or vertex colours of the file's own: no texture colours.
+  EXPECT_TRUE(io::readPly(dir("sub/obj.ply"), false).colors.empty());
+  writeBytes(dir("sub/missing.ply"), texturedGridPly(2, "nothere.png"));
+  EXPECT_TRUE(io::readPly(dir("sub/missing.ply")).colors.empty());
+  writeBytes(dir("sub/coloured.ply"), texturedGridPly(2, "obj_000001.png", true));
+  const TriangleMesh coloured = io::readPly(dir("sub/coloured.ply"));
+  ASSERT_EQ(coloured.colors.size(), 9u);
+  EXPECT_NEAR(coloured.colors[0].y(), 20.f / 255.f, 1e-6f);
+  // Texture coordinates without a texture named: no colours.
+  writeBytes(dir("sub/plain.ply"), texturedGridPly(2, ""));
+  EXPECT_TRUE(io::readPly(dir("sub/plain.ply")).colors.empty());
 }

@@ -99,6 +99,55 @@ TEST_F(UserMeshTest, ObjTextureGivesItsMeanColour) {
   EXPECT_EQ(countColor(m, {1.f, 1.f, 0.f}), 4);
 }
 
+/// A flat n x n grid of quads over [0, s]^2 (z = 0) with texture coordinates u = x / s, v = y / s.
+std::string texturedGridObj(int n, double s, const std::string& mtllib, const std::string& material) {
+  std::ostringstream o;
+  o << "mtllib " << mtllib << "\nusemtl " << material << "\n";
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) o << "v " << s * i / n << " " << s * j / n << " 0\nvt " << double(i) / n << " " << double(j) / n << "\n";
+  auto at = [&](int i, int j) { return std::to_string(j * (n + 1) + i + 1); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const std::string a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+      o << "f " << a << "/" << a << " " << b << "/" << b << " " << c << "/" << c << " " << d << "/" << d << "\n";
+    }
+  return o.str();
+}
+
+TEST_F(UserMeshTest, ObjTextureIsMappedByItsCoordinates) {
+  // 64 x 64 texture in quadrants, as an image (row 0 at the top): red top left, green top
+  // right, blue bottom left, yellow bottom right. Texture coordinates put v = 1 at the top.
+  cv::Mat tex(64, 64, CV_8UC3);
+  tex(cv::Rect(0, 0, 32, 32)).setTo(cv::Scalar(0, 0, 255));
+  tex(cv::Rect(32, 0, 32, 32)).setTo(cv::Scalar(0, 255, 0));
+  tex(cv::Rect(0, 32, 32, 32)).setTo(cv::Scalar(255, 0, 0));
+  tex(cv::Rect(32, 32, 32, 32)).setTo(cv::Scalar(0, 255, 255));
+  ASSERT_TRUE(cv::imwrite((dir_ / "quad.png").string(), tex));
+  write("g.mtl", "newmtl quad\nKd 0.5 0.5 0.5\nmap_Kd quad.png\n");
+  const std::string obj = write("g.obj", texturedGridObj(8, 0.1, "g.mtl", "quad"));
+  const TriangleMesh mapped = loadUserMesh(obj);
+  ASSERT_EQ(mapped.colors.size(), mapped.vertices.size());
+  // Each vertex away from the quadrants' borders has its quadrant's colour; the mean of the
+  // texture (0.5, 0.5, 0.25) is nowhere.
+  int checked = 0;
+  for (size_t k = 0; k < mapped.vertices.size(); ++k) {
+    const Eigen::Vector3f& p = mapped.vertices[k];
+    const float x = p.x() / 0.1f, y = p.y() / 0.1f;
+    if (std::abs(x - 0.5f) < 0.2f || std::abs(y - 0.5f) < 0.2f) continue;
+    const Eigen::Vector3f want = y > 0.5f ? (x < 0.5f ? Eigen::Vector3f(1, 0, 0) : Eigen::Vector3f(0, 1, 0))
+                                          : (x < 0.5f ? Eigen::Vector3f(0, 0, 1) : Eigen::Vector3f(1, 1, 0));
+    EXPECT_LT((mapped.colors[k] - want).cwiseAbs().maxCoeff(), 0.1f) << "vertex at " << x << ", " << y << ": " << mapped.colors[k].transpose();
+    ++checked;
+  }
+  EXPECT_EQ(checked, 36);  // 3 x 3 vertices in each quadrant
+  // MeshTextures::kMean: the texture's mean colour on every vertex, as before.
+  const TriangleMesh mean = loadUserMesh(obj, 1.f, MeshTextures::kMean);
+  ASSERT_EQ(mean.colors.size(), mean.vertices.size());
+  EXPECT_EQ(countColor(mean, {0.5f, 0.5f, 0.25f}), static_cast<int>(mean.vertices.size()));
+  EXPECT_EQ(meshTexturesFromName("mean"), MeshTextures::kMean);
+  EXPECT_THROW(meshTexturesFromName("uv"), InvalidInput);
+}
+
 TEST_F(UserMeshTest, PlyVertexColours) {
   const std::string ply = write("tet.ply",
                                 "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"

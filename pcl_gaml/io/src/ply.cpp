@@ -6,11 +6,15 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/io/atomic_file.h"
+#include "pcl_gaml/io/texture_colours.h"
 
 namespace pcl_gaml::io {
 
@@ -183,6 +187,7 @@ struct Header {
   Format format = Format::Ascii;
   std::vector<Element> elements;
   size_t body_begin = 0;
+  std::string texture_file;  ///< "comment TextureFile NAME" (BOP's textured models, MeshLab)
 };
 
 Header parseHeader(const std::string& data, const std::string& path) {
@@ -208,7 +213,14 @@ Header parseHeader(const std::string& data, const std::string& path) {
     std::istringstream ss(line);
     std::string word;
     ss >> word;
-    if (word.empty() || word == "comment" || word == "obj_info") continue;
+    if (word == "comment") {
+      std::string key, name;
+      ss >> key;
+      std::getline(ss >> std::ws, name);
+      if (key == "TextureFile" && !name.empty() && h.texture_file.empty()) h.texture_file = name;
+      continue;
+    }
+    if (word.empty() || word == "obj_info") continue;
     if (word == "end_header") break;
     if (word == "format") {
       std::string fmt, version;
@@ -261,11 +273,15 @@ Header parseHeader(const std::string& data, const std::string& path) {
   return h;
 }
 
-/// Where each vertex property goes: 0-2 position, 3-5 normal, 6-8 colour, -1 skipped.
+/// Where each vertex property goes: 0-2 position, 3-5 normal, 6-8 colour, 9-10 texture
+/// coordinates, -1 skipped.
+constexpr int kVertexSlots = 11;
 int vertexSlot(const std::string& name) {
-  static const char* names[] = {"x", "y", "z", "nx", "ny", "nz", "red", "green", "blue"};
-  for (int i = 0; i < 9; ++i)
+  static const char* names[] = {"x", "y", "z", "nx", "ny", "nz", "red", "green", "blue", "texture_u", "texture_v"};
+  for (int i = 0; i < kVertexSlots; ++i)
     if (name == names[i]) return i;
+  if (name == "s") return 9;
+  if (name == "t") return 10;
   if (name == "r") return 6;
   if (name == "g") return 7;
   if (name == "b") return 8;
@@ -277,12 +293,13 @@ int vertexSlot(const std::string& name) {
 
 }  // namespace
 
-TriangleMesh readPly(const std::string& path) {
+TriangleMesh readPly(const std::string& path, bool texture_colours) {
   const std::string data = readFile(path);
   const Header header = parseHeader(data, path);
   BodyReader body(data, header.body_begin, header.format);
   TriangleMesh mesh;
   bool have_vertices = false;
+  std::vector<Eigen::Vector2f> uvs;
 
   for (const Element& e : header.elements) {
     if (e.props.empty()) continue;
@@ -290,7 +307,7 @@ TriangleMesh readPly(const std::string& path) {
     const bool is_face = e.name == "face";
     std::vector<int> slot(e.props.size(), -1);
     std::vector<float> scale(e.props.size(), 1.f);
-    bool has[9] = {false};
+    bool has[kVertexSlots] = {false};
     int face_prop = -1;
     for (size_t k = 0; k < e.props.size(); ++k) {
       const Property& p = e.props[k];
@@ -299,7 +316,7 @@ TriangleMesh readPly(const std::string& path) {
         if (slot[k] >= 0) {
           if (has[slot[k]]) throw FormatError(path, e.name + "." + p.name, "property given twice");
           has[slot[k]] = true;
-          if (slot[k] >= 6) scale[k] = colorScale(p.type);
+          if (slot[k] >= 6 && slot[k] <= 8) scale[k] = colorScale(p.type);
         }
       }
       if (is_face && p.is_list && face_prop < 0 && (p.name == "vertex_indices" || p.name == "vertex_index")) {
@@ -317,19 +334,21 @@ TriangleMesh readPly(const std::string& path) {
     }
     const bool with_normals = is_vertex && has[3] && has[4] && has[5];
     const bool with_colors = is_vertex && has[6] && has[7] && has[8];
+    const bool with_uvs = is_vertex && has[9] && has[10];
     // Never trust the header's count for an allocation: a corrupt one could ask for terabytes.
     const size_t reserve = static_cast<size_t>(std::min<int64_t>(e.count, body.remaining() + 1));
     if (is_vertex) {
       mesh.vertices.reserve(reserve);
       if (with_normals) mesh.normals.reserve(reserve);
       if (with_colors) mesh.colors.reserve(reserve);
+      if (with_uvs) uvs.reserve(reserve);
     } else if (is_face && face_prop >= 0) {
       mesh.faces.reserve(reserve);
     }
 
     std::vector<int> polygon;
     for (int64_t i = 0; i < e.count; ++i) {
-      float v[9] = {0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f};
+      float v[kVertexSlots] = {0.f};
       for (size_t k = 0; k < e.props.size(); ++k) {
         const Property& p = e.props[k];
         auto fail = [&](BodyReader::Status st, const char* what) -> FormatError {
@@ -379,6 +398,7 @@ TriangleMesh readPly(const std::string& path) {
         mesh.vertices.emplace_back(v[0], v[1], v[2]);
         if (with_normals) mesh.normals.emplace_back(v[3], v[4], v[5]);
         if (with_colors) mesh.colors.emplace_back(v[6], v[7], v[8]);
+        if (with_uvs) uvs.emplace_back(v[9], v[10]);
       }
     }
   }
@@ -394,6 +414,20 @@ TriangleMesh readPly(const std::string& path) {
   for (size_t i = 0; i < mesh.vertices.size(); ++i)
     if (!mesh.vertices[i].allFinite())
       throw FormatError(path, "vertex.x", "vertex " + std::to_string(i) + " is not finite");
+  // A texture named by the header and mapped by the vertices' texture coordinates colours a
+  // mesh without vertex colours (when OpenCV reads it; else it stays without colours).
+  if (texture_colours && mesh.colors.empty() && !uvs.empty() && !header.texture_file.empty()) {
+    std::string name = header.texture_file;
+    std::replace(name.begin(), name.end(), '\\', '/');
+    const std::filesystem::path file =
+        std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : std::filesystem::path(path).parent_path() / name;
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(file, ec)) {
+      cv::Mat texture = cv::imread(file.string(), cv::IMREAD_COLOR);
+      if (!texture.empty())
+        mesh.colors = textureVertexColours(mesh.vertices, mesh.faces, uvs, texture, Eigen::Vector3f::Constant(0.6f));
+    }
+  }
   return mesh;
 }
 

@@ -7,6 +7,7 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -19,6 +20,7 @@
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/io/off.h"
 #include "pcl_gaml/io/ply.h"
+#include "pcl_gaml/io/texture_colours.h"
 
 namespace pcl_gaml::synth {
 
@@ -46,29 +48,29 @@ std::optional<Eigen::Vector3f> meanColor(const cv::Mat& img) {
   return clamp01(float(s[2] / 255.0), float(s[1] / 255.0), float(s[0] / 255.0));
 }
 
-/// The mean colour of the material's diffuse or base-colour texture: an embedded one
-/// ("*0" or by name) or a file next to the mesh, read by OpenCV. nullopt when there is
-/// none or OpenCV cannot read it. Results per texture path are cached in `cache`.
-std::optional<Eigen::Vector3f> textureColor(const aiScene& scene, const aiMaterial& mat, const std::vector<fs::path>& mesh_dirs,
-                                            std::map<std::string, std::optional<Eigen::Vector3f>>& cache) {
+/// The material's diffuse or base-colour texture as 8-bit BGR: an embedded one ("*0" or by
+/// name) or a file next to the mesh, read by OpenCV. Empty when there is none or OpenCV
+/// cannot read it. Images per texture path are cached in `cache`.
+cv::Mat textureImage(const aiScene& scene, const aiMaterial& mat, const std::vector<fs::path>& mesh_dirs,
+                     std::map<std::string, cv::Mat>& cache) {
   for (const aiTextureType type : {aiTextureType_DIFFUSE, aiTextureType_BASE_COLOR}) {
     if (mat.GetTextureCount(type) == 0) continue;
     aiString tex_path;
     if (mat.GetTexture(type, 0, &tex_path) != AI_SUCCESS || tex_path.length == 0) continue;
     const std::string key = tex_path.C_Str();
     if (auto it = cache.find(key); it != cache.end()) {
-      if (it->second) return it->second;
+      if (!it->second.empty()) return it->second;
       continue;
     }
-    std::optional<Eigen::Vector3f> color;
+    cv::Mat image;
     if (const aiTexture* emb = scene.GetEmbeddedTexture(key.c_str())) {
       if (emb->mHeight == 0) {  // compressed (png, jpg, ...): mWidth bytes
         const cv::Mat bytes(1, static_cast<int>(emb->mWidth), CV_8U, const_cast<aiTexel*>(emb->pcData));
-        color = meanColor(cv::imdecode(bytes, cv::IMREAD_COLOR));
+        image = cv::imdecode(bytes, cv::IMREAD_COLOR);
       } else {  // raw BGRA texels
         const cv::Mat texels(static_cast<int>(emb->mHeight), static_cast<int>(emb->mWidth), CV_8UC4,
                              const_cast<aiTexel*>(emb->pcData));
-        color = meanColor(texels);
+        cv::cvtColor(texels, image, cv::COLOR_BGRA2BGR);
       }
     } else {
       std::string rel = key;
@@ -78,22 +80,42 @@ std::optional<Eigen::Vector3f> textureColor(const aiScene& scene, const aiMateri
         const fs::path file = fs::path(rel).is_absolute() ? fs::path(rel) : base / rel;
         std::error_code ec;
         if (!fs::is_regular_file(file, ec)) continue;
-        color = meanColor(cv::imread(file.string(), cv::IMREAD_COLOR));
+        image = cv::imread(file.string(), cv::IMREAD_COLOR);
         break;
       }
     }
-    cache[key] = color;
-    if (color) return color;
+    if (!image.empty() && image.depth() != CV_8U)
+      image.convertTo(image, CV_8U, image.depth() == CV_16U ? 1.0 / 257.0 : 255.0);
+    cache[key] = image;
+    if (!image.empty()) return image;
   }
-  return std::nullopt;
+  return cv::Mat();
+}
+
+/// Per-vertex colours of an Assimp mesh from its texture, mapped by its first texture
+/// coordinates (io::textureVertexColours).
+std::vector<Eigen::Vector3f> bakeTexture(const aiMesh& am, const cv::Mat& tex, const Eigen::Vector3f& fallback) {
+  std::vector<Eigen::Vector3f> vertices(am.mNumVertices);
+  std::vector<Eigen::Vector2f> uvs(am.mNumVertices);
+  for (unsigned v = 0; v < am.mNumVertices; ++v) {
+    vertices[v] = Eigen::Vector3f(am.mVertices[v].x, am.mVertices[v].y, am.mVertices[v].z);
+    uvs[v] = Eigen::Vector2f(am.mTextureCoords[0][v].x, am.mTextureCoords[0][v].y);
+  }
+  std::vector<Eigen::Vector3i> faces;
+  for (unsigned f = 0; f < am.mNumFaces; ++f) {
+    const aiFace& face = am.mFaces[f];
+    if (face.mNumIndices == 3)
+      faces.emplace_back(static_cast<int>(face.mIndices[0]), static_cast<int>(face.mIndices[1]),
+                         static_cast<int>(face.mIndices[2]));
+  }
+  return io::textureVertexColours(vertices, faces, uvs, tex, fallback);
 }
 
 /// The colour a material gives its faces, nullopt for Assimp's default material (the file
 /// named none) without a texture.
 std::optional<Eigen::Vector3f> materialColor(const aiScene& scene, const aiMaterial& mat, const std::vector<fs::path>& mesh_dirs,
-                                             bool materials_in_format,
-                                             std::map<std::string, std::optional<Eigen::Vector3f>>& cache) {
-  if (auto t = textureColor(scene, mat, mesh_dirs, cache)) return t;
+                                             bool materials_in_format, std::map<std::string, cv::Mat>& cache) {
+  if (auto t = meanColor(textureImage(scene, mat, mesh_dirs, cache))) return t;
   // Assimp gives a file without materials one named AI_DEFAULT_MATERIAL_NAME (STL, OBJ
   // without .mtl) or, for PLY and OFF, which have no materials at all, an unnamed one, with
   // a made-up grey or white: not a colour of the file. (glTF materials may be unnamed.)
@@ -116,6 +138,12 @@ std::string formatMetres(double v) {
 
 }  // namespace
 
+MeshTextures meshTexturesFromName(const std::string& name) {
+  if (name == "mapped") return MeshTextures::kMapped;
+  if (name == "mean") return MeshTextures::kMean;
+  throw InvalidInput("mesh textures must be mapped or mean, got '" + name + "'");
+}
+
 bool isMeshFile(const std::string& path) {
   // Formats that hold surface meshes; the intersection with what this Assimp build imports.
   static const char* const kMeshExtensions[] = {".obj", ".ply", ".stl", ".off", ".dae", ".3ds", ".glb",
@@ -134,8 +162,9 @@ namespace {
 // Importer::ReadFile on some corrupt files (SEGVs found by fuzzing, before the scene reaches
 // us). Triangles that repeat a vertex are dropped, as Assimp's FindDegenerates would;
 // normals are recomputed like every format's.
-TriangleMesh readOwnFormat(const std::string& path, float scale, bool off) {
-  TriangleMesh mesh = off ? io::readOff(path) : io::readPly(path);
+TriangleMesh readOwnFormat(const std::string& path, float scale, bool off, MeshTextures textures) {
+  // (A .ply texture was not read before session 28: kMean keeps it so.)
+  TriangleMesh mesh = off ? io::readOff(path) : io::readPly(path, textures == MeshTextures::kMapped);
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
     if (!mesh.vertices[v].allFinite())
       throw FormatError(path, "vertices", "vertex " + std::to_string(v) + " is not finite");
@@ -150,7 +179,7 @@ TriangleMesh readOwnFormat(const std::string& path, float scale, bool off) {
 }
 
 // Any format Assimp imports: its meshes' triangles, vertex colours or material colours.
-TriangleMesh readWithAssimp(const std::string& path, float scale) {
+TriangleMesh readWithAssimp(const std::string& path, float scale, MeshTextures textures) {
   std::error_code ec;
   Assimp::Importer importer;
   // Read as it is first: the vertices are checked before JoinIdenticalVertices, which
@@ -194,7 +223,7 @@ TriangleMesh readWithAssimp(const std::string& path, float scale) {
   // First pass: which meshes carry a colour, and is there any at all?
   std::vector<fs::path> mesh_dirs{fs::path(path).parent_path()};
   if (fs::is_symlink(path, ec)) mesh_dirs.push_back(fs::canonical(path, ec).parent_path());
-  std::map<std::string, std::optional<Eigen::Vector3f>> texture_cache;
+  std::map<std::string, cv::Mat> texture_cache;
   const std::string ext = lowerExtension(path);
   const bool materials_in_format = ext != ".stl";  // (PLY and OFF are read by our own readers)
   std::vector<std::optional<Eigen::Vector3f>> mat_colors(scene->mNumMaterials);
@@ -218,6 +247,13 @@ TriangleMesh readWithAssimp(const std::string& path, float scale) {
     const int offset = static_cast<int>(mesh.vertices.size());
     std::optional<Eigen::Vector3f> flat;
     if (am->mMaterialIndex < mat_colors.size()) flat = mat_colors[am->mMaterialIndex];
+    // A texture mapped by the mesh's coordinates colours each vertex from the texture near it.
+    std::vector<Eigen::Vector3f> mapped;
+    if (any_color && textures == MeshTextures::kMapped && !am->HasVertexColors(0) && am->HasTextureCoords(0) &&
+        am->mMaterialIndex < scene->mNumMaterials) {
+      const cv::Mat tex = textureImage(*scene, *scene->mMaterials[am->mMaterialIndex], mesh_dirs, texture_cache);
+      if (!tex.empty()) mapped = bakeTexture(*am, tex, flat ? *flat : neutral);
+    }
     for (unsigned v = 0; v < am->mNumVertices; ++v) {
       const aiVector3D& p = am->mVertices[v];
       mesh.vertices.emplace_back(p.x * scale, p.y * scale, p.z * scale);
@@ -225,6 +261,8 @@ TriangleMesh readWithAssimp(const std::string& path, float scale) {
       if (am->HasVertexColors(0)) {
         const aiColor4D& c = am->mColors[0][v];
         mesh.colors.push_back(clamp01(c.r, c.g, c.b));
+      } else if (!mapped.empty()) {
+        mesh.colors.push_back(mapped[v]);
       } else {
         mesh.colors.push_back(flat ? *flat : neutral);
       }
@@ -241,12 +279,12 @@ TriangleMesh readWithAssimp(const std::string& path, float scale) {
 
 }  // namespace
 
-TriangleMesh loadUserMesh(const std::string& path, float scale) {
+TriangleMesh loadUserMesh(const std::string& path, float scale, MeshTextures textures) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw IoError(path, "no such mesh file");
   if (!(scale > 0.f) || !std::isfinite(scale)) throw InvalidInput(path + ": mesh scale must be > 0");
   const std::string ext = lowerExtension(path);
-  TriangleMesh mesh = ext == ".ply" || ext == ".off" ? readOwnFormat(path, scale, ext == ".off") : readWithAssimp(path, scale);
+  TriangleMesh mesh = ext == ".ply" || ext == ".off" ? readOwnFormat(path, scale, ext == ".off", textures) : readWithAssimp(path, scale, textures);
   if (mesh.faces.empty()) throw IoError(path, "the file holds no triangles");
 
   // Unit sanity check on the bounding-box diagonal (O(N), unlike the exact diameter).
@@ -267,9 +305,9 @@ namespace {
 /// Loads one user mesh as a SynthObject (centred on its box; a random material from `rng_seed`
 /// unless it has colours).
 SynthObject makeUserObject(const std::string& file, float scale, int id, std::uint64_t rng_seed,
-                           const std::string& category) {
+                           const std::string& category, MeshTextures textures) {
   TexturedMesh tm;
-  tm.mesh = loadUserMesh(file, scale);
+  tm.mesh = loadUserMesh(file, scale, textures);
   Rng rng(rng_seed);
   Material m = detail::randomMaterial(rng);
   if (!tm.mesh.colors.empty()) m.pattern = Pattern::Vertex;
@@ -300,14 +338,15 @@ std::string folderName(const std::string& dir) {
 
 }  // namespace
 
-std::vector<SynthObject> loadUserCategory(const std::string& dir, float scale, int first_id, std::uint64_t seed) {
+std::vector<SynthObject> loadUserCategory(const std::string& dir, float scale, int first_id, std::uint64_t seed,
+                                          MeshTextures textures) {
   if (!fs::is_directory(dir)) throw IoError(dir, "mesh folder does not exist");
   const std::vector<std::string> files = meshFilesIn(dir, false);
   if (files.empty()) throw IoError(dir, "no mesh files (.obj, .ply, .stl, .off, .dae, .glb, ...) in the folder");
   const std::string category = folderName(dir);
   std::vector<SynthObject> out;
   for (size_t i = 0; i < files.size(); ++i)
-    out.push_back(makeUserObject(files[i], scale, first_id + static_cast<int>(i), hashSeed({seed, i}), category));
+    out.push_back(makeUserObject(files[i], scale, first_id + static_cast<int>(i), hashSeed({seed, i}), category, textures));
   return out;
 }
 
@@ -331,17 +370,18 @@ std::vector<UserCategoryFiles> listUserMeshes(const std::string& dir) {
   return out;
 }
 
-std::vector<SynthObject> loadUserCategories(const std::string& dir, float scale, int first_id, std::uint64_t seed) {
+std::vector<SynthObject> loadUserCategories(const std::string& dir, float scale, int first_id, std::uint64_t seed,
+                                            MeshTextures textures) {
   const std::vector<UserCategoryFiles> cats = listUserMeshes(dir);
   // The flat case is loadUserCategory, materials drawn as before (the same datasets).
   bool flat = true;
   for (const auto& e : fs::directory_iterator(dir)) flat = flat && !e.is_directory();
-  if (flat) return loadUserCategory(dir, scale, first_id, seed);
+  if (flat) return loadUserCategory(dir, scale, first_id, seed, textures);
   std::vector<SynthObject> out;
   for (const auto& c : cats)
     for (size_t i = 0; i < c.files.size(); ++i)
       out.push_back(makeUserObject(c.files[i], scale, first_id + static_cast<int>(out.size()),
-                                   hashSeed({seed, hashString(c.category), i}), c.category));
+                                   hashSeed({seed, hashString(c.category), i}), c.category, textures));
   return out;
 }
 

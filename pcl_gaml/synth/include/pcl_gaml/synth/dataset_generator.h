@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "pcl_gaml/synth/scene.h"
+#include "pcl_gaml/synth/user_meshes.h"
 
 namespace pcl_gaml::synth {
 
@@ -21,6 +22,7 @@ struct DatasetConfig {
   std::vector<std::string> categories;  ///< procedural category names
   std::string mesh_dir;                 ///< optional folder of user meshes: one more category, or one per sub-folder
   float mesh_scale = 1.f;               ///< user mesh unit to metres (0.001 for mm)
+  MeshTextures mesh_textures = MeshTextures::kMapped;  ///< how their textures colour them
   int objects_per_category = 30;
   int images_per_object = 50;
   /// Tracking data: this many more images per scene after the images_per_object random ones

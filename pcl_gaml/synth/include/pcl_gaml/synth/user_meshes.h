@@ -18,18 +18,31 @@ namespace pcl_gaml::synth {
 constexpr double kMinUserMeshSize = 0.005;
 constexpr double kMaxUserMeshSize = 5.0;
 
+/// How a user mesh's textures colour its vertices.
+enum class MeshTextures {
+  /// Each vertex of a mesh with texture coordinates: the texture's mean over the part of its
+  /// faces nearest it (sampled about once per 4 texels), so that a scanned object keeps its
+  /// appearance; a mesh without texture coordinates: the texture's mean. (Session 28.)
+  kMapped,
+  /// Every vertex of a textured material: the texture's mean colour (as before session 28).
+  kMean,
+};
+/// "mapped" | "mean"; throws InvalidInput on another name.
+MeshTextures meshTexturesFromName(const std::string& name);
+
 /// Loads one mesh file into a TriangleMesh: every mesh of the scene graph with its node
 /// transform applied, polygons triangulated, points and lines dropped. `scale` converts its
 /// unit to metres (0.001 for millimetres). Colours, per vertex: the file's vertex colours;
-/// else the mean colour of the material's diffuse (or base-colour) texture when OpenCV can
-/// read it; else the material's diffuse colour (.off: its vertex or face colours). Materials
+/// else the material's diffuse (or base-colour) texture when OpenCV can read it (`textures`:
+/// mapped by the mesh's texture coordinates, or its mean); else the material's diffuse
+/// colour (.off: its vertex or face colours; .ply: its vertex colours, textures not read). Materials
 /// Assimp invents (named "DefaultMaterial", or any material of a .stl) are no colour; a scene
 /// with no colour at all (e.g. plain STL) gives mesh.colors empty.
 /// Throws IoError naming the file when Assimp cannot read it (with Assimp's message) or it has
 /// no triangles; FormatError naming the field on a corrupt .ply or .off or a non-finite
 /// vertex; InvalidInput (naming the file and
 /// suggesting --mesh-unit) when the scaled size fails the unit sanity check.
-TriangleMesh loadUserMesh(const std::string& path, float scale = 1.f);
+TriangleMesh loadUserMesh(const std::string& path, float scale = 1.f, MeshTextures textures = MeshTextures::kMapped);
 
 /// True when the file's extension is one Assimp can import (case-insensitive).
 bool isMeshFile(const std::string& path);
@@ -37,7 +50,8 @@ bool isMeshFile(const std::string& path);
 /// One SynthObject per mesh file in `dir` (sorted by name), category = the folder name,
 /// ids starting at `first_id`. Meshes without colours get a random material from `seed`.
 ///   auto objs = loadUserCategory("my_parts/", 0.001f, 101, 7);
-std::vector<SynthObject> loadUserCategory(const std::string& dir, float scale, int first_id, std::uint64_t seed);
+std::vector<SynthObject> loadUserCategory(const std::string& dir, float scale, int first_id, std::uint64_t seed,
+                                          MeshTextures textures = MeshTextures::kMapped);
 
 /// The mesh files of a folder grouped into categories. A folder with sub-folders: one
 /// category per sub-folder (name = sub-folder name, sorted), of every mesh file found
@@ -55,6 +69,7 @@ std::vector<UserCategoryFiles> listUserMeshes(const std::string& dir);
 /// (categories sorted, files sorted within each). A flat folder is loadUserCategory. A mesh
 /// that fails to load throws (as loadUserMesh).
 ///   auto objs = loadUserCategories("meshes/train", 1.f, 1, 7);  // meshes/train/<category>/...
-std::vector<SynthObject> loadUserCategories(const std::string& dir, float scale, int first_id, std::uint64_t seed);
+std::vector<SynthObject> loadUserCategories(const std::string& dir, float scale, int first_id, std::uint64_t seed,
+                                            MeshTextures textures = MeshTextures::kMapped);
 
 }  // namespace pcl_gaml::synth
