@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include <opencv2/core.hpp>
@@ -10,6 +11,7 @@
 #include "io_test_util.h"
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/io/image.h"
+#include "pcl_gaml/io/texture_colours.h"
 #include "pcl_gaml/io/ply.h"
 
 using namespace pcl_gaml;
@@ -335,4 +337,24 @@ TEST(Ply, TextureNamedInTheHeaderColoursTheVertices) {
   // Texture coordinates without a texture named: no colours.
   writeBytes(dir("sub/plain.ply"), texturedGridPly(2, ""));
   EXPECT_TRUE(io::readPly(dir("sub/plain.ply")).colors.empty());
+}
+
+TEST(Ply, TextureVertexColoursChecksItsInputsAndKeepsTheFallback) {
+  const std::vector<Eigen::Vector3f> vertices{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 5, 5}};
+  const std::vector<Eigen::Vector3i> faces{{0, 1, 2}};
+  const cv::Mat green(4, 4, CV_8UC3, cv::Scalar(0, 255, 0));
+  const Eigen::Vector3f grey(0.6f, 0.6f, 0.6f);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  // Vertex 3 is in no triangle; a triangle whose coordinates are all NaN gives no samples.
+  std::vector<Eigen::Vector2f> uvs{{0.1f, 0.1f}, {0.9f, 0.1f}, {0.1f, 0.9f}, {0.5f, 0.5f}};
+  std::vector<Eigen::Vector3f> c = io::textureVertexColours(vertices, faces, uvs, green, grey);
+  ASSERT_EQ(c.size(), 4u);
+  for (int k = 0; k < 3; ++k) EXPECT_LT((c[k] - Eigen::Vector3f(0, 1, 0)).norm(), 1e-6f) << k;
+  EXPECT_EQ(c[3], grey);
+  uvs.assign(4, Eigen::Vector2f(nan, nan));
+  c = io::textureVertexColours(vertices, faces, uvs, green, grey);
+  for (const Eigen::Vector3f& x : c) EXPECT_EQ(x, grey);
+  EXPECT_THROW(io::textureVertexColours(vertices, faces, {{0, 0}}, green, grey), InvalidInput);
+  EXPECT_THROW(io::textureVertexColours(vertices, faces, uvs, cv::Mat(4, 4, CV_8UC1), grey), InvalidInput);
+  EXPECT_THROW(io::textureVertexColours(vertices, {{0, 1, 4}}, uvs, green, grey), InvalidInput);
 }
