@@ -58,6 +58,7 @@ int runSynth(const std::vector<std::string>& argv) {
                               "Meshes only: --categories ''")
       .option("mesh-unit", "m", "unit of the --mesh-dir meshes: m | mm")
       .option("mesh-textures", "mapped", "how the --mesh-dir meshes' textures colour them: mapped (by their texture coordinates) | mean (each texture's mean colour, as before session 28)")
+      .flag("mesh-grey-models", "the --mesh-dir objects' models (models/*.ply) in plain grey, as every such dataset had them before session 28 (a bug): only to reproduce those datasets")
       .option("near-distractors", "0", "pbr/occlusion: distractors (of 4) standing right beside the object, "
                                        "scaled to its size (training data for segmentation among look-alikes)")
       .option("camera", "crop", "crop (240x240, fx = fy = 375: the training crops) | linemod (640x480, LineMOD's "
@@ -132,7 +133,8 @@ int runSynth(const std::vector<std::string>& argv) {
   const std::string textures = args.str("mesh-textures");
   if (textures != "mapped" && textures != "mean")
     throw UsageError("gaml synth: --mesh-textures must be mapped or mean, got '" + textures + "'");
-  config.mesh_textures = pcl_gaml::synth::meshTexturesFromName(textures);
+  config.mesh_options.textures = pcl_gaml::synth::meshTexturesFromName(textures);
+  config.mesh_options.grey_models = args.on("mesh-grey-models");
   if (config.objects_per_category < 1 || config.images_per_object < 1)
     throw UsageError("gaml synth: --objects-per-category and --images-per-object must be >= 1");
 

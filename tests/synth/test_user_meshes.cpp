@@ -474,6 +474,33 @@ TEST_F(UserMeshTest, DatasetFromAMeshTreeOnly) {
   EXPECT_NE(ss.str().find("plate"), std::string::npos) << ss.str();
 }
 
+// The models a dataset writes carry the meshes' own colours (before session 28 a coloured user
+// mesh's model was written plain grey, and --context-from-mesh rendered it so);
+// UserMeshOptions::grey_models keeps the old datasets reproducible.
+TEST_F(UserMeshTest, DatasetModelsKeepTheMeshColours) {
+  write("tree/box/cube.mtl", "newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n");
+  write("tree/box/cube.obj", cubeObj(0.1, "cube.mtl", "red", "blue"));
+  DatasetConfig c;
+  c.out = (dir_ / "out").string();
+  c.mesh_dir = (dir_ / "tree").string();
+  c.images_per_object = 1;
+  c.threads = 1;
+  const auto objs = DatasetGenerator(c).buildObjects();
+  ASSERT_EQ(objs.size(), 1u);
+  const TriangleMesh& model = objs[0].model.mesh;
+  ASSERT_EQ(model.colors.size(), model.vertices.size());
+  EXPECT_EQ(countColor(model, {1.f, 0.f, 0.f}), 8);
+  EXPECT_EQ(countColor(model, {0.f, 0.f, 1.f}), 4);
+  // Written and read back: models/obj_000001.ply has them too.
+  DatasetGenerator(c).run();
+  const TriangleMesh written = loadUserMesh((dir_ / "out/models/obj_000001.ply").string(), 0.001f);
+  EXPECT_GT(countColor(written, {1.f, 0.f, 0.f}), 0);
+  EXPECT_GT(countColor(written, {0.f, 0.f, 1.f}), 0);
+  c.mesh_options.grey_models = true;
+  const auto grey = DatasetGenerator(c).buildObjects();
+  EXPECT_EQ(countColor(grey[0].model.mesh, {0.5f, 0.5f, 0.5f}), 12);
+}
+
 // A mesh no valid view can be made of (a 6 mm speck: fewer than 50 pixels from any allowed
 // distance) is left out and named; the other objects' scenes are written as usual.
 TEST_F(UserMeshTest, AnUnrenderableMeshIsLeftOutAndNamed) {

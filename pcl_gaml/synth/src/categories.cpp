@@ -87,7 +87,7 @@ TexturedMesh generateMesh(const std::string& category, std::uint64_t seed) {
 }
 
 SynthObject makeSynthObject(TexturedMesh mesh, int obj_id, const std::string& name,
-                            const std::string& category, bool keypoints) {
+                            const std::string& category, bool keypoints, bool grey_vertex_pattern) {
   if (mesh.mesh.normals.size() != mesh.mesh.vertices.size()) mesh.mesh.computeVertexNormals();
   mesh.validate(name);
   SynthObject obj;
@@ -96,7 +96,7 @@ SynthObject makeSynthObject(TexturedMesh mesh, int obj_id, const std::string& na
   obj.model.category = category;
   obj.model.mesh = mesh.mesh;
   TexturedMesh baked = mesh;
-  baked.bakeVertexColors();
+  baked.bakeVertexColors(grey_vertex_pattern);
   obj.model.mesh.colors = baked.mesh.colors;
   obj.model.updateFromMesh(keypoints, static_cast<unsigned>(obj_id));
   // Geometry's symmetries, so datasets written from these objects carry them (6 ms per

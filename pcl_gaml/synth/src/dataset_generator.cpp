@@ -97,7 +97,7 @@ std::vector<SynthObject> DatasetGenerator::buildObjects() const {
     objects[i] = generateObject(j.category, s, j.obj_id);
   });
   if (!c.mesh_dir.empty()) {
-    auto user = loadUserCategories(c.mesh_dir, c.mesh_scale, static_cast<int>(objects.size()) + 1, c.seed, c.mesh_textures);
+    auto user = loadUserCategories(c.mesh_dir, c.mesh_scale, static_cast<int>(objects.size()) + 1, c.seed, c.mesh_options);
     objects.insert(objects.end(), user.begin(), user.end());
   }
   return objects;

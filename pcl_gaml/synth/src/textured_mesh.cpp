@@ -18,13 +18,17 @@ void TexturedMesh::addPart(const TriangleMesh& part, int material, const Eigen::
   face_material.insert(face_material.end(), moved.faces.size(), static_cast<std::uint8_t>(material));
 }
 
-void TexturedMesh::bakeVertexColors() {
-  mesh.colors.assign(mesh.vertices.size(), Eigen::Vector3f(0.5f, 0.5f, 0.5f));
+void TexturedMesh::bakeVertexColors(bool grey_vertex_pattern) {
+  // Pattern::Vertex reads the mesh's own colours (before session 28 it read the grey written
+  // over them, so a user mesh's model was plain grey: grey_vertex_pattern keeps that).
+  const Eigen::Vector3f grey(0.5f, 0.5f, 0.5f);
+  const std::vector<Eigen::Vector3f> own = grey_vertex_pattern ? std::vector<Eigen::Vector3f>() : mesh.colors;
+  mesh.colors.assign(mesh.vertices.size(), grey);
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     const Material& m = materials[face_material[f]];
     for (int k = 0; k < 3; ++k) {
       const int v = mesh.faces[f][k];
-      mesh.colors[v] = albedo(m, mesh.vertices[v], mesh.colors[v]);
+      mesh.colors[v] = albedo(m, mesh.vertices[v], static_cast<size_t>(v) < own.size() ? own[v] : mesh.colors[v]);
     }
   }
 }

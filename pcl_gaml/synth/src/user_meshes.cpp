@@ -305,16 +305,16 @@ namespace {
 /// Loads one user mesh as a SynthObject (centred on its box; a random material from `rng_seed`
 /// unless it has colours).
 SynthObject makeUserObject(const std::string& file, float scale, int id, std::uint64_t rng_seed,
-                           const std::string& category, MeshTextures textures) {
+                           const std::string& category, const UserMeshOptions& options) {
   TexturedMesh tm;
-  tm.mesh = loadUserMesh(file, scale, textures);
+  tm.mesh = loadUserMesh(file, scale, options.textures);
   Rng rng(rng_seed);
   Material m = detail::randomMaterial(rng);
   if (!tm.mesh.colors.empty()) m.pattern = Pattern::Vertex;
   tm.materials.push_back(m);
   tm.face_material.assign(tm.mesh.faces.size(), 0);
   tm.centerAndScale(1.f);
-  return makeSynthObject(std::move(tm), id, fs::path(file).stem().string(), category);
+  return makeSynthObject(std::move(tm), id, fs::path(file).stem().string(), category, true, options.grey_models);
 }
 
 std::vector<std::string> meshFilesIn(const fs::path& dir, bool recursive) {
@@ -339,14 +339,14 @@ std::string folderName(const std::string& dir) {
 }  // namespace
 
 std::vector<SynthObject> loadUserCategory(const std::string& dir, float scale, int first_id, std::uint64_t seed,
-                                          MeshTextures textures) {
+                                          const UserMeshOptions& options) {
   if (!fs::is_directory(dir)) throw IoError(dir, "mesh folder does not exist");
   const std::vector<std::string> files = meshFilesIn(dir, false);
   if (files.empty()) throw IoError(dir, "no mesh files (.obj, .ply, .stl, .off, .dae, .glb, ...) in the folder");
   const std::string category = folderName(dir);
   std::vector<SynthObject> out;
   for (size_t i = 0; i < files.size(); ++i)
-    out.push_back(makeUserObject(files[i], scale, first_id + static_cast<int>(i), hashSeed({seed, i}), category, textures));
+    out.push_back(makeUserObject(files[i], scale, first_id + static_cast<int>(i), hashSeed({seed, i}), category, options));
   return out;
 }
 
@@ -371,17 +371,17 @@ std::vector<UserCategoryFiles> listUserMeshes(const std::string& dir) {
 }
 
 std::vector<SynthObject> loadUserCategories(const std::string& dir, float scale, int first_id, std::uint64_t seed,
-                                            MeshTextures textures) {
+                                            const UserMeshOptions& options) {
   const std::vector<UserCategoryFiles> cats = listUserMeshes(dir);
   // The flat case is loadUserCategory, materials drawn as before (the same datasets).
   bool flat = true;
   for (const auto& e : fs::directory_iterator(dir)) flat = flat && !e.is_directory();
-  if (flat) return loadUserCategory(dir, scale, first_id, seed, textures);
+  if (flat) return loadUserCategory(dir, scale, first_id, seed, options);
   std::vector<SynthObject> out;
   for (const auto& c : cats)
     for (size_t i = 0; i < c.files.size(); ++i)
       out.push_back(makeUserObject(c.files[i], scale, first_id + static_cast<int>(out.size()),
-                                   hashSeed({seed, hashString(c.category), i}), c.category, textures));
+                                   hashSeed({seed, hashString(c.category), i}), c.category, options));
   return out;
 }
 

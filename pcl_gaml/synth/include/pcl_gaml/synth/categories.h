@@ -43,8 +43,9 @@ TexturedMesh generateMesh(const std::string& category, std::uint64_t seed);
 SynthObject generateObject(const std::string& category, std::uint64_t seed, int obj_id, bool keypoints = true);
 
 /// Wraps an existing object (e.g. a user mesh) for rendering; `mesh` keeps its materials.
-/// The model's symmetry is detected as in generateObject.
+/// The model's symmetry is detected as in generateObject. The model's colours are the baked
+/// albedo (TexturedMesh::bakeVertexColors(grey_vertex_pattern)).
 SynthObject makeSynthObject(TexturedMesh mesh, int obj_id, const std::string& name,
-                            const std::string& category, bool keypoints = true);
+                            const std::string& category, bool keypoints = true, bool grey_vertex_pattern = false);
 
 }  // namespace pcl_gaml::synth

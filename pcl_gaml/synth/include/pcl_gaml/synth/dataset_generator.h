@@ -22,7 +22,7 @@ struct DatasetConfig {
   std::vector<std::string> categories;  ///< procedural category names
   std::string mesh_dir;                 ///< optional folder of user meshes: one more category, or one per sub-folder
   float mesh_scale = 1.f;               ///< user mesh unit to metres (0.001 for mm)
-  MeshTextures mesh_textures = MeshTextures::kMapped;  ///< how their textures colour them
+  UserMeshOptions mesh_options;         ///< how their textures colour them, and their models
   int objects_per_category = 30;
   int images_per_object = 50;
   /// Tracking data: this many more images per scene after the images_per_object random ones

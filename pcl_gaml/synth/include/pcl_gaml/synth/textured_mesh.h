@@ -24,8 +24,10 @@ struct TexturedMesh {
   /// Normals are recomputed on the transformed part, so non-uniform scales shade right.
   ///   m.addPart(makeBox(), 0, Eigen::Affine3f(Eigen::Scaling(0.1f, 0.2f, 0.05f)));
   void addPart(const TriangleMesh& part, int material, const Eigen::Affine3f& T);
-  /// Fills mesh.colors with each vertex's albedo (so PLY exports carry the appearance).
-  void bakeVertexColors();
+  /// Fills mesh.colors with each vertex's albedo (so PLY exports carry the appearance); a
+  /// Pattern::Vertex material gives the vertex its own colour (grey_vertex_pattern: plain grey,
+  /// as every model of a user mesh was written before session 28, kept only to reproduce it).
+  void bakeVertexColors(bool grey_vertex_pattern = false);
   /// Translates so that the bounding box is centred on the origin, then scales by `s`.
   void centerAndScale(float s);
   /// Throws InvalidInput (naming `what`) on an invalid mesh or material index.

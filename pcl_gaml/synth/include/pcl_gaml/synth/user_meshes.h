@@ -30,6 +30,15 @@ enum class MeshTextures {
 /// "mapped" | "mean"; throws InvalidInput on another name.
 MeshTextures meshTexturesFromName(const std::string& name);
 
+/// How the user meshes of a dataset (loadUserCategory, loadUserCategories) are read and written.
+struct UserMeshOptions {
+  MeshTextures textures = MeshTextures::kMapped;
+  /// The objects' models (what a dataset writes to models/, and so what --context-from-mesh
+  /// renders) in plain grey instead of the mesh's colours, as every dataset made from user
+  /// meshes before session 28 had them (a bug): only to reproduce those datasets.
+  bool grey_models = false;
+};
+
 /// Loads one mesh file into a TriangleMesh: every mesh of the scene graph with its node
 /// transform applied, polygons triangulated, points and lines dropped. `scale` converts its
 /// unit to metres (0.001 for millimetres). Colours, per vertex: the file's vertex colours;
@@ -51,7 +60,7 @@ bool isMeshFile(const std::string& path);
 /// ids starting at `first_id`. Meshes without colours get a random material from `seed`.
 ///   auto objs = loadUserCategory("my_parts/", 0.001f, 101, 7);
 std::vector<SynthObject> loadUserCategory(const std::string& dir, float scale, int first_id, std::uint64_t seed,
-                                          MeshTextures textures = MeshTextures::kMapped);
+                                          const UserMeshOptions& options = {});
 
 /// The mesh files of a folder grouped into categories. A folder with sub-folders: one
 /// category per sub-folder (name = sub-folder name, sorted), of every mesh file found
@@ -70,6 +79,6 @@ std::vector<UserCategoryFiles> listUserMeshes(const std::string& dir);
 /// that fails to load throws (as loadUserMesh).
 ///   auto objs = loadUserCategories("meshes/train", 1.f, 1, 7);  // meshes/train/<category>/...
 std::vector<SynthObject> loadUserCategories(const std::string& dir, float scale, int first_id, std::uint64_t seed,
-                                            MeshTextures textures = MeshTextures::kMapped);
+                                            const UserMeshOptions& options = {});
 
 }  // namespace pcl_gaml::synth
