@@ -294,8 +294,10 @@ void bindData(py::module_& m) {
           },
           py::arg("path"), py::arg("unit") = "m", py::arg("id") = 0, py::arg("category") = "",
           "load(path, unit='m', id=0, category='') -> Object\n\n"
-          "Reads a mesh file: PLY with the library's reader (vertex colours kept), any other format\n"
-          "Assimp reads (.obj+.mtl, .stl, .off, .dae, .glb, ...). unit: 'm' or 'mm' (BOP models are mm).\n"
+          "Reads a mesh file: PLY with the library's reader (vertex colours kept; without them, a texture\n"
+          "named by 'comment TextureFile' mapped by texture_u / texture_v), any other format Assimp reads\n"
+          "(.obj+.mtl, .stl, .off, .dae, .glb, ...; a texture mapped by the texture coordinates).\n"
+          "unit: 'm' or 'mm' (BOP models are mm).\n"
           "Computes diameter, box, keypoints (seed 0) and symmetries.\n"
           "Raises IoError (missing/unreadable), FormatError (corrupt), InvalidInput (bad unit or mesh).")
       .def_static(
