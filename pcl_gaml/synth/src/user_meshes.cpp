@@ -38,13 +38,10 @@ Eigen::Vector3f clamp01(float r, float g, float b) {
   return Eigen::Vector3f(r, g, b).cwiseMax(0.f).cwiseMin(1.f);
 }
 
-/// Mean colour (RGB in [0, 1]) of a BGR(A) or grey OpenCV image; nullopt when empty.
-std::optional<Eigen::Vector3f> meanColor(const cv::Mat& img) {
-  if (img.empty()) return std::nullopt;
-  cv::Mat m = img;
-  if (m.depth() != CV_8U) m.convertTo(m, CV_8U, m.depth() == CV_16U ? 1.0 / 257.0 : 255.0);
-  const cv::Scalar s = cv::mean(m);
-  if (m.channels() < 3) return clamp01(float(s[0] / 255.0), float(s[0] / 255.0), float(s[0] / 255.0));
+/// Mean colour (RGB in [0, 1]) of an 8-bit BGR image (as textureImage gives); nullopt when empty.
+std::optional<Eigen::Vector3f> meanColor(const cv::Mat& bgr) {
+  if (bgr.empty()) return std::nullopt;
+  const cv::Scalar s = cv::mean(bgr);
   return clamp01(float(s[2] / 255.0), float(s[1] / 255.0), float(s[0] / 255.0));
 }
 
