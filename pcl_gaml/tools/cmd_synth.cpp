@@ -8,6 +8,7 @@
 #include "progress.h"
 #include "pcl_gaml/parallel/archive.h"
 #include "pcl_gaml/parallel/job_progress.h"
+#include "pcl_gaml/error.h"
 #include "pcl_gaml/io/image.h"
 #include "pcl_gaml/synth/contact_sheet.h"
 #include "pcl_gaml/synth/dataset_generator.h"
@@ -131,9 +132,11 @@ int runSynth(const std::vector<std::string>& argv) {
   if (unit != "m" && unit != "mm") throw UsageError("gaml synth: --mesh-unit must be m or mm, got '" + unit + "'");
   config.mesh_scale = unit == "mm" ? 0.001f : 1.f;
   const std::string textures = args.str("mesh-textures");
-  if (textures != "mapped" && textures != "mean")
+  try {
+    config.mesh_options.textures = pcl_gaml::synth::meshTexturesFromName(textures);
+  } catch (const pcl_gaml::InvalidInput&) {
     throw UsageError("gaml synth: --mesh-textures must be mapped or mean, got '" + textures + "'");
-  config.mesh_options.textures = pcl_gaml::synth::meshTexturesFromName(textures);
+  }
   config.mesh_options.grey_models = args.on("mesh-grey-models");
   if (config.objects_per_category < 1 || config.images_per_object < 1)
     throw UsageError("gaml synth: --objects-per-category and --images-per-object must be >= 1");

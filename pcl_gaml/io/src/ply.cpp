@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <filesystem>
 #include <sstream>
 #include <vector>
 
@@ -417,13 +416,9 @@ TriangleMesh readPly(const std::string& path, bool texture_colours) {
   // A texture named by the header and mapped by the vertices' texture coordinates colours a
   // mesh without vertex colours (when OpenCV reads it; else it stays without colours).
   if (texture_colours && mesh.colors.empty() && !uvs.empty() && !header.texture_file.empty()) {
-    std::string name = header.texture_file;
-    std::replace(name.begin(), name.end(), '\\', '/');
-    const std::filesystem::path file =
-        std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : std::filesystem::path(path).parent_path() / name;
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(file, ec)) {
-      cv::Mat texture = cv::imread(file.string(), cv::IMREAD_COLOR);
+    const std::string file = fileBesideMesh(path, header.texture_file);
+    if (!file.empty()) {
+      const cv::Mat texture = cv::imread(file, cv::IMREAD_COLOR);
       if (!texture.empty())
         mesh.colors = textureVertexColours(mesh.vertices, mesh.faces, uvs, texture, Eigen::Vector3f::Constant(0.6f));
     }

@@ -4,12 +4,30 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <string>
 
 #include "pcl_gaml/error.h"
 
 namespace pcl_gaml::io {
+
+std::string fileBesideMesh(const std::string& mesh_path, const std::string& name) {
+  namespace fs = std::filesystem;
+  std::string rel = name;
+  std::replace(rel.begin(), rel.end(), '\\', '/');
+  std::error_code ec;
+  std::vector<fs::path> candidates;
+  if (fs::path(rel).is_absolute()) {
+    candidates.push_back(rel);
+  } else {
+    candidates.push_back(fs::path(mesh_path).parent_path() / rel);
+    if (fs::is_symlink(mesh_path, ec)) candidates.push_back(fs::canonical(mesh_path, ec).parent_path() / rel);
+  }
+  for (const fs::path& file : candidates)
+    if (fs::is_regular_file(file, ec)) return file.string();
+  return "";
+}
 
 Eigen::Vector3f sampleTexture(const cv::Mat& bgr, float u, float v) {
   if (!std::isfinite(u) || !std::isfinite(v)) return Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());

@@ -48,7 +48,7 @@ std::optional<Eigen::Vector3f> meanColor(const cv::Mat& bgr) {
 /// The material's diffuse or base-colour texture as 8-bit BGR: an embedded one ("*0" or by
 /// name) or a file next to the mesh, read by OpenCV. Empty when there is none or OpenCV
 /// cannot read it. Images per texture path are cached in `cache`.
-cv::Mat textureImage(const aiScene& scene, const aiMaterial& mat, const std::vector<fs::path>& mesh_dirs,
+cv::Mat textureImage(const aiScene& scene, const aiMaterial& mat, const std::string& mesh_path,
                      std::map<std::string, cv::Mat>& cache) {
   for (const aiTextureType type : {aiTextureType_DIFFUSE, aiTextureType_BASE_COLOR}) {
     if (mat.GetTextureCount(type) == 0) continue;
@@ -69,17 +69,8 @@ cv::Mat textureImage(const aiScene& scene, const aiMaterial& mat, const std::vec
                              const_cast<aiTexel*>(emb->pcData));
         cv::cvtColor(texels, image, cv::COLOR_BGRA2BGR);
       }
-    } else {
-      std::string rel = key;
-      std::replace(rel.begin(), rel.end(), '\\', '/');
-      // Next to the mesh as named, else next to the file a symbolic link points to.
-      for (const fs::path& base : mesh_dirs) {
-        const fs::path file = fs::path(rel).is_absolute() ? fs::path(rel) : base / rel;
-        std::error_code ec;
-        if (!fs::is_regular_file(file, ec)) continue;
-        image = cv::imread(file.string(), cv::IMREAD_COLOR);
-        break;
-      }
+    } else if (const std::string file = io::fileBesideMesh(mesh_path, key); !file.empty()) {
+      image = cv::imread(file, cv::IMREAD_COLOR);
     }
     if (!image.empty() && image.depth() != CV_8U)
       image.convertTo(image, CV_8U, image.depth() == CV_16U ? 1.0 / 257.0 : 255.0);
@@ -110,9 +101,9 @@ std::vector<Eigen::Vector3f> bakeTexture(const aiMesh& am, const cv::Mat& tex, c
 
 /// The colour a material gives its faces, nullopt for Assimp's default material (the file
 /// named none) without a texture.
-std::optional<Eigen::Vector3f> materialColor(const aiScene& scene, const aiMaterial& mat, const std::vector<fs::path>& mesh_dirs,
+std::optional<Eigen::Vector3f> materialColor(const aiScene& scene, const aiMaterial& mat, const std::string& mesh_path,
                                              bool materials_in_format, std::map<std::string, cv::Mat>& cache) {
-  if (auto t = meanColor(textureImage(scene, mat, mesh_dirs, cache))) return t;
+  if (auto t = meanColor(textureImage(scene, mat, mesh_path, cache))) return t;
   // Assimp gives a file without materials one named AI_DEFAULT_MATERIAL_NAME (STL, OBJ
   // without .mtl) or, for PLY and OFF, which have no materials at all, an unnamed one, with
   // a made-up grey or white: not a colour of the file. (glTF materials may be unnamed.)
@@ -218,14 +209,12 @@ TriangleMesh readWithAssimp(const std::string& path, float scale, MeshTextures t
   if (scene == nullptr) throw IoError(path, std::string("Assimp could not process it: ") + importer.GetErrorString());
 
   // First pass: which meshes carry a colour, and is there any at all?
-  std::vector<fs::path> mesh_dirs{fs::path(path).parent_path()};
-  if (fs::is_symlink(path, ec)) mesh_dirs.push_back(fs::canonical(path, ec).parent_path());
   std::map<std::string, cv::Mat> texture_cache;
   const std::string ext = lowerExtension(path);
   const bool materials_in_format = ext != ".stl";  // (PLY and OFF are read by our own readers)
   std::vector<std::optional<Eigen::Vector3f>> mat_colors(scene->mNumMaterials);
   for (unsigned m = 0; m < scene->mNumMaterials; ++m)
-    mat_colors[m] = materialColor(*scene, *scene->mMaterials[m], mesh_dirs, materials_in_format, texture_cache);
+    mat_colors[m] = materialColor(*scene, *scene->mMaterials[m], path, materials_in_format, texture_cache);
   bool any_color = false;
   for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
     const aiMesh* am = scene->mMeshes[i];
@@ -248,7 +237,7 @@ TriangleMesh readWithAssimp(const std::string& path, float scale, MeshTextures t
     std::vector<Eigen::Vector3f> mapped;
     if (any_color && textures == MeshTextures::kMapped && !am->HasVertexColors(0) && am->HasTextureCoords(0) &&
         am->mMaterialIndex < scene->mNumMaterials) {
-      const cv::Mat tex = textureImage(*scene, *scene->mMaterials[am->mMaterialIndex], mesh_dirs, texture_cache);
+      const cv::Mat tex = textureImage(*scene, *scene->mMaterials[am->mMaterialIndex], path, texture_cache);
       if (!tex.empty()) mapped = bakeTexture(*am, tex, flat ? *flat : neutral);
     }
     for (unsigned v = 0; v < am->mNumVertices; ++v) {

@@ -5,9 +5,15 @@
 /// so that the renderer, the model points and the dense search's colour check see it.
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 namespace pcl_gaml::io {
+
+/// The file a mesh's texture reference `name` names (backslashes read as slashes): itself when
+/// absolute, else beside the mesh, else beside the file the mesh's symbolic link points to.
+/// Empty when none of them is a regular file.
+std::string fileBesideMesh(const std::string& mesh_path, const std::string& name);
 
 /// RGB in [0, 1] of an 8-bit BGR texture at texture coordinates (u, v): bilinear between
 /// texel centres, repeating (OpenGL's default wrap); v = 0 is the image's bottom row (the
