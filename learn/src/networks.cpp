@@ -1,6 +1,7 @@
 #include "networks.h"
 
 #include "pcl_gaml/error.h"
+#include "pcl_gaml/learn/runtime.h"
 
 namespace pcl_gaml::learn::detail {
 
@@ -17,9 +18,36 @@ torch::nn::Sequential makeMlp(int in, const std::vector<int>& widths, bool relu_
 }
 
 namespace {
-// An empty Sequential refuses forward(); an MLP with no further layers is the identity.
-torch::Tensor forwardOrIdentity(torch::nn::Sequential& seq, const torch::Tensor& x) {
-  return seq->size() == 0 ? x : seq->forward(x);
+// The math of a pass: training's is always LibTorch's float32.
+NetworkMath passMath() { return torch::GradMode::is_enabled() ? NetworkMath::kFloat32 : networkMath(); }
+
+// A stack of Linear and ReLU layers (makeMlp's) on x (... x C), in the pass's math. An empty
+// stack is the identity. bfloat16: a float32 x comes back float32, a bfloat16 x (the decoder's
+// edges, made in bfloat16) stays bfloat16. oneDNN's float32 works on 2-D blocked tensors.
+torch::Tensor forwardMlp(torch::nn::Sequential& seq, const torch::Tensor& x, bool decoder_rows = false) {
+  if (seq->size() == 0) return x;
+  NetworkMath math = passMath();
+  if (math == NetworkMath::kMixed) math = decoder_rows ? NetworkMath::kBFloat16 : NetworkMath::kOneDnn;
+  if (math == NetworkMath::kFloat32) return seq->forward(x);
+  std::vector<int64_t> dims = x.sizes().vec();
+  const bool bf16 = math == NetworkMath::kBFloat16;
+  torch::Tensor h = bf16 ? x.to(torch::kBFloat16) : x.reshape({-1, dims.back()}).contiguous().to_mkldnn();
+  for (const auto& layer : seq->children()) {
+    if (auto* lin = layer->as<torch::nn::LinearImpl>()) {
+      if (bf16)
+        h = torch::linear(h, lin->weight.to(torch::kBFloat16),
+                          lin->bias.defined() ? lin->bias.to(torch::kBFloat16) : torch::Tensor());
+      else
+        h = torch::mkldnn_linear(h, lin->weight.to_mkldnn(), lin->bias);
+    } else if (layer->as<torch::nn::ReLUImpl>()) {
+      h = torch::relu(h);
+    } else {
+      throw InvalidInput("forwardMlp: a layer other than Linear or ReLU");
+    }
+  }
+  if (bf16) return h.to(x.scalar_type());
+  dims.back() = h.size(1);
+  return h.to_dense().reshape(dims);
 }
 std::vector<int> tail(const std::vector<int>& v) { return {v.begin() + 1, v.end()}; }
 std::vector<int> plus(std::vector<int> v, int last) {
@@ -102,9 +130,9 @@ torch::Tensor BackboneNetImpl::forward(const SeedTensors& s) {
     const torch::Tensor r = relative(s.xyz);
     return torch::relu(gather(point(a) + r, s.neighbours).amax(1) - r);
   };
-  const torch::Tensor f1 = post1->forward(edgeConv(edge1_point, edge1_rel, attributes));
-  const torch::Tensor f2 = post2->forward(edgeConv(edge2_point, edge2_rel, f1));
-  return fusion->forward(torch::cat({torch::cat(appearance, 0), f2}, 1));
+  const torch::Tensor f1 = forwardMlp(post1, edgeConv(edge1_point, edge1_rel, attributes));
+  const torch::Tensor f2 = forwardMlp(post2, edgeConv(edge2_point, edge2_rel, f1));
+  return forwardMlp(fusion, torch::cat({torch::cat(appearance, 0), f2}, 1));
 }
 
 MetaNetImpl::MetaNetImpl(const MetaLearnerConfig& cfg, int d) : config(cfg) {
@@ -153,17 +181,17 @@ torch::Tensor MetaNetImpl::encode(const torch::Tensor& x, const torch::Tensor& o
   torch::Tensor z;
   if (on.numel() > 0) {
     torch::Tensor r = torch::relu(hx.index_select(0, on).unsqueeze(1) + enc_label(labels.index_select(0, on)));
-    z = forwardOrIdentity(enc_rest, r).amax(0);  // 9 x L
+    z = forwardMlp(enc_rest, r).amax(0);  // 9 x L
   }
   if (off.numel() > 0) {
-    const torch::Tensor b = forwardOrIdentity(enc_rest, torch::relu(hx.index_select(0, off))).amax(0);
+    const torch::Tensor b = forwardMlp(enc_rest, torch::relu(hx.index_select(0, off))).amax(0);
     z = z.defined() ? torch::maximum(z, b.unsqueeze(0)) : b.unsqueeze(0).expand({9, b.size(0)}).contiguous();
   }
   return config.context_free ? torch::zeros_like(z) : z;
 }
 
 torch::Tensor MetaNetImpl::segment(const torch::Tensor& x, const torch::Tensor& z_seg) {
-  return seg_rest->forward(torch::relu(seg_x(x) + seg_z(z_seg).unsqueeze(0)));
+  return forwardMlp(seg_rest, torch::relu(seg_x(x) + seg_z(z_seg).unsqueeze(0)));
 }
 
 torch::Tensor MetaNetImpl::graph(const torch::Tensor& keypoints) const {
@@ -182,18 +210,22 @@ torch::Tensor MetaNetImpl::decode(const torch::Tensor& x, const torch::Tensor& z
     hx = hx + dec_rel(relative);
   }
   if (config.global_context) {
-    const torch::Tensor view = view_net->forward(torch::cat({x, relative}, 1)).amax(0, true);  // 1 x l0
+    const torch::Tensor view = forwardMlp(view_net, torch::cat({x, relative}, 1)).amax(0, true);  // 1 x l0
     hx = hx + dec_view(view);
   }
   if (config.decoder == KeypointDecoderType::kMlp)
-    return dec_rest->forward(torch::relu(hx.unsqueeze(1) + dec_z(z_kp).unsqueeze(0)));
+    return forwardMlp(dec_rest, torch::relu(hx.unsqueeze(1) + dec_z(z_kp).unsqueeze(0)), true);
   const torch::Tensor g = graph(keypoints);                   // 9 x E
   const torch::Tensor zv = dec_z(z_kp).index_select(0, g.reshape(-1)).reshape({9, g.size(1), -1});
   const torch::Tensor pv = keypoints.index_select(0, g.reshape(-1)).reshape({9, g.size(1), 3});
   const torch::Tensor edge = zv + dec_edge(pv - keypoints.unsqueeze(1));  // 9 x E x l0
-  torch::Tensor h = torch::relu(hx.reshape({hx.size(0), 1, 1, hx.size(1)}) + edge.unsqueeze(0));
-  h = forwardOrIdentity(dec_rest, h).amax(2);  // M x 9 x l_last
-  return dec_global->forward(h);
+  // The M x 9 x E rows are most of the network's work: in bfloat16 they are made, passed and
+  // reduced in bfloat16 (half the memory), and only the maximum comes back to float32.
+  const NetworkMath math = passMath();
+  const auto type = math == NetworkMath::kBFloat16 || math == NetworkMath::kMixed ? torch::kBFloat16 : torch::kFloat;
+  torch::Tensor h = torch::relu(hx.to(type).reshape({hx.size(0), 1, 1, hx.size(1)}) + edge.to(type).unsqueeze(0));
+  h = forwardMlp(dec_rest, h, true).amax(2).to(torch::kFloat);  // M x 9 x l_last
+  return forwardMlp(dec_global, h);
 }
 
 }  // namespace pcl_gaml::learn::detail

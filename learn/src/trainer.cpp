@@ -9,6 +9,7 @@
 #include "container.h"
 #include "model_impl.h"
 #include "pcl_gaml/error.h"
+#include "pcl_gaml/learn/runtime.h"
 #include "pcl_gaml/parallel/communicator.h"
 
 namespace pcl_gaml::learn {
@@ -190,6 +191,7 @@ StepStats MetaTrainer::step(const Episode& share, int episode_tasks) {
 
 StepStats MetaTrainer::evaluate(const Episode& episode) const {
   torch::NoGradGuard no_grad;
+  const ScopedNetworkMath float32(NetworkMath::kFloat32);  // training's own math, whatever the process's
   std::mt19937_64 gen(impl_->config.seed + 7919);  // fixed, so validation is comparable over time
   StepStats stats;
   stats.iteration = impl_->iteration;

@@ -118,6 +118,9 @@ inline void declarePipelineArgs(Args& args) {
       .option("region-radius", "0.5", "camera frames: coarse object seeds within this x diameter form a region")
       .option("symmetries", "off", "on: the dense search treats poses equal up to the object's symmetries as one "
                                    "(better MSSD, worse plain ADD on textured objects); off")
+      .option("network-math", "float32", "the network passes' products: float32 (LibTorch's BLAS) | onednn (float32 "
+                                         "through oneDNN) | mixed (the keypoint decoder in bfloat16, the rest onednn) | "
+                                         "bfloat16 (every MLP in bfloat16 through oneDNN)")
       .option("threads", "2", "LibTorch threads (under mpirun at most the cores / ranks on this machine)")
       .option("seed", "0", "seed of seed sampling");
 }
@@ -133,6 +136,11 @@ inline pcl_gaml::registration::RotationHypotheses hypotheses(const std::string& 
 /// Loads the model (exit 1 with the file named when it is bad) and builds the estimator.
 inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& args) {
   pcl_gaml::learn::configureRuntime(threadsPerProcess(args.integer("threads")));
+  try {
+    pcl_gaml::learn::setNetworkMath(pcl_gaml::learn::networkMathFromName(args.str("network-math")));
+  } catch (const pcl_gaml::InvalidInput& e) {
+    throw UsageError(std::string("--network-math: ") + e.what());
+  }
   const std::string path = args.str("model").empty() ? defaultModelPath() : args.str("model");
   auto model = std::make_shared<pcl_gaml::learn::GamlModel>(pcl_gaml::learn::GamlModel::load(path));
   if (!args.str("k").empty()) model->setGraphNeighbours(args.integer("k"));

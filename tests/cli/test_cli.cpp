@@ -93,6 +93,8 @@ TEST(Cli, HelpAndUsageErrors) {
   usageError("eval --data x --out y --surface-stride 0", "--surface-stride must be at least 1");
   usageError("eval --data x --out y --search-threads -1", "--search-threads must be >= 0");
   usageError("eval --data x --out y --network-threads -1", "--network-threads must be >= 0");
+  usageError("eval --data x --out y --network-math fp16",
+             "--network-math: network math must be float32, onednn, mixed or bfloat16, got 'fp16'");
   usageError("crops --data x --out y --size 4", "--size must be at least 8");
   usageError("synth --out y --mesh-textures uv", "--mesh-textures must be mapped or mean, got 'uv'");
   for (const char* cmd : {"synth", "train", "register", "estimate", "eval", "demo", "bench", "keypoints", "track", "crops"})

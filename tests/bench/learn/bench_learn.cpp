@@ -12,6 +12,17 @@ namespace {
 
 LabeledFrame frame(int object, unsigned seed) { return makeFrame(makeObject(object), seed, 1024); }
 
+// The network math of a benchmark from its argument (0 float32, 1 oneDNN, 2 bfloat16); its name
+// joins the label.
+NetworkMath mathOf(int64_t arg) {
+  return arg == 1 ? NetworkMath::kOneDnn : arg == 2 ? NetworkMath::kBFloat16 : NetworkMath::kFloat32;
+}
+struct MathScope : ScopedNetworkMath {
+  MathScope(benchmark::State& state, int64_t arg, const std::string& label = "") : ScopedNetworkMath(mathOf(arg)) {
+    state.SetLabel((label.empty() ? "" : label + ", ") + networkMathName(mathOf(arg)));
+  }
+};
+
 void BM_SgemmBaseline(benchmark::State& state) {
   torch::set_num_threads(2);
   const int64_t n = state.range(0);
@@ -26,9 +37,10 @@ void BM_BackbonePerFrame(benchmark::State& state) {
   configureRuntime(2);
   const GamlModel model(ModelConfig{}, 0);
   const LabeledFrame f = frame(0, 1);
+  const MathScope math(state, state.range(0));
   for (auto _ : state) benchmark::DoNotOptimize(model.features(f.input));
 }
-BENCHMARK(BM_BackbonePerFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BackbonePerFrame)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_EncodeContext(benchmark::State& state) {
   configureRuntime(2);
@@ -36,11 +48,12 @@ void BM_EncodeContext(benchmark::State& state) {
   std::vector<LabeledFrame> views;
   for (int i = 0; i < state.range(0); ++i) views.push_back(frame(1, 10 + i));
   const Keypoints kp = makeObject(1).keypoints;
+  const MathScope math(state, state.range(1));
   for (auto _ : state) benchmark::DoNotOptimize(model.encode(views, kp));
   state.counters["ms/view"] = benchmark::Counter(1e-3 * state.range(0), benchmark::Counter::kIsIterationInvariantRate |
                                                                            benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_EncodeContext)->Arg(1)->Arg(8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EncodeContext)->ArgsProduct({{1, 8}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 
 void BM_PredictPerTarget(benchmark::State& state) {
   configureRuntime(2);
@@ -74,11 +87,15 @@ void BM_SegmentSharedFeatures(benchmark::State& state) {
   opt.object_threshold = 0.f;
   opt.decode = state.range(0) != 0;
   opt.max_decoded_points = static_cast<int>(state.range(1));
+  const MathScope math(state, state.range(2),
+                       opt.decode ? "segment + decode " + std::to_string(opt.max_decoded_points > 0 ? opt.max_decoded_points : 400)
+                                  : "segment only");
   for (auto _ : state) benchmark::DoNotOptimize(model.predict(target.input, features, e, opt));
-  state.SetLabel(opt.decode ? "segment + decode " + std::to_string(opt.max_decoded_points > 0 ? opt.max_decoded_points : 400)
-                            : "segment only");
 }
-BENCHMARK(BM_SegmentSharedFeatures)->Args({0, 0})->Args({1, 0})->Args({1, 256})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SegmentSharedFeatures)
+    ->ArgsProduct({{0}, {0}, {0, 1, 2}})
+    ->ArgsProduct({{1}, {0, 256}, {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_TrainStep(benchmark::State& state) {
   configureRuntime(2);

@@ -2,7 +2,50 @@
 /// \file runtime.h
 /// Process-wide settings for the learned stages.
 
+#include <string>
+
 namespace pcl_gaml::learn {
+
+/// How the networks' MLPs are computed without gradients (estimation and registration).
+/// Training always computes in float32 through LibTorch's own products.
+enum class NetworkMath {
+  kFloat32,   ///< float32 products through LibTorch's BLAS (OpenBLAS): every answer up to session 28
+  kOneDnn,    ///< the default: float32 products through oneDNN, the same maths summed in another
+              ///< order (about 1e-7 apart); the keypoint decoder about 1.8x faster
+  kMixed,     ///< the keypoint decoder's MLP (its point x keypoint x edge rows, most of the work) in
+              ///< bfloat16, everything else as kOneDnn
+  kBFloat16,  ///< every MLP's products in bfloat16 through oneDNN (8-bit mantissas, sums in float32)
+};
+// bfloat16 is fast only on a CPU with AVX-512 BF16 (hasNativeBFloat16()).
+/// Sets the math of every network pass that follows, process-wide (default: kOneDnn), except
+/// in a thread holding a ScopedNetworkMath.
+///
+///   pcl_gaml::learn::setNetworkMath(pcl_gaml::learn::NetworkMath::kOneDnn);
+void setNetworkMath(NetworkMath math);
+NetworkMath networkMath();
+/// The math of this thread's network passes for the life of this object (the process-wide
+/// setting elsewhere and after it). MetaTrainer::evaluate holds one for float32, so that a
+/// training run's validation losses do not depend on the setting.
+///
+///   {
+///     pcl_gaml::learn::ScopedNetworkMath exact(pcl_gaml::learn::NetworkMath::kFloat32);
+///     prediction = model.predict(seeds, embedding);
+///   }
+class ScopedNetworkMath {
+ public:
+  explicit ScopedNetworkMath(NetworkMath math);
+  ~ScopedNetworkMath();
+  ScopedNetworkMath(const ScopedNetworkMath&) = delete;
+  ScopedNetworkMath& operator=(const ScopedNetworkMath&) = delete;
+
+ private:
+  int previous_;
+};
+/// "float32" | "onednn" | "mixed" | "bfloat16"; anything else throws InvalidInput naming the value.
+NetworkMath networkMathFromName(const std::string& name);
+const char* networkMathName(NetworkMath math);
+/// True when this CPU multiplies bfloat16 natively (AVX-512 BF16).
+bool hasNativeBFloat16();
 
 /// Sets LibTorch's intra-op threads (it starts with 1) and keeps freed tensor memory in the
 /// process: glibc returns large blocks to the kernel on free by default, and re-faulting
