@@ -118,8 +118,8 @@ inline void declarePipelineArgs(Args& args) {
       .option("region-radius", "0.5", "camera frames: coarse object seeds within this x diameter form a region")
       .option("symmetries", "off", "on: the dense search treats poses equal up to the object's symmetries as one "
                                    "(better MSSD, worse plain ADD on textured objects); off")
-      .option("network-math", "float32", "the network passes' products: float32 (LibTorch's BLAS) | onednn (float32 "
-                                         "through oneDNN) | mixed (the keypoint decoder in bfloat16, the rest onednn) | "
+      .option("network-math", "onednn", "the network passes' products: onednn (float32 through oneDNN) | float32 "
+                                        "(LibTorch's BLAS, as before session 29) | mixed (the keypoint decoder in bfloat16, the rest onednn) | "
                                          "bfloat16 (every MLP in bfloat16 through oneDNN)")
       .option("threads", "2", "LibTorch threads (under mpirun at most the cores / ranks on this machine)")
       .option("seed", "0", "seed of seed sampling");

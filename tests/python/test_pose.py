@@ -249,3 +249,22 @@ def test_several_objects_get_the_answers_they_get_alone(model, estimator, obj, t
     np.testing.assert_array_equal(inst[0][0].pose, both[0].pose)
     with pytest.raises(pcl_gaml.InvalidInput):
         multi.estimate(t.rgb, t.depth)  # no K
+
+
+def test_network_math_is_set_and_checked(estimator, obj, targets):
+    # oneDNN's float32 (the default) and LibTorch's BLAS sum in another order: the same pose.
+    assert pcl_gaml.network_math() == "onednn"
+    with pytest.raises(pcl_gaml.InvalidInput, match="'fp16'"):
+        pcl_gaml.set_network_math("fp16")
+    assert pcl_gaml.network_math() == "onednn"
+    t = targets[0]
+    onednn = estimator.estimate(t.rgb, t.depth, t.K)
+    pcl_gaml.set_network_math("float32")
+    try:
+        assert pcl_gaml.network_math() == "float32"
+        float32 = estimator.estimate(t.rgb, t.depth, t.K)
+    finally:
+        pcl_gaml.set_network_math("onednn")
+    assert onednn.found and float32.found
+    assert add_d(obj, onednn.pose, t.pose) < 0.1
+    assert add_d(obj, onednn.pose, float32.pose) < 0.01

@@ -63,6 +63,8 @@ from ._pcl_gaml import (  # noqa: F401
     procedural_categories,
     read_depth,
     read_image,
+    network_math,
+    set_network_math,
     set_threads,
     synth,
     write_image,
@@ -80,7 +82,8 @@ __all__ = [
     "Dataset", "Embedding", "Error", "Estimator", "FormatError", "Frame", "GtInstance",
     "InvalidInput", "IoError", "Model", "MultiEstimator", "NotFound", "Object", "Result", "View", "add", "adds",
     "auc", "category_split", "default_model_path", "draw_overlay", "open_dataset",
-    "procedural_categories", "read_depth", "read_image", "set_threads", "synth", "write_image",
+    "network_math", "procedural_categories", "read_depth", "read_image", "set_network_math", "set_threads", "synth",
+    "write_image",
 ]
 
 # help(pcl_gaml.Estimator) and reprs say pcl_gaml.X, not pcl_gaml._pcl_gaml.X.

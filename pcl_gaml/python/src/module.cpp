@@ -119,6 +119,19 @@ PYBIND11_MODULE(_pcl_gaml, m) {
       "LibTorch's intra-op threads for the learned stages (the gaml tool's --threads, default 2\n"
       "there; LibTorch's own default here). Also keeps freed tensor memory in the process, which\n"
       "the library's benchmarks found 5x faster on VMs. Call it once, before the first Model.");
+  m.def(
+      "set_network_math", [](const std::string& name) {
+        pcl_gaml::learn::setNetworkMath(pcl_gaml::learn::networkMathFromName(name));
+      },
+      py::arg("math"),
+      "set_network_math(math: str) -> None\n\n"
+      "How the networks' products are computed without gradients, process-wide (the gaml tool's\n"
+      "--network-math): 'onednn' (the default: float32 through oneDNN), 'float32' (LibTorch's\n"
+      "BLAS, every answer before session 29), 'mixed' (the keypoint decoder in bfloat16) or\n"
+      "'bfloat16'. Training is always float32. An unknown name raises InvalidInput.");
+  m.def(
+      "network_math", [] { return std::string(pcl_gaml::learn::networkMathName(pcl_gaml::learn::networkMath())); },
+      "network_math() -> str\n\nThe math set_network_math() set ('onednn' by default).");
   m.def("default_model_path", &defaultModelPath,
         "default_model_path() -> str\n\n"
         "The shipped model share/models/gaml_pbr_gnn.model: beside the build tree this module was\n"
