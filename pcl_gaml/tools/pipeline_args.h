@@ -1,6 +1,7 @@
 #pragma once
 // Flags shared by the commands that run the pipeline (register, estimate, eval, demo, bench).
 #include <cmath>
+#include <iostream>
 #include <cstdlib>
 #include <limits>
 #include <memory>
@@ -136,10 +137,18 @@ inline pcl_gaml::registration::RotationHypotheses hypotheses(const std::string& 
 /// Loads the model (exit 1 with the file named when it is bad) and builds the estimator.
 inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& args) {
   pcl_gaml::learn::configureRuntime(threadsPerProcess(args.integer("threads")));
-  try {
-    pcl_gaml::learn::setNetworkMath(pcl_gaml::learn::networkMathFromName(args.str("network-math")));
-  } catch (const pcl_gaml::InvalidInput& e) {
-    throw UsageError(std::string("--network-math: ") + e.what());
+  {
+    using pcl_gaml::learn::NetworkMath;
+    NetworkMath math;
+    try {
+      math = pcl_gaml::learn::networkMathFromName(args.str("network-math"));
+    } catch (const pcl_gaml::InvalidInput& e) {
+      throw UsageError(std::string("--network-math: ") + e.what());
+    }
+    if ((math == NetworkMath::kMixed || math == NetworkMath::kBFloat16) && !pcl_gaml::learn::hasNativeBFloat16())
+      std::cerr << "gaml: warning: --network-math " << args.str("network-math")
+                << ": this CPU has no AVX-512 BF16, so bfloat16 products may be slower than onednn's\n";
+    pcl_gaml::learn::setNetworkMath(math);
   }
   const std::string path = args.str("model").empty() ? defaultModelPath() : args.str("model");
   auto model = std::make_shared<pcl_gaml::learn::GamlModel>(pcl_gaml::learn::GamlModel::load(path));
