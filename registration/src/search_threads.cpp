@@ -10,8 +10,9 @@
 //  2. the calling thread then takes the starts in order and decides each as one thread
 //     would, while the others finish, ahead of it, the refinements of starts that the best
 //     so far would keep. A start the calling thread keeps is finished by whoever claimed it
-//     first; a refinement finished ahead for a start it then abandons is wasted work, never
-//     a different answer.
+//     first; while another thread finishes it, the calling thread finishes later starts
+//     ahead too. A refinement finished ahead for a start it then abandons is wasted work,
+//     never a different answer.
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
@@ -102,8 +103,28 @@ void DensePoseSearch::refineInParallel(const std::vector<Pose>& poses, const std
     } else if (claim(k)) {
       finish(k);
     } else {
-      std::unique_lock<std::mutex> lock(mutex);
-      finished.wait(lock, [&] { return state[k] == 2; });
+      // Another thread is finishing it: finish a later start the best so far would keep
+      // meanwhile, as the helpers do, and wait only when none is left. (Waiting here was
+      // most of this step's time: the helpers finished nearly every kept start.)
+      for (;;) {
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (state[k] == 2) break;
+        }
+        bool worked = false;
+        for (size_t j = k + 1; j < n && !worked; ++j) {
+          if (runs[j].finished || abandonedAtCheck(runs[j], guess_below.load(), fine.size())) continue;
+          if (claim(j)) {
+            finish(j);
+            worked = true;
+          }
+        }
+        if (!worked) {
+          std::unique_lock<std::mutex> lock(mutex);
+          finished.wait(lock, [&] { return state[k] == 2; });
+          break;
+        }
+      }
     }
     consider(refined[k], i, best);
     guess_below.store(abandonBelow(i + 1, best));
