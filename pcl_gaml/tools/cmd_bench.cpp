@@ -265,8 +265,9 @@ int runBench(const std::vector<std::string>& argv) {
 
   const char* policy = std::getenv("OMP_WAIT_POLICY");
   const char* spin = std::getenv("GOMP_SPINCOUNT");
-  std::printf("gaml bench: %d threads, OpenMP wait policy %s%s%s\n", args.integer("threads"), policy ? policy : "unset",
-              spin ? ", GOMP_SPINCOUNT " : "", spin ? spin : "");
+  std::printf("gaml bench: %d threads, OpenMP wait policy %s%s%s, network math %s\n", args.integer("threads"),
+              policy ? policy : "unset", spin ? ", GOMP_SPINCOUNT " : "", spin ? spin : "",
+              pcl_gaml::learn::networkMathName(pcl_gaml::learn::networkMath()));
   BenchSet crop = timeSet(*est, args.str("out"), {}, views, frames);
   crop.name = "crops";
   print(crop, seeds, views);

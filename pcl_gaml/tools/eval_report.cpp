@@ -9,6 +9,7 @@
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/io/atomic_file.h"
+#include "pcl_gaml/learn/runtime.h"
 #include "pcl_gaml/pipeline/distributed_evaluation.h"
 #include "plot.h"
 #include "progress.h"
@@ -54,11 +55,11 @@ EvalReport runEvaluation(const pcl_gaml::io::PoseDataset& dataset, pcl_gaml::Gam
   md << e.summary.markdown() << "\n";
   char timing[512];
   std::snprintf(timing, sizeof(timing),
-                "Per target frame: %.1f ms (cloud + seeds %.1f, network %.1f, voting + pose %.1f); "
+                "Per target frame: %.1f ms (cloud + seeds %.1f, network %.1f, voting + pose %.1f; network math %s); "
                 "registration %.0f ms per object (%d %s).\n",
                 e.mean_times.total, e.mean_times.cloud_and_seeds, e.mean_times.network, e.mean_times.voting_and_pose,
-                e.mean_register_ms, req.context_count >= 0 ? req.context_count : req.config.context_views,
-                req.context_description.c_str());
+                pcl_gaml::learn::networkMathName(pcl_gaml::learn::networkMath()), e.mean_register_ms,
+                req.context_count >= 0 ? req.context_count : req.config.context_views, req.context_description.c_str());
   md << timing;
   std::snprintf(timing, sizeof(timing),
                 "Segmentation against the visible mask: precision %.1f %%, recall %.1f %% (seeds, mean per frame).\n",
