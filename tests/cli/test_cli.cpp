@@ -290,6 +290,7 @@ TEST(Cli, EvalScoresTheTruthWhenAsked) {
             std::string::npos)
       << text;
   EXPECT_EQ(text.find("n/a"), std::string::npos) << text;  // every found target has its MSSD
+  EXPECT_NE(text.find("; network math onednn)"), std::string::npos) << text;  // the default, said
 }
 
 // gaml eval --absent-targets: each object is also estimated in images that do not show it;
