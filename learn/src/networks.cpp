@@ -23,7 +23,9 @@ NetworkMath passMath() { return torch::GradMode::is_enabled() ? NetworkMath::kFl
 
 // A stack of Linear and ReLU layers (makeMlp's) on x (... x C), in the pass's math. An empty
 // stack is the identity. bfloat16: a float32 x comes back float32, a bfloat16 x (the decoder's
-// edges, made in bfloat16) stays bfloat16. oneDNN's float32 works on 2-D blocked tensors.
+// edges, made in bfloat16) stays bfloat16. oneDNN's float32 works on 2-D blocked tensors. (The
+// weights are converted at each call, about 0.02 ms a layer: a cache would have to notice a
+// model's weights changing under it.)
 torch::Tensor forwardMlp(torch::nn::Sequential& seq, const torch::Tensor& x, bool decoder_rows = false) {
   if (seq->size() == 0) return x;
   NetworkMath math = passMath();

@@ -1,8 +1,8 @@
 #pragma once
 // Flags shared by the commands that run the pipeline (register, estimate, eval, demo, bench).
 #include <cmath>
-#include <iostream>
 #include <cstdlib>
+#include <iostream>
 #include <limits>
 #include <memory>
 #include <string>
@@ -120,8 +120,8 @@ inline void declarePipelineArgs(Args& args) {
       .option("symmetries", "off", "on: the dense search treats poses equal up to the object's symmetries as one "
                                    "(better MSSD, worse plain ADD on textured objects); off")
       .option("network-math", "onednn", "the network passes' products: onednn (float32 through oneDNN) | float32 "
-                                        "(LibTorch's BLAS, as before session 29) | mixed (the keypoint decoder in bfloat16, the rest onednn) | "
-                                         "bfloat16 (every MLP in bfloat16 through oneDNN)")
+                                        "(LibTorch's BLAS, as before session 29) | mixed (the keypoint decoder in "
+                                        "bfloat16, the rest onednn) | bfloat16 (every MLP in bfloat16 through oneDNN)")
       .option("threads", "2", "LibTorch threads (under mpirun at most the cores / ranks on this machine)")
       .option("seed", "0", "seed of seed sampling");
 }

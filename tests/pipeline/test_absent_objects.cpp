@@ -91,7 +91,9 @@ TEST_F(AbsentObjects, OnlyThePresentObjectsPoseIsConfident) {
     const double share = shareOn(multi.object(k).claimedSurface(rs[k]), multi.object(0).claimedSurface(rs[0]));
     if (share < c.taken_surface_share) {
       // Off the mug: kept, unless the other absent object's more confident answer took it.
-      if (!rr[k].found) EXPECT_EQ(rr[k].reason.find("object 1's"), std::string::npos) << rr[k].reason;
+      if (!rr[k].found) {
+        EXPECT_EQ(rr[k].reason.find("object 1's"), std::string::npos) << rr[k].reason;
+      }
       continue;
     }
     ++on_the_mug;
@@ -163,7 +165,9 @@ TEST_F(AbsentObjects, SeedsOnAConfidentAnswerAreNotSearched) {
     EXPECT_EQ(alone.segmented_seeds, rs[k].segmented_seeds);
     EXPECT_GE(alone.segmented_seeds, static_cast<int>(alone.segmented_pixels.size()));
     EXPECT_EQ(rs[k].presence, -1.0) << "estimate() without presence() first";
-    if (alone.found) EXPECT_LT((alone.pose.t - rs[k].pose.t).norm(), 1e-9);
+    if (alone.found) {
+      EXPECT_LT((alone.pose.t - rs[k].pose.t).norm(), 1e-9);
+    }
   }
   EXPECT_GT(presence[0], presence[1]);
   EXPECT_GT(presence[0], presence[2]);

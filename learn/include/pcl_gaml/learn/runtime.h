@@ -15,8 +15,8 @@ enum class NetworkMath {
   kMixed,     ///< the keypoint decoder's MLP (its point x keypoint x edge rows, most of the work) in
               ///< bfloat16, everything else as kOneDnn
   kBFloat16,  ///< every MLP's products in bfloat16 through oneDNN (8-bit mantissas, sums in float32)
-};
-// bfloat16 is fast only on a CPU with AVX-512 BF16 (hasNativeBFloat16()).
+};             // (kMixed and kBFloat16 are fast only on a CPU with AVX-512 BF16: hasNativeBFloat16())
+
 /// Sets the math of every network pass that follows, process-wide (default: kOneDnn), except
 /// in a thread holding a ScopedNetworkMath.
 ///
