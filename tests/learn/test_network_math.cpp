@@ -10,15 +10,13 @@ using namespace gaml_test;
 
 namespace {
 
-using MathScope = ScopedNetworkMath;
-
 struct Outputs {
   ObjectEmbedding embedding;
   Prediction prediction;
 };
 
 Outputs run(const GamlModel& model, const ObjectTask& task, NetworkMath math) {
-  const MathScope scope(math);
+  const ScopedNetworkMath scope(math);
   Outputs o;
   o.embedding = model.encode(task.context, task.keypoints);
   PredictOptions opt;
@@ -123,7 +121,7 @@ TEST(NetworkMath, AScopeSetsItsThreadsMathAndRestoresIt) {
 TEST(NetworkMath, TrainingStepsAndValidationStayFloat32) {
   const Episode episode = {makeTask(0, 11), makeTask(1, 12)};
   auto twoSteps = [&](NetworkMath math) {
-    const MathScope scope(math);
+    const ScopedNetworkMath scope(math);
     GamlModel model(smallConfig(), 21);
     MetaTrainer trainer(model, TrainerConfig{});
     trainer.step(episode);
