@@ -308,7 +308,8 @@ TEST(DensePoseSearch, LineOfSightShiftsRecoverAPoseTooFarAway) {
 }
 
 // DensePoseSearchConfig::threads: the same answer, bit for bit, on 1, 2 and 3 threads, from
-// starts the search keeps, abandons (most turned starts) and moves onto another cluster.
+// starts the search keeps, abandons (most turned starts) and moves onto another cluster;
+// also with every term of the score (depth and a keypoint prior).
 TEST(DensePoseSearch, ThreadsGiveTheOneThreadAnswerBitForBit) {
   Fixture f;
   const Eigen::Vector3f blob = (f.truth.t - 0.8 * f.truth.t.normalized() * kDiameter).cast<float>();
@@ -319,8 +320,19 @@ TEST(DensePoseSearch, ThreadsGiveTheOneThreadAnswerBitForBit) {
   DensePoseSearchConfig uniform = f.search.config();
   uniform.uniform_rotations = 48;
   f.search.setConfig(uniform);
-  for (const bool with_blob : {false, true}) {
+  const CameraIntrinsics cam = CameraIntrinsics::fromFocal(350, 350, 160, 120, 320, 240);
+  std::vector<Eigen::Vector3d> canonical, voted;
+  for (size_t k = 0; k < 9; ++k) {
+    canonical.push_back(f.model[k * f.model.size() / 9].cast<double>());
+    voted.push_back(f.truth * canonical.back() + Eigen::Vector3d(0.03, -0.05, 0.04) * kDiameter * (k % 3));
+  }
+  for (const int variant : {0, 1, 2}) {
+    const bool with_blob = variant > 0;
     if (with_blob) f.search.setScene(scene);
+    if (variant == 2) {
+      f.search.setDepthImage(cam, depthImage(f.object, f.truth, cam));
+      f.search.setKeypointPrior(canonical, voted, std::vector<double>(9, 1.0));
+    }
     int abandoned = 0, turned_wins = 0;
     for (size_t s = 0; s < starts.size(); ++s) {
       DensePoseSearchConfig c = f.search.config();
@@ -333,8 +345,9 @@ TEST(DensePoseSearch, ThreadsGiveTheOneThreadAnswerBitForBit) {
         c.threads = threads;
         f.search.setConfig(c);
         const DensePoseSearchResult r = f.search.search(starts[s]);
-        const std::string where = "start " + std::to_string(s) + (with_blob ? " with the blob" : "") + ", " +
-                                  std::to_string(threads) + " threads";
+        const std::string where = "start " + std::to_string(s) + (with_blob ? " with the blob" : "") +
+                                  (variant == 2 ? ", depth and keypoints" : "") + ", " + std::to_string(threads) +
+                                  " threads";
         EXPECT_TRUE(r.pose.R == one.pose.R && r.pose.t == one.pose.t) << where;
         EXPECT_EQ(r.score, one.score) << where;
         EXPECT_EQ(r.start_score, one.start_score) << where;
@@ -343,6 +356,11 @@ TEST(DensePoseSearch, ThreadsGiveTheOneThreadAnswerBitForBit) {
         EXPECT_EQ(r.starts, one.starts) << where;
         EXPECT_EQ(r.clusters, one.clusters) << where;
         EXPECT_EQ(r.terms.inlier_ratio, one.terms.inlier_ratio) << where;
+        EXPECT_EQ(r.terms.see_through_ratio, one.terms.see_through_ratio) << where;
+        EXPECT_EQ(r.terms.keypoint_error, one.terms.keypoint_error) << where;
+      }
+      if (variant == 2) {
+        EXPECT_GT(one.terms.keypoint_error, 0.0);  // the terms were there to compute
       }
     }
     // The cases the threads must agree on happened: starts abandoned, turned starts winning.
