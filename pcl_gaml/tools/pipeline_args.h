@@ -51,6 +51,7 @@ inline void declarePipelineArgs(Args& args) {
       .option("refined-starts", "", "refine only this many of each position's rotated starts, the best after a short ICP (default: all)")
       .option("icp-iterations", "30", "rounds of each of the search's ICP refinements")
       .option("icp-points", "256", "scene points each of the search's ICP refinements uses at most")
+      .option("icp-early-points", "0", "of those, the rounds before --abandon-round use at most this many (0: all of them; 64 was 26% faster but lost accuracy on validation)")
       .option("vote-starts", "32", "votes shifted to a mode by each keypoint's MeanShift, strided over all (0: every vote)")
       .option("decoded-points", "256", "of the object seeds (at most 400), the keypoint decoder and the votes take "
                                        "this many, drawn at random (256 was chosen on validation; 0: all)")
@@ -180,6 +181,8 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
 
   c.pose.search.iterations = args.integer("icp-iterations");
   c.pose.search.max_scene_points = args.integer("icp-points");
+  c.pose.search.early_scene_points = args.integer("icp-early-points");
+  if (c.pose.search.early_scene_points < 0) throw UsageError("--icp-early-points must be >= 0 (0: all)");
   c.pose.clustering.mean_shift.max_starts = args.integer("vote-starts");
   if (c.pose.clustering.mean_shift.max_starts < 0) throw UsageError("--vote-starts must be >= 0 (0: every vote)");
   c.predict.max_decoded_points = args.integer("decoded-points");

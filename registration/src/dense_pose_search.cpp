@@ -303,24 +303,30 @@ void DensePoseSearch::icpRounds(IcpRun& run, const Cloud& scene, int iterations,
       diameter_ * std::max({config_.relative_initial_gate, config_.relative_final_gate, config_.relative_inlier_distance}));
   std::vector<float> queries, d2;
   std::vector<int> nn;
+  // The early rounds' subsample, as subsample() strides it.
+  const int early_count = config_.early_scene_points > 0 ? std::max(3, config_.early_scene_points) : 0;
+  const bool early_subsample = early_count > 0 && scene.size() > static_cast<size_t>(early_count);
+  Cloud early;
+  if (early_subsample && run.next_round < check_round) early = subsample(scene, early_count);
   // The gate shrinks over all the rounds: shrinking it over the first 2/3 and stopping once
   // converged lost the turned start of the unit test.
   for (int it = run.next_round; it < n; ++it) {
     const double f = n == 1 ? 1.0 : static_cast<double>(it) / (n - 1);
     const double gate = diameter_ * config_.relative_initial_gate *
                         std::pow(config_.relative_final_gate / config_.relative_initial_gate, f);
-    toObject(scene, run.pose.inverse(), queries);
+    const Cloud& points = early_subsample && it < check_round ? early : scene;
+    toObject(points, run.pose.inverse(), queries);
     if (config_.fast_correspondences)
       model_index_->nearestFast(queries, nn, d2, beyond);
     else
       model_index_->nearest(queries, nn, d2, static_cast<float>(config_.icp_search_eps));
     PairSums sums;
     int inliers = 0;
-    for (size_t j = 0; j < scene.size(); ++j) {
+    for (size_t j = 0; j < points.size(); ++j) {
       const double d = std::sqrt(d2[j]);
       inliers += d <= inlier_distance;
       if (d > gate) continue;
-      sums.add((*model_)[nn[j]].getVector3fMap().cast<double>(), scene[j].getVector3fMap().cast<double>(),
+      sums.add((*model_)[nn[j]].getVector3fMap().cast<double>(), points[j].getVector3fMap().cast<double>(),
                d <= huber ? 1.0 : huber / d);
     }
     if (stop_at_check && it == check_round) {

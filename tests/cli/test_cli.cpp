@@ -89,6 +89,7 @@ TEST(Cli, HelpAndUsageErrors) {
   usageError("eval --data x --out y --refocus-below nan", "--refocus-below must be a number or inf");
   usageError("eval --data x --out y --vote-starts -2", "--vote-starts must be >= 0");
   usageError("eval --data x --out y --decoded-points -1", "--decoded-points must be >= 0");
+  usageError("eval --data x --out y --icp-early-points -1", "--icp-early-points must be >= 0 (0: all)");
   usageError("eval --data x --out y --region-support-weight -0.5", "--region-support-weight must be >= 0");
   usageError("eval --data x --out y --surface-stride 0", "--surface-stride must be at least 1");
   usageError("eval --data x --out y --search-threads -1", "--search-threads must be >= 0");

@@ -169,6 +169,9 @@ def test_config_keywords(model):
     with pytest.raises(pcl_gaml.InvalidInput, match="vote_starts must be >= 0"):
         pcl_gaml.Estimator(model, vote_starts=-1)
     assert looking["region_accept"] == pytest.approx(0.4)
+    assert looking["icp_early_points"] == 0 and pcl_gaml.Estimator(model, icp_early_points=64).config["icp_early_points"] == 64
+    with pytest.raises(pcl_gaml.InvalidInput, match="icp_early_points must be >= 0"):
+        pcl_gaml.Estimator(model, icp_early_points=-1)
     assert looking["decoded_points"] == 256 and pcl_gaml.Estimator(model, decoded_points=0).config["decoded_points"] == 0
     with pytest.raises(pcl_gaml.InvalidInput, match="decoded_points must be >= 0"):
         pcl_gaml.Estimator(model, decoded_points=-1)

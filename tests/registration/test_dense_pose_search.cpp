@@ -76,10 +76,47 @@ TEST(DensePoseSearch, TurnedStartIsRecoveredByTheCubeSearchOnly) {
   f.search.setConfig(coarse);
   EXPECT_LT(add(f.model, f.search.search(turned).pose, f.truth), 0.05 * kDiameter);
 
+  // So do the starts' rounds before the abandon check on 32 of the scene points.
+  DensePoseSearchConfig early = f.search.config();
+  early.refined_starts = 1 << 30;
+  early.early_scene_points = 32;
+  f.search.setConfig(early);
+  const DensePoseSearchResult e = f.search.search(turned);
+  EXPECT_LT(add(f.model, e.pose, f.truth), 0.05 * kDiameter);
+  EXPECT_NE(e.chosen, 0);
+  EXPECT_GT(e.score, e.start_score);
+
   Fixture single(RotationHypotheses::kNone);
   const DensePoseSearchResult icp_only = single.search.search(turned);
   EXPECT_GT(add(single.model, icp_only.pose, single.truth), 0.2 * kDiameter);
   EXPECT_EQ(icp_only.chosen, 0);
+}
+
+// early_scene_points: the rounds before the abandon check run on the subsample, the others on
+// all the points. (A converged run ends on the same correspondences either way, so the
+// final poses of a full search are no evidence.)
+TEST(DensePoseSearch, EarlyPointsServeTheRoundsBeforeTheCheckOnly) {
+  Fixture f;
+  const Pose start = test::perturb(f.truth, 20.0 * M_PI / 180.0, 0.02, f.rng);
+  auto icpWith = [&](int early_points, int iterations, int check_round) {
+    DensePoseSearchConfig c = f.search.config();
+    c.early_scene_points = early_points;
+    c.iterations = iterations;
+    c.abandon_check_round = check_round;
+    f.search.setConfig(c);
+    return f.search.icp(start);
+  };
+  auto same = [](const Pose& a, const Pose& b) { return a.R == b.R && a.t == b.t; };
+  const size_t n = visibleScene(f.object, f.truth)->size();  // the fixture's scene
+  ASSERT_GT(n, 64u);
+  // Every round before the check: the subsample changes the run.
+  EXPECT_FALSE(same(icpWith(32, 10, 10), icpWith(0, 10, 10)));
+  // A check at round 0: no round comes before it, the same run to the bit.
+  EXPECT_TRUE(same(icpWith(32, 10, 0), icpWith(0, 10, 0)));
+  // As many early points as the scene has: the same run too.
+  EXPECT_TRUE(same(icpWith(static_cast<int>(n), 10, 10), icpWith(0, 10, 10)));
+  // Fewer points early, the same convergence.
+  EXPECT_LT(add(f.model, icpWith(32, 30, 10), f.truth), 0.01 * kDiameter);
 }
 
 // A model pushed towards the camera hides the points the camera saw: free-space violations.
@@ -309,7 +346,8 @@ TEST(DensePoseSearch, LineOfSightShiftsRecoverAPoseTooFarAway) {
 
 // DensePoseSearchConfig::threads: the same answer, bit for bit, on 1, 2 and 3 threads, from
 // starts the search keeps, abandons (most turned starts) and moves onto another cluster;
-// also with every term of the score (depth and a keypoint prior).
+// also with every term of the score (depth and a keypoint prior) and the early rounds on fewer
+// points.
 TEST(DensePoseSearch, ThreadsGiveTheOneThreadAnswerBitForBit) {
   Fixture f;
   const Eigen::Vector3f blob = (f.truth.t - 0.8 * f.truth.t.normalized() * kDiameter).cast<float>();
@@ -329,7 +367,10 @@ TEST(DensePoseSearch, ThreadsGiveTheOneThreadAnswerBitForBit) {
   for (const int variant : {0, 1, 2}) {
     const bool with_blob = variant > 0;
     if (with_blob) f.search.setScene(scene);
-    if (variant == 2) {
+    if (variant == 2) {  // and the rounds before the abandon check on fewer points
+      DensePoseSearchConfig c = f.search.config();
+      c.early_scene_points = 64;
+      f.search.setConfig(c);
       f.search.setDepthImage(cam, depthImage(f.object, f.truth, cam));
       f.search.setKeypointPrior(canonical, voted, std::vector<double>(9, 1.0));
     }

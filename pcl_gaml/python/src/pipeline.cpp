@@ -138,6 +138,8 @@ const std::vector<Option>& options() {
                       "refine only this many rotated starts per position (all)"),
       GAML_INT_OPTION("icp_iterations", pose.search.iterations, 1, "rounds of each ICP refinement (30)"),
       GAML_INT_OPTION("icp_points", pose.search.max_scene_points, 3, "scene points per ICP refinement (256)"),
+      GAML_INT_OPTION("icp_early_points", pose.search.early_scene_points, 0,
+                      "of those, the rounds before the abandon check use at most this many; 0: all (0)"),
       GAML_INT_OPTION("vote_starts", pose.clustering.mean_shift.max_starts, 0,
                       "votes shifted to a mode by each keypoint's MeanShift, strided over all; 0: every vote (32)"),
       Option{"exact_correspondences", "the search's ICP uses the kd-tree, not the voxel grid (False)",

@@ -65,6 +65,13 @@ struct DensePoseSearchConfig {
   /// Full refinements use at most this many scene points (an even subsample); the final
   /// score uses them all.
   int max_scene_points = 256;
+  /// The rounds before the abandon check (the first abandon_check_round of every ICP run)
+  /// use at most this many of those points (an even subsample of them); the check itself
+  /// and the later rounds use them all. Most of the search's time is those first rounds of
+  /// all 168 starts: 64 (at least 3 are used) made the search 26% faster in `gaml bench`,
+  /// but cost 13 right answers of 864 on validation (DESIGN.md). 0: the same points
+  /// throughout.
+  int early_scene_points = 0;
   int coarse_scene_points = 48;
   int refined_starts = 1 << 30;
   /// Correspondence gate: scene points farther than this from the model are ignored. It
