@@ -168,8 +168,6 @@ DensePoseSearch::Cloud::Ptr partialView(const test::SyntheticObject& obj, const 
 }
 }  // namespace
 
-BENCHMARK_MAIN();
-
 // DensePoseSearch of a 2000-point model against 256 scene points (a partial view of the
 // posed ellipsoid), from a start turned by 90 degrees: args = hypotheses (0 none, 1 flips,
 // 2 cube), ICP correspondences (0 kd-tree, 1 voxel grid), uniform rotations, threads
@@ -207,3 +205,5 @@ BENCHMARK(BM_DensePoseSearch)
     ->Args({2, 1, 144, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+BENCHMARK_MAIN();
