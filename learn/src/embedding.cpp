@@ -10,11 +10,24 @@ namespace pcl_gaml::learn {
 
 using nlohmann::json;
 
+const char* contextSourceName(ContextSource source) {
+  switch (source) {
+    case ContextSource::kMesh:
+      return "mesh";
+    case ContextSource::kMeshAndViews:
+      return "mesh+views";
+    case ContextSource::kViews:
+      break;
+  }
+  return "views";
+}
+
 void ObjectEmbedding::save(const std::string& path) const {
   json j;
   j["object_id"] = object_id;
   j["diameter"] = diameter;
   j["model_id"] = model_id;
+  j["context_source"] = contextSourceName(context_source);
   j["latent_dim"] = z_seg.size();
   j["z_kp"] = std::vector<float>(z_kp.data(), z_kp.data() + z_kp.size());
   j["z_seg"] = std::vector<float>(z_seg.data(), z_seg.data() + z_seg.size());
@@ -68,6 +81,17 @@ ObjectEmbedding ObjectEmbedding::load(const std::string& path) {
     e.diameter = j.at(field).get<double>();
     field = "model_id";
     e.model_id = j.at(field).get<std::string>();
+    // Optional (files written before session 30: annotated views).
+    field = "context_source";
+    if (j.contains(field)) {
+      const std::string source = j.at(field).get<std::string>();
+      if (source == "mesh")
+        e.context_source = ContextSource::kMesh;
+      else if (source == "mesh+views")
+        e.context_source = ContextSource::kMeshAndViews;
+      else if (source != "views")
+        throw FormatError(path, field, "expected views, mesh or mesh+views, got '" + source + "'");
+    }
     field = "latent_dim";
     const int L = integer(j.at(field));
     if (L <= 0) throw FormatError(path, field, "latent_dim must be positive");

@@ -88,13 +88,15 @@ int runRegister(const std::vector<std::string>& argv) {
   const auto t_encode = Clock::now();
   estimator->setContext(views, object);
   const double encode_ms = msSince(t_encode), total_ms = msSince(t0);
-  estimator->objectEmbedding().save(args.str("out"));
+  const pcl_gaml::learn::ObjectEmbedding embedding = estimator->objectEmbedding();
+  embedding.save(args.str("out"));
   std::cout << "registered object " << obj << " from " << views.size() << " views";
   if (with_mesh) std::cout << " (" << rendered << " rendered from " << args.str("mesh") << ")";
   std::cout << " in " << total_ms << " ms";
   if (with_mesh) std::cout << " (mesh and keypoints " << (total_ms - render_ms - encode_ms) << ", rendering " << render_ms
                            << ", encoding " << encode_ms << ")";
-  std::cout << " -> " << args.str("out") << "\n";
+  std::cout << " -> " << args.str("out") << " (context: " << pcl_gaml::learn::contextSourceName(embedding.context_source)
+            << ")\n";
   return kExitOk;
 }
 

@@ -77,6 +77,8 @@ inline void declarePipelineArgs(Args& args) {
       .option("resegment-uniform-rotations", "144", "the second pass's search also starts from this many rotations spread over SO(3)")
       .option("keypoint-weight", "0.8", "weight of the voted keypoints' disagreement with a pose (in diameters) in the search's score (0: off)")
       .option("switch-margin", "0.03", "another start must beat the refined start pose by this much score to replace it")
+      .option("mesh-switch-margin", "0", "--switch-margin for an object registered from its mesh alone (gaml register --mesh, "
+                                         "eval --context-from-mesh; 0 was chosen on validation); negative: --switch-margin for every object")
       .option("abandon-margin", "0.35", "the search stops a start whose inliers trail the best's by this much after 10 ICP rounds (0: off)")
       .option("abandon-round", "10", "ICP round at which --abandon-margin is checked")
       .option("accept-score", "inf", "the search stops trying rotations at the start's position once a pose scores this much (inf: never)")
@@ -172,6 +174,8 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.pose.search.uniform_rotations_at_clusters = args.on("uniform-at-clusters");
   c.pose.search.abandon_margin = args.real("abandon-margin");
   c.pose.search.switch_margin = args.real("switch-margin");
+  c.mesh_switch_margin = args.real("mesh-switch-margin");
+  if (!std::isfinite(c.mesh_switch_margin)) throw UsageError("--mesh-switch-margin must be a finite number");
   c.pose.search.abandon_check_round = args.integer("abandon-round");
   c.pose.search.accept_score = args.str("accept-score") == "inf" ? std::numeric_limits<double>::infinity()
                                                                  : args.real("accept-score");

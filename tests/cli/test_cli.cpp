@@ -90,6 +90,7 @@ TEST(Cli, HelpAndUsageErrors) {
   usageError("eval --data x --out y --vote-starts -2", "--vote-starts must be >= 0");
   usageError("eval --data x --out y --decoded-points -1", "--decoded-points must be >= 0");
   usageError("eval --data x --out y --icp-early-points -1", "--icp-early-points must be >= 0 (0: all)");
+  usageError("eval --data x --out y --mesh-switch-margin inf", "--mesh-switch-margin must be a finite number");
   usageError("eval --data x --out y --region-support-weight -0.5", "--region-support-weight must be >= 0");
   usageError("eval --data x --out y --surface-stride 0", "--surface-stride must be at least 1");
   usageError("eval --data x --out y --search-threads -1", "--search-threads must be >= 0");
@@ -485,6 +486,8 @@ TEST(Cli, OneFrameFromTheEmbeddingAloneRunsTheWholePipeline) {
                            "/mesh.emb");  // BOP models are in millimetres
   ASSERT_EQ(mesh.code, 0) << mesh.output;
   EXPECT_NE(mesh.output.find("from 8 views (8 rendered from"), std::string::npos) << mesh.output;
+  EXPECT_NE(mesh.output.find("(context: mesh)"), std::string::npos) << mesh.output;
+  EXPECT_NE(reg.output.find("(context: views)"), std::string::npos) << reg.output;
   ASSERT_EQ(gaml("estimate --embedding " + dir + "/obj.emb --data " + dir + " --split test --threads 1 --out " + dir +
                  "/results.csv").code, 0);
   const auto rows = pcl_gaml::eval::readBopResults(dir + "/results.csv");

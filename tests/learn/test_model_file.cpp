@@ -71,6 +71,7 @@ TEST(ModelFile, EmbeddingRoundTrips) {
   EXPECT_EQ(r.model_id, model.modelId());
   for (int u = 0; u < 9; ++u) EXPECT_EQ(r.keypoints[u], e.keypoints[u]);
   EXPECT_TRUE(r.appearance_points.empty());  // none given, none read
+  EXPECT_EQ(r.context_source, ContextSource::kViews);
 
   e.appearance_points = {{0.01f, -0.02f, 0.03f}, {0.f, 0.05f, -0.01f}};
   e.appearance_chroma = {{0.5f, 0.3f, 0.2f}, {0.1f, 0.1f, 0.8f}};
@@ -83,6 +84,25 @@ TEST(ModelFile, EmbeddingRoundTrips) {
   for (int i = 0; i < 50; ++i) e.model_points.emplace_back(0.001f * i, -0.0137f * i, 0.25f - 0.003f * i);
   e.save(path);
   EXPECT_EQ(ObjectEmbedding::load(path).model_points, e.model_points);
+  // So does where the context views came from. A file written before session 30 has no such
+  // field: annotated views. An unknown source is refused with the field named.
+  for (ContextSource s : {ContextSource::kMesh, ContextSource::kMeshAndViews, ContextSource::kViews}) {
+    e.context_source = s;
+    e.save(path);
+    EXPECT_EQ(ObjectEmbedding::load(path).context_source, s) << contextSourceName(s);
+  }
+  e.context_source = ContextSource::kMesh;
+  e.save(path);
+  nlohmann::json j = nlohmann::json::parse(detail::readContainer(path, detail::FileKind::kEmbedding).json);
+  EXPECT_EQ(j.at("context_source"), "mesh");
+  j.erase("context_source");
+  detail::writeContainer(path, detail::FileKind::kEmbedding, {j.dump(), ""});
+  EXPECT_EQ(ObjectEmbedding::load(path).context_source, ContextSource::kViews);
+  j["context_source"] = "cad";
+  detail::writeContainer(path, detail::FileKind::kEmbedding, {j.dump(), ""});
+  const std::string bad = messageOf([&] { ObjectEmbedding::load(path); });
+  EXPECT_NE(bad.find("context_source"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("'cad'"), std::string::npos) << bad;
   e.appearance_chroma.pop_back();
   EXPECT_THROW(e.save(path), InvalidInput);
   // An embedding is not a model, and vice versa.

@@ -46,6 +46,9 @@ def test_register_returns_the_embedding_and_takes_tuples(model, obj, views):
     emb2 = est2.register(views, obj)
     np.testing.assert_array_equal(emb.keypoints, emb2.keypoints)
     assert emb.has_colours and emb2.has_colours
+    # Captured views: not rendered from the mesh, and so the embedding says.
+    assert not any(v.rendered_from_mesh for v in views)
+    assert emb.context_source == "views" and emb2.context_source == "views"
 
 
 def test_bad_embedding_files(model, tmp_path):

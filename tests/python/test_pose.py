@@ -169,6 +169,8 @@ def test_config_keywords(model):
     with pytest.raises(pcl_gaml.InvalidInput, match="vote_starts must be >= 0"):
         pcl_gaml.Estimator(model, vote_starts=-1)
     assert looking["region_accept"] == pytest.approx(0.4)
+    assert looking["mesh_switch_margin"] == 0.0 and looking["switch_margin"] == pytest.approx(0.03)
+    assert pcl_gaml.Estimator(model, mesh_switch_margin=-1).config["mesh_switch_margin"] == -1.0
     assert looking["icp_early_points"] == 0 and pcl_gaml.Estimator(model, icp_early_points=64).config["icp_early_points"] == 64
     with pytest.raises(pcl_gaml.InvalidInput, match="icp_early_points must be >= 0"):
         pcl_gaml.Estimator(model, icp_early_points=-1)
@@ -193,7 +195,7 @@ def test_register_from_the_mesh_alone(model, obj, targets):
     # right in one at least (ADD 0.02, 0.66, 0.11, 0.11 d when written), deterministic in seed.
     est = pcl_gaml.Estimator(model)
     emb = est.register_mesh(obj, views=8, seed=0)
-    assert emb.object_id == obj.id and emb.has_colours
+    assert emb.object_id == obj.id and emb.has_colours and emb.context_source == "mesh"
     errors, located = [], 0
     for t in targets:
         r = est.estimate(t.rgb, t.depth, t.K)

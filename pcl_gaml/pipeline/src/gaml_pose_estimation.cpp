@@ -150,6 +150,11 @@ void GamlPoseEstimation::setContext(const std::vector<AnnotatedView>& views, con
   }();
   e.object_id = object.id;
   e.diameter = object.diameter;
+  const size_t rendered = static_cast<size_t>(
+      std::count_if(views.begin(), views.end(), [](const AnnotatedView& v) { return v.rendered_from_mesh; }));
+  e.context_source = rendered == 0               ? learn::ContextSource::kViews
+                     : rendered == views.size()  ? learn::ContextSource::kMesh
+                                                 : learn::ContextSource::kMeshAndViews;
   setObjectEmbedding(e, &object);
   context_ = std::move(context);  // for the camera-frame model, when one is needed
   if (model_points_.empty()) return;
@@ -392,10 +397,17 @@ pcl::IndicesConstPtr GamlPoseEstimation::colourCandidates(const filters::SeedClo
   return out;
 }
 
+registration::DensePoseSearchConfig GamlPoseEstimation::searchConfigForObject(
+    registration::DensePoseSearchConfig config) const {
+  if (embedding_.context_source == learn::ContextSource::kMesh && config_.mesh_switch_margin >= 0.0)
+    config.switch_margin = config_.mesh_switch_margin;
+  return config;
+}
+
 registration::DensePoseSearch GamlPoseEstimation::preparedSearch(const registration::DensePoseSearchConfig& config,
                                                                  const GamlPoseResult& result) const {
   registration::DensePoseSearch search = model_search_;
-  search.setConfig(config);
+  search.setConfig(searchConfigForObject(config));
   search.setCenter(embedding_.keypoints[kCenterKeypoint].cast<double>());
   search.setDiameter(embedding_.diameter);
   // Without votes (no estimate yet) every support is 0, and so is the term.
@@ -450,7 +462,9 @@ bool GamlPoseEstimation::poseFromPrediction(const Target& t, const learn::SeedIn
     votes.offsets.row(j) = p.offsets.row(j);
   }
   registration::KeypointPoseEstimator pose;
-  pose.setConfig(config);
+  registration::KeypointPoseEstimatorConfig object_config = config;
+  object_config.search = searchConfigForObject(config.search);
+  pose.setConfig(object_config);
   pose.setCanonicalKeypoints(embedding_.keypoints);
   pose.setDiameter(embedding_.diameter);
   pose.setVotes(votes);

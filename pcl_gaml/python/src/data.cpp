@@ -424,6 +424,8 @@ void bindData(py::module_& m) {
       .def_property_readonly(
           "mask", [](const AnnotatedView& v) { return maskArray(v.visible_mask); }, "(H, W) bool visible mask.")
       .def_readonly("object_id", &AnnotatedView::object_id, "The object's id.")
+      .def_readonly("rendered_from_mesh", &AnnotatedView::rendered_from_mesh,
+                    "True for a view drawn from the object's mesh to register it, False for a captured one.")
       .def_readonly("visible_fraction", &AnnotatedView::visible_fraction,
                     "Visible fraction of the object's projection (BOP's visib_fract), or -1.")
       .def("__repr__", [](const AnnotatedView& v) {

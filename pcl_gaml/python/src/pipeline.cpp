@@ -158,6 +158,8 @@ const std::vector<Option>& options() {
                        "weight of the voted keypoints in the search's score (0.8)"),
       GAML_REAL_OPTION("switch_margin", pose.search.switch_margin, 0,
                        "score another start must gain to replace the refined pose (0.03)"),
+      GAML_REAL_OPTION("mesh_switch_margin", mesh_switch_margin, -1e300,
+                       "switch_margin of an object registered from its mesh alone; negative: switch_margin (0)"),
       GAML_REAL_OPTION("abandon_margin", pose.search.abandon_margin, 0,
                        "stop a start trailing the best by this much after 10 rounds; 0 off (0.35)"),
       GAML_BOOL_OPTION("uniform_at_clusters", pose.search.uniform_rotations_at_clusters,
@@ -478,6 +480,10 @@ void bindPipeline(py::module_& m) {
       .def_readonly("object_id", &learn::ObjectEmbedding::object_id)
       .def_readonly("diameter", &learn::ObjectEmbedding::diameter, "Metres.")
       .def_readonly("model_id", &learn::ObjectEmbedding::model_id, "The model that made it.")
+      .def_property_readonly(
+          "context_source", [](const learn::ObjectEmbedding& e) { return learn::contextSourceName(e.context_source); },
+          "Where its context views came from: 'views' (captured), 'mesh' (rendered from the mesh alone) or\n"
+          "'mesh+views'. An object from its mesh alone is searched with mesh_switch_margin.")
       .def_property_readonly(
           "keypoints", [](const learn::ObjectEmbedding& e) { return pointsArray(e.keypoints); },
           "(9, 3) float32, object coordinates, metres.")

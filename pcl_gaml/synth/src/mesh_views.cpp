@@ -91,6 +91,7 @@ std::vector<AnnotatedView> renderMeshViews(const ObjectModel& object, const Mesh
     a.visible_mask = v.visible_mask;
     a.object_id = object.id;
     a.visible_fraction = v.visib_fract;
+    a.rendered_from_mesh = true;
     views.push_back(std::move(a));
   }
   return views;

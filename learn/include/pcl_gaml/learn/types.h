@@ -43,6 +43,15 @@ struct LabeledFrame {
   SeedTargets targets;
 };
 
+/// Where a registered object's context views came from.
+enum class ContextSource {
+  kViews,         ///< captured, annotated views (and files written before session 30)
+  kMesh,          ///< views rendered from its mesh alone (AnnotatedView::rendered_from_mesh)
+  kMeshAndViews,  ///< both
+};
+/// "views", "mesh" and "mesh+views", as embedding files write them.
+const char* contextSourceName(ContextSource source);
+
 /// A registered object: the CNP latents of its context and its canonical keypoints.
 /// Computed once per object by GamlModel::encode and reusable across frames and runs.
 struct ObjectEmbedding {
@@ -52,6 +61,7 @@ struct ObjectEmbedding {
   double diameter = 0.0;  ///< metres (0 when unknown)
   int object_id = 0;
   std::string model_id;   ///< identity of the model that made it (refuses a mismatch)
+  ContextSource context_source = ContextSource::kViews;
   /// Optional appearance from the context views: object-frame surface points and their
   /// chromaticity (r, g, b summing to 1), for the dense search's colour check. Same size.
   std::vector<Eigen::Vector3f> appearance_points, appearance_chroma;

@@ -16,6 +16,10 @@ struct AnnotatedView {
   int object_id = 0;
   /// Fraction of the object's projection that is visible (BOP's visib_fract), or -1.
   double visible_fraction = -1.0;
+  /// Drawn from the object's mesh to register it (synth::renderMeshViews), not a captured
+  /// view. An object registered from such views alone is searched a little differently
+  /// (GamlPoseEstimationConfig::mesh_switch_margin).
+  bool rendered_from_mesh = false;
 };
 
 }  // namespace pcl_gaml

@@ -124,6 +124,13 @@ struct GamlPoseEstimationConfig {
   /// for 99 / 105 / 114 ms per frame.
   double resegment_below = 1.0;
   double relative_resegment_distance = 0.05;
+  /// pose.search.switch_margin for an object registered from views rendered from its mesh
+  /// alone (learn::ContextSource::kMesh); negative: pose.search.switch_margin for every
+  /// object. The margin keeps the keypoints' pose against another start that scores a little
+  /// higher, but from rendered views the keypoints point the object the wrong way round more
+  /// often: on validation, 0 gave 10 more right answers of 288 from the mesh on VGA frames
+  /// (1 fewer on the crops), and on annotated objects 20 fewer of 864 (DESIGN.md).
+  double mesh_switch_margin = 0.0;
   registration::RotationHypotheses resegment_hypotheses = registration::RotationHypotheses::kCube;
   /// The second pass's uniform rotation starts (pose.search.uniform_rotations is the first's).
   /// Under occlusion they matter most here: without them, occlusion validation fell from
@@ -716,7 +723,10 @@ class GamlPoseEstimation {
   int searchThreads() const;
   /// config().network_threads resolved the same way.
   int networkThreads() const;
-  /// A copy of model_search_ with `config`, the object's centre and diameter, and the keypoint
+  /// `config` as this object is searched with: mesh_switch_margin for one registered from
+  /// its mesh alone.
+  registration::DensePoseSearchConfig searchConfigForObject(registration::DensePoseSearchConfig config) const;
+  /// A copy of model_search_ with `config` (searchConfigForObject), the object's centre and diameter, and the keypoint
   /// prior of `result`'s voted keypoints (the scene and its evidence still to set).
   registration::DensePoseSearch preparedSearch(const registration::DensePoseSearchConfig& config,
                                                const GamlPoseResult& result) const;
