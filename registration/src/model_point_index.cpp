@@ -47,6 +47,7 @@ void ModelPointIndex::buildGrid() const {
   }
   const float diagonal = std::max(1e-6f, std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                                                    (hi[2] - lo[2]) * (hi[2] - lo[2])));
+  for (int c = 0; c < 3; ++c) box_lo_[c] = lo[c], box_hi_[c] = hi[c];
   cell_ = diagonal / kCellsPerDiagonal;
   const float margin = kRelativeMargin * diagonal;
   margin_ = margin;
@@ -108,6 +109,19 @@ void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const 
                                     std::vector<int>& index, std::vector<float>& d2, float beyond) const {
   // (0.99: the grid's far edge is computed in float, and may fall a hair short of the margin.)
   const bool skip_outside = beyond <= 0.99f * margin_;
+  // Otherwise a query outside the grid is still skipped when the model's box (which holds
+  // every model point) is farther than `beyond` from it, with a little room for rounding.
+  const double beyond2 = std::isfinite(beyond) ? 1.0001 * static_cast<double>(beyond) * beyond : -1.0;
+  auto beyondTheBox = [&](const float* p) {
+    if (beyond2 < 0.0) return false;
+    double b2 = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const double below = static_cast<double>(box_lo_[c]) - p[c], above = static_cast<double>(p[c]) - box_hi_[c];
+      const double out = std::max({below, above, 0.0});
+      b2 += out * out;
+    }
+    return b2 > beyond2;  // NaN compares false: the tree answers it, as before
+  };
   const size_t n = queries.size() / 3;
   index.resize(n);
   d2.resize(n);
@@ -123,7 +137,7 @@ void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const 
       cell[c] = inside ? static_cast<int>(f) : 0;
     }
     if (!inside) {
-      if (skip_outside) {
+      if (skip_outside || beyondTheBox(p)) {
         index[q] = -1;
         d2[q] = std::numeric_limits<float>::infinity();
         continue;

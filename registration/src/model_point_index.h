@@ -40,8 +40,10 @@ class ModelPointIndex {
   /// `beyond` (optional): the caller only needs answers within this distance. A query
   /// outside the grid is then answered index -1, d2 = +infinity without the tree, which is
   /// exact in what matters: the grid reaches gridMargin() beyond the model's box, so such
-  /// a query is farther than that from every model point. Only used when beyond <=
-  /// 0.99 gridMargin(); otherwise (and by default) every query gets its point.
+  /// a query is farther than that from every model point. When beyond > 0.99 gridMargin(),
+  /// only the queries outside the grid that lie farther than `beyond` from the model's box
+  /// are answered so (their nearest point is farther still); the others get their point.
+  /// By default every query gets its point.
   void nearestFast(const std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2,
                    float beyond = std::numeric_limits<float>::infinity()) const;
   /// How far beyond the model's box the grid reaches (builds the grid on first use).
@@ -64,6 +66,7 @@ class ModelPointIndex {
   mutable float cell_ = 1.f, inverse_cell_ = 1.f;
   mutable int dims_[3] = {0, 0, 0};
   mutable float margin_ = 0.f;
+  mutable float box_lo_[3] = {0, 0, 0}, box_hi_[3] = {0, 0, 0};  ///< the model points' bounding box
   /// kCandidates per cell, x fastest: 16-bit indices when the model has at most 65 536
   /// points (the grid, 55 000 cells for a round object, then fits the cache far better:
   /// its reads were most of a query's time), 32-bit ones otherwise.

@@ -145,9 +145,29 @@ TEST(DenseSearchStarts, GridNearestWithABoundSkipsOnlyQueriesBeyondIt) {
     }
   }
   EXPECT_GT(skipped, 100) << "most of a 1.2 m cube lies outside the model's grid";
-  // A bound beyond the grid's margin: every query is answered, as without one.
-  index.nearestFast(space, bounded_i, bounded_d2, 2.f * index.gridMargin());
-  EXPECT_EQ(bounded_i, free_i);
+  // A bound beyond the grid's margin: a query outside the grid is skipped only when the
+  // model's box is farther than the bound; nearer ones get the tree's answer, as without one.
+  const float wide = 2.f * index.gridMargin();
+  Eigen::Vector3f lo = f.model[0], hi = f.model[0];
+  for (const auto& p : f.model) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  index.nearestFast(space, bounded_i, bounded_d2, wide);
+  int wide_skipped = 0, outside_answered = 0;
+  for (size_t q = 0; q < bounded_i.size(); ++q) {
+    const Eigen::Vector3f p(space[3 * q], space[3 * q + 1], space[3 * q + 2]);
+    const Eigen::Vector3f out = (lo - p).cwiseMax(p - hi).cwiseMax(0.f);
+    if (bounded_i[q] < 0) {
+      ++wide_skipped;
+      EXPECT_TRUE(std::isinf(bounded_d2[q]));
+      EXPECT_GT(out.norm(), wide) << q;
+    } else {
+      EXPECT_EQ(bounded_i[q], free_i[q]) << q;
+      EXPECT_EQ(bounded_d2[q], free_d2[q]) << q;
+      // Past the grid's far edge (the margin plus at most one cell) on some axis.
+      outside_answered += out.maxCoeff() > 1.2f * index.gridMargin();
+    }
+  }
+  EXPECT_GT(wide_skipped, 100);
+  EXPECT_GT(outside_answered, 0) << "queries outside the grid but within the bound still get their point";
 }
 
 // A model of more points than 16-bit indices hold takes the 32-bit grid.
