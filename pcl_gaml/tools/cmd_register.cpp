@@ -24,7 +24,9 @@ int runRegister(const std::vector<std::string>& argv) {
             "Register a new object (no fine-tuning): writes its embedding, which `gaml estimate --embedding`\n"
             "reuses. The context views are the object's annotated images in a dataset (--data --object),\n"
             "views rendered from its mesh alone (--mesh: a CAD model or a scan), or both. The embedding\n"
-            "carries the object's surface points, so it alone gives the whole pipeline.");
+            "carries the object's surface points, so it alone gives the whole pipeline, and where its views\n"
+            "came from (context: views, mesh or mesh+views): an object from its mesh alone is searched with\n"
+            "`--mesh-switch-margin`.");
   args.option("data", "", "BOP dataset root (or Linemod_preprocessed root) holding annotated context views")
       .option("split", "train", "split folder")
       .option("object", "", "object id (with --data: required; with --mesh alone: default 1)")
