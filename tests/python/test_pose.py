@@ -171,6 +171,8 @@ def test_config_keywords(model):
     assert looking["region_accept"] == pytest.approx(0.4)
     assert looking["mesh_switch_margin"] == 0.0 and looking["switch_margin"] == pytest.approx(0.03)
     assert pcl_gaml.Estimator(model, mesh_switch_margin=-1).config["mesh_switch_margin"] == -1.0
+    with pytest.raises(pcl_gaml.InvalidInput, match="mesh_switch_margin must be a finite number"):
+        pcl_gaml.Estimator(model, mesh_switch_margin=float("nan"))
     assert looking["icp_early_points"] == 0 and pcl_gaml.Estimator(model, icp_early_points=64).config["icp_early_points"] == 64
     with pytest.raises(pcl_gaml.InvalidInput, match="icp_early_points must be >= 0"):
         pcl_gaml.Estimator(model, icp_early_points=-1)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <limits>
@@ -158,8 +159,13 @@ const std::vector<Option>& options() {
                        "weight of the voted keypoints in the search's score (0.8)"),
       GAML_REAL_OPTION("switch_margin", pose.search.switch_margin, 0,
                        "score another start must gain to replace the refined pose (0.03)"),
-      GAML_REAL_OPTION("mesh_switch_margin", mesh_switch_margin, -1e300,
-                       "switch_margin of an object registered from its mesh alone; negative: switch_margin (0)"),
+      Option{"mesh_switch_margin", "switch_margin of an object registered from its mesh alone; negative: switch_margin (0)",
+             [](const GamlPoseEstimationConfig& c) { return py::object(py::float_(c.mesh_switch_margin)); },
+             [](GamlPoseEstimationConfig& c, py::handle v) {
+               const double x = valueOf<double>(v, "mesh_switch_margin", "a number");
+               if (!std::isfinite(x)) throw InvalidInput("Estimator: mesh_switch_margin must be a finite number");
+               c.mesh_switch_margin = x;
+             }},
       GAML_REAL_OPTION("abandon_margin", pose.search.abandon_margin, 0,
                        "stop a start trailing the best by this much after 10 rounds; 0 off (0.35)"),
       GAML_BOOL_OPTION("uniform_at_clusters", pose.search.uniform_rotations_at_clusters,
