@@ -85,12 +85,10 @@ ObjectEmbedding ObjectEmbedding::load(const std::string& path) {
     field = "context_source";
     if (j.contains(field)) {
       const std::string source = j.at(field).get<std::string>();
-      if (source == "mesh")
-        e.context_source = ContextSource::kMesh;
-      else if (source == "mesh+views")
-        e.context_source = ContextSource::kMeshAndViews;
-      else if (source != "views")
-        throw FormatError(path, field, "expected views, mesh or mesh+views, got '" + source + "'");
+      bool known = false;
+      for (ContextSource s : {ContextSource::kViews, ContextSource::kMesh, ContextSource::kMeshAndViews})
+        if (source == contextSourceName(s)) e.context_source = s, known = true;
+      if (!known) throw FormatError(path, field, "expected views, mesh or mesh+views, got '" + source + "'");
     }
     field = "latent_dim";
     const int L = integer(j.at(field));
