@@ -75,12 +75,19 @@ struct PairSums {
   int count = 0;
   Eigen::Vector3d s = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
   Eigen::Matrix3d st = Eigen::Matrix3d::Zero();  ///< sum of w src tgt^T
+  // Element by element, the same products and sums as `s += weight * src; t += weight * tgt;
+  // st += weight * src * tgt.transpose()`: written so, Eigen built the outer product in a
+  // temporary on the stack with stores that the next load could not forward (about a sixth
+  // of the search's time went to those stalls).
   void add(const Eigen::Vector3d& src, const Eigen::Vector3d& tgt, double weight) {
     w += weight;
     ++count;
-    s += weight * src;
-    t += weight * tgt;
-    st += weight * src * tgt.transpose();
+    const double a[3] = {weight * src[0], weight * src[1], weight * src[2]};
+    for (int r = 0; r < 3; ++r) {
+      s[r] += a[r];
+      t[r] += weight * tgt[r];
+      for (int c = 0; c < 3; ++c) st(r, c) += a[r] * tgt[c];
+    }
   }
   /// The weighted least-squares rotation and translation (Kabsch); false when fewer than 3
   /// correspondences or their cross-covariance is of rank < 2 (collinear or coincident).

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace pcl_gaml {
 namespace registration {
 
@@ -105,6 +109,38 @@ void ModelPointIndex::nearestFast(const std::vector<float>& queries, std::vector
 }
 
 template <typename Index>
+void ModelPointIndex::nearestCandidate(const float* p, const Index* cand, int& best, float& best_d2) const {
+#if defined(__SSE2__)
+  // The eight squared distances four at a time, each (dx dx + dy dy) + dz dz in float as
+  // distance2() sums it; the first candidate of the least distance wins, as in the scan below.
+  static_assert(kCandidates == 8, "two groups of four");
+  const __m128 qx = _mm_set1_ps(p[0]), qy = _mm_set1_ps(p[1]), qz = _mm_set1_ps(p[2]);
+  auto four = [&](const Index* k) {
+    const float* a[4] = {&data_[3 * static_cast<size_t>(k[0])], &data_[3 * static_cast<size_t>(k[1])],
+                         &data_[3 * static_cast<size_t>(k[2])], &data_[3 * static_cast<size_t>(k[3])]};
+    const __m128 dx = _mm_sub_ps(qx, _mm_setr_ps(a[0][0], a[1][0], a[2][0], a[3][0]));
+    const __m128 dy = _mm_sub_ps(qy, _mm_setr_ps(a[0][1], a[1][1], a[2][1], a[3][1]));
+    const __m128 dz = _mm_sub_ps(qz, _mm_setr_ps(a[0][2], a[1][2], a[2][2], a[3][2]));
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+  };
+  const __m128 lo = four(cand), hi = four(cand + 4);
+  __m128 m = _mm_min_ps(lo, hi);
+  m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
+  m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+  const int mask = _mm_movemask_ps(_mm_cmpeq_ps(lo, m)) | (_mm_movemask_ps(_mm_cmpeq_ps(hi, m)) << 4);
+  best = cand[mask == 0 ? 0 : __builtin_ctz(static_cast<unsigned>(mask))];
+  best_d2 = _mm_cvtss_f32(m);
+#else
+  best = cand[0];
+  best_d2 = distance2(p, best);
+  for (int j = 1; j < kCandidates; ++j) {
+    const float dj = distance2(p, cand[j]);
+    if (dj < best_d2) best_d2 = dj, best = cand[j];
+  }
+#endif
+}
+
+template <typename Index>
 void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const std::vector<float>& queries,
                                     std::vector<int>& index, std::vector<float>& d2, float beyond) const {
   // (0.99: the grid's far edge is computed in float, and may fall a hair short of the margin.)
@@ -127,6 +163,10 @@ void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const 
   d2.resize(n);
   std::vector<float> outside;
   std::vector<size_t> outside_at;
+  // Two passes: each query's cell first (its candidates fetched ahead), then the nearest of
+  // its candidates; the cells' reads were most of a query's time.
+  thread_local std::vector<int64_t> cell_of;
+  cell_of.resize(n);
   for (size_t q = 0; q < n; ++q) {
     const float* p = &queries[3 * q];
     int cell[3];
@@ -137,6 +177,17 @@ void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const 
       cell[c] = inside ? static_cast<int>(f) : 0;
     }
     if (!inside) {
+      cell_of[q] = -1;
+      continue;
+    }
+    const size_t c = (static_cast<size_t>(cell[2]) * dims_[1] + cell[1]) * dims_[0] + cell[0];
+    cell_of[q] = static_cast<int64_t>(c);
+    __builtin_prefetch(&candidates[kCandidates * c]);
+    __builtin_prefetch(&filled_[c]);
+  }
+  for (size_t q = 0; q < n; ++q) {
+    const float* p = &queries[3 * q];
+    if (cell_of[q] < 0) {
       if (skip_outside || beyondTheBox(p)) {
         index[q] = -1;
         d2[q] = std::numeric_limits<float>::infinity();
@@ -146,17 +197,9 @@ void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const 
       outside_at.push_back(q);
       continue;
     }
-    const size_t c = (static_cast<size_t>(cell[2]) * dims_[1] + cell[1]) * dims_[0] + cell[0];
+    const size_t c = static_cast<size_t>(cell_of[q]);
     if (filled_[c].load(std::memory_order_acquire) == 0) fillCell(c);
-    const Index* cand = &candidates[kCandidates * c];
-    int best = cand[0];
-    float best_d2 = distance2(p, best);
-    for (int j = 1; j < kCandidates; ++j) {
-      const float dj = distance2(p, cand[j]);
-      if (dj < best_d2) best_d2 = dj, best = cand[j];
-    }
-    index[q] = best;
-    d2[q] = best_d2;
+    nearestCandidate(p, &candidates[kCandidates * c], index[q], d2[q]);
   }
   if (outside_at.empty()) return;
   std::vector<int> far_index;

@@ -78,6 +78,9 @@ class ModelPointIndex {
   mutable std::unique_ptr<std::atomic<uint8_t>[]> filled_;
   static constexpr int kFillLocks = 16;
   mutable std::mutex fill_locks_[kFillLocks];
+  /// The nearest of a cell's kCandidates candidates to `p` (the first of equals).
+  template <typename Index>
+  void nearestCandidate(const float* p, const Index* cand, int& best, float& best_d2) const;
   template <typename Index>
   void nearestInGrid(const std::vector<Index>& candidates, const std::vector<float>& queries, std::vector<int>& index,
                      std::vector<float>& d2, float beyond) const;
