@@ -333,7 +333,8 @@ void DensePoseSearch::icpRounds(IcpRun& run, const Cloud& scene, int iterations,
       const double d = std::sqrt(d2[j]);
       inliers += d <= inlier_distance;
       if (d > gate) continue;
-      sums.add((*model_)[nn[j]].getVector3fMap().cast<double>(), points[j].getVector3fMap().cast<double>(),
+      const float* m = model_index_->point(nn[j]);  // the same values as (*model_)[nn[j]]
+      sums.add(Eigen::Vector3d(m[0], m[1], m[2]), points[j].getVector3fMap().cast<double>(),
                d <= huber ? 1.0 : huber / d);
     }
     if (stop_at_check && it == check_round) {

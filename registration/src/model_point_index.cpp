@@ -163,10 +163,10 @@ void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const 
   d2.resize(n);
   std::vector<float> outside;
   std::vector<size_t> outside_at;
-  // Two passes: each query's cell first (its candidates fetched ahead), then the nearest of
-  // its candidates; the cells' reads were most of a query's time.
-  thread_local std::vector<int64_t> cell_of;
-  cell_of.resize(n);
+  // Two passes: each query's cell first (its candidates fetched ahead; `index` holds the
+  // cell, -1 outside the grid), then the nearest of its candidates; the cells' reads were most
+  // of a query's time. (A grid has at most about 52^3 cells: an int holds them.)
+  std::vector<int>& cell_of = index;
   for (size_t q = 0; q < n; ++q) {
     const float* p = &queries[3 * q];
     int cell[3];
@@ -181,7 +181,7 @@ void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const 
       continue;
     }
     const size_t c = (static_cast<size_t>(cell[2]) * dims_[1] + cell[1]) * dims_[0] + cell[0];
-    cell_of[q] = static_cast<int64_t>(c);
+    cell_of[q] = static_cast<int>(c);
     __builtin_prefetch(&candidates[kCandidates * c]);
     __builtin_prefetch(&filled_[c]);
   }

@@ -26,6 +26,9 @@ class ModelPointIndex {
   /// `xyz`: n x 3, row-major.
   explicit ModelPointIndex(std::vector<float> xyz);
   size_t size() const { return data_.size() / 3; }
+  /// Model point `i` (x, y, z): the copy the queries just read, likelier in the cache than
+  /// the caller's own.
+  const float* point(int i) const { return &data_[3 * static_cast<size_t>(i)]; }
 
   /// Nearest model point of each query (n x 3, row-major): indices and squared distances.
   /// `eps` > 0: approximate, the returned point may be up to (1 + eps) x farther than the nearest.
