@@ -43,6 +43,8 @@ int runEval(const std::vector<std::string>& argv) {
                                  "(gaml register --mesh) instead of its images; the targets stay the same")
       .option("mesh-views", "", "with --context-from-mesh: render this many views instead (default: --context-views; "
                                 "the targets stay those after --context-views images)")
+      .option("with-views", "0", "with --context-from-mesh: the first N of the object's --context-views images join "
+                                 "the rendered views (registration from the mesh and a few annotated images)")
       .option("context-split", "", "register each object from --context-views of its images in this split of the "
                                    "same dataset (e.g. train, train_pbr) instead; the targets stay the same");
   declareMeshViewArgs(args, "mesh-");
@@ -93,6 +95,15 @@ int runEval(const std::vector<std::string>& argv) {
       req.context_count = views.views;
     }
     req.context_description = "views rendered from its mesh";
+    req.config.annotated_with_model = args.integer("with-views");
+    if (req.config.annotated_with_model < 0 || req.config.annotated_with_model > req.config.context_views)
+      throw UsageError("gaml eval: --with-views must be between 0 and --context-views (" +
+                       std::to_string(req.config.context_views) + ")");
+    if (req.config.annotated_with_model > 0) {
+      req.context_description = "views: " + std::to_string(views.views) + " rendered from its mesh, " +
+                                std::to_string(req.config.annotated_with_model) + " of its images";
+      req.context_count = views.views + req.config.annotated_with_model;
+    }
     req.config.context_from_model = [views, seed = req.config.seed](const pcl_gaml::ObjectModel& model) {
       pcl_gaml::synth::MeshViewsConfig c = views;
       c.seed = seed * 1000003ull + static_cast<std::uint64_t>(model.id);
@@ -102,6 +113,8 @@ int runEval(const std::vector<std::string>& argv) {
 
   if (!args.on("context-from-mesh") && !args.str("mesh-views").empty())
     throw UsageError("gaml eval: --mesh-views needs --context-from-mesh");
+  if (!args.on("context-from-mesh") && args.integer("with-views") != 0)
+    throw UsageError("gaml eval: --with-views needs --context-from-mesh");
   if (args.on("context-from-mesh") && !args.str("context-split").empty())
     throw UsageError("gaml eval: --context-from-mesh and --context-split are two sources of context: give one");
   std::shared_ptr<pcl_gaml::io::PoseDataset> context_data;

@@ -449,6 +449,30 @@ TEST(Cli, EvalEstimatesObjectsInImagesWithoutThem) {
   const auto four_rows = table(dir + "/joint_mesh/frames.csv"), two_rows = table(dir + "/two_views/frames.csv");
   ASSERT_EQ(two_rows.size(), four_rows.size());
   for (size_t i = 0; i < two_rows.size(); ++i) EXPECT_EQ(two_rows[i].at("im_id"), four_rows[i].at("im_id"));
+
+  // --with-views: the mesh's views and the first of the object's context images together; the
+  // targets the same. Only with --context-from-mesh, and at most --context-views of them.
+  const CliRun mixed_alone = gaml("eval --data " + dir + " --out " + dir + "/bad --context-views 4 --with-views 2");
+  EXPECT_EQ(mixed_alone.code, 2) << mixed_alone.output;
+  EXPECT_NE(mixed_alone.output.find("--with-views needs --context-from-mesh"), std::string::npos) << mixed_alone.output;
+  const CliRun too_many = gaml("eval --data " + dir + " --out " + dir + "/bad --context-views 4 --context-from-mesh "
+                               "--with-views 5");
+  EXPECT_EQ(too_many.code, 2) << too_many.output;
+  EXPECT_NE(too_many.output.find("--with-views must be between 0 and --context-views (4)"), std::string::npos)
+      << too_many.output;
+  const CliRun mixed = gaml("eval --data " + dir + " --out " + dir + "/mixed --context-views 4 --threads 1 "
+                            "--context-from-mesh --mesh-views 2 --with-views 2");
+  ASSERT_EQ(mixed.code, 0) << mixed.output;
+  EXPECT_NE(mixed.output.find("per object (4 views: 2 rendered from its mesh, 2 of its images)"), std::string::npos)
+      << mixed.output;
+  const auto mixed_rows = table(dir + "/mixed/frames.csv");
+  ASSERT_EQ(mixed_rows.size(), two_rows.size());
+  int other = 0;  // the two images change the embedding, so some answer's confidence moves
+  for (size_t i = 0; i < mixed_rows.size(); ++i) {
+    EXPECT_EQ(mixed_rows[i].at("im_id"), two_rows[i].at("im_id"));
+    other += mixed_rows[i].at("confidence") != two_rows[i].at("confidence");
+  }
+  EXPECT_GE(other, 1);
 }
 
 namespace {

@@ -161,6 +161,11 @@ void segmentationQuality(const GamlPoseResult& result, const cv::Mat& visible_ma
 
 std::vector<EvaluationItem> planEvaluation(const io::PoseDataset& dataset, const DatasetEvaluationConfig& config) {
   if (config.context_views < 1) throw InvalidInput("evaluation: need at least one context view");
+  if (config.annotated_with_model < 0 || config.annotated_with_model > config.context_views)
+    throw InvalidInput("evaluation: annotated_with_model must be between 0 and context_views (" +
+                       std::to_string(config.context_views) + "), got " + std::to_string(config.annotated_with_model));
+  if (config.annotated_with_model > 0 && !config.context_from_model)
+    throw InvalidInput("evaluation: annotated_with_model needs context_from_model");
   std::vector<int> ids = config.object_ids.empty() ? dataset.objectIds() : config.object_ids;
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
@@ -221,10 +226,14 @@ FrameRecord jointOwnObject(const io::PoseDataset& dataset, GamlPoseEstimation& a
   const int owner = item.absent_owners.at(a);
   const ObjectModel model = dataset.loadModel(owner);
   std::vector<AnnotatedView> context;
-  if (config.context_from_model)
+  const std::vector<io::ImageKey>& owner_keys = item.absent_owner_context.at(a);
+  if (config.context_from_model) {
     context = config.context_from_model(model);
-  else
-    for (const io::ImageKey& k : item.absent_owner_context.at(a)) context.push_back(dataset.loadView(k, owner));
+    for (int i = 0; i < config.annotated_with_model && i < static_cast<int>(owner_keys.size()); ++i)
+      context.push_back(dataset.loadView(owner_keys[static_cast<size_t>(i)], owner));
+  } else {
+    for (const io::ImageKey& k : owner_keys) context.push_back(dataset.loadView(k, owner));
+  }
   GamlPoseEstimation own(absent_est.model(), absent_est.config());
   own.setCameraFrameModel(absent_est.cameraFrameModel());
   own.setContext(context, model);
@@ -279,10 +288,13 @@ ObjectOutcome evaluateObject(const io::PoseDataset& dataset, GamlPoseEstimation&
   out.obj_id = id;
   const ObjectModel model = dataset.loadModel(id);
   std::vector<AnnotatedView> context;
-  if (!config.context_from_model)
-    for (int i = 0; i < config.context_views; ++i) context.push_back(dataset.loadView(keys[i], id));
+  const int annotated = config.context_from_model ? config.annotated_with_model : config.context_views;
+  for (int i = 0; i < annotated; ++i) context.push_back(dataset.loadView(keys[i], id));
   const auto t0 = Clock::now();
-  if (config.context_from_model) context = config.context_from_model(model);
+  if (config.context_from_model) {
+    std::vector<AnnotatedView> rendered = config.context_from_model(model);
+    context.insert(context.begin(), rendered.begin(), rendered.end());
+  }
   estimator.setContext(context, model);
   out.register_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   const eval::AddsEvaluator metric(evaluationPoints(model.mesh));

@@ -41,6 +41,10 @@ struct DatasetEvaluationConfig {
   /// stay the images the shuffle leaves after `context_views`, so that both protocols score
   /// the same targets; the registration time then includes making the views.
   std::function<std::vector<AnnotatedView>(const ObjectModel&)> context_from_model;
+  /// With context_from_model: also the first this-many of the object's `context_views`
+  /// images join its views (an object registered from its mesh and a few annotated images,
+  /// as `gaml register --mesh --data` does). 0: the model's views alone.
+  int annotated_with_model = 0;
   /// Look for up to this many instances of the object per target (estimateInstances) and
   /// score them against every ground-truth instance of the object in the image (data from
   /// `gaml synth --copies`): DatasetEvaluation's instance counts. The first instance is also
