@@ -91,6 +91,9 @@ TEST(Cli, HelpAndUsageErrors) {
   usageError("eval --data x --out y --decoded-points -1", "--decoded-points must be >= 0");
   usageError("eval --data x --out y --icp-early-points -1", "--icp-early-points must be >= 0 (0: all)");
   usageError("eval --data x --out y --mesh-switch-margin inf", "--mesh-switch-margin must be a finite number");
+  usageError("eval --data x --out y --with-views 2", "--with-views needs --context-from-mesh");
+  usageError("eval --data x --out y --context-views 4 --context-from-mesh --with-views 5",
+             "--with-views must be between 0 and --context-views (4)");
   usageError("eval --data x --out y --region-support-weight -0.5", "--region-support-weight must be >= 0");
   usageError("eval --data x --out y --surface-stride 0", "--surface-stride must be at least 1");
   usageError("eval --data x --out y --search-threads -1", "--search-threads must be >= 0");
@@ -451,15 +454,7 @@ TEST(Cli, EvalEstimatesObjectsInImagesWithoutThem) {
   for (size_t i = 0; i < two_rows.size(); ++i) EXPECT_EQ(two_rows[i].at("im_id"), four_rows[i].at("im_id"));
 
   // --with-views: the mesh's views and the first of the object's context images together; the
-  // targets the same. Only with --context-from-mesh, and at most --context-views of them.
-  const CliRun mixed_alone = gaml("eval --data " + dir + " --out " + dir + "/bad --context-views 4 --with-views 2");
-  EXPECT_EQ(mixed_alone.code, 2) << mixed_alone.output;
-  EXPECT_NE(mixed_alone.output.find("--with-views needs --context-from-mesh"), std::string::npos) << mixed_alone.output;
-  const CliRun too_many = gaml("eval --data " + dir + " --out " + dir + "/bad --context-views 4 --context-from-mesh "
-                               "--with-views 5");
-  EXPECT_EQ(too_many.code, 2) << too_many.output;
-  EXPECT_NE(too_many.output.find("--with-views must be between 0 and --context-views (4)"), std::string::npos)
-      << too_many.output;
+  // targets the same (its usage errors: Cli.HelpAndUsageErrors).
   const CliRun mixed = gaml("eval --data " + dir + " --out " + dir + "/mixed --context-views 4 --threads 1 "
                             "--context-from-mesh --mesh-views 2 --with-views 2");
   ASSERT_EQ(mixed.code, 0) << mixed.output;
