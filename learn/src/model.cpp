@@ -206,6 +206,45 @@ Prediction GamlModel::Impl::predictFrom(const torch::Tensor& x, const SeedInput&
   return p;
 }
 
+void GamlModel::warmUp(int seeds, int decoded_points) const {
+  std::call_once(impl_->warmed_up, [&] {
+    torch::NoGradGuard no_grad;
+    // A grid of seeds on a fronto-parallel plane 0.6 m away, 7 px apart, each with its next
+    // K seeds as neighbours: any valid input has the shapes of a real frame's.
+    const int n = std::max(1, seeds), width = 240, height = 240;
+    const int k = impl_->config.backbone.point_neighbours;
+    SeedInput in;
+    in.xyz.resize(n, 3);
+    in.normals.resize(n, 3);
+    in.rgb.resize(n, 3);
+    in.pixels.resize(n, 2);
+    in.neighbours.resize(n, std::max(1, k));
+    for (int i = 0; i < n; ++i) {
+      const int u = (i % 34) * 7, v = (i / 34 * 7) % height;  // 34 columns of 7 px fit 240
+      in.pixels(i, 0) = u;
+      in.pixels(i, 1) = v;
+      in.xyz.row(i) << (u - 120) * 0.6f / 300.f, (v - 120) * 0.6f / 300.f, 0.6f;
+      in.normals.row(i) << 0.f, 0.f, -1.f;
+      in.rgb.row(i) << 0.5f, 0.5f, 0.5f;
+      for (int j = 0; j < in.neighbours.cols(); ++j) in.neighbours(i, j) = (i + j) % n;
+    }
+    in.image = cv::Mat(height, width, CV_8UC3, cv::Scalar(128, 128, 128));
+    if (impl_->config.backbone.type == BackboneType::kPrecomputed)
+      in.precomputed = FeatureMatrix::Zero(n, impl_->config.backbone.precomputed_dim);
+    ObjectEmbedding object;
+    object.z_kp = FeatureMatrix::Zero(9, impl_->config.meta.latent_dim);
+    for (int u = 0; u < 9; ++u)
+      object.keypoints[u] = u < 8 ? Eigen::Vector3f((u & 1 ? 0.05f : -0.05f), (u & 2 ? 0.05f : -0.05f), (u & 4 ? 0.05f : -0.05f))
+                                  : Eigen::Vector3f::Zero();
+    PredictOptions opt;
+    const int decoded = std::clamp(decoded_points, 1, n);
+    opt.max_decoded_points = decoded;
+    opt.max_object_points = std::max(opt.max_object_points, decoded);
+    for (int i = 0; i < decoded; ++i) opt.given_object_indices.push_back(i);
+    impl_->predictFrom(impl_->features({&in}), in, object, opt, nullptr);
+  });
+}
+
 void GamlModel::setGraphNeighbours(int k) {
   if (k < 0 || k > 8) throw InvalidInput("graph neighbours must be in [0, 8], got " + std::to_string(k));
   impl_->config.meta.graph_neighbours = k;

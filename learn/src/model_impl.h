@@ -1,6 +1,7 @@
 #pragma once
 // GamlModel internals, shared by model.cpp and trainer.cpp. Includes torch.
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "networks.h"
@@ -16,6 +17,7 @@ struct GamlModel::Impl {
   detail::BackboneNet backbone{nullptr};
   detail::MetaNet meta{nullptr};
   mutable std::string model_id;  ///< cache; cleared whenever weights change
+  std::once_flag warmed_up;      ///< GamlModel::warmUp's pass, once
 
   /// Backbone features of several frames, concatenated (P x D).
   torch::Tensor features(const std::vector<const SeedInput*>& frames);

@@ -61,6 +61,8 @@ inline void declarePipelineArgs(Args& args) {
                                       "processes leave cores free; answers then agree to rounding, not to the bit, as "
                                       "the load changes)")
       .flag("exact-correspondences", "the search's ICP uses the kd-tree, not the voxel grid (slower)")
+      .flag("no-warm-up", "do not run the network once on a synthetic frame at start-up (the first frame then pays "
+                          "the process's first touch of its buffers, about 80 ms; the answers are the same)")
       .option("colour-weight", "1", "weight of the context colours in the search's score (0: geometry only)")
       .option("colour-tolerance", "0.12", "chromaticity difference (L1) counted as a colour mismatch")
       .option("see-through", "1", "weight of the see-through check (model over farther depth) in the search's score (0: off)")
@@ -182,6 +184,7 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   if (c.pose.search.abandon_check_round < 0 || std::isnan(c.pose.search.accept_score))
     throw UsageError("--abandon-round must be >= 0 and --accept-score a number or inf");
   c.pose.search.fast_correspondences = !args.on("exact-correspondences");
+  c.warm_up = !args.on("no-warm-up");
 
   c.pose.search.iterations = args.integer("icp-iterations");
   c.pose.search.max_scene_points = args.integer("icp-points");

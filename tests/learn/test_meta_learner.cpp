@@ -301,3 +301,27 @@ TEST(MetaLearner, RefineHookChangesTheObjectPointsBeforeDecoding) {
   const ObjectIndicesRefiner bad = [&](std::vector<int>& indices) { indices.push_back(target.size()); };
   EXPECT_THROW(model.predict(target, e, opt, bad), pcl_gaml::InvalidInput);
 }
+
+// GamlModel::warmUp runs the networks once on a synthetic frame and keeps nothing: a warmed
+// model answers bit for bit as a twin that was never warmed, with either decoder and with a
+// precomputed-feature backbone, and more decoded points than seeds are clamped.
+TEST(MetaLearner, WarmUpChangesNoAnswer) {
+  for (auto type : {KeypointDecoderType::kMlp, KeypointDecoderType::kGnn}) {
+    const GamlModel cold(smallConfig(type), 11), warm(smallConfig(type), 11);
+    warm.warmUp(256, 64);
+    warm.warmUp(256, 64);  // the second call does nothing
+    const ObjectTask task = makeTask(1, 12, 2, 1);
+    const ObjectEmbedding ec = cold.encode(task.context, task.keypoints), ew = warm.encode(task.context, task.keypoints);
+    EXPECT_EQ(ec.z_kp, ew.z_kp);
+    PredictOptions opt;
+    opt.object_threshold = 0.f;
+    const Prediction pc = cold.predict(task.targets[0].input, ec, opt), pw = warm.predict(task.targets[0].input, ew, opt);
+    ASSERT_GT(pc.offsets.rows(), 0);
+    EXPECT_EQ(pc.object_indices, pw.object_indices);
+    EXPECT_EQ(pc.object_probability, pw.object_probability);
+    EXPECT_EQ(pc.offsets, pw.offsets);
+  }
+  ModelConfig fpfh = smallConfig();
+  fpfh.backbone.type = BackboneType::kPrecomputed;
+  EXPECT_NO_THROW(GamlModel(fpfh, 3).warmUp(64, 1000));
+}

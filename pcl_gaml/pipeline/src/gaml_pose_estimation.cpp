@@ -79,6 +79,13 @@ GamlPoseEstimation::GamlPoseEstimation(std::shared_ptr<const learn::GamlModel> m
     : model_(std::move(model)), config_(config) {
   if (!model_) throw InvalidInput("GamlPoseEstimation: no model");
   setConfig(config);
+  warmUp(*model_);
+}
+
+void GamlPoseEstimation::warmUp(const learn::GamlModel& model) const {
+  if (config_.warm_up)
+    model.warmUp(config_.seeds.num_seeds,
+                 config_.predict.max_decoded_points > 0 ? config_.predict.max_decoded_points : config_.predict.max_object_points);
 }
 
 void GamlPoseEstimation::setConfig(const GamlPoseEstimationConfig& config) {
@@ -208,6 +215,7 @@ void GamlPoseEstimation::setCameraFrameModel(std::shared_ptr<const learn::GamlMo
   dropEarlierPasses();
   frame_model_ = std::move(model);
   frame_embedding_ready_ = false;
+  if (frame_model_) warmUp(*frame_model_);
 }
 
 bool GamlPoseEstimation::cameraFrame() const {

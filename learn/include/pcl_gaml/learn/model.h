@@ -80,6 +80,19 @@ class GamlModel {
   Prediction predict(const SeedInput& target, const FeatureMatrix& features, const ObjectEmbedding& object,
                      const PredictOptions& options = {}, const ObjectIndicesRefiner& refine_object_indices = nullptr) const;
 
+  /// Runs the backbone, the segmentation head and the keypoint decoder once on a synthetic
+  /// frame (`seeds` seeds in a 240 x 240 image, `decoded_points` of them decoded) and drops
+  /// the answer. A process's first pass writes its buffers into memory it has never touched
+  /// (page faults: on this project's machine 60-80 ms more than a later pass, most of it in
+  /// the decoder's 10 MB rows), and oneDNN creates its kernels for the pass's shapes; a warmed
+  /// model's first real frame is as fast as the ones after it. Nothing it computes stays:
+  /// every later answer is the same bit for bit. The first call runs the pass; later calls,
+  /// from any thread, return at once.
+  ///
+  ///   auto model = std::make_shared<GamlModel>(GamlModel::load("gaml.model"));
+  ///   model->warmUp();  // GamlPoseEstimation does this itself (GamlPoseEstimationConfig::warm_up)
+  void warmUp(int seeds = 1024, int decoded_points = 256) const;
+
   /// Changes k of the keypoint graph without touching weights (for the k ablation).
   void setGraphNeighbours(int k);
 

@@ -30,6 +30,12 @@ struct GamlPoseEstimationConfig {
   registration::KeypointPoseEstimatorConfig pose;
   /// Fewer seeds segmented as the object than this: "object not found".
   int min_object_points = 20;
+  /// The constructor (and setCameraFrameModel) run the model once on a synthetic frame at
+  /// these seeds and decoded points (learn::GamlModel::warmUp; once per model object), so
+  /// that the first real frame does not pay the process's first touch of its buffers (about
+  /// 80 ms on this project's machine, in gaml bench's first crop). The answers are the same
+  /// either way. False: the first frame pays it.
+  bool warm_up = true;
   /// Model points sampled for the dense stages (pose.dense_search, pose.refinement.dense).
   /// Dense enough that a scene point on the surface is within ~1% of the diameter of one.
   int dense_model_points = 2000;
@@ -623,6 +629,8 @@ class GamlPoseEstimation {
   };
   /// `coarse`: a coarse pass over the whole input; otherwise a pass over `t`.
   Network network(const Target& t, bool coarse) const;
+  /// GamlPoseEstimationConfig::warm_up on `model`.
+  void warmUp(const learn::GamlModel& model) const;
   /// The input is a camera frame: larger than the training crops, with a camera (estimate()
   /// searches it by regions at the training scale).
   bool cameraFrame() const;
