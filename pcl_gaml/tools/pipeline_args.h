@@ -77,6 +77,7 @@ inline void declarePipelineArgs(Args& args) {
       .option("resegment-distance", "0.05", "second pass: seeds within this x diameter of the posed model become the segmentation")
       .option("resegment-search", "cube", "rotation starts of the second pass's search: none|flips|cube")
       .option("resegment-uniform-rotations", "144", "the second pass's search also starts from this many rotations spread over SO(3)")
+      .option("camera-frame-uniform-rotations", "-1", "a camera frame's searches start from this many rotations spread over SO(3) in both passes (-1: --uniform-rotations and --resegment-uniform-rotations, as crops)")
       .option("keypoint-weight", "0.8", "weight of the voted keypoints' disagreement with a pose (in diameters) in the search's score (0: off)")
       .option("switch-margin", "0.03", "another start must beat the refined start pose by this much score to replace it")
       .option("mesh-switch-margin", "0", "--switch-margin for an object registered from its mesh alone (gaml register --mesh, "
@@ -173,6 +174,8 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   c.resegment_uniform_rotations = args.integer("resegment-uniform-rotations");
   if (c.pose.search.uniform_rotations < 0 || c.resegment_uniform_rotations < 0)
     throw UsageError("--uniform-rotations and --resegment-uniform-rotations must be >= 0");
+  c.camera_frame_uniform_rotations = args.integer("camera-frame-uniform-rotations");
+  if (c.camera_frame_uniform_rotations < -1) throw UsageError("--camera-frame-uniform-rotations must be -1 or >= 0");
   c.pose.search.uniform_rotations_at_clusters = args.on("uniform-at-clusters");
   c.pose.search.abandon_margin = args.real("abandon-margin");
   c.pose.search.switch_margin = args.real("switch-margin");

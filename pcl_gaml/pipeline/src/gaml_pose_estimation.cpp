@@ -723,7 +723,10 @@ GamlPoseResult GamlPoseEstimation::firstPosePass(const Target& t, const Segmenta
   // The quick pass that compares candidate regions: the search without its uniform starts
   // and without the second pass.
   registration::KeypointPoseEstimatorConfig pose_config = config_.pose;
-  if (quick) pose_config.search.uniform_rotations = 0;
+  if (quick)
+    pose_config.search.uniform_rotations = 0;
+  else if (config_.camera_frame_uniform_rotations >= 0 && cameraFrame())
+    pose_config.search.uniform_rotations = config_.camera_frame_uniform_rotations;
   pose_config.search.threads = searchThreads();
   poseFromPrediction(t, input, p, pose_config, r, cache);
   r.times.voting_and_pose = msSince(start);
@@ -749,7 +752,9 @@ void GamlPoseEstimation::secondPosePass(const Target& t, const Segmentation& seg
     registration::DensePoseSearchConfig search_config = config_.pose.search;
     search_config.threads = searchThreads();
     search_config.hypotheses = config_.resegment_hypotheses;
-    search_config.uniform_rotations = config_.resegment_uniform_rotations;
+    search_config.uniform_rotations = config_.camera_frame_uniform_rotations >= 0 && cameraFrame()
+                                          ? config_.camera_frame_uniform_rotations
+                                          : config_.resegment_uniform_rotations;
     registration::DensePoseSearch search = preparedSearch(search_config, r);
     pcl::Indices scene_indices;
     for (int i : near) scene_indices.push_back(seeds[i]);

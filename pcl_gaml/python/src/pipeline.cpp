@@ -194,6 +194,8 @@ const std::vector<Option>& options() {
              }},
       GAML_INT_OPTION("resegment_uniform_rotations", resegment_uniform_rotations, 0,
                       "the second pass's uniform starts (144)"),
+      GAML_INT_OPTION("camera_frame_uniform_rotations", camera_frame_uniform_rotations, -1,
+                      "a camera frame's uniform starts in both passes; -1 the crops' (-1)"),
       Option{"line_of_sight", "second pass: ICP also from the pose moved by these x diameter along the line of "
                               "sight; [] off ([-0.2, -0.1, 0.1, 0.2])",
              [](const GamlPoseEstimationConfig& c) { return py::object(py::cast(c.line_of_sight_shifts)); },

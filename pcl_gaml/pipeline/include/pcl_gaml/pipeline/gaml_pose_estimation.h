@@ -142,6 +142,10 @@ struct GamlPoseEstimationConfig {
   /// Under occlusion they matter most here: without them, occlusion validation fell from
   /// 46.5 / 60.0 % to 43.0 / 48.3.
   int resegment_uniform_rotations = 144;
+  /// A camera frame's searches (its regions' first and second passes, its answer's own
+  /// window) start from this many uniform rotations in both passes instead; crops keep the
+  /// two above. -1: the crops' counts.
+  int camera_frame_uniform_rotations = -1;
   /// Second pass: then also ICP from its pose moved by these x diameter along the line of
   /// sight (DensePoseSearch::searchAlongLineOfSight). Empty: off.
   std::vector<double> line_of_sight_shifts = {-0.2, -0.1, 0.1, 0.2};
