@@ -173,3 +173,29 @@ TEST_F(Refocus, EachInstanceKeepsItsOwnCopy) {
     matched[static_cast<size_t>(k)] = true;
   }
 }
+
+// camera_frame_uniform_rotations: a camera frame's searches start from that many uniform
+// rotations in both passes (the answer's search counts 72 fewer starts than at the crops'
+// 144) and still find the mug; a crop's searches keep the crops' counts.
+TEST_F(Refocus, CameraFramesMayStartFromFewerRotationsThanCrops) {
+  const double z = f * d / 100.0;
+  const Pose truth(turn, Eigen::Vector3d(0.25 * z, -0.1 * z, z));
+  const RgbdFrame frame = frameOf({truth}, "a mug at VGA");
+  GamlPoseEstimationConfig c;
+  const GamlPoseResult same = estimate(c, frame);
+  c.camera_frame_uniform_rotations = 72;
+  const GamlPoseResult fewer = estimate(c, frame);
+  ASSERT_TRUE(same.found && fewer.found) << same.reason << " / " << fewer.reason;
+  ASSERT_TRUE(fewer.zoomed);
+  EXPECT_EQ(same.details.search.starts - fewer.details.search.starts, 144 - 72);
+  EXPECT_LT(addInDiameters(mug.model, fewer.pose, truth), 0.1);
+
+  const CameraIntrinsics crop_cam = CameraIntrinsics::mcmsDefault();
+  const double crop_z = 0.5 * (crop_cam.fx() + crop_cam.fy()) * d / 110.0;
+  const RgbdFrame crop = ShippedMug::frameOf(crop_cam, {Pose(turn, Eigen::Vector3d(0, 0, crop_z))}, "a mug crop");
+  const GamlPoseResult crop_default = estimate(GamlPoseEstimationConfig(), crop), crop_set = estimate(c, crop);
+  ASSERT_TRUE(crop_default.found && crop_set.found) << crop_default.reason;
+  EXPECT_FALSE(crop_set.zoomed);
+  EXPECT_EQ(crop_set.details.search.starts, crop_default.details.search.starts);
+  EXPECT_LT(addInDiameters(mug.model, crop_set.pose, crop_default.pose), 1e-12);
+}
