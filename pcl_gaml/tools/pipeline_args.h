@@ -77,7 +77,7 @@ inline void declarePipelineArgs(Args& args) {
       .option("resegment-distance", "0.05", "second pass: seeds within this x diameter of the posed model become the segmentation")
       .option("resegment-search", "cube", "rotation starts of the second pass's search: none|flips|cube")
       .option("resegment-uniform-rotations", "144", "the second pass's search also starts from this many rotations spread over SO(3)")
-      .option("camera-frame-uniform-rotations", "-1", "a camera frame's searches start from this many rotations spread over SO(3) in both passes (-1: --uniform-rotations and --resegment-uniform-rotations, as crops)")
+      .option("camera-frame-uniform-rotations", "-1", "a camera frame's searches start from this many rotations spread over SO(3) in both passes (-1: --uniform-rotations and --resegment-uniform-rotations, as crops; 72 made a VGA validation frame about a fifth faster but lost 10 right answers of 288 from the mesh)")
       .option("keypoint-weight", "0.8", "weight of the voted keypoints' disagreement with a pose (in diameters) in the search's score (0: off)")
       .option("switch-margin", "0.03", "another start must beat the refined start pose by this much score to replace it")
       .option("mesh-switch-margin", "0", "--switch-margin for an object registered from its mesh alone (gaml register --mesh, "

@@ -144,7 +144,9 @@ struct GamlPoseEstimationConfig {
   int resegment_uniform_rotations = 144;
   /// A camera frame's searches (its regions' first and second passes, its answer's own
   /// window) start from this many uniform rotations in both passes instead; crops keep the
-  /// two above. -1: the crops' counts.
+  /// two above. -1: the crops' counts. Measured on VGA validation (session 32, DESIGN.md):
+  /// 72 made a frame about a fifth faster and lost 10 right answers of 288 from the mesh
+  /// alone, 48 lost 5 from annotated views and 9 from the mesh, so it stays an option.
   int camera_frame_uniform_rotations = -1;
   /// Second pass: then also ICP from its pose moved by these x diameter along the line of
   /// sight (DensePoseSearch::searchAlongLineOfSight). Empty: off.
