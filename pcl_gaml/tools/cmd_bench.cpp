@@ -260,7 +260,9 @@ int runBench(const std::vector<std::string>& argv) {
                     "each stage loaded against idle, in the same run");
   declarePipelineArgs(args);
   if (!args.parse(argv)) return kExitOk;
+  const auto made = Clock::now();
   auto est = makeEstimator(args);
+  const double start_up_ms = ms(made);
   const int views = args.integer("views"), frames = args.integer("frames"), seeds = args.integer("seeds");
 
   const char* policy = std::getenv("OMP_WAIT_POLICY");
@@ -268,6 +270,7 @@ int runBench(const std::vector<std::string>& argv) {
   std::printf("gaml bench: %d threads, OpenMP wait policy %s%s%s, network math %s\n", args.integer("threads"),
               policy ? policy : "unset", spin ? ", GOMP_SPINCOUNT " : "", spin ? spin : "",
               pcl_gaml::learn::networkMathName(pcl_gaml::learn::networkMath()));
+  std::printf("start-up: models loaded%s in %.1f ms\n", args.on("no-warm-up") ? "" : " and warmed up", start_up_ms);
   BenchSet crop = timeSet(*est, args.str("out"), {}, views, frames);
   crop.name = "crops";
   print(crop, seeds, views);

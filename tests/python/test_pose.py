@@ -187,6 +187,11 @@ def test_config_keywords(model):
         pcl_gaml.Estimator(model, refocus="twice")
     with pytest.raises(pcl_gaml.InvalidInput, match="region_support_weight must be >= 0"):
         pcl_gaml.Estimator(model, region_support_weight=-1)
+    assert looking["warm_up"] is True and pcl_gaml.Estimator(model, warm_up=False).config["warm_up"] is False
+    assert looking["camera_frame_uniform_rotations"] == -1
+    assert pcl_gaml.Estimator(model, camera_frame_uniform_rotations=72).config["camera_frame_uniform_rotations"] == 72
+    with pytest.raises(pcl_gaml.InvalidInput, match="camera_frame_uniform_rotations must be >= -1"):
+        pcl_gaml.Estimator(model, camera_frame_uniform_rotations=-2)
 
 
 def test_register_from_the_mesh_alone(model, obj, targets):

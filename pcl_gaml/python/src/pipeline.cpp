@@ -275,6 +275,9 @@ const std::vector<Option>& options() {
       GAML_INT_OPTION("decoded_points", predict.max_decoded_points, 0,
                       "object seeds the keypoint decoder and the votes take, at random; 0: all (256)"),
       GAML_INT_OPTION("min_object_points", min_object_points, 1, "fewer object seeds: not found (20)"),
+      GAML_BOOL_OPTION("warm_up", warm_up,
+                       "run the network once on a synthetic frame when the estimator is made, so that the first "
+                       "frame is as fast as the rest; the answers are the same (True)"),
       GAML_INT_OPTION("min_context_views", min_context_views, 1, "fewer context views are refused (2)"),
   };
   return list;
