@@ -59,7 +59,7 @@ int runEstimate(const std::vector<std::string>& argv) {
       .option("instances", "1", "up to this many instances of each object per frame (copies of one object)");
   declarePipelineArgs(args);
   if (!args.parse(argv)) return kExitOk;
-  auto est = makeEstimator(args);
+  auto est = makeEstimator(args, /*frames_follow=*/!args.str("data").empty());
   const std::vector<std::string> paths = args.list("embedding");
   if (paths.empty()) throw UsageError("gaml estimate: --embedding names no file");
   std::vector<pcl_gaml::learn::ObjectEmbedding> embeddings;

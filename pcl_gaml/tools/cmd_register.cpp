@@ -49,7 +49,7 @@ int runRegister(const std::vector<std::string>& argv) {
     rendered = args.str("mesh-views").empty() ? (with_data ? std::max(0, 8 - n) : n) : args.integer("mesh-views");
     if (rendered < 0 || (!with_data && rendered < 1)) throw UsageError("gaml register: --mesh-views must be at least 1");
   }
-  auto estimator = makeEstimator(args);
+  auto estimator = makeEstimator(args, /*frames_follow=*/false);
 
   std::vector<pcl_gaml::AnnotatedView> views;
   pcl_gaml::ObjectModel object;

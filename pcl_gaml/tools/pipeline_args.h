@@ -62,7 +62,8 @@ inline void declarePipelineArgs(Args& args) {
                                       "the load changes)")
       .flag("exact-correspondences", "the search's ICP uses the kd-tree, not the voxel grid (slower)")
       .flag("no-warm-up", "do not run the network once on a synthetic frame at start-up (the first frame then pays "
-                          "the process's first touch of its buffers, about 80 ms; the answers are the same)")
+                          "the process's first touch of its buffers, about 80 ms; the answers are the same; gaml register and a "
+                          "single-frame gaml estimate never warm up, since there it only adds time)")
       .option("colour-weight", "1", "weight of the context colours in the search's score (0: geometry only)")
       .option("colour-tolerance", "0.12", "chromaticity difference (L1) counted as a colour mismatch")
       .option("see-through", "1", "weight of the see-through check (model over farther depth) in the search's score (0: off)")
@@ -141,7 +142,10 @@ inline pcl_gaml::registration::RotationHypotheses hypotheses(const std::string& 
 }
 
 /// Loads the model (exit 1 with the file named when it is bad) and builds the estimator.
-inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& args) {
+/// `frames_follow` false: the command estimates one frame at most (gaml register, a single-frame
+/// gaml estimate), so the start-up warm-up could only add time (about 90 ms on this machine)
+/// and is skipped.
+inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& args, bool frames_follow = true) {
   pcl_gaml::learn::configureRuntime(threadsPerProcess(args.integer("threads")));
   {
     using pcl_gaml::learn::NetworkMath;
@@ -187,7 +191,7 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   if (c.pose.search.abandon_check_round < 0 || std::isnan(c.pose.search.accept_score))
     throw UsageError("--abandon-round must be >= 0 and --accept-score a number or inf");
   c.pose.search.fast_correspondences = !args.on("exact-correspondences");
-  c.warm_up = !args.on("no-warm-up");
+  c.warm_up = frames_follow && !args.on("no-warm-up");
 
   c.pose.search.iterations = args.integer("icp-iterations");
   c.pose.search.max_scene_points = args.integer("icp-points");
