@@ -32,9 +32,11 @@ struct GamlPoseEstimationConfig {
   int min_object_points = 20;
   /// The constructor (and setCameraFrameModel) run the model once on a synthetic frame at
   /// these seeds and decoded points (learn::GamlModel::warmUp; once per model object), so
-  /// that the first real frame does not pay the process's first touch of its buffers (about
-  /// 80 ms on this project's machine, in gaml bench's first crop). The answers are the same
-  /// either way. False: the first frame pays it.
+  /// that the first registration and the first frame do not pay the process's first touch
+  /// of its buffers and oneDNN's kernels (about 80 ms of gaml bench's first crop). The cost
+  /// moves, it does not go: construction takes about 125 ms longer per model on this
+  /// project's machine. The answers are the same either way. False: the first calls pay it
+  /// (the better choice for a process that estimates one frame and stops).
   bool warm_up = true;
   /// Model points sampled for the dense stages (pose.dense_search, pose.refinement.dense).
   /// Dense enough that a scene point on the surface is within ~1% of the diameter of one.
