@@ -34,8 +34,8 @@ struct GamlPoseEstimationConfig {
   /// these seeds and decoded points (learn::GamlModel::warmUp; once per model object), so
   /// that the first registration and the first frame do not pay the process's first touch
   /// of its buffers and oneDNN's kernels (about 80 ms of gaml bench's first crop). The cost
-  /// moves, it does not go: construction takes about 125 ms longer per model on this
-  /// project's machine. The answers are the same either way. False: the first calls pay it
+  /// moves, it does not go: construction takes about 125 ms longer on this project's
+  /// machine (about 155 with both shipped models). The answers are the same either way. False: the first calls pay it
   /// (the better choice for a process that estimates one frame and stops).
   bool warm_up = true;
   /// Model points sampled for the dense stages (pose.dense_search, pose.refinement.dense).
