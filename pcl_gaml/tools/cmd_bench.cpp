@@ -41,6 +41,7 @@ struct BenchSet {
   std::string name;
   int width = 0, height = 0;
   double register_ms = 0, mesh_register_ms = 0, baseline_ms = 0;
+  double first_ms = 0;  ///< the set's first frame, end to end (for the crops: the process's first)
   pcl_gaml::StageTimes sum;
   int timed = 0, found = 0, registrations = 0, zoomed = 0;
 };
@@ -103,6 +104,7 @@ BenchSet timeSet(pcl_gaml::GamlPoseEstimation& est, const std::string& out, cons
       b.sum.network += r.times.network;
       b.sum.voting_and_pose += r.times.voting_and_pose;
       b.sum.total += r.times.total;
+      if (b.timed == 0) b.first_ms = r.times.total;
     }
   }
   return b;
@@ -119,6 +121,7 @@ void print(const BenchSet& b, int seeds, int views) {
   row("network (backbone + seg + decoder)", b.sum.network / n);
   row("voting + SVD + Ceres + search", b.sum.voting_and_pose / n);
   row("end to end", b.sum.total / n);
+  row("  its first frame (a new object)", b.first_ms);
   std::printf("%-34s %10.1f ms per object (%d views)\n", "registration", b.register_ms / std::max(1, b.registrations),
               views);
   std::printf("%-34s %10.1f ms per object (%d views rendered)\n", "registration from the mesh",
