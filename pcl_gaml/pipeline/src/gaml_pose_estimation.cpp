@@ -31,6 +31,12 @@ bool cloudsNeedNormals(const GamlPoseEstimationConfig& config) {
   return !learn::FrameSeeds(config.seeds).normalsAtSeeds();
 }
 
+/// A search's uniform rotation starts: `crops` (the pass's own count), or on a camera frame
+/// camera_frame_uniform_rotations when it is set.
+int uniformRotations(const GamlPoseEstimationConfig& config, int crops, bool camera_frame) {
+  return camera_frame && config.camera_frame_uniform_rotations >= 0 ? config.camera_frame_uniform_rotations : crops;
+}
+
 /// The frame's cloud, with its normals only when `with_normals`.
 filters::SeedCloud::Ptr cloudOf(const RgbdFrame& frame, bool with_normals) {
   filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
@@ -723,10 +729,8 @@ GamlPoseResult GamlPoseEstimation::firstPosePass(const Target& t, const Segmenta
   // The quick pass that compares candidate regions: the search without its uniform starts
   // and without the second pass.
   registration::KeypointPoseEstimatorConfig pose_config = config_.pose;
-  if (quick)
-    pose_config.search.uniform_rotations = 0;
-  else if (config_.camera_frame_uniform_rotations >= 0 && cameraFrame())
-    pose_config.search.uniform_rotations = config_.camera_frame_uniform_rotations;
+  pose_config.search.uniform_rotations =
+      quick ? 0 : uniformRotations(config_, config_.pose.search.uniform_rotations, cameraFrame());
   pose_config.search.threads = searchThreads();
   poseFromPrediction(t, input, p, pose_config, r, cache);
   r.times.voting_and_pose = msSince(start);
@@ -752,9 +756,7 @@ void GamlPoseEstimation::secondPosePass(const Target& t, const Segmentation& seg
     registration::DensePoseSearchConfig search_config = config_.pose.search;
     search_config.threads = searchThreads();
     search_config.hypotheses = config_.resegment_hypotheses;
-    search_config.uniform_rotations = config_.camera_frame_uniform_rotations >= 0 && cameraFrame()
-                                          ? config_.camera_frame_uniform_rotations
-                                          : config_.resegment_uniform_rotations;
+    search_config.uniform_rotations = uniformRotations(config_, config_.resegment_uniform_rotations, cameraFrame());
     registration::DensePoseSearch search = preparedSearch(search_config, r);
     pcl::Indices scene_indices;
     for (int i : near) scene_indices.push_back(seeds[i]);
