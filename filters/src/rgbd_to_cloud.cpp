@@ -7,6 +7,7 @@
 
 #include <pcl/features/integral_image_normal.h>
 
+#include "gradient_normals.h"
 #include "pcl_gaml/error.h"
 
 namespace pcl_gaml::filters {
@@ -41,6 +42,7 @@ struct RgbdToCloud::NormalCache {
   NormalEstimator estimator;       // whole clouds
   NormalEstimator part_estimator;  // given points (its indices stay set)
   pcl::PointCloud<pcl::Normal> normals;
+  detail::GradientNormalsAt local;  // normalsAt with local_normals_at_points
 };
 
 namespace {
@@ -176,7 +178,9 @@ pcl::PointCloud<pcl::Normal> RgbdToCloud::normalsAt(const SeedCloud& cloud, cons
   if (indices.empty()) return out;
   if (!cache_) cache_ = std::make_shared<NormalCache>();
   pcl::PointCloud<pcl::Normal> estimated;
-  if (cloud.width >= 2 && cloud.height >= 2) {
+  if (config_.local_normals_at_points && detail::GradientNormalsAt::handles(config_, cloud)) {
+    cache_->local.compute(cloud, indices, config_, estimated);
+  } else if (cloud.width >= 2 && cloud.height >= 2) {
     NormalEstimator& ne = cache_->part_estimator;
     configure(ne, config_, cloud);
     // PCL treats as many indices as points as the whole cloud (in pixel order): a whole

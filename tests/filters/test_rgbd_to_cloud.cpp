@@ -265,3 +265,102 @@ TEST(RgbdToCloud, NormalsAtEveryPointAndAtNone) {
   flat.height = 1;
   EXPECT_THROW(to_cloud.normalsAt(flat, {0}), InvalidInput);
 }
+
+namespace {
+// sphereBeforePlane at another camera, with depth noise that grows with distance (a seeded
+// generator), so that windows straddle real sensor-like steps.
+RgbdFrame noisyFrame(const CameraIntrinsics& cam, unsigned seed) {
+  RgbdFrame frame = test::sphereFrame(cam, {0.03, 0.02, 0.7}, 0.12);
+  unsigned state = seed;
+  auto next = [&state]() {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<float>(state >> 8) / static_cast<float>(1u << 24) - 0.5f;
+  };
+  for (int v = 0; v < frame.depth.rows; ++v)
+    for (int u = 0; u < frame.depth.cols; ++u) {
+      float& z = frame.depth.at<float>(v, u);
+      if (z <= 0.f) z = 1.1f + 0.0004f * static_cast<float>(u) - 0.0003f * static_cast<float>(v);
+      z += 0.004f * z * z * next();
+      if ((u / 9 + v / 7) % 23 == 0) z = 0.f;  // holes
+    }
+  return frame;
+}
+}  // namespace
+
+// local_normals_at_points: PCL's gradient normals without its whole-frame integral images.
+// Which points get a normal and over which window must be PCL's exactly; a component may
+// differ only where the integral images' rounding moved its last bit.
+TEST(RgbdToCloud, LocalNormalsAtPointsMatchPcl) {
+  std::vector<RgbdFrame> frames = {sphereBeforePlane(), noisyFrame(CameraIntrinsics::mcmsDefault(), 1),
+                                   noisyFrame(CameraIntrinsics::linemod(), 2)};
+  long compared = 0, differing = 0;
+  double worst = 0.0;
+  for (const RgbdFrame& frame : frames) {
+    const int w = frame.depth.cols, h = frame.depth.rows;
+    pcl::Indices indices;
+    for (int i = 0; i < w * h; i += 5) indices.push_back(i);
+    for (int u = 0; u < w; ++u) indices.insert(indices.end(), {u, (h - 1) * w + u, w + u, (h - 2) * w + u});
+    for (int v = 0; v < h; ++v) indices.insert(indices.end(), {v * w, v * w + w - 1, v * w + 1, v * w + w - 2});
+    for (bool fill : {true, false}) {
+      RgbdToCloud::Config config;
+      config.fill_missing_normals = fill;
+      config.estimate_normals = false;
+      RgbdToCloud pcl_way(config);
+      pcl_way.setInputFrame(frame);
+      SeedCloud bare;
+      pcl_way.compute(bare);
+      const pcl::PointCloud<pcl::Normal> expected = pcl_way.normalsAt(bare, indices);
+      config.local_normals_at_points = true;
+      RgbdToCloud local(config);
+      pcl::PointCloud<pcl::Normal> at = local.normalsAt(bare, indices);
+      at = local.normalsAt(bare, indices);  // the buffers kept from the first call
+      ASSERT_EQ(at.size(), indices.size());
+      int finite = 0, nan = 0;
+      for (std::size_t k = 0; k < indices.size(); ++k) {
+        const pcl::Normal &e = expected[k], &a = at[k];
+        ASSERT_EQ(std::isnan(e.normal_x), std::isnan(a.normal_x)) << "point " << indices[k] << " of a " << w << "x" << h;
+        ASSERT_EQ(std::isnan(e.curvature), std::isnan(a.curvature));
+        if (std::isnan(e.normal_x)) {
+          ++nan;
+          continue;
+        }
+        ++finite;
+        for (int c = 0; c < 3; ++c) {
+          ++compared;
+          differing += !sameBits(e.normal[c], a.normal[c]);
+          worst = std::max(worst, static_cast<double>(std::abs(e.normal[c] - a.normal[c])));
+        }
+      }
+      EXPECT_GT(finite, 1000);
+      EXPECT_GT(nan, 0);
+    }
+  }
+  // A wrong window, border fold or sign would move thousands of components by far more.
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LE(static_cast<double>(differing), 1e-4 * static_cast<double>(compared)) << differing << " of " << compared;
+  std::printf("local normals: %ld of %ld components differ from PCL's, by at most %.3g\n", differing, compared, worst);
+}
+
+// Where the local sums cannot follow PCL (another method, a depth-dependent window, a tiny
+// frame), normalsAt keeps PCL's values bit for bit.
+TEST(RgbdToCloud, LocalNormalsFallBackToPclElsewhere) {
+  const RgbdFrame frame = sphereBeforePlane();
+  pcl::Indices indices;
+  for (int i = 0; i < frame.depth.rows * frame.depth.cols; i += 11) indices.push_back(i);
+  for (int variant = 0; variant < 3; ++variant) {
+    RgbdToCloud::Config config;
+    config.estimate_normals = false;
+    if (variant == 0) config.normal_method = RgbdToCloud::NormalMethod::kCovarianceMatrix;
+    if (variant == 1) config.depth_dependent_smoothing = true;
+    if (variant == 2) config.normal_smoothing_size = 10.f;
+    RgbdToCloud pcl_way(config);
+    pcl_way.setInputFrame(frame);
+    SeedCloud bare;
+    pcl_way.compute(bare);
+    const pcl::PointCloud<pcl::Normal> expected = pcl_way.normalsAt(bare, indices);
+    config.local_normals_at_points = true;
+    const pcl::PointCloud<pcl::Normal> at = RgbdToCloud(config).normalsAt(bare, indices);
+    for (std::size_t k = 0; k < indices.size(); ++k)
+      for (int c = 0; c < 3; ++c) ASSERT_TRUE(sameBits(expected[k].normal[c], at[k].normal[c])) << "variant " << variant;
+  }
+}

@@ -69,11 +69,14 @@ void BM_RgbdToCloudAndSeeds(benchmark::State& state) {
 }
 
 /// The pipeline's way (no normals over the frame, then normals at the 1024 seeds), against
-/// BM_RgbdToCloud's whole-frame normals.
+/// BM_RgbdToCloud's whole-frame normals. Second argument: 0 no normals, 1 normals at the
+/// seeds through PCL's whole-frame integral images, 2 the same normals summed over each
+/// seed's window (local_normals_at_points, the pipeline's default since session 33).
 void BM_CloudThenNormalsAtSeeds(benchmark::State& state) {
   const RgbdFrame frame = benchFrame(static_cast<int>(state.range(0)));
   RgbdToCloud::Config config;
   config.estimate_normals = false;
+  config.local_normals_at_points = state.range(1) == 2;
   RgbdToCloud to_cloud(config);
   to_cloud.setInputFrame(frame);
   auto cloud = std::make_shared<SeedCloud>();
@@ -92,7 +95,9 @@ void BM_CloudThenNormalsAtSeeds(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_CloudThenNormalsAtSeeds)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CloudThenNormalsAtSeeds)
+    ->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Args({0, 2})->Args({1, 2})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlainBackProjection)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RgbdToCloud)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RgbdToCloudAndSeeds)

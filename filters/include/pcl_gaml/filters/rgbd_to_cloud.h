@@ -64,6 +64,15 @@ class RgbdToCloud {
     /// false: compute() gives points and colours only (NaN normals), for a pipeline that
     /// needs normals at a few points: normalsAt() then gives them there.
     bool estimate_normals = true;
+    /// normalsAt() sums each point's window of neighbour differences directly instead of
+    /// through PCL's whole-frame integral images (for the default gradient method at a
+    /// constant smoothing size; otherwise PCL's way): which points get a normal, and over
+    /// which window, are PCL's exactly, and a component can differ from PCL's in its last
+    /// bit where the integral images' rounding moved it (none of 517 746 components in the
+    /// tests' frames did). bench_filters' BM_CloudThenNormalsAtSeeds (the cloud, 1024 seeds
+    /// and their normals): 0.81 against 1.63 ms at 240x240, 2.45 against 10.5 at 640x480
+    /// (session 33). compute() always uses PCL.
+    bool local_normals_at_points = false;
   };
 
   RgbdToCloud() = default;
@@ -91,7 +100,8 @@ class RgbdToCloud {
   /// The normals of points `indices` of a cloud compute() made from a frame of this config
   /// (with or without its normals), in that order: the values compute() with its normals
   /// gives those points, bit for bit (curvature included; NaN where the point is not
-  /// finite), at a fraction of the cost: bench_filters' BM_CloudThenNormalsAtSeeds (the cloud
+  /// finite; with `local_normals_at_points`, to the last bit, see there), at a fraction of
+  /// the cost: bench_filters' BM_CloudThenNormalsAtSeeds (the cloud
   /// without normals, 1024 seeds and their normals) 1.65 ms on a 240x240 frame and 10.8 on a
   /// 640x480 one, against BM_RgbdToCloud's 4.85 and 33.2 (session 28). PCL's integral images,
   /// depth-change and distance maps still cover the whole frame, so the cost grows with the
