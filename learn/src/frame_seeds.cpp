@@ -81,11 +81,18 @@ pcl::Indices FrameSeeds::sampleSeeds(const filters::SeedCloud::ConstPtr& cloud, 
   return seeds;
 }
 
+pcl::PointCloud<pcl::Normal> FrameSeeds::normalsAt(const filters::SeedCloud& cloud, const pcl::Indices& seeds) const {
+  filters::RgbdToCloud::Config cloud_config;
+  cloud_config.local_normals_at_points = config_.local_normals;
+  return filters::RgbdToCloud(cloud_config).normalsAt(cloud, seeds);
+}
+
 SeedInput FrameSeeds::compute(const RgbdFrame& frame, unsigned seed, pcl::Indices* seeds_out,
                               filters::SeedCloud::Ptr* cloud_out) const {
   filters::SeedCloud::Ptr cloud(new filters::SeedCloud);
   filters::RgbdToCloud::Config cloud_config;
   cloud_config.estimate_normals = !normalsAtSeeds();  // the seeds are drawn by xyz alone
+  cloud_config.local_normals_at_points = config_.local_normals;
   filters::RgbdToCloud to_cloud(cloud_config);
   to_cloud.setInputFrame(frame);
   to_cloud.compute(*cloud);

@@ -43,6 +43,9 @@ inline void declarePipelineArgs(Args& args) {
               "camera frames, with a --frame-model: on: when its search finds nothing, the same search with --model; off")
       .option("seeds", "1024", "seed points per frame")
       .option("context-seeds", "0", "seed points per context view when registering an object (0: --seeds)")
+      .option("seed-normals", "local", "the seeds' normals: local (each seed's window summed directly) | pcl (PCL's "
+                                       "whole-frame integral images, as before session 33; the same windows and values "
+                                       "to the last bit of a component)")
       .option("k", "", "keypoint graph neighbours besides itself (default: the model's)")
       .flag("no-refine", "skip the Ceres refinement (report the SVD pose)")
       .flag("dense", "add the dense Ceres stage (model points against the segmented scene)")
@@ -166,6 +169,9 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
   pcl_gaml::GamlPoseEstimationConfig c;
   c.seeds.num_seeds = args.integer("seeds");
   c.context_seeds = args.integer("context-seeds");
+  if (args.str("seed-normals") != "local" && args.str("seed-normals") != "pcl")
+    throw UsageError("--seed-normals must be local or pcl, not '" + args.str("seed-normals") + "'");
+  c.seeds.local_normals = args.str("seed-normals") == "local";
   if (c.seeds.num_seeds < 16 || c.context_seeds < 0 || (c.context_seeds > 0 && c.context_seeds < 16))
     throw UsageError("--seeds must be at least 16 and --context-seeds 0 or at least 16");
   c.pose.refine = !args.on("no-refine");

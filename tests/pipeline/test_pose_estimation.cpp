@@ -298,6 +298,13 @@ TEST_F(PoseEstimation, SeedNormalsAreTheWholeFramesNormals) {
   EXPECT_GT(away, 1000);
   pcl::PointCloud<pcl::Normal> wrong(3, 1);
   EXPECT_THROW(seeder.fromCloud(*whole, seeds, views_[0].frame.rgb, &wrong), InvalidInput);
+  // The pipeline's seeder (local_normals, its default) gives the same seeds and inputs.
+  const GamlPoseEstimationConfig pipeline;
+  ASSERT_TRUE(pipeline.seeds.local_normals);
+  const learn::SeedInput local = learn::FrameSeeds(pipeline.seeds).compute(views_[0].frame, 7);
+  EXPECT_TRUE(local.xyz == ref.xyz);
+  EXPECT_TRUE(local.neighbours == ref.neighbours);
+  EXPECT_LT((local.normals - ref.normals).cwiseAbs().maxCoeff(), 1e-6f);
 }
 
 TEST_F(PoseEstimation, BackbonesWorkAsPclFeatures) {

@@ -188,6 +188,8 @@ def test_config_keywords(model):
     with pytest.raises(pcl_gaml.InvalidInput, match="region_support_weight must be >= 0"):
         pcl_gaml.Estimator(model, region_support_weight=-1)
     assert looking["warm_up"] is True and pcl_gaml.Estimator(model, warm_up=False).config["warm_up"] is False
+    assert looking["local_seed_normals"] is True
+    assert pcl_gaml.Estimator(model, local_seed_normals=False).config["local_seed_normals"] is False
     assert looking["camera_frame_uniform_rotations"] == -1
     assert pcl_gaml.Estimator(model, camera_frame_uniform_rotations=72).config["camera_frame_uniform_rotations"] == 72
     with pytest.raises(pcl_gaml.InvalidInput, match="camera_frame_uniform_rotations must be >= -1"):

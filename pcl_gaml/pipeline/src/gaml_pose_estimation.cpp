@@ -78,7 +78,7 @@ CameraIntrinsics fitIntrinsics(const filters::SeedCloud& cloud) {
 
 }  // namespace
 
-GamlPoseEstimationConfig::GamlPoseEstimationConfig() = default;
+GamlPoseEstimationConfig::GamlPoseEstimationConfig() { seeds.local_normals = true; }
 
 GamlPoseEstimation::GamlPoseEstimation(std::shared_ptr<const learn::GamlModel> model,
                                        const GamlPoseEstimationConfig& config)
@@ -565,7 +565,7 @@ GamlPoseEstimation::Segmentation GamlPoseEstimation::segmentPass(const Target& t
     if (t.normals_in_cloud || !seeder.normalsAtSeeds()) {
       seg.input = seeder.fromCloud(*t.cloud, seg.seeds, t.image);
     } else {
-      const pcl::PointCloud<pcl::Normal> normals = filters::RgbdToCloud().normalsAt(*t.cloud, seg.seeds);
+      const pcl::PointCloud<pcl::Normal> normals = seeder.normalsAt(*t.cloud, seg.seeds);
       seg.input = seeder.fromCloud(*t.cloud, seg.seeds, t.image, &normals);
     }
   }

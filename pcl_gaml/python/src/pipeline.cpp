@@ -279,6 +279,9 @@ const std::vector<Option>& options() {
                        "run the network once on a synthetic frame when the estimator is made, so that the first "
                        "frame is as fast as the rest; the answers are the same (True)"),
       GAML_INT_OPTION("min_context_views", min_context_views, 1, "fewer context views are refused (2)"),
+      GAML_BOOL_OPTION("local_seed_normals", seeds.local_normals,
+                       "the seeds' normals summed over each seed's window, not through PCL's whole-frame integral "
+                       "images; the same windows, values to the last bit (True)"),
   };
   return list;
 }

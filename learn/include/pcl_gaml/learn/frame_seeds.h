@@ -20,6 +20,9 @@ struct FrameSeedsConfig {
   /// Also fill SeedInput::precomputed with the 39 FPFH + colour + normal values (for a model
   /// whose backbone is BackboneType::kPrecomputed).
   bool fpfh_features = false;
+  /// The seeds' normals by RgbdToCloud's `local_normals_at_points` (the pipeline's default;
+  /// false: PCL's integral images, as the shipped models were trained).
+  bool local_normals = false;
 };
 
 /// Turns frames into SeedInput / LabeledFrame. Deterministic for a given `seed` argument.
@@ -52,6 +55,8 @@ class FrameSeeds {
   /// Whether this config's seeds may take their normals from RgbdToCloud::normalsAt rather
   /// than the whole cloud's (all but the FPFH backbone, whose features read the cloud).
   bool normalsAtSeeds() const { return !config_.fpfh_features; }
+  /// RgbdToCloud::normalsAt at `seeds` of `cloud`, as this config estimates them.
+  pcl::PointCloud<pcl::Normal> normalsAt(const filters::SeedCloud& cloud, const pcl::Indices& seeds) const;
   /// The colours of an organized cloud as a BGR image (NaN points keep their colour).
   static cv::Mat imageOf(const filters::SeedCloud& organized);
 

@@ -25,6 +25,9 @@ struct GamlPoseEstimationConfig {
   /// Defined in the .cpp: with the members' defaults inlined into every caller, GCC 12 warns
   /// (wrongly) that a temporary config's vectors may be used uninitialized.
   GamlPoseEstimationConfig();
+  /// The pipeline's seeds; `seeds.local_normals` is true here (the seeds' normals summed
+  /// over each seed's own window, 2.5 ms less per crop and about 25 less per VGA frame;
+  /// false: PCL's whole-frame integral images, every answer before session 33).
   learn::FrameSeedsConfig seeds;
   learn::PredictOptions predict;
   registration::KeypointPoseEstimatorConfig pose;
