@@ -1,12 +1,42 @@
 #include "pcl_gaml/learn/frame_seeds.h"
 
-#include <pcl/kdtree/kdtree_flann.h>
+#include <flann/flann.hpp>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/filters/seed_labeler.h"
 #include "pcl_gaml/learn/learned_feature.h"
 
 namespace pcl_gaml::learn {
+
+namespace {
+/// The k nearest seeds of every seed (n x k, row-major, nearest first), as
+/// pcl::KdTreeFLANN::nearestKSearch gives them one seed at a time: the same FLANN tree (single
+/// index, 15 points a leaf) and search parameters, asked for all seeds in one batch instead of
+/// entering FLANN's OpenMP region once per seed (gaml bench: about 0.1 ms of a crop's cloud
+/// stage, 0.4 of a camera frame's; the search itself is the rest).
+std::vector<int> nearestSeeds(const pcl::PointCloud<pcl::PointXYZ>& seeds, int k) {
+  const size_t n = seeds.size();
+  std::vector<float> data(3 * n);
+  for (size_t i = 0; i < n; ++i) {
+    data[3 * i] = seeds[i].x;
+    data[3 * i + 1] = seeds[i].y;
+    data[3 * i + 2] = seeds[i].z;
+  }
+  const flann::Matrix<float> points(data.data(), n, 3);
+  flann::Index<flann::L2_Simple<float>> index(points, flann::KDTreeSingleIndexParams(15));
+  index.buildIndex();
+  std::vector<int> found(n * static_cast<size_t>(k));
+  std::vector<float> d2(found.size());
+  flann::Matrix<int> nn(found.data(), n, static_cast<size_t>(k));
+  flann::Matrix<float> dist(d2.data(), n, static_cast<size_t>(k));
+  flann::SearchParams params(-1, 0.0f);  // pcl::KdTreeFLANN's (exact, sorted)
+  params.cores = 1;
+  index.knnSearch(points, nn, dist, static_cast<size_t>(k), params);
+  return found;
+}
+}  // namespace
 
 SeedInput FrameSeeds::fromCloud(const filters::SeedCloud& organized, const pcl::Indices& seeds,
                                 const cv::Mat& image, const pcl::PointCloud<pcl::Normal>* seed_normals) const {
@@ -39,19 +69,15 @@ SeedInput FrameSeeds::fromCloud(const filters::SeedCloud& organized, const pcl::
     (*seed_xyz)[i] = pcl::PointXYZ(p.x, p.y, p.z);
   }
   const int k = std::min(config_.neighbours, n);
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(seed_xyz);
+  const std::vector<int> found = nearestSeeds(*seed_xyz, k);
   in.neighbours.resize(n, config_.neighbours);
-  pcl::Indices found;
-  std::vector<float> dist;
   for (int i = 0; i < n; ++i) {
-    tree.nearestKSearch((*seed_xyz)[i], k, found, dist);
     // Itself first (duplicates of a point may come back in any order), then by distance;
     // with fewer seeds than neighbours the last one is repeated.
     in.neighbours(i, 0) = i;
     int col = 1;
-    for (size_t j = 0; j < found.size() && col < config_.neighbours; ++j)
-      if (found[j] != i) in.neighbours(i, col++) = found[j];
+    for (int j = 0; j < k && col < config_.neighbours; ++j)
+      if (found[static_cast<size_t>(i) * k + j] != i) in.neighbours(i, col++) = found[static_cast<size_t>(i) * k + j];
     for (; col < config_.neighbours; ++col) in.neighbours(i, col) = in.neighbours(i, col - 1);
   }
   if (config_.fpfh_features) in.precomputed = fpfhColorFeatures(organized, seeds);

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include <opencv2/imgproc.hpp>
+#include <pcl/kdtree/kdtree_flann.h>
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/io/bop.h"
@@ -305,6 +306,35 @@ TEST_F(PoseEstimation, SeedNormalsAreTheWholeFramesNormals) {
   EXPECT_TRUE(local.xyz == ref.xyz);
   EXPECT_TRUE(local.neighbours == ref.neighbours);
   EXPECT_LT((local.normals - ref.normals).cwiseAbs().maxCoeff(), 1e-6f);
+}
+
+// The seeds' neighbours come from one batch of FLANN queries: the same lists, in the same
+// order, as pcl::KdTreeFLANN asked one seed at a time, with duplicated seeds among them.
+TEST_F(PoseEstimation, SeedNeighboursAreKdTreeFlannsOneQueryAtATime) {
+  const learn::FrameSeeds seeder;
+  pcl::Indices seeds;
+  filters::SeedCloud::Ptr cloud;
+  seeder.compute(views_[0].frame, 3, &seeds, &cloud);
+  for (int i = 0; i < 40; ++i) seeds.push_back(seeds[static_cast<size_t>(5 * i)]);  // the same points twice
+  const learn::SeedInput in = seeder.fromCloud(*cloud, seeds, views_[0].frame.rgb);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto i : seeds) xyz->push_back(pcl::PointXYZ((*cloud)[i].x, (*cloud)[i].y, (*cloud)[i].z));
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(xyz);
+  const int k = static_cast<int>(in.neighbours.cols());
+  ASSERT_EQ(k, 16);
+  pcl::Indices found;
+  std::vector<float> d2;
+  for (int i = 0; i < static_cast<int>(seeds.size()); ++i) {
+    tree.nearestKSearch((*xyz)[static_cast<size_t>(i)], static_cast<unsigned>(k), found, d2);
+    std::vector<int> expected{i};
+    for (size_t j = 0; j < found.size() && static_cast<int>(expected.size()) < k; ++j)
+      if (found[j] != i) expected.push_back(found[j]);
+    for (int c = 0; c < k; ++c) ASSERT_EQ(in.neighbours(i, c), expected[static_cast<size_t>(c)]) << "seed " << i;
+    for (int c = 2; c < k; ++c)  // nearest first
+      ASSERT_LE((in.xyz.row(i) - in.xyz.row(in.neighbours(i, c - 1))).norm(),
+                (in.xyz.row(i) - in.xyz.row(in.neighbours(i, c))).norm() + 1e-7f);
+  }
 }
 
 TEST_F(PoseEstimation, BackbonesWorkAsPclFeatures) {
