@@ -206,6 +206,16 @@ RgbdFrame sphereBeforePlane() {
 }
 
 bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0; }
+
+// The frame's cloud without normals, as the pipeline makes it before asking normalsAt.
+SeedCloud bareCloud(const RgbdFrame& frame, RgbdToCloud::Config config) {
+  config.estimate_normals = false;
+  RgbdToCloud to_cloud(config);
+  to_cloud.setInputFrame(frame);
+  SeedCloud bare;
+  to_cloud.compute(bare);
+  return bare;
+}
 }  // namespace
 
 TEST(RgbdToCloud, NormalsAtPointsAreTheWholeFramesBitForBit) {
@@ -223,12 +233,8 @@ TEST(RgbdToCloud, NormalsAtPointsAreTheWholeFramesBitForBit) {
         config.fill_missing_normals = fill;
         config.depth_dependent_smoothing = depth_dependent;
         const SeedCloud whole = convert(frame, config);
-        config.estimate_normals = false;
-        RgbdToCloud to_cloud(config);
-        to_cloud.setInputFrame(frame);
-        SeedCloud bare;
-        to_cloud.compute(bare);
-        const pcl::PointCloud<pcl::Normal> at = to_cloud.normalsAt(bare, indices);
+        const SeedCloud bare = bareCloud(frame, config);
+        const pcl::PointCloud<pcl::Normal> at = RgbdToCloud(config).normalsAt(bare, indices);
         ASSERT_EQ(at.size(), indices.size());
         int finite = 0, nan = 0;
         for (std::size_t k = 0; k < indices.size(); ++k) {
@@ -304,12 +310,8 @@ TEST(RgbdToCloud, LocalNormalsAtPointsMatchPcl) {
     for (bool fill : {true, false}) {
       RgbdToCloud::Config config;
       config.fill_missing_normals = fill;
-      config.estimate_normals = false;
-      RgbdToCloud pcl_way(config);
-      pcl_way.setInputFrame(frame);
-      SeedCloud bare;
-      pcl_way.compute(bare);
-      const pcl::PointCloud<pcl::Normal> expected = pcl_way.normalsAt(bare, indices);
+      const SeedCloud bare = bareCloud(frame, config);
+      const pcl::PointCloud<pcl::Normal> expected = RgbdToCloud(config).normalsAt(bare, indices);
       config.local_normals_at_points = true;
       RgbdToCloud local(config);
       pcl::PointCloud<pcl::Normal> at = local.normalsAt(bare, indices);
@@ -349,15 +351,11 @@ TEST(RgbdToCloud, LocalNormalsFallBackToPclElsewhere) {
   for (int i = 0; i < frame.depth.rows * frame.depth.cols; i += 11) indices.push_back(i);
   for (int variant = 0; variant < 3; ++variant) {
     RgbdToCloud::Config config;
-    config.estimate_normals = false;
     if (variant == 0) config.normal_method = RgbdToCloud::NormalMethod::kCovarianceMatrix;
     if (variant == 1) config.depth_dependent_smoothing = true;
     if (variant == 2) config.normal_smoothing_size = 10.f;
-    RgbdToCloud pcl_way(config);
-    pcl_way.setInputFrame(frame);
-    SeedCloud bare;
-    pcl_way.compute(bare);
-    const pcl::PointCloud<pcl::Normal> expected = pcl_way.normalsAt(bare, indices);
+    const SeedCloud bare = bareCloud(frame, config);
+    const pcl::PointCloud<pcl::Normal> expected = RgbdToCloud(config).normalsAt(bare, indices);
     config.local_normals_at_points = true;
     const pcl::PointCloud<pcl::Normal> at = RgbdToCloud(config).normalsAt(bare, indices);
     for (std::size_t k = 0; k < indices.size(); ++k)
