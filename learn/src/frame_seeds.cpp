@@ -1,8 +1,8 @@
 #include "pcl_gaml/learn/frame_seeds.h"
 
+#include <algorithm>
+
 #include <flann/flann.hpp>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
 
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/filters/seed_labeler.h"
@@ -16,14 +16,8 @@ namespace {
 /// index, 15 points a leaf) and search parameters, asked for all seeds in one batch instead of
 /// entering FLANN's OpenMP region once per seed (gaml bench: about 0.1 ms of a crop's cloud
 /// stage, 0.4 of a camera frame's; the search itself is the rest).
-std::vector<int> nearestSeeds(const pcl::PointCloud<pcl::PointXYZ>& seeds, int k) {
-  const size_t n = seeds.size();
-  std::vector<float> data(3 * n);
-  for (size_t i = 0; i < n; ++i) {
-    data[3 * i] = seeds[i].x;
-    data[3 * i + 1] = seeds[i].y;
-    data[3 * i + 2] = seeds[i].z;
-  }
+std::vector<int> nearestSeeds(std::vector<float>& data, int k) {  // data: n x 3, row-major
+  const size_t n = data.size() / 3;
   const flann::Matrix<float> points(data.data(), n, 3);
   flann::Index<flann::L2_Simple<float>> index(points, flann::KDTreeSingleIndexParams(15));
   index.buildIndex();
@@ -52,8 +46,7 @@ SeedInput FrameSeeds::fromCloud(const filters::SeedCloud& organized, const pcl::
   in.rgb.resize(n, 3);
   in.pixels.resize(n, 2);
   in.image = image;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr seed_xyz(new pcl::PointCloud<pcl::PointXYZ>);
-  seed_xyz->resize(n);
+  std::vector<float> seed_xyz(3 * static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     const auto idx = seeds[i];
     if (idx < 0 || static_cast<size_t>(idx) >= organized.size()) throw InvalidInput("FrameSeeds: seed index out of range");
@@ -66,10 +59,10 @@ SeedInput FrameSeeds::fromCloud(const filters::SeedCloud& organized, const pcl::
     else in.normals.row(i) << 0.f, 0.f, -1.f;
     in.rgb.row(i) << p.r / 255.f, p.g / 255.f, p.b / 255.f;
     in.pixels.row(i) << static_cast<int>(idx % organized.width), static_cast<int>(idx / organized.width);
-    (*seed_xyz)[i] = pcl::PointXYZ(p.x, p.y, p.z);
+    std::copy(p.data, p.data + 3, &seed_xyz[3 * static_cast<size_t>(i)]);
   }
   const int k = std::min(config_.neighbours, n);
-  const std::vector<int> found = nearestSeeds(*seed_xyz, k);
+  const std::vector<int> found = nearestSeeds(seed_xyz, k);
   in.neighbours.resize(n, config_.neighbours);
   for (int i = 0; i < n; ++i) {
     // Itself first (duplicates of a point may come back in any order), then by distance;

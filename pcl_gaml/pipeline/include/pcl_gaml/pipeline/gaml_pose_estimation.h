@@ -26,7 +26,8 @@ struct GamlPoseEstimationConfig {
   /// (wrongly) that a temporary config's vectors may be used uninitialized.
   GamlPoseEstimationConfig();
   /// The pipeline's seeds; `seeds.local_normals` is true here (the seeds' normals summed
-  /// over each seed's own window, 2.5 ms less per crop and about 25 less per VGA frame;
+  /// over each seed's own window, about 1 ms less per crop and 11 less per VGA frame in
+  /// gaml bench;
   /// false: PCL's whole-frame integral images, every answer before session 33).
   learn::FrameSeedsConfig seeds;
   learn::PredictOptions predict;
