@@ -4,11 +4,8 @@
 
 #include <atomic>
 
+#include "heap_reserve.h"
 #include "pcl_gaml/error.h"
-
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 
 namespace pcl_gaml::learn {
 
@@ -57,11 +54,7 @@ void configureRuntime(int threads) {
     torch::set_num_threads(threads);
     configured_threads = threads;
   }
-#if defined(__GLIBC__)
-  // Serve tensors up to 32 MB from the heap, and keep up to 1 GB of freed heap mapped.
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-#endif
+  detail::keepFreedMemory();
 }
 
 int intraOpThreads() { return torch::get_num_threads(); }

@@ -67,6 +67,9 @@ inline void declarePipelineArgs(Args& args) {
       .flag("no-warm-up", "do not run the network once on a synthetic frame at start-up (the first frame then pays "
                           "the process's first touch of its buffers, about 80 ms; the answers are the same; gaml register and a "
                           "single-frame gaml estimate never warm up, since there it only adds time)")
+      .option("heap-reserve", "128", "MB of heap touched at start-up and kept, with the warm-up, so that later frames "
+                                     "take their network buffers from pages already in the process (0: none; the "
+                                     "answers are the same)")
       .option("colour-weight", "1", "weight of the context colours in the search's score (0: geometry only)")
       .option("colour-tolerance", "0.12", "chromaticity difference (L1) counted as a colour mismatch")
       .option("see-through", "1", "weight of the see-through check (model over farther depth) in the search's score (0: off)")
@@ -198,6 +201,9 @@ inline std::shared_ptr<pcl_gaml::GamlPoseEstimation> makeEstimator(const Args& a
     throw UsageError("--abandon-round must be >= 0 and --accept-score a number or inf");
   c.pose.search.fast_correspondences = !args.on("exact-correspondences");
   c.warm_up = frames_follow && !args.on("no-warm-up");
+  c.heap_reserve_mb = args.integer("heap-reserve");
+  if (c.heap_reserve_mb < 0 || c.heap_reserve_mb > (1 << 20))
+    throw UsageError("--heap-reserve must be between 0 and 1048576 MB, got " + args.str("heap-reserve"));
 
   c.pose.search.iterations = args.integer("icp-iterations");
   c.pose.search.max_scene_points = args.integer("icp-points");

@@ -90,6 +90,7 @@ TEST(Cli, HelpAndUsageErrors) {
   usageError("eval --data x --out y --vote-starts -2", "--vote-starts must be >= 0");
   usageError("eval --data x --out y --decoded-points -1", "--decoded-points must be >= 0");
   usageError("eval --data x --out y --icp-early-points -1", "--icp-early-points must be >= 0 (0: all)");
+  usageError("eval --data x --out y --heap-reserve -1", "--heap-reserve must be between 0 and 1048576 MB, got -1");
   usageError("eval --data x --out y --mesh-switch-margin inf", "--mesh-switch-margin must be a finite number");
   usageError("eval --data x --out y --with-views 2", "--with-views needs --context-from-mesh");
   usageError("eval --data x --out y --context-views 4 --context-from-mesh --with-views 5",

@@ -189,6 +189,9 @@ def test_config_keywords(model):
         pcl_gaml.Estimator(model, region_support_weight=-1)
     assert looking["warm_up"] is True and pcl_gaml.Estimator(model, warm_up=False).config["warm_up"] is False
     assert looking["local_seed_normals"] is True
+    assert looking["heap_reserve_mb"] == 128 and pcl_gaml.Estimator(model, heap_reserve_mb=0).config["heap_reserve_mb"] == 0
+    with pytest.raises(pcl_gaml.InvalidInput, match="heap_reserve_mb must be >= 0"):
+        pcl_gaml.Estimator(model, heap_reserve_mb=-1)
     assert pcl_gaml.Estimator(model, local_seed_normals=False).config["local_seed_normals"] is False
     assert looking["camera_frame_uniform_rotations"] == -1
     assert pcl_gaml.Estimator(model, camera_frame_uniform_rotations=72).config["camera_frame_uniform_rotations"] == 72

@@ -89,12 +89,15 @@ GamlPoseEstimation::GamlPoseEstimation(std::shared_ptr<const learn::GamlModel> m
 }
 
 void GamlPoseEstimation::warmUp(const learn::GamlModel& model) const {
-  if (config_.warm_up)
-    model.warmUp(config_.seeds.num_seeds,
+  if (!config_.warm_up) return;
+  if (config_.heap_reserve_mb > 0) learn::reserveHeap(static_cast<std::size_t>(config_.heap_reserve_mb) << 20);
+  model.warmUp(config_.seeds.num_seeds,
                  config_.predict.max_decoded_points > 0 ? config_.predict.max_decoded_points : config_.predict.max_object_points);
 }
 
 void GamlPoseEstimation::setConfig(const GamlPoseEstimationConfig& config) {
+  if (config.heap_reserve_mb < 0)
+    throw InvalidInput("heap_reserve_mb must be >= 0 (0: no reserve), got " + std::to_string(config.heap_reserve_mb));
   if (config.context_seeds != 0 && config.context_seeds < 16)
     throw InvalidInput("context_seeds must be 0 (the targets' seeds) or at least 16, got " +
                        std::to_string(config.context_seeds));

@@ -278,6 +278,9 @@ const std::vector<Option>& options() {
       GAML_BOOL_OPTION("warm_up", warm_up,
                        "run the network once on a synthetic frame when the estimator is made, so that the first "
                        "frame is as fast as the rest; the answers are the same (True)"),
+      GAML_INT_OPTION("heap_reserve_mb", heap_reserve_mb, 0,
+                      "with warm_up: MB of heap touched when the estimator is made and kept, so that later frames "
+                      "take their network buffers from pages already in the process; the answers are the same (128)"),
       GAML_INT_OPTION("min_context_views", min_context_views, 1, "fewer context views are refused (2)"),
       GAML_BOOL_OPTION("local_seed_normals", seeds.local_normals,
                        "the seeds' normals summed over each seed's window, not through PCL's whole-frame integral "

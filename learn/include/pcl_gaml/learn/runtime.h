@@ -2,6 +2,7 @@
 /// \file runtime.h
 /// Process-wide settings for the learned stages.
 
+#include <cstddef>
 #include <string>
 
 namespace pcl_gaml::learn {
@@ -54,6 +55,18 @@ bool hasNativeBFloat16();
 ///
 ///   pcl_gaml::learn::configureRuntime(2);
 void configureRuntime(int threads);
+/// Grows the calling thread's heap by `bytes` of memory touched now (in 16 MB blocks, with
+/// transparent huge pages asked for where the kernel gives them on request) and frees it
+/// again, keeping it mapped (it also makes the settings of configureRuntime() that keep freed
+/// memory). Later allocations that fit nowhere in the freed heap, as a frame's 10 MB network
+/// buffers after a registration or after small long-lived allocations split the free space,
+/// are then carved from pages already in the process instead of faulting fresh ones in: in
+/// gaml bench, 500-6000 faults of 4 KB (1-25 ms) in a few crop frames of each 20. Once per
+/// process: a later call does nothing. The process keeps `bytes` more resident.
+///
+///   pcl_gaml::learn::reserveHeap(std::size_t{128} << 20);
+void reserveHeap(std::size_t bytes);
+
 /// The threads configureRuntime() set (1 before it is called): what the pipeline's own
 /// per-view work may use too.
 int runtimeThreads();

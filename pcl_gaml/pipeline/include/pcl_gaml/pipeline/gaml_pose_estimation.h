@@ -42,6 +42,14 @@ struct GamlPoseEstimationConfig {
   /// machine (about 155 with both shipped models). The answers are the same either way. False: the first calls pay it
   /// (the better choice for a process that estimates one frame and stops).
   bool warm_up = true;
+  /// With warm_up, the constructor first grows the process's heap by this many MB of pages
+  /// touched now and kept (learn::reserveHeap; once per process), so that a frame whose
+  /// network buffers fit nowhere in the freed heap, as the first after a registration, takes
+  /// pages already in the process instead of faulting fresh ones in (gaml bench: crop frames
+  /// of 15-45 ms of network time instead of about 11). Construction takes longer (about
+  /// 100 ms at 128 MB on this project's machine) and the process keeps that much more
+  /// resident. The answers are the same. 0: no reserve.
+  int heap_reserve_mb = 128;
   /// Model points sampled for the dense stages (pose.dense_search, pose.refinement.dense).
   /// Dense enough that a scene point on the surface is within ~1% of the diameter of one.
   int dense_model_points = 2000;
