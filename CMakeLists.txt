@@ -57,6 +57,7 @@ find_package(Threads REQUIRED)
 find_package(assimp 5 REQUIRED)  # Debian's config exports assimp::assimp
 if(GAML_WITH_TORCH)
   find_package(Torch REQUIRED)
+  find_package(dnnl 2 REQUIRED)  # oneDNN, the one LibTorch links (Debian's libdnnl-dev)
 endif()
 if(GAML_PYTHON AND GAML_WITH_TORCH)
   # Debian's interpreter, the one python3-numpy and python3-pytest serve (a pyenv or venv python3

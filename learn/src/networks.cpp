@@ -1,5 +1,7 @@
 #include "networks.h"
 
+#include "onednn_linear.h"
+
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/learn/runtime.h"
 
@@ -23,7 +25,7 @@ NetworkMath passMath() { return torch::GradMode::is_enabled() ? NetworkMath::kFl
 
 // A stack of Linear and ReLU layers (makeMlp's) on x (... x C), in the pass's math. An empty
 // stack is the identity. bfloat16: a float32 x comes back float32, a bfloat16 x (the decoder's
-// edges, made in bfloat16) stays bfloat16. oneDNN's float32 works on 2-D blocked tensors. (The
+// edges, made in bfloat16) stays bfloat16. oneDNN's float32 runs on the rows as a 2-D matrix. (The
 // weights are converted at each call, about 0.02 ms a layer: a cache would have to notice a
 // model's weights changing under it.)
 torch::Tensor forwardMlp(torch::nn::Sequential& seq, const torch::Tensor& x, bool decoder_rows = false) {
@@ -33,23 +35,39 @@ torch::Tensor forwardMlp(torch::nn::Sequential& seq, const torch::Tensor& x, boo
   if (math == NetworkMath::kFloat32) return seq->forward(x);
   std::vector<int64_t> dims = x.sizes().vec();
   const bool bf16 = math == NetworkMath::kBFloat16;
-  torch::Tensor h = bf16 ? x.to(torch::kBFloat16) : x.reshape({-1, dims.back()}).contiguous().to_mkldnn();
-  for (const auto& layer : seq->children()) {
-    if (auto* lin = layer->as<torch::nn::LinearImpl>()) {
-      if (bf16)
-        h = torch::linear(h, lin->weight.to(torch::kBFloat16),
-                          lin->bias.defined() ? lin->bias.to(torch::kBFloat16) : torch::Tensor());
-      else
-        h = torch::mkldnn_linear(h, lin->weight.to_mkldnn(), lin->bias);
-    } else if (layer->as<torch::nn::ReLUImpl>()) {
-      h = torch::relu(h);
-    } else {
-      throw InvalidInput("forwardMlp: a layer other than Linear or ReLU");
+  if (!bf16 && x.scalar_type() == torch::kFloat) {
+    // Each Linear and the ReLU after it as one oneDNN inner product on LibTorch's memory:
+    // torch::mkldnn_linear's values bit for bit (onednn_linear.h), without its copies into and
+    // out of oneDNN's tensors and the ReLUs' own passes (a crop's keypoint decoder about 2 ms
+    // faster).
+    const auto layers = seq->children();
+    torch::Tensor h = x.reshape({-1, dims.back()}).contiguous();
+    for (size_t i = 0; i < layers.size(); ++i) {
+      if (auto* lin = layers[i]->as<torch::nn::LinearImpl>()) {
+        const bool relu = i + 1 < layers.size() && layers[i + 1]->as<torch::nn::ReLUImpl>() != nullptr;
+        h = oneDnnLinear(h, lin->weight, lin->bias, relu);
+        i += relu ? 1 : 0;
+      } else if (layers[i]->as<torch::nn::ReLUImpl>()) {
+        h = torch::relu(h);
+      } else {
+        throw InvalidInput("forwardMlp: a layer other than Linear or ReLU");
+      }
     }
+    dims.back() = h.size(1);
+    return h.reshape(dims);
   }
-  if (bf16) return h.to(x.scalar_type());
-  dims.back() = h.size(1);
-  return h.to_dense().reshape(dims);
+  // bfloat16 through LibTorch's oneDNN products.
+  torch::Tensor h = x.to(torch::kBFloat16);
+  for (const auto& layer : seq->children()) {
+    if (auto* lin = layer->as<torch::nn::LinearImpl>())
+      h = torch::linear(h, lin->weight.to(torch::kBFloat16),
+                        lin->bias.defined() ? lin->bias.to(torch::kBFloat16) : torch::Tensor());
+    else if (layer->as<torch::nn::ReLUImpl>())
+      h = torch::relu(h);
+    else
+      throw InvalidInput("forwardMlp: a layer other than Linear or ReLU");
+  }
+  return h.to(x.scalar_type());
 }
 std::vector<int> tail(const std::vector<int>& v) { return {v.begin() + 1, v.end()}; }
 std::vector<int> plus(std::vector<int> v, int last) {
