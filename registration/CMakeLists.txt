@@ -9,6 +9,7 @@ gaml_add_library(pcl_gaml_registration
     src/transformation_estimation_weighted_svd.cpp
     src/ceres_pose_refinement.cpp
     src/dense_pose_search.cpp
+    src/kabsch_rotation.cpp
     src/search_threads.cpp
     src/pose_symmetry.cpp
     src/model_point_index.cpp

@@ -7,11 +7,11 @@
 #include <limits>
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 
 #include "pcl_gaml/error.h"
+#include "kabsch_rotation.h"
 #include "model_point_index.h"
 #include "pcl_gaml/registration/pose_symmetry.h"
 
@@ -95,12 +95,9 @@ struct PairSums {
     if (count < 3 || !(w > 0.0)) return false;
     const Eigen::Vector3d cs = s / w, ct = t / w;
     const Eigen::Matrix3d h = st - w * cs * ct.transpose();
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    const Eigen::Vector3d sv = svd.singularValues();
-    if (!(sv[0] > 1e-18) || !(sv[1] > 1e-6 * sv[0])) return false;
-    Eigen::Matrix3d fix = Eigen::Matrix3d::Identity();
-    fix(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
-    pose.R = svd.matrixV() * fix * svd.matrixU().transpose();
+    Eigen::Matrix3d rotation;
+    if (!detail::kabschRotation(h, rotation)) return false;
+    pose.R = rotation;
     pose.t = ct - pose.R * cs;
     return true;
   }

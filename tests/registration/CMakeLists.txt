@@ -10,4 +10,5 @@ gaml_add_test(test_registration
     test_dense_search_starts.cpp
     test_dense_search_prior.cpp
     test_pose_symmetry.cpp
+    test_kabsch_rotation.cpp
   LIBS pcl_gaml_registration pcl_features)
