@@ -92,7 +92,7 @@ void GamlPoseEstimation::warmUp(const learn::GamlModel& model) const {
   if (!config_.warm_up) return;
   if (config_.heap_reserve_mb > 0) learn::reserveHeap(static_cast<std::size_t>(config_.heap_reserve_mb) << 20);
   model.warmUp(config_.seeds.num_seeds,
-                 config_.predict.max_decoded_points > 0 ? config_.predict.max_decoded_points : config_.predict.max_object_points);
+               config_.predict.max_decoded_points > 0 ? config_.predict.max_decoded_points : config_.predict.max_object_points);
 }
 
 void GamlPoseEstimation::setConfig(const GamlPoseEstimationConfig& config) {

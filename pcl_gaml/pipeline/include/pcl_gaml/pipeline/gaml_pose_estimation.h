@@ -46,9 +46,9 @@ struct GamlPoseEstimationConfig {
   /// touched now and kept (learn::reserveHeap; once per process), so that a frame whose
   /// network buffers fit nowhere in the freed heap, as the first after a registration, takes
   /// pages already in the process instead of faulting fresh ones in (gaml bench: crop frames
-  /// of 15-45 ms of network time instead of about 11). Construction takes longer (about
-  /// 100 ms at 128 MB on this project's machine) and the process keeps that much more
-  /// resident. The answers are the same. 0: no reserve.
+  /// of 15-45 ms of network time instead of about 11). Construction takes longer (105-135 ms
+  /// at 128 MB on this project's machine, less where the kernel gives huge pages) and the
+  /// process keeps that much more resident. The answers are the same. 0: no reserve.
   int heap_reserve_mb = 128;
   /// Model points sampled for the dense stages (pose.dense_search, pose.refinement.dense).
   /// Dense enough that a scene point on the surface is within ~1% of the diameter of one.
