@@ -5,7 +5,8 @@ target_include_directories(gaml_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gaml_cli PUBLIC pcl_gaml_core pcl_gaml_parallel)
 target_compile_options(gaml_cli PRIVATE ${GAML_WARNINGS})
 
-# OMP_WAIT_POLICY=PASSIVE unless the environment sets one, compiled into each executable
+# OMP_WAIT_POLICY=PASSIVE with a short spin first (GOMP_SPINCOUNT=10000) unless the environment
+# sets either, compiled into each executable
 # that links this (it must be in the executable: openmp_wait_policy.cpp says why).
 add_library(gaml_passive_openmp INTERFACE)
 target_sources(gaml_passive_openmp INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/openmp_wait_policy.cpp)

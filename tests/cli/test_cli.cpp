@@ -52,13 +52,18 @@ std::string tempDir(const std::string& name) {
 }
 }  // namespace
 
-// LibTorch's OpenMP team waits passively unless the environment says otherwise: what libgomp
-// itself took, as it prints it (GOMP_SPINCOUNT is 0 only for PASSIVE; 300000 when unset).
+// LibTorch's OpenMP team waits passively, after a short spin, unless the environment says
+// otherwise: what libgomp itself took, as it prints it (GOMP_SPINCOUNT is 0 for PASSIVE
+// alone; 300000 when nothing is set).
 TEST(Cli, OpenMpWaitsPassivelyUnlessTheEnvironmentSaysOtherwise) {
   const std::string bin = GAML_BINARY;
-  const CliRun unset = shell("env -u OMP_WAIT_POLICY OMP_DISPLAY_ENV=verbose " + bin + " version");
+  const CliRun unset = shell("env -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT OMP_DISPLAY_ENV=verbose " + bin + " version");
   ASSERT_EQ(unset.code, 0) << unset.output;
-  EXPECT_NE(unset.output.find("GOMP_SPINCOUNT = '0'"), std::string::npos) << unset.output;
+  EXPECT_NE(unset.output.find("OMP_WAIT_POLICY = 'PASSIVE'"), std::string::npos) << unset.output;
+  EXPECT_NE(unset.output.find("GOMP_SPINCOUNT = '10000'"), std::string::npos) << unset.output;
+  const CliRun passive = shell("env -u GOMP_SPINCOUNT OMP_WAIT_POLICY=PASSIVE OMP_DISPLAY_ENV=verbose " + bin + " version");
+  ASSERT_EQ(passive.code, 0) << passive.output;
+  EXPECT_NE(passive.output.find("GOMP_SPINCOUNT = '0'"), std::string::npos) << passive.output;
   const CliRun active = shell("env OMP_WAIT_POLICY=ACTIVE OMP_DISPLAY_ENV=verbose " + bin + " version");
   ASSERT_EQ(active.code, 0) << active.output;
   EXPECT_NE(active.output.find("OMP_WAIT_POLICY = 'ACTIVE'"), std::string::npos) << active.output;

@@ -30,10 +30,13 @@ import warnings as _warnings
 
 import os as _os
 
-# LibTorch's OpenMP team waits passively unless the environment chooses (as the gaml tool does:
-# spinning waits stall when another process holds a core). libgomp reads this when it is
-# loaded, i.e. on the import below, unless something imported before (NumPy with an OpenMP
-# BLAS) loaded it already: then set OMP_WAIT_POLICY=PASSIVE before starting Python.
+# LibTorch's OpenMP team waits passively after a short spin unless the environment chooses (as
+# the gaml tool does: long spinning waits stall when another process holds a core, and sleeping
+# at once makes every parallel region wake its partner). libgomp reads this when it is loaded,
+# i.e. on the import below, unless something imported before (NumPy with an OpenMP BLAS) loaded
+# it already: then set OMP_WAIT_POLICY=PASSIVE GOMP_SPINCOUNT=10000 before starting Python.
+if "OMP_WAIT_POLICY" not in _os.environ and "GOMP_SPINCOUNT" not in _os.environ:
+    _os.environ["GOMP_SPINCOUNT"] = "10000"
 _os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 from . import _pcl_gaml  # noqa: E402
