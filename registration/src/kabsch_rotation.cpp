@@ -18,7 +18,7 @@ bool kabschRotation(const Eigen::Matrix3d& h, Eigen::Matrix3d& rotation) {
     const Eigen::Vector3d hv1 = h * v1;
     const Eigen::Vector3d u1 = (hv1 - u0.dot(hv1) * u0).normalized();
     rotation = v0 * u0.transpose() + v1 * u1.transpose() + v0.cross(v1) * u0.cross(u1).transpose();
-    // The closed-form eigenvectors can be 1e-6 off on thin flat data (tested). At the answer
+    // The closed-form eigenvectors can be up to 8e-6 off on thin flat data (tested). At the answer
     // R h = V diag(s) V^T is symmetric: Newton steps on its skew part (R <- exp([w]x) R with
     // (tr(S) I - S) w = -vex(S - S^T), S = sym(R h) positive semi-definite of rank >= 2, so the
     // system is positive definite) take the error to rounding; most rounds need none.
