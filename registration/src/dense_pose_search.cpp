@@ -305,7 +305,7 @@ void DensePoseSearch::icpRounds(IcpRun& run, const Cloud& scene, int iterations,
   // neither a correspondence nor an inlier: how far they are does not matter.
   const float beyond = static_cast<float>(
       diameter_ * std::max({config_.relative_initial_gate, config_.relative_final_gate, config_.relative_inlier_distance}));
-  std::vector<float> queries, d2;
+  std::vector<float> queries, d2, nearest_xyz;
   std::vector<int> nn;
   // The early rounds' subsample, as subsample() strides it.
   const int early_count = config_.early_scene_points > 0 ? std::max(3, config_.early_scene_points) : 0;
@@ -320,8 +320,9 @@ void DensePoseSearch::icpRounds(IcpRun& run, const Cloud& scene, int iterations,
                         std::pow(config_.relative_final_gate / config_.relative_initial_gate, f);
     const Cloud& points = early_subsample && it < check_round ? early : scene;
     toObject(points, run.pose.inverse(), queries);
-    if (config_.fast_correspondences)
-      model_index_->nearestFast(queries, nn, d2, beyond);
+    const bool fast = config_.fast_correspondences;
+    if (fast)
+      model_index_->nearestFast(queries, nn, d2, beyond, &nearest_xyz);
     else
       model_index_->nearest(queries, nn, d2, static_cast<float>(config_.icp_search_eps));
     PairSums sums;
@@ -330,7 +331,8 @@ void DensePoseSearch::icpRounds(IcpRun& run, const Cloud& scene, int iterations,
       const double d = std::sqrt(d2[j]);
       inliers += d <= inlier_distance;
       if (d > gate) continue;
-      const float* m = model_index_->point(nn[j]);  // the same values as (*model_)[nn[j]]
+      // The same values as (*model_)[nn[j]].
+      const float* m = fast ? &nearest_xyz[3 * j] : model_index_->point(nn[j]);
       sums.add(Eigen::Vector3d(m[0], m[1], m[2]), points[j].getVector3fMap().cast<double>(),
                d <= huber ? 1.0 : huber / d);
     }

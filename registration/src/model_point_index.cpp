@@ -60,10 +60,7 @@ void ModelPointIndex::buildGrid() const {
     dims_[c] = static_cast<int>(std::ceil((hi[c] - lo[c] + 2 * margin) / cell_));
   }
   const size_t cells = static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2];
-  if (size() <= 65536)
-    candidates16_.assign(kCandidates * cells, 0);
-  else
-    candidates32_.assign(kCandidates * cells, 0);
+  cells_.reset(new Cell[cells]);  // default-initialised: left as the allocator gives it
   filled_.reset(new std::atomic<uint8_t>[cells]);
   for (size_t c = 0; c < cells; ++c) filled_[c].store(0, std::memory_order_relaxed);
   inverse_cell_ = 1.f / cell_;
@@ -84,12 +81,13 @@ void ModelPointIndex::fillCell(size_t c) const {
   params.cores = 1;
   tree_->knnSearch(flann::Matrix<float>(centre, 1, 3), i, d, m, params);
   // Fewer model points than kCandidates: repeat the last, so queries need no bounds check.
+  Cell& cell = cells_[c];
   for (int j = 0; j < kCandidates; ++j) {
     const int k = nn[std::min(j, m - 1)];
-    if (!candidates16_.empty())
-      candidates16_[kCandidates * c + j] = static_cast<uint16_t>(k);
-    else
-      candidates32_[kCandidates * c + j] = k;
+    cell.index[j] = k;
+    cell.x[j] = data_[3 * static_cast<size_t>(k)];
+    cell.y[j] = data_[3 * static_cast<size_t>(k) + 1];
+    cell.z[j] = data_[3 * static_cast<size_t>(k) + 2];
   }
   filled_[c].store(1, std::memory_order_release);
 }
@@ -100,49 +98,47 @@ float ModelPointIndex::gridMargin() const {
 }
 
 void ModelPointIndex::nearestFast(const std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2,
-                                  float beyond) const {
+                                  float beyond, std::vector<float>* xyz) const {
   std::call_once(grid_once_, [this] { buildGrid(); });
-  if (!candidates16_.empty())
-    nearestInGrid(candidates16_, queries, index, d2, beyond);
-  else
-    nearestInGrid(candidates32_, queries, index, d2, beyond);
+  nearestInGrid(queries, index, d2, beyond, xyz);
 }
 
-template <typename Index>
-void ModelPointIndex::nearestCandidate(const float* p, const Index* cand, int& best, float& best_d2) const {
+int ModelPointIndex::nearestCandidate(const float* p, const Cell& cell, float& best_d2) {
 #if defined(__SSE2__)
-  // The eight squared distances four at a time, each (dx dx + dy dy) + dz dz in float as
-  // distance2() sums it; the first candidate of the least distance wins, as in the scan below.
+  // The eight squared distances four at a time, each (dx dx + dy dy) + dz dz in float as the
+  // scan below sums it; the first candidate of the least distance wins, as in the scan.
   static_assert(kCandidates == 8, "two groups of four");
   const __m128 qx = _mm_set1_ps(p[0]), qy = _mm_set1_ps(p[1]), qz = _mm_set1_ps(p[2]);
-  auto four = [&](const Index* k) {
-    const float* a[4] = {&data_[3 * static_cast<size_t>(k[0])], &data_[3 * static_cast<size_t>(k[1])],
-                         &data_[3 * static_cast<size_t>(k[2])], &data_[3 * static_cast<size_t>(k[3])]};
-    const __m128 dx = _mm_sub_ps(qx, _mm_setr_ps(a[0][0], a[1][0], a[2][0], a[3][0]));
-    const __m128 dy = _mm_sub_ps(qy, _mm_setr_ps(a[0][1], a[1][1], a[2][1], a[3][1]));
-    const __m128 dz = _mm_sub_ps(qz, _mm_setr_ps(a[0][2], a[1][2], a[2][2], a[3][2]));
+  auto four = [&](int j) {
+    const __m128 dx = _mm_sub_ps(qx, _mm_load_ps(cell.x + j));
+    const __m128 dy = _mm_sub_ps(qy, _mm_load_ps(cell.y + j));
+    const __m128 dz = _mm_sub_ps(qz, _mm_load_ps(cell.z + j));
     return _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
   };
-  const __m128 lo = four(cand), hi = four(cand + 4);
+  const __m128 lo = four(0), hi = four(4);
   __m128 m = _mm_min_ps(lo, hi);
   m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
   m = _mm_min_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
   const int mask = _mm_movemask_ps(_mm_cmpeq_ps(lo, m)) | (_mm_movemask_ps(_mm_cmpeq_ps(hi, m)) << 4);
-  best = cand[mask == 0 ? 0 : __builtin_ctz(static_cast<unsigned>(mask))];
   best_d2 = _mm_cvtss_f32(m);
+  return mask == 0 ? 0 : __builtin_ctz(static_cast<unsigned>(mask));
 #else
-  best = cand[0];
-  best_d2 = distance2(p, best);
+  auto distance = [&](int j) {
+    const float dx = p[0] - cell.x[j], dy = p[1] - cell.y[j], dz = p[2] - cell.z[j];
+    return dx * dx + dy * dy + dz * dz;
+  };
+  int best = 0;
+  best_d2 = distance(0);
   for (int j = 1; j < kCandidates; ++j) {
-    const float dj = distance2(p, cand[j]);
-    if (dj < best_d2) best_d2 = dj, best = cand[j];
+    const float dj = distance(j);
+    if (dj < best_d2) best_d2 = dj, best = j;
   }
+  return best;
 #endif
 }
 
-template <typename Index>
-void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const std::vector<float>& queries,
-                                    std::vector<int>& index, std::vector<float>& d2, float beyond) const {
+void ModelPointIndex::nearestInGrid(const std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2,
+                                    float beyond, std::vector<float>* xyz) const {
   // (0.99: the grid's far edge is computed in float, and may fall a hair short of the margin.)
   const bool skip_outside = beyond <= 0.99f * margin_;
   // Otherwise a query outside the grid is still skipped when the model's box (which holds
@@ -161,6 +157,7 @@ void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const 
   const size_t n = queries.size() / 3;
   index.resize(n);
   d2.resize(n);
+  if (xyz) xyz->resize(3 * n);
   std::vector<float> outside;
   std::vector<size_t> outside_at;
   // Two passes: each query's cell first (its candidates fetched ahead; `index` holds the
@@ -182,7 +179,9 @@ void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const 
     }
     const size_t c = (static_cast<size_t>(cell[2]) * dims_[1] + cell[1]) * dims_[0] + cell[0];
     cell_of[q] = static_cast<int>(c);
-    __builtin_prefetch(&candidates[kCandidates * c]);
+    const char* cell_bytes = reinterpret_cast<const char*>(&cells_[c]);
+    __builtin_prefetch(cell_bytes);
+    __builtin_prefetch(cell_bytes + 64);
     __builtin_prefetch(&filled_[c]);
   }
   for (size_t q = 0; q < n; ++q) {
@@ -191,6 +190,7 @@ void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const 
       if (skip_outside || beyondTheBox(p)) {
         index[q] = -1;
         d2[q] = std::numeric_limits<float>::infinity();
+        if (xyz) std::fill_n(&(*xyz)[3 * q], 3, 0.f);
         continue;
       }
       outside.insert(outside.end(), p, p + 3);
@@ -199,7 +199,13 @@ void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const 
     }
     const size_t c = static_cast<size_t>(cell_of[q]);
     if (filled_[c].load(std::memory_order_acquire) == 0) fillCell(c);
-    nearestCandidate(p, &candidates[kCandidates * c], index[q], d2[q]);
+    const Cell& cell = cells_[c];
+    const int slot = nearestCandidate(p, cell, d2[q]);
+    index[q] = cell.index[slot];
+    if (xyz) {
+      float* out = &(*xyz)[3 * q];
+      out[0] = cell.x[slot], out[1] = cell.y[slot], out[2] = cell.z[slot];
+    }
   }
   if (outside_at.empty()) return;
   std::vector<int> far_index;
@@ -208,6 +214,7 @@ void ModelPointIndex::nearestInGrid(const std::vector<Index>& candidates, const 
   for (size_t j = 0; j < outside_at.size(); ++j) {
     index[outside_at[j]] = far_index[j];
     d2[outside_at[j]] = far_d2[j];
+    if (xyz) std::copy_n(point(far_index[j]), 3, &(*xyz)[3 * outside_at[j]]);
   }
 }
 

@@ -47,8 +47,11 @@ class ModelPointIndex {
   /// only the queries outside the grid that lie farther than `beyond` from the model's box
   /// are answered so (their nearest point is farther still); the others get their point.
   /// By default every query gets its point.
+  ///
+  /// `xyz` (optional): each answer's model point (n x 3, row-major; zeros for index -1),
+  /// the copy the query just compared, still in the cache: point(index) without its read.
   void nearestFast(const std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2,
-                   float beyond = std::numeric_limits<float>::infinity()) const;
+                   float beyond = std::numeric_limits<float>::infinity(), std::vector<float>* xyz = nullptr) const;
   /// How far beyond the model's box the grid reaches (builds the grid on first use).
   float gridMargin() const;
 
@@ -56,10 +59,6 @@ class ModelPointIndex {
   void buildGrid() const;
   /// The candidates of cell `c` (x fastest), once: the first query in it fills them.
   void fillCell(size_t c) const;
-  float distance2(const float* q, int i) const {
-    const float dx = q[0] - data_[3 * i], dy = q[1] - data_[3 * i + 1], dz = q[2] - data_[3 * i + 2];
-    return dx * dx + dy * dy + dz * dz;
-  }
 
   std::vector<float> data_;
   std::unique_ptr<flann::Index<flann::L2_Simple<float>>> tree_;
@@ -70,24 +69,29 @@ class ModelPointIndex {
   mutable int dims_[3] = {0, 0, 0};
   mutable float margin_ = 0.f;
   mutable float box_lo_[3] = {0, 0, 0}, box_hi_[3] = {0, 0, 0};  ///< the model points' bounding box
-  /// kCandidates per cell, x fastest: 16-bit indices when the model has at most 65 536
-  /// points (the grid, 55 000 cells for a round object, then fits the cache far better:
-  /// its reads were most of a query's time), 32-bit ones otherwise.
-  mutable std::vector<uint16_t> candidates16_;
-  mutable std::vector<int> candidates32_;
+  static constexpr int kCandidates = 8;
+  /// A cell's candidates: their coordinates side by side (x, y, z, four at a time in SSE2,
+  /// each the model point's own float) and their indices. One 128-byte cell per query, two
+  /// cache lines fetched ahead, instead of the 16-byte index list and eight scattered model
+  /// points it held before session 35, whose gathers were most of a query's instructions.
+  struct alignas(64) Cell {
+    float x[kCandidates], y[kCandidates], z[kCandidates];
+    int32_t index[kCandidates];
+  };
+  /// x fastest; allocated uninitialised (a cell's pages are first touched when it is filled:
+  /// about half the cells of a search's grid ever are).
+  mutable std::unique_ptr<Cell[]> cells_;
   /// Per cell: 1 once its candidates are written (release; a reader acquires). Fills are
   /// serialised by one of kFillLocks mutexes (by cell), so copies of a search may query
   /// from several threads.
   mutable std::unique_ptr<std::atomic<uint8_t>[]> filled_;
   static constexpr int kFillLocks = 16;
   mutable std::mutex fill_locks_[kFillLocks];
-  /// The nearest of a cell's kCandidates candidates to `p` (the first of equals).
-  template <typename Index>
-  void nearestCandidate(const float* p, const Index* cand, int& best, float& best_d2) const;
-  template <typename Index>
-  void nearestInGrid(const std::vector<Index>& candidates, const std::vector<float>& queries, std::vector<int>& index,
-                     std::vector<float>& d2, float beyond) const;
-  static constexpr int kCandidates = 8;
+  /// The slot of the nearest of a cell's candidates to `p` (the first of equals), and its
+  /// squared distance.
+  static int nearestCandidate(const float* p, const Cell& cell, float& best_d2);
+  void nearestInGrid(const std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2,
+                     float beyond, std::vector<float>* xyz) const;
 };
 
 }  // namespace registration

@@ -102,6 +102,18 @@ TEST(DenseSearchStarts, GridNearestPointsMatchTheKdTree) {
 
   index.nearestFast(space, fast_i, fast_d2);
   index.nearest(space, exact_i, exact_d2);
+  // Asked for the answers' coordinates too: the same answers, each with its model point's.
+  for (const std::vector<float>* queries : {&surface, &space}) {
+    std::vector<int> i_plain, i_xyz;
+    std::vector<float> d_plain, d_xyz, xyz;
+    index.nearestFast(*queries, i_plain, d_plain);
+    index.nearestFast(*queries, i_xyz, d_xyz, std::numeric_limits<float>::infinity(), &xyz);
+    ASSERT_EQ(i_xyz, i_plain);
+    ASSERT_EQ(d_xyz, d_plain);
+    ASSERT_EQ(xyz.size(), 3 * i_xyz.size());
+    for (size_t q = 0; q < i_xyz.size(); ++q)
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(xyz[3 * q + c], index.point(i_xyz[q])[c]) << q;
+  }
   const float box_diagonal = 0.26f;  // the model's box diagonal is below this
   for (size_t q = 0; q < fast_i.size(); ++q) {
     ASSERT_GE(fast_d2[q], exact_d2[q] - 1e-9f);
@@ -145,6 +157,15 @@ TEST(DenseSearchStarts, GridNearestWithABoundSkipsOnlyQueriesBeyondIt) {
     }
   }
   EXPECT_GT(skipped, 100) << "most of a 1.2 m cube lies outside the model's grid";
+  {
+    std::vector<int> i_xyz;
+    std::vector<float> d_xyz, xyz;
+    index.nearestFast(space, i_xyz, d_xyz, beyond, &xyz);
+    ASSERT_EQ(i_xyz, bounded_i);
+    ASSERT_EQ(d_xyz, bounded_d2);
+    for (size_t q = 0; q < i_xyz.size(); ++q)
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(xyz[3 * q + c], i_xyz[q] < 0 ? 0.f : index.point(i_xyz[q])[c]) << q;
+  }
   // A bound beyond the grid's margin: a query outside the grid is skipped only when the
   // model's box is farther than the bound; nearer ones get the tree's answer, as without one.
   const float wide = 2.f * index.gridMargin();
