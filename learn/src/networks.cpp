@@ -25,9 +25,9 @@ NetworkMath passMath() { return torch::GradMode::is_enabled() ? NetworkMath::kFl
 
 // A stack of Linear and ReLU layers (makeMlp's) on x (... x C), in the pass's math. An empty
 // stack is the identity. bfloat16: a float32 x comes back float32, a bfloat16 x (the decoder's
-// edges, made in bfloat16) stays bfloat16. oneDNN's float32 runs on the rows as a 2-D matrix. (The
-// weights are converted at each call, about 0.02 ms a layer: a cache would have to notice a
-// model's weights changing under it.)
+// edges, made in bfloat16) stays bfloat16. oneDNN's float32 runs on the rows as a 2-D matrix, each
+// layer's weights converted to oneDNN's layout once and kept while they do not change
+// (onednn_linear.cpp).
 torch::Tensor forwardMlp(torch::nn::Sequential& seq, const torch::Tensor& x, bool decoder_rows = false) {
   if (seq->size() == 0) return x;
   NetworkMath math = passMath();

@@ -62,6 +62,39 @@ TEST(OneDnnLinear, IsLibTorchsMkldnnLinearBitForBit) {
   torch::set_num_threads(1);
 }
 
+// A layer's weights are converted to oneDNN's layout once and kept: a weight changed in place
+// (as an optimiser step or a model load does) must give the new product at the next call, a
+// fresh weight tensor that reuses a freed one's memory must not get its conversion, and a weight
+// used at other row counts (which may want another layout) gives the right product at each.
+TEST(OneDnnLinear, KeptWeightsFollowTheirTensor) {
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(11);
+  torch::set_num_threads(1);
+  torch::Tensor weight = torch::randn({128, 128}) / std::sqrt(128.0);
+  const torch::Tensor bias = torch::randn({128});
+  const torch::Tensor x = torch::randn({2304, 128});
+  auto expectTheProduct = [&](const torch::Tensor& rows, const torch::Tensor& w, const char* what) {
+    const torch::Tensor got = oneDnnLinear(rows, w, bias, true);
+    EXPECT_TRUE(torch::equal(got, libTorchs(rows, w.contiguous(), bias, true))) << what;
+  };
+  expectTheProduct(x, weight, "first call");
+  expectTheProduct(x, weight, "second call, the kept conversion");
+  weight.mul_(-0.5);  // in place: the same tensor and memory, a new version
+  expectTheProduct(x, weight, "after an in-place change");
+  weight.copy_(torch::randn({128, 128}));
+  expectTheProduct(x, weight, "after copy_ into it");
+  for (const int64_t rows : {1, 9, 20736}) expectTheProduct(torch::randn({rows, 128}), weight, "another row count");
+  // Fresh tensors, one after another (the allocator hands the same memory back).
+  for (int i = 0; i < 300; ++i) {
+    const torch::Tensor fresh = torch::randn({128, 128});
+    if (i % 50 == 0) expectTheProduct(x, fresh, "a fresh tensor");
+    else (void)oneDnnLinear(x.narrow(0, 0, 16), fresh, bias, false);
+  }
+  // A view's weights (not contiguous) are converted at the call, as before.
+  const torch::Tensor transposed = torch::randn({128, 128}).t();
+  expectTheProduct(x, transposed, "a transposed weight");
+}
+
 TEST(OneDnnLinear, RefusesWhatItCannotMultiply) {
   torch::NoGradGuard no_grad;
   const torch::Tensor w = torch::randn({4, 3});
