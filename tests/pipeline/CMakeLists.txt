@@ -1,4 +1,4 @@
-gaml_add_test(test_pipeline SOURCES test_pose_estimation.cpp test_frame_zoom.cpp test_surface_regions.cpp test_scoring.cpp
+gaml_add_test(test_pipeline SOURCES test_pose_estimation.cpp test_points_within.cpp test_frame_zoom.cpp test_surface_regions.cpp test_scoring.cpp
   test_machine_load.cpp test_shared_surface.cpp
   LIBS pcl_gaml_pipeline pcl_gaml_synth opencv_imgproc)
 # With the shipped model: what needs a trained network (instances, registration from a mesh, tracking).

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "nearest_point.h"
+#include "points_within.h"
 #include "pcl_gaml/error.h"
 #include "pcl_gaml/registration/dense_pose_search.h"
 
@@ -161,10 +162,10 @@ std::vector<int> pointsNearPosedModel(const std::vector<Eigen::Vector3f>& points
                                       double max_distance) {
   std::vector<Eigen::Vector3f> posed;
   for (const Eigen::Vector3f& m : model_points) posed.push_back((object_to_camera * m.cast<double>()).cast<float>());
-  const std::vector<int> nearest = detail::NearestPoint(posed).within(points, max_distance);
+  const std::vector<char> near = detail::pointsWithin(posed, points, max_distance);
   std::vector<int> out;
   for (size_t i = 0; i < points.size(); ++i)
-    if (nearest[i] >= 0) out.push_back(static_cast<int>(i));
+    if (near[i]) out.push_back(static_cast<int>(i));
   return out;
 }
 
