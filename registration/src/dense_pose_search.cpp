@@ -13,6 +13,7 @@
 #include "pcl_gaml/error.h"
 #include "kabsch_rotation.h"
 #include "model_point_index.h"
+#include "squared_bound.h"
 #include "pcl_gaml/registration/pose_symmetry.h"
 
 namespace pcl_gaml {
@@ -305,6 +306,8 @@ void DensePoseSearch::icpRounds(IcpRun& run, const Cloud& scene, int iterations,
   // neither a correspondence nor an inlier: how far they are does not matter.
   const float beyond = static_cast<float>(
       diameter_ * std::max({config_.relative_initial_gate, config_.relative_final_gate, config_.relative_inlier_distance}));
+  // The distances' bounds, squared (squaredBound: the same decisions as on the distances).
+  const float inlier_d2 = detail::squaredBound(inlier_distance), huber_d2 = detail::squaredBound(huber);
   std::vector<float> queries, d2, nearest_xyz;
   std::vector<int> nn;
   // The early rounds' subsample, as subsample() strides it.
@@ -327,14 +330,17 @@ void DensePoseSearch::icpRounds(IcpRun& run, const Cloud& scene, int iterations,
       model_index_->nearest(queries, nn, d2, static_cast<float>(config_.icp_search_eps));
     PairSums sums;
     int inliers = 0;
+    const float gate_d2 = detail::squaredBound(gate);
     for (size_t j = 0; j < points.size(); ++j) {
-      const double d = std::sqrt(d2[j]);
-      inliers += d <= inlier_distance;
-      if (d > gate) continue;
+      // d = std::sqrt(d2[j]) against the inlier distance, the gate and the Huber width, each
+      // as its squared bound (a NaN, as before: no inlier, and not beyond the gate).
+      const float e = d2[j];
+      inliers += e <= inlier_d2;
+      if (e > gate_d2) continue;
       // The same values as (*model_)[nn[j]].
       const float* m = fast ? &nearest_xyz[3 * j] : model_index_->point(nn[j]);
       sums.add(Eigen::Vector3d(m[0], m[1], m[2]), points[j].getVector3fMap().cast<double>(),
-               d <= huber ? 1.0 : huber / d);
+               e <= huber_d2 ? 1.0 : huber / static_cast<double>(std::sqrt(e)));
     }
     if (stop_at_check && it == check_round) {
       // Resumed, this round's correspondences are found again (the same ones) and fitted.

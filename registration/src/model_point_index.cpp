@@ -103,7 +103,7 @@ void ModelPointIndex::nearestFast(const std::vector<float>& queries, std::vector
   nearestInGrid(queries, index, d2, beyond, xyz);
 }
 
-int ModelPointIndex::nearestCandidate(const float* p, const Cell& cell, float& best_d2) {
+inline int ModelPointIndex::nearestCandidate(const float* p, const Cell& cell, float& best_d2) {
 #if defined(__SSE2__)
   // The eight squared distances four at a time, each (dx dx + dy dy) + dz dz in float as the
   // scan below sums it; the first candidate of the least distance wins, as in the scan.

@@ -89,7 +89,7 @@ class ModelPointIndex {
   mutable std::mutex fill_locks_[kFillLocks];
   /// The slot of the nearest of a cell's candidates to `p` (the first of equals), and its
   /// squared distance.
-  static int nearestCandidate(const float* p, const Cell& cell, float& best_d2);
+  [[gnu::always_inline]] static inline int nearestCandidate(const float* p, const Cell& cell, float& best_d2);
   void nearestInGrid(const std::vector<float>& queries, std::vector<int>& index, std::vector<float>& d2,
                      float beyond, std::vector<float>* xyz) const;
 };

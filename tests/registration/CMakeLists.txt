@@ -11,4 +11,5 @@ gaml_add_test(test_registration
     test_dense_search_prior.cpp
     test_pose_symmetry.cpp
     test_kabsch_rotation.cpp
+    test_squared_bound.cpp
   LIBS pcl_gaml_registration pcl_features)
