@@ -19,7 +19,8 @@ const dnnl::engine& cpuEngine() {
 }
 
 // A model's weights in the primitives' own layouts, converted once, not at every call (the
-// reorder and its buffer were about 0.03 ms of each layer's call). An entry holds the weight
+// reorder of a 128 x 128 layer's weights took 34 us in session 34, most of it the OpenMP
+// region; 3292 of them in a gaml bench run, 1436 oneDNN reorders left). An entry holds the weight
 // tensor itself, so its memory is not reused while the entry lives, and is taken only while the
 // tensor still has the same storage, sizes and version: every in-place change (an optimiser
 // step, loading a model into it) bumps LibTorch's version counter, and the weights are then

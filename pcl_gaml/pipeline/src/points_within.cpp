@@ -43,8 +43,6 @@ std::vector<char> pointsWithin(const std::vector<Eigen::Vector3f>& points, const
   auto cellOf = [&](const Eigen::Vector3d& p, int c) { return static_cast<int>(std::floor((p[c] - lo[c]) / cell)); };
   // Counting sort of the points by cell (x fastest).
   std::vector<int> start(cells + 1, 0), at(points.size());
-  std::vector<int> order;
-  order.reserve(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) {
       at[i] = -1;
