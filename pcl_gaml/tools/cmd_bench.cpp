@@ -129,9 +129,10 @@ void print(const BenchSet& b, int seeds, int views) {
 }
 
 /// Each stage with the competitor running over the same stage idle, same run.
-void printLoaded(const BenchSet& idle, const BenchSet& loaded, int competitors) {
+void printLoaded(const BenchSet& idle, const BenchSet& loaded, int competitors, const std::string& kind) {
   const double ni = std::max(1, idle.timed), nl = std::max(1, loaded.timed);
-  std::printf("under load (%d busy processes, one per core), against idle in this run:\n", competitors);
+  std::printf("under load (%d busy processes, one per core, %s), against idle in this run:\n", competitors,
+              kind == "fork" ? "copies of this one" : "fresh");
   std::printf("%-34s %10s %10s %10s\n", "stage", "idle ms", "loaded ms", "x idle");
   auto row = [&](const char* name, double i, double l) {
     std::printf("%-34s %10.1f %10.1f %10.2f\n", name, i, l, l / std::max(1e-9, i));
@@ -260,9 +261,16 @@ int runBench(const std::vector<std::string>& argv) {
       .option("camera", "crop", "also time frames of this camera (linemod | fx,fy,cx,cy,width,height; objects of "
                                 "60-200 px anywhere in the frame) against the crops, in the same run")
       .flag("load", "also time the crops beside a CPU-bound competitor (one busy process per core) and report "
-                    "each stage loaded against idle, in the same run");
+                    "each stage loaded against idle, in the same run")
+      .option("load-competitor", "fresh",
+              "--load's busy processes: fresh (shell loops, sharing no memory with this one) | fork (copies of "
+              "this process, as before session 35: its every first write to a page then faults, and the loaded "
+              "frames were slower for it)");
   declarePipelineArgs(args);
   if (!args.parse(argv)) return kExitOk;
+  const std::string competitor = args.str("load-competitor");
+  if (competitor != "fresh" && competitor != "fork")
+    throw UsageError("gaml bench: --load-competitor must be fresh or fork, got '" + competitor + "'");
   const auto made = Clock::now();
   auto est = makeEstimator(args);
   const double start_up_ms = ms(made);
@@ -281,10 +289,10 @@ int runBench(const std::vector<std::string>& argv) {
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     BenchSet loaded;
     {
-      const CpuLoad competitor(cores);
+      const CpuLoad load(cores, competitor == "fork" ? Competitor::kForked : Competitor::kFresh);
       loaded = timeSet(*est, args.str("out"), {}, views, frames);
     }
-    printLoaded(crop, loaded, cores);
+    printLoaded(crop, loaded, cores, competitor);
   }
   benchSeveralObjects(*est, args.str("out") + "_three", views, frames);
   benchTracking(est, args.str("out") + "_track", views, frames);

@@ -1,6 +1,7 @@
 #include "cpu_load.h"
 
 #include <signal.h>
+#include <spawn.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,6 +13,8 @@
 #include <string>
 
 #include "pcl_gaml/error.h"
+
+extern char** environ;
 
 namespace gaml_cli {
 
@@ -30,12 +33,24 @@ namespace {
 
 }  // namespace
 
-CpuLoad::CpuLoad(int processes) {
+CpuLoad::CpuLoad(int processes, Competitor kind) {
+  // The fresh loop: shell arithmetic, and every 20 000 steps (some milliseconds) a check that
+  // this process is still there ($PPID; kill -0 sends nothing).
+  static const char* const kLoop =
+      "p=$PPID; while kill -0 $p 2>/dev/null; do i=0; while [ $i -lt 20000 ]; do i=$((i+1)); done; done";
   for (int i = 0; i < processes; ++i) {
-    const pid_t pid = fork();
-    if (pid == 0) spin();
-    if (pid < 0) {
-      const std::string why = std::strerror(errno);
+    pid_t pid = -1;
+    int error = 0;
+    if (kind == Competitor::kFresh) {
+      char* const child_argv[] = {const_cast<char*>("sh"), const_cast<char*>("-c"), const_cast<char*>(kLoop), nullptr};
+      error = posix_spawn(&pid, "/bin/sh", nullptr, nullptr, child_argv, environ);
+    } else {
+      pid = fork();
+      if (pid == 0) spin();
+      if (pid < 0) error = errno;
+    }
+    if (error != 0 || pid <= 0) {
+      const std::string why = std::strerror(error != 0 ? error : EAGAIN);
       stop();
       throw pcl_gaml::Error("gaml bench --load: could not start a competitor process: " + why);
     }

@@ -20,11 +20,24 @@ double loadAverage();
 /// one). Empty when there is nothing to say.
 std::string busyMachineWarning(const std::string& program, double load, int cores, int threads);
 
+/// How the busy processes are made.
+enum class Competitor {
+  /// Fresh processes (posix_spawn of /bin/sh running an arithmetic loop that ends when this
+  /// process is gone): they share none of this process's memory, as another program on the
+  /// machine would not. The default since session 35.
+  kFresh,
+  /// Copies of this process (fork, then an arithmetic loop), as before session 35: every page
+  /// this process had then is shared copy-on-write, so its first write to each afterwards
+  /// faults and copies it (gaml bench --load measured about 48 000 more page faults over its
+  /// 20 loaded frames), which a real competitor would not cost it.
+  kForked,
+};
+
 class CpuLoad {
  public:
-  /// Starts `processes` busy processes (each spins on arithmetic until stopped, and dies with
-  /// this process). Throws pcl_gaml::Error when fork fails.
-  explicit CpuLoad(int processes);
+  /// Starts `processes` busy processes (each burns CPU until stopped, and ends with this
+  /// process). Throws pcl_gaml::Error when they cannot be started.
+  explicit CpuLoad(int processes, Competitor kind = Competitor::kFresh);
   /// Stops them (SIGKILL, reaped).
   ~CpuLoad();
   CpuLoad(const CpuLoad&) = delete;

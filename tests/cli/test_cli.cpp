@@ -86,6 +86,7 @@ TEST(Cli, HelpAndUsageErrors) {
              "--coarse-retry: coarse retry must be off, whole-frame or resample, got 'sometimes'");
   usageError("eval --data x --out y --absent-colour-below 1.5", "--absent-colour-below must be in [0, 1]");
   usageError("bench --defer-search-below -0.1", "--defer-search-below must be in [0, 1]");
+  usageError("bench --load --load-competitor threads", "--load-competitor must be fresh or fork");
   usageError("register --mesh x.ply --out y.emb --context-seeds 8", "--context-seeds 0 or at least 16");
   usageError("eval --data x --out y --region-snap second", "--region-snap must be on, first or off, got 'second'");
   usageError("eval --data x --out y --refocus twice", "--refocus: refocus must be off, better or always, got 'twice'");

@@ -2,6 +2,7 @@
 // (killed and reaped, no zombie) once it is destroyed.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -30,10 +31,12 @@ long cpuTicks(pid_t pid) {
 
 }  // namespace
 
-TEST(CpuLoad, ProcessesBurnCpuUntilDestroyed) {
+class CpuLoadKinds : public ::testing::TestWithParam<gaml_cli::Competitor> {};
+
+TEST_P(CpuLoadKinds, ProcessesBurnCpuUntilDestroyed) {
   std::vector<pid_t> pids;
   {
-    const gaml_cli::CpuLoad load(2);
+    const gaml_cli::CpuLoad load(2, GetParam());
     pids = load.pids();
     ASSERT_EQ(pids.size(), 2u);
     for (pid_t pid : pids) {
@@ -51,6 +54,41 @@ TEST(CpuLoad, ProcessesBurnCpuUntilDestroyed) {
     EXPECT_EQ(kill(pid, 0), -1) << "competitor " << pid << " still exists";
     EXPECT_EQ(errno, ESRCH);
   }
+}
+
+INSTANTIATE_TEST_SUITE_P(FreshAndForked, CpuLoadKinds,
+                         ::testing::Values(gaml_cli::Competitor::kFresh, gaml_cli::Competitor::kForked));
+
+namespace {
+long minorFaults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+// Minor faults while writing once to each page of `buffer`.
+long faultsWriting(std::vector<char>& buffer) {
+  const long before = minorFaults();
+  for (size_t i = 0; i < buffer.size(); i += 4096) buffer[i] += 1;
+  return minorFaults() - before;
+}
+}  // namespace
+
+// A fresh competitor shares no memory with this process: writing to pages it already had
+// costs no faults, where copies of it (fork) make every first write fault.
+TEST(CpuLoad, FreshCompetitorsCostThisProcessNoFaults) {
+  std::vector<char> buffer(32 << 20, 1);  // 8192 pages, touched now
+  ASSERT_LT(faultsWriting(buffer), 100) << "pages already written fault no more";
+  long fresh = 0, forked = 0;
+  {
+    const gaml_cli::CpuLoad load(2, gaml_cli::Competitor::kFresh);
+    fresh = faultsWriting(buffer);
+  }
+  {
+    const gaml_cli::CpuLoad load(2, gaml_cli::Competitor::kForked);
+    forked = faultsWriting(buffer);
+  }
+  EXPECT_LT(fresh, 100);
+  EXPECT_GT(forked, 8192 * 9 / 10) << "copy-on-write after fork: the counter sees the faults";
 }
 
 // The warning a long job prints on a busy machine: only with more than one thread and the
