@@ -129,10 +129,10 @@ void print(const BenchSet& b, int seeds, int views) {
 }
 
 /// Each stage with the competitor running over the same stage idle, same run.
-void printLoaded(const BenchSet& idle, const BenchSet& loaded, int competitors, const std::string& kind) {
+void printLoaded(const BenchSet& idle, const BenchSet& loaded, int competitors, Competitor kind) {
   const double ni = std::max(1, idle.timed), nl = std::max(1, loaded.timed);
   std::printf("under load (%d busy processes, one per core, %s), against idle in this run:\n", competitors,
-              kind == "fork" ? "copies of this one" : "fresh");
+              kind == Competitor::kForked ? "copies of this one" : "fresh");
   std::printf("%-34s %10s %10s %10s\n", "stage", "idle ms", "loaded ms", "x idle");
   auto row = [&](const char* name, double i, double l) {
     std::printf("%-34s %10.1f %10.1f %10.2f\n", name, i, l, l / std::max(1e-9, i));
@@ -268,9 +268,10 @@ int runBench(const std::vector<std::string>& argv) {
               "frames were slower for it)");
   declarePipelineArgs(args);
   if (!args.parse(argv)) return kExitOk;
-  const std::string competitor = args.str("load-competitor");
-  if (competitor != "fresh" && competitor != "fork")
-    throw UsageError("gaml bench: --load-competitor must be fresh or fork, got '" + competitor + "'");
+  const std::string competitor_name = args.str("load-competitor");
+  if (competitor_name != "fresh" && competitor_name != "fork")
+    throw UsageError("gaml bench: --load-competitor must be fresh or fork, got '" + competitor_name + "'");
+  const Competitor competitor = competitor_name == "fork" ? Competitor::kForked : Competitor::kFresh;
   const auto made = Clock::now();
   auto est = makeEstimator(args);
   const double start_up_ms = ms(made);
@@ -289,7 +290,7 @@ int runBench(const std::vector<std::string>& argv) {
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     BenchSet loaded;
     {
-      const CpuLoad load(cores, competitor == "fork" ? Competitor::kForked : Competitor::kFresh);
+      const CpuLoad load(cores, competitor);
       loaded = timeSet(*est, args.str("out"), {}, views, frames);
     }
     printLoaded(crop, loaded, cores, competitor);

@@ -34,8 +34,8 @@ namespace {
 }  // namespace
 
 CpuLoad::CpuLoad(int processes, Competitor kind) {
-  // The fresh loop: shell arithmetic, and every 20 000 steps (some milliseconds) a check that
-  // this process is still there ($PPID; kill -0 sends nothing).
+  // The fresh loop: shell arithmetic, and every 20 000 steps a check that this process is
+  // still there ($PPID; kill -0 sends nothing).
   static const char* const kLoop =
       "p=$PPID; while kill -0 $p 2>/dev/null; do i=0; while [ $i -lt 20000 ]; do i=$((i+1)); done; done";
   for (int i = 0; i < processes; ++i) {
@@ -49,8 +49,8 @@ CpuLoad::CpuLoad(int processes, Competitor kind) {
       if (pid == 0) spin();
       if (pid < 0) error = errno;
     }
-    if (error != 0 || pid <= 0) {
-      const std::string why = std::strerror(error != 0 ? error : EAGAIN);
+    if (error != 0) {
+      const std::string why = std::strerror(error);
       stop();
       throw pcl_gaml::Error("gaml bench --load: could not start a competitor process: " + why);
     }
